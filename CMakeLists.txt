@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(granflow VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the engines are hot loops.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRANFLOW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(GRANFLOW_NATIVE "Optimise for the building machine (-march=native)" OFF)
+option(GRANFLOW_BUILD_TESTS "Build the Catch2 tests" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# No -ffast-math: results must be bit-identical across runs and restarts, and
+# the reference paths compare against the fast ones exactly.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(GRANFLOW_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(GRANFLOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(GSL REQUIRED)
+
+# The engine version enters every task identity (workflow) and every output header.
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
+
+add_subdirectory(geometry)
+add_subdirectory(engine)
+add_subdirectory(apps)
+
+if(GRANFLOW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,8 @@
+add_library(granflow_engine
+  src/damping.cpp
+  src/material.cpp
+  src/simulation.cpp
+)
+add_library(granflow::engine ALIAS granflow_engine)
+target_include_directories(granflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granflow_engine PUBLIC granflow::geometry GSL::gsl)

@@ -1,0 +1,43 @@
+#pragma once
+#include <string>
+
+namespace granflow {
+
+/// How the normal damping depends on the pair (see docs/model.md).
+enum class DampingConvention {
+  kRestitution,  ///< eta_n = 2 zeta sqrt(k_n m_eff): every pair, walls included, bounces with e_n
+  kLammps,       ///< eta_n = m_eff gamma_n, gamma_n fixed so two mean grains bounce with e_n
+};
+DampingConvention parse_damping(const std::string& text, const std::string& what);
+const char* to_string(DampingConvention c);
+
+/// What the user sets: the grains' material and the time step.
+struct Material {
+  double stiffness = 0.0;          ///< k_n, in m_p gamma_w^2 (force per overlap length)
+  double stiffness_ratio = 0.5;    ///< k_t / k_n
+  double restitution = 0.5;        ///< e_n of a binary collision
+  DampingConvention damping = DampingConvention::kRestitution;
+  double friction = 0.4;           ///< mu_p, Coulomb coefficient
+  double tangential_damping = 0.0; ///< eta_t / eta_n (0: none)
+  double dt_fraction = 1.0 / 25.0; ///< dt / t_c
+
+  /// Throws InputError naming the option (\a prefix + name) of a value out of range.
+  void validate(const std::string& prefix) const;
+};
+
+/// The contact law's constants derived from a Material, for grains of mean mass 1.
+struct ContactModel {
+  Material material;
+  double zeta = 0.0;            ///< damping ratio that gives e_n with the clip
+  double collision_time = 0.0;  ///< t_c of two mean grains (m_eff = 1/2), in 1/gamma_w
+  double dt = 0.0;              ///< time step, in 1/gamma_w
+  double gamma_n = 0.0;         ///< lammps convention: damping per unit reduced mass, in gamma_w
+
+  static ContactModel make(const Material& m);
+  /// eta_n for a pair of reduced mass m_eff (in m_p), in m_p gamma_w.
+  double normal_damping(double reduced_mass) const;
+  /// Collision time of a pair of reduced mass m_eff, in 1/gamma_w.
+  double pair_collision_time(double reduced_mass) const;
+};
+
+}  // namespace granflow

@@ -1,0 +1,133 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "granflow/engine/material.hpp"
+#include "granflow/geometry/configuration.hpp"
+#include "granflow/geometry/neighbour_grid.hpp"
+
+namespace granflow {
+
+/// Settings of the contact search and the guards.
+struct SimulationOptions {
+  double skin = 0.3;         ///< Verlet skin, in d: lists hold pairs closer than r_i + r_j + skin
+  double max_overlap = 0.1;  ///< guard: an overlap above this fraction of r_i + r_j stops the run
+  /// The plain reference path: every pair tested at every step, contact history in a map
+  /// keyed by the pair. Slow and obviously correct; the tests compare the fast path with it.
+  bool reference = false;
+};
+
+/// One contact of the last force evaluation (recorded on request, for measurements and tests).
+struct ContactRecord {
+  std::uint32_t i = 0, j = 0;  ///< internal indices; i has the lower id
+  double lx = 0.0, ly = 0.0;   ///< branch vector r_i - r_j (minimum image), in d
+  double fx = 0.0, fy = 0.0;   ///< force on i from j, in m_p d gamma_w^2
+  double fn = 0.0;             ///< normal force (>= 0), in m_p d gamma_w^2
+  double ft = 0.0;             ///< tangential force along t = (-n_y, n_x), same unit
+  double overlap = 0.0;        ///< r_i + r_j - |r_ij|, in d
+  double xi = 0.0;             ///< tangential spring after this step, in d
+};
+
+/// The soft-contact DEM engine: a live simulation bound to a configuration and a contact
+/// model. Velocity Verlet (kick-drift-kick, forces from half-step velocities as in LAMMPS
+/// fix nve/sphere); Verlet lists on a cell grid with a displacement-triggered rebuild that
+/// also reorders the disks by grid cell; contact history keyed by the pair of disk ids.
+class Simulation {
+ public:
+  Simulation(Configuration config, const ContactModel& model, const SimulationOptions& options = {});
+
+  /// Top wall at +top_vx, bottom wall at -top_vx (in d gamma_w); a reversal is a sign flip.
+  void set_wall_speed(double top_vx);
+  /// Imposes the normal stress P_e (in m_p gamma_w^2) on the top wall, which then moves in y
+  /// as one body of the mass of its disks; disabled: the top wall is fixed in y.
+  void set_pressure_control(bool enabled, double pressure = 0.0);
+  /// Keeps U_w = shear_rate H / 2 while H changes (0: off), shear_rate in gamma_w.
+  void set_shear_rate_follow(double shear_rate);
+  /// A body force per unit mass on the flowing disks, in d gamma_w^2 (off by default).
+  void set_gravity(double gx, double gy);
+
+  /// Advances one time step. Throws RunError naming the cause and the step.
+  void step();
+  void run(std::uint64_t steps);
+
+  const Particles& particles() const { return p_; }
+  const Cell& cell() const { return cell_; }
+  const WallState& walls() const { return walls_; }
+  const ContactModel& model() const { return model_; }
+  double time() const { return time_; }
+  double dt() const { return model_.dt; }
+  std::uint64_t steps() const { return step_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  std::size_t flowing_count() const { return flowing_; }
+  /// The full restartable state: loading it gives a simulation that continues bit-identically.
+  Configuration configuration() const;
+  /// Contact histories (nonzero springs), sorted by (lo, hi).
+  std::vector<ContactHistory> history() const;
+
+  /// While on, every force evaluation records its contacts (for measurements).
+  void record_contacts(bool on) { record_ = on; }
+  const std::vector<ContactRecord>& contacts() const { return contacts_; }
+  /// Step at which contacts() was recorded (or UINT64_MAX if never).
+  std::uint64_t contacts_step() const { return contacts_step_; }
+
+  /// Translational + rotational kinetic energy of the flowing disks, in m_p d^2 gamma_w^2.
+  double kinetic_energy() const;
+  /// Elastic energy in the normal and tangential springs (needs recorded contacts).
+  double elastic_energy() const;
+
+ private:
+  void rebuild();
+  void rebuild_with(std::vector<ContactHistory> old_history);
+  void build_pair_list(const std::vector<double>& xs, const std::vector<double>& ys,
+                       std::vector<ContactHistory> old_history);
+  void compute_forces(double spring_dt);
+  template <bool kRecord>
+  void pair_loop(double spring_dt);
+  void compute_forces_reference(double spring_dt);
+  void sum_wall_forces();
+  void apply_wall_velocities();
+  void index_walls();
+  double reduced_mass(std::uint32_t i, std::uint32_t j) const;
+  [[noreturn]] void fail(const std::string& cause) const;
+
+  Cell cell_;
+  DiameterDistribution diameters_;
+  double density_;
+  Particles p_;
+  WallState walls_;
+  ContactModel model_;
+  SimulationOptions options_;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+  std::string rng_state_;
+  std::size_t flowing_ = 0;
+
+  std::vector<double> fx_, fy_, torque_, inv_mass_, inv_inertia_;
+  std::vector<std::uint32_t> bottom_, top_;  // indices of the wall disks
+  double top_mass_ = 0.0;
+
+  // Drive
+  bool pressure_control_ = false;
+  double pressure_ = 0.0;
+  double follow_rate_ = 0.0;
+  double gravity_x_ = 0.0, gravity_y_ = 0.0;
+
+  // Verlet list: one entry per pair, oriented so that id[i] < id[j].
+  NeighbourGrid grid_;
+  std::vector<PairCandidate> candidates_;
+  std::vector<std::uint32_t> pair_i_, pair_j_;
+  std::vector<double> shift_x_, shift_y_, pair_damping_, pair_xi_;
+  std::vector<double> list_x_, list_y_;
+  std::uint64_t rebuilds_ = 0;
+
+  // Reference path: contact history by pair key (lo id << 32 | hi id).
+  std::map<std::uint64_t, double> reference_history_;
+
+  bool record_ = false;
+  std::vector<ContactRecord> contacts_;
+  std::uint64_t contacts_step_ = UINT64_MAX;
+};
+
+}  // namespace granflow

@@ -1,0 +1,453 @@
+#include "granflow/engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "granflow/engine/contact_law.hpp"
+#include "granflow/geometry/error.hpp"
+
+namespace granflow {
+namespace {
+
+inline std::uint64_t pair_key(std::uint32_t lo, std::uint32_t hi) {
+  return (static_cast<std::uint64_t>(lo) << 32) | hi;
+}
+
+bool by_key(const ContactHistory& a, const ContactHistory& b) {
+  return pair_key(a.lo, a.hi) < pair_key(b.lo, b.hi);
+}
+
+template <typename T>
+void permute_vector(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
+  tmp.resize(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
+  v.swap(tmp);
+}
+
+}  // namespace
+
+Simulation::Simulation(Configuration config, const ContactModel& model, const SimulationOptions& options)
+    : model_(model), options_(options) {
+  config.validate("configuration");
+  model_.material.validate("--");
+  if (!(options_.skin > 0.0)) throw InputError("skin must be positive, got " + std::to_string(options_.skin));
+  cell_ = config.cell;
+  diameters_ = config.diameters;
+  density_ = config.density;
+  p_ = std::move(config.particles);
+  walls_ = config.walls;
+  time_ = config.time;
+  step_ = config.step;
+  rng_state_ = config.rng_state;
+  const std::size_t n = p_.size();
+  flowing_ = p_.count(Body::kFlowing);
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  double m_min = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool free = p_.body[i] == Body::kFlowing;
+    inv_mass_[i] = free ? 1.0 / p_.mass[i] : 0.0;
+    inv_inertia_[i] = free ? 1.0 / p_.inertia[i] : 0.0;
+    if (!free) p_.omega[i] = 0.0;
+    if (free) m_min = m_min == 0.0 ? p_.mass[i] : std::min(m_min, p_.mass[i]);
+  }
+  // The lightest pair must still be resolved: its collision must last at least 5 steps.
+  if (m_min > 0.0) {
+    const double t_min = model_.pair_collision_time(0.5 * m_min);
+    if (model_.dt > 0.2 * t_min) {
+      std::ostringstream msg;
+      msg << "--dt-fraction: the time step " << model_.dt << " is too large for the stiffness: "
+          << "a collision of the two lightest grains lasts " << t_min << " and needs dt <= "
+          << 0.2 * t_min << "; lower --dt-fraction or --kn";
+      throw InputError(msg.str());
+    }
+  }
+  const bool restart = !config.fx.empty();
+  fx_ = restart ? config.fx : std::vector<double>(n, 0.0);
+  fy_ = restart ? config.fy : std::vector<double>(n, 0.0);
+  torque_ = restart ? config.torque : std::vector<double>(n, 0.0);
+  index_walls();
+  apply_wall_velocities();
+  std::sort(config.history.begin(), config.history.end(), by_key);
+  if (options_.reference) {
+    for (const ContactHistory& h : config.history) reference_history_[pair_key(h.lo, h.hi)] = h.xi;
+  } else if (!config.list_x.empty()) {
+    // Restart: rebuild exactly the list of the interrupted run, from its build positions.
+    list_x_ = config.list_x;
+    list_y_ = config.list_y;
+    build_pair_list(list_x_, list_y_, std::move(config.history));
+  } else {
+    rebuild_with(std::move(config.history));
+  }
+  // A new configuration needs the forces of its initial state; like LAMMPS's setup, this
+  // evaluation does not advance the tangential springs.
+  if (!restart) compute_forces(0.0);
+}
+
+void Simulation::index_walls() {
+  bottom_.clear();
+  top_.clear();
+  top_mass_ = 0.0;
+  for (std::uint32_t i = 0; i < p_.size(); ++i) {
+    if (p_.body[i] == Body::kBottomWall) bottom_.push_back(i);
+    if (p_.body[i] == Body::kTopWall) {
+      top_.push_back(i);
+      top_mass_ += p_.mass[i];
+    }
+  }
+}
+
+void Simulation::apply_wall_velocities() {
+  for (std::uint32_t i : bottom_) {
+    p_.vx[i] = walls_.bottom_vx;
+    p_.vy[i] = 0.0;
+  }
+  for (std::uint32_t i : top_) {
+    p_.vx[i] = walls_.top_vx;
+    p_.vy[i] = walls_.top_vy;
+  }
+}
+
+void Simulation::set_wall_speed(double top_vx) {
+  walls_.top_vx = top_vx;
+  walls_.bottom_vx = -top_vx;
+  apply_wall_velocities();
+}
+
+void Simulation::set_pressure_control(bool enabled, double pressure) {
+  pressure_control_ = enabled;
+  pressure_ = pressure;
+  if (!enabled) {
+    walls_.top_vy = 0.0;
+    apply_wall_velocities();
+  }
+}
+
+void Simulation::set_shear_rate_follow(double shear_rate) { follow_rate_ = shear_rate; }
+
+void Simulation::set_gravity(double gx, double gy) {
+  gravity_x_ = gx;
+  gravity_y_ = gy;
+}
+
+double Simulation::reduced_mass(std::uint32_t i, std::uint32_t j) const {
+  const bool wi = p_.body[i] != Body::kFlowing, wj = p_.body[j] != Body::kFlowing;
+  // Restitution convention: a wall has infinite mass, so a wall contact bounces with e_n.
+  // LAMMPS convention: the wall disk's own mass, as LAMMPS uses for a disk moved by fix move.
+  if (model_.material.damping == DampingConvention::kRestitution) {
+    if (wi) return p_.mass[j];
+    if (wj) return p_.mass[i];
+  }
+  return p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+}
+
+void Simulation::fail(const std::string& cause) const {
+  std::ostringstream msg;
+  msg << cause << " at step " << step_ << " (time " << time_ << ")";
+  throw RunError(msg.str());
+}
+
+std::vector<ContactHistory> Simulation::history() const {
+  std::vector<ContactHistory> out;
+  if (options_.reference) {
+    for (const auto& [key, xi] : reference_history_)
+      if (xi != 0.0)
+        out.push_back({static_cast<std::uint32_t>(key >> 32), static_cast<std::uint32_t>(key), xi});
+  } else {
+    for (std::size_t k = 0; k < pair_i_.size(); ++k)
+      if (pair_xi_[k] != 0.0) out.push_back({p_.id[pair_i_[k]], p_.id[pair_j_[k]], pair_xi_[k]});
+  }
+  std::sort(out.begin(), out.end(), by_key);
+  return out;
+}
+
+void Simulation::rebuild() { rebuild_with(history()); }
+
+void Simulation::rebuild_with(std::vector<ContactHistory> old_history) {
+  const double y_lo = cell_.wall_bottom - cell_.wall_thickness;
+  const double y_hi = cell_.wall_top + cell_.wall_thickness;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.y[i]) || !std::isfinite(p_.vx[i]) ||
+        !std::isfinite(p_.vy[i]))
+      fail("disk id " + std::to_string(p_.id[i]) + " has a non-finite position or velocity (NaN)");
+    if (!cell_.periodic_y && p_.body[i] == Body::kFlowing && (p_.y[i] < y_lo || p_.y[i] > y_hi)) {
+      std::ostringstream msg;
+      msg << "disk id " << p_.id[i] << " left the cell through a wall (y = " << p_.y[i]
+          << ", walls span " << y_lo << " to " << y_hi << ")";
+      fail(msg.str());
+    }
+    p_.x[i] = cell_.wrap_x(p_.x[i]);
+    p_.y[i] = cell_.wrap_y(p_.y[i]);
+  }
+  // Reorder the disks by grid cell, so that neighbours sit close in memory.
+  PairQuery q{&cell_, p_.x.data(), p_.y.data(), p_.radius.data(), p_.body.data(), p_.size(), options_.skin};
+  grid_.build(q);
+  const std::vector<std::uint32_t> order = grid_.cell_order();
+  p_.permute(order);
+  std::vector<double> tmp;
+  for (auto* v : {&fx_, &fy_, &torque_, &inv_mass_, &inv_inertia_}) permute_vector(*v, order, tmp);
+  index_walls();
+  list_x_ = p_.x;
+  list_y_ = p_.y;
+  build_pair_list(list_x_, list_y_, std::move(old_history));
+}
+
+void Simulation::build_pair_list(const std::vector<double>& xs, const std::vector<double>& ys,
+                                 std::vector<ContactHistory> old_history) {
+  ++rebuilds_;
+  PairQuery q{&cell_, xs.data(), ys.data(), p_.radius.data(), p_.body.data(), p_.size(), options_.skin};
+  grid_.build(q);
+  grid_.find_pairs(q, candidates_);
+  const std::size_t m = candidates_.size();
+  pair_i_.resize(m);
+  pair_j_.resize(m);
+  shift_x_.resize(m);
+  shift_y_.resize(m);
+  pair_damping_.resize(m);
+  pair_xi_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    PairCandidate c = candidates_[k];
+    if (p_.id[c.i] > p_.id[c.j]) c = {c.j, c.i, -c.shift_x, -c.shift_y};
+    pair_i_[k] = c.i;
+    pair_j_[k] = c.j;
+    shift_x_[k] = c.shift_x;
+    shift_y_[k] = c.shift_y;
+    pair_damping_[k] = model_.normal_damping(reduced_mass(c.i, c.j));
+    // Contact history follows the pair of ids across rebuilds.
+    const ContactHistory probe{p_.id[c.i], p_.id[c.j], 0.0};
+    const auto it = std::lower_bound(old_history.begin(), old_history.end(), probe, by_key);
+    pair_xi_[k] = (it != old_history.end() && it->lo == probe.lo && it->hi == probe.hi) ? it->xi : 0.0;
+  }
+}
+
+template <bool kRecord>
+void Simulation::pair_loop(double spring_dt) {
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  const double* vx = p_.vx.data();
+  const double* vy = p_.vy.data();
+  const double* w = p_.omega.data();
+  const double* rad = p_.radius.data();
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+  double* tq = torque_.data();
+  const double kn = model_.material.stiffness;
+  const double kt = kn * model_.material.stiffness_ratio;
+  const double mu = model_.material.friction;
+  const double eta_t_ratio = model_.material.tangential_damping;
+  const double guard = options_.max_overlap;
+  bool too_deep = false;
+  const std::size_t m = pair_i_.size();
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const double dx = x[i] - x[j] + shift_x_[k];
+    const double dy = y[i] - y[j] + shift_y_[k];
+    const double reach = rad[i] + rad[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= reach * reach) {
+      pair_xi_[k] = 0.0;  // contact lost: the tangential spring is released
+      continue;
+    }
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r;
+    const double overlap = reach - r;
+    too_deep |= overlap > guard * reach;
+    const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+    const double vn = dvx * nx + dvy * ny;
+    const double eta = pair_damping_[k];
+    const double fn = contact::normal_force(overlap, vn, kn, eta);
+    const double vt = contact::tangential_velocity(dvx, dvy, -ny, nx, w[i], rad[i], w[j], rad[j]);
+    const double ft = contact::tangential_force(pair_xi_[k], vt, fn, kt, eta_t_ratio * eta, mu, spring_dt);
+    const double fcx = fn * nx - ft * ny, fcy = fn * ny + ft * nx;
+    fx[i] += fcx;
+    fy[i] += fcy;
+    fx[j] -= fcx;
+    fy[j] -= fcy;
+    tq[i] += contact::torque_on(rad[i], ft);
+    tq[j] += contact::torque_on(rad[j], ft);
+    if constexpr (kRecord) contacts_.push_back({i, j, dx, dy, fcx, fcy, fn, ft, overlap, pair_xi_[k]});
+  }
+  if (too_deep) {
+    for (std::size_t k = 0; k < m; ++k) {  // name the offending pair (rare path)
+      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+      const double dx = x[i] - x[j] + shift_x_[k], dy = y[i] - y[j] + shift_y_[k];
+      const double reach = rad[i] + rad[j], overlap = reach - std::sqrt(dx * dx + dy * dy);
+      if (overlap > guard * reach) {
+        std::ostringstream msg;
+        msg << "overlap of disks " << p_.id[i] << " and " << p_.id[j] << " is " << overlap / reach
+            << " of their radii sum, beyond the guard " << guard
+            << " (the stiffness is too low for the load, or the time step too large)";
+        fail(msg.str());
+      }
+    }
+  }
+}
+
+void Simulation::compute_forces_reference(double spring_dt) {
+  const double kn = model_.material.stiffness;
+  const double kt = kn * model_.material.stiffness_ratio;
+  std::map<std::uint64_t, double> next;
+  for (std::uint32_t a = 0; a < p_.size(); ++a) {
+    for (std::uint32_t b = a + 1; b < p_.size(); ++b) {
+      if (p_.body[a] != Body::kFlowing && p_.body[b] != Body::kFlowing) continue;
+      const std::uint32_t i = p_.id[a] < p_.id[b] ? a : b, j = i == a ? b : a;
+      const double dx = cell_.min_image_x(p_.x[i] - p_.x[j]);
+      const double dy = cell_.min_image_y(p_.y[i] - p_.y[j]);
+      const double r = std::sqrt(dx * dx + dy * dy);
+      const double overlap = p_.radius[i] + p_.radius[j] - r;
+      if (overlap <= 0.0) continue;
+      if (overlap > options_.max_overlap * (p_.radius[i] + p_.radius[j]))
+        fail("overlap of disks " + std::to_string(p_.id[i]) + " and " + std::to_string(p_.id[j]) +
+             " beyond the guard");
+      const double nx = dx / r, ny = dy / r;
+      const double dvx = p_.vx[i] - p_.vx[j], dvy = p_.vy[i] - p_.vy[j];
+      const double eta = model_.normal_damping(reduced_mass(i, j));
+      const double fn = contact::normal_force(overlap, dvx * nx + dvy * ny, kn, eta);
+      const double vt = contact::tangential_velocity(dvx, dvy, -ny, nx, p_.omega[i], p_.radius[i],
+                                                     p_.omega[j], p_.radius[j]);
+      const std::uint64_t key = pair_key(p_.id[i], p_.id[j]);
+      const auto it = reference_history_.find(key);
+      double xi = it == reference_history_.end() ? 0.0 : it->second;
+      const double ft = contact::tangential_force(xi, vt, fn, kt, model_.material.tangential_damping * eta,
+                                                  model_.material.friction, spring_dt);
+      next[key] = xi;
+      const double fcx = fn * nx - ft * ny, fcy = fn * ny + ft * nx;
+      fx_[i] += fcx;
+      fy_[i] += fcy;
+      fx_[j] -= fcx;
+      fy_[j] -= fcy;
+      torque_[i] += contact::torque_on(p_.radius[i], ft);
+      torque_[j] += contact::torque_on(p_.radius[j], ft);
+      if (record_) contacts_.push_back({i, j, dx, dy, fcx, fcy, fn, ft, overlap, xi});
+    }
+  }
+  reference_history_.swap(next);
+}
+
+void Simulation::compute_forces(double spring_dt) {
+  std::fill(fx_.begin(), fx_.end(), 0.0);
+  std::fill(fy_.begin(), fy_.end(), 0.0);
+  std::fill(torque_.begin(), torque_.end(), 0.0);
+  if (record_) {
+    contacts_.clear();
+    contacts_step_ = step_;
+  }
+  if (options_.reference)
+    compute_forces_reference(spring_dt);
+  else if (record_)
+    pair_loop<true>(spring_dt);
+  else
+    pair_loop<false>(spring_dt);
+  if (gravity_x_ != 0.0 || gravity_y_ != 0.0)
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (p_.body[i] == Body::kFlowing) {
+        fx_[i] += p_.mass[i] * gravity_x_;
+        fy_[i] += p_.mass[i] * gravity_y_;
+      }
+  sum_wall_forces();
+}
+
+void Simulation::sum_wall_forces() {
+  walls_.top_fx = walls_.top_fy = walls_.bottom_fx = walls_.bottom_fy = 0.0;
+  for (std::uint32_t i : top_) {
+    walls_.top_fx += fx_[i];
+    walls_.top_fy += fy_[i];
+  }
+  for (std::uint32_t i : bottom_) {
+    walls_.bottom_fx += fx_[i];
+    walls_.bottom_fy += fy_[i];
+  }
+}
+
+void Simulation::step() {
+  const double dt = model_.dt, half = 0.5 * dt;
+  if (follow_rate_ != 0.0) set_wall_speed(0.5 * follow_rate_ * cell_.flow_height());
+  if (pressure_control_) {
+    walls_.top_vy += half * (walls_.top_fy - pressure_ * cell_.length) / top_mass_;
+    for (std::uint32_t i : top_) p_.vy[i] = walls_.top_vy;
+  }
+  // Kick and drift, one loop for all disks: wall disks have zero inverse mass and move
+  // with their imposed velocities.
+  double* x = p_.x.data();
+  double* y = p_.y.data();
+  double* vx = p_.vx.data();
+  double* vy = p_.vy.data();
+  double* w = p_.omega.data();
+  double* angle = p_.angle.data();
+  const double limit = 0.25 * options_.skin * options_.skin;  // (skin / 2)^2
+  bool stale = false;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += half * fx_[i] * inv_mass_[i];
+    vy[i] += half * fy_[i] * inv_mass_[i];
+    w[i] += half * torque_[i] * inv_inertia_[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    angle[i] += dt * w[i];
+    const double ex = x[i] - list_x_[i], ey = y[i] - list_y_[i];
+    stale |= !(ex * ex + ey * ey <= limit);  // also true for NaN
+  }
+  cell_.wall_top += dt * walls_.top_vy;
+  if (options_.reference) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) fail("a disk has a non-finite position (NaN)");
+  } else if (stale) {
+    rebuild();
+  }
+  compute_forces(dt);
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += half * fx_[i] * inv_mass_[i];
+    vy[i] += half * fy_[i] * inv_mass_[i];
+    w[i] += half * torque_[i] * inv_inertia_[i];
+  }
+  if (pressure_control_) {
+    walls_.top_vy += half * (walls_.top_fy - pressure_ * cell_.length) / top_mass_;
+    for (std::uint32_t i : top_) p_.vy[i] = walls_.top_vy;
+  }
+  time_ += dt;
+  ++step_;
+}
+
+void Simulation::run(std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) step();
+}
+
+Configuration Simulation::configuration() const {
+  Configuration c;
+  c.cell = cell_;
+  c.diameters = diameters_;
+  c.density = density_;
+  c.particles = p_;
+  c.walls = walls_;
+  c.history = history();
+  c.time = time_;
+  c.step = step_;
+  c.rng_state = rng_state_;
+  c.fx = fx_;
+  c.fy = fy_;
+  c.torque = torque_;
+  if (!options_.reference) {
+    c.list_x = list_x_;
+    c.list_y = list_y_;
+  }
+  return c;
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.body[i] == Body::kFlowing)
+      e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]) +
+           0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];
+  return e;
+}
+
+double Simulation::elastic_energy() const {
+  const double kn = model_.material.stiffness, kt = kn * model_.material.stiffness_ratio;
+  double e = 0.0;
+  for (const ContactRecord& c : contacts_) e += 0.5 * kn * c.overlap * c.overlap + 0.5 * kt * c.xi * c.xi;
+  return e;
+}
+
+}  // namespace granflow

@@ -1,0 +1,15 @@
+add_library(granflow_geometry
+  src/atomic_file.cpp
+  src/config_io.cpp
+  src/configuration.cpp
+  src/diameters.cpp
+  src/neighbour_grid.cpp
+  src/packing.cpp
+  src/particles.cpp
+  src/strip.cpp
+)
+add_library(granflow::geometry ALIAS granflow_geometry)
+target_include_directories(granflow_geometry PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(granflow_geometry PUBLIC Eigen3::Eigen)

@@ -1,0 +1,53 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "granflow/geometry/configuration.hpp"
+#include "granflow/geometry/diameters.hpp"
+
+namespace granflow {
+
+/// A sheared cell of the paper: rough walls at the bottom and top, N flowing disks between.
+struct WallCellSpec {
+  std::size_t flowing = 800;         ///< N, number of flowing disks
+  double length = 45.0;              ///< L, in d
+  double height = 0.0;               ///< initial H of the flowing region, in d (0: from phi)
+  double packing_fraction = 0.45;    ///< initial area fraction of the flowing disks, used when height == 0
+  double wall_thickness = 1.5;       ///< W, in d
+  DiameterDistribution diameters;    ///< flowing and wall disks alike
+  std::uint64_t seed = 1;
+};
+
+/// Builds a wall cell without overlaps, reproducibly from the seed:
+///  - each wall is a layer of thickness W of disks drawn like the bulk: a closed row of
+///    mutually touching disks on the layer's outer face (no gap a disk can pass), then
+///    disks dropped at random x onto it while their centres stay inside the layer;
+///  - the flowing disks are placed by random sequential addition, largest first, between
+///    the walls. Random placement jams near phi ~ 0.5: denser cells are made by `prepare`,
+///    which compresses under an imposed wall stress.
+/// Ids: flowing disks 0..N-1, then the bottom wall, then the top wall.
+/// Throws InputError when the disks cannot be placed (names the cause and the limit).
+Configuration make_wall_cell(const WallCellSpec& spec);
+
+/// A periodic box of flowing disks (no walls), for gas tests.
+struct BoxSpec {
+  std::size_t count = 1024;          ///< N
+  double packing_fraction = 0.3;     ///< area fraction
+  double aspect = 1.0;               ///< box height / box length (random placement only)
+  DiameterDistribution diameters;
+  std::uint64_t seed = 1;
+};
+
+/// Builds a periodic box at the requested area fraction: random sequential addition up to
+/// phi = 0.45, a triangular lattice with random vacancies above (spacing at least the largest
+/// diameter, so the box is near square; InputError if that cannot reach phi).
+Configuration make_periodic_box(const BoxSpec& spec);
+
+/// Area fraction of all disks in the flowing region (exact strip areas; wall disks that
+/// reach into the region count with their inside part), or of the periodic box.
+double global_packing_fraction(const Configuration& config);
+
+/// Smallest distance between disk surfaces over all pairs (negative = overlap), in d. O(N^2).
+double min_surface_gap(const Configuration& config);
+
+}  // namespace granflow

@@ -1,0 +1,7 @@
+find_package(Catch2 2 REQUIRED)
+add_executable(granflow_tests
+  main.cpp
+)
+target_link_libraries(granflow_tests PRIVATE granflow::engine Catch2::Catch2)
+include(Catch)
+catch_discover_tests(granflow_tests)
