@@ -1,2 +1,61 @@
+// granflow: the command line. Each subcommand lives in its own cmd_*.cpp.
 #include <cstdio>
-int main() { std::puts("granflow"); }
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "granflow/geometry/error.hpp"
+#include "granflow/version.hpp"
+
+namespace {
+
+const char* kUsage =
+    R"(granflow — soft-contact DEM of sheared 2D granular packings, and its pipeline.
+
+Usage: granflow COMMAND [OPTIONS]     (granflow COMMAND --help for each command)
+
+Commands:
+  prepare   build a cell between rough walls and compress it under an imposed wall stress
+            P_e while shearing; save the configuration; print a JSON summary
+  shear     shear a configuration at constant volume; print time-averaged wall and central
+            stresses, packing fractions, inertial numbers and profiles as JSON
+  convert   convert configurations between the granflow format, LAMMPS data files, and
+            snapshots for OVITO / ParaView (LAMMPS dump, legacy VTK)
+  bench     benchmarks: `granflow bench engine` (particle-steps per second)
+
+Units: lengths in the mean diameter d, masses in the mean grain mass m_p, times in
+1/gamma_w (the imposed wall shear rate); see docs/units.md.
+Exit codes: 0 success, 2 bad input (the message names the option or file), 3 a run
+stopped by a guard (overlap, NaN, a grain leaving the cell; the message names the step).)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage << "\n";
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << "granflow " << granflow::kVersion << "\n";
+    return 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "prepare") return granflow::cli::cmd_prepare(args);
+    if (command == "shear") return granflow::cli::cmd_shear(args);
+    if (command == "convert") return granflow::cli::cmd_convert(args);
+    if (command == "bench") return granflow::cli::cmd_bench(args);
+    std::cerr << "granflow: unknown command '" << command
+              << "'; allowed: prepare, shear, convert, bench (granflow --help)\n";
+    return 2;
+  } catch (const granflow::InputError& e) {
+    std::cerr << "granflow " << command << ": error: " << e.what() << "\n";
+    return 2;
+  } catch (const granflow::RunError& e) {
+    std::cerr << "granflow " << command << ": run stopped: " << e.what() << "\n";
+    return 3;
+  }
+}

@@ -1,8 +1,11 @@
 add_library(granflow_engine
   src/damping.cpp
   src/material.cpp
+  src/measure.cpp
+  src/protocols.cpp
   src/simulation.cpp
+  src/statistics.cpp
 )
 add_library(granflow::engine ALIAS granflow_engine)
 target_include_directories(granflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(granflow_engine PUBLIC granflow::geometry GSL::gsl)
+target_link_libraries(granflow_engine PUBLIC granflow::geometry GSL::gsl nlohmann_json::nlohmann_json)

@@ -50,8 +50,8 @@ double damping_ratio_for_restitution(double e) {
   for (int iter = 0; iter < 200; ++iter) {
     gsl_root_fsolver_iterate(s);
     zeta = gsl_root_fsolver_root(s);
-    if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 0.0, 1e-14) ==
-        GSL_SUCCESS)
+    if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 0.0,
+                               1e-14) == GSL_SUCCESS)
       break;
   }
   gsl_root_fsolver_free(s);

@@ -10,7 +10,8 @@ namespace granflow {
 DampingConvention parse_damping(const std::string& text, const std::string& what) {
   if (text == "restitution") return DampingConvention::kRestitution;
   if (text == "lammps") return DampingConvention::kLammps;
-  throw InputError(what + ": '" + text + "' is not a damping convention; allowed: restitution, lammps");
+  throw InputError(what + ": '" + text +
+                   "' is not a damping convention; allowed: restitution, lammps");
 }
 
 const char* to_string(DampingConvention c) {
@@ -20,7 +21,8 @@ const char* to_string(DampingConvention c) {
 void Material::validate(const std::string& prefix) const {
   auto need = [&](bool ok, const char* name, const char* allowed, double v) {
     if (!ok)
-      throw InputError(prefix + name + ": " + std::to_string(v) + " is out of range; allowed: " + allowed);
+      throw InputError(prefix + name + ": " + std::to_string(v) +
+                       " is out of range; allowed: " + allowed);
   };
   need(stiffness > 0.0 && std::isfinite(stiffness), "kn", "k_n > 0", stiffness);
   need(stiffness_ratio >= 0.0 && stiffness_ratio <= 10.0, "kt-ratio", "0 <= k_t/k_n <= 10",
@@ -52,7 +54,8 @@ double ContactModel::normal_damping(double reduced_mass) const {
 
 double ContactModel::pair_collision_time(double reduced_mass) const {
   const double omega0 = std::sqrt(material.stiffness / reduced_mass);
-  const double pair_zeta = normal_damping(reduced_mass) / (2.0 * std::sqrt(material.stiffness * reduced_mass));
+  const double pair_zeta =
+      normal_damping(reduced_mass) / (2.0 * std::sqrt(material.stiffness * reduced_mass));
   return clipped_collision(pair_zeta).duration / omega0;
 }
 

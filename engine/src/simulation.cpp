@@ -19,7 +19,8 @@ bool by_key(const ContactHistory& a, const ContactHistory& b) {
 }
 
 template <typename T>
-void permute_vector(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
+void permute_vector(std::vector<T>& v, const std::vector<std::uint32_t>& order,
+                    std::vector<T>& tmp) {
   tmp.resize(v.size());
   for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
   v.swap(tmp);
@@ -27,11 +28,13 @@ void permute_vector(std::vector<T>& v, const std::vector<std::uint32_t>& order, 
 
 }  // namespace
 
-Simulation::Simulation(Configuration config, const ContactModel& model, const SimulationOptions& options)
+Simulation::Simulation(Configuration config, const ContactModel& model,
+                       const SimulationOptions& options)
     : model_(model), options_(options) {
   config.validate("configuration");
   model_.material.validate("--");
-  if (!(options_.skin > 0.0)) throw InputError("skin must be positive, got " + std::to_string(options_.skin));
+  if (!(options_.skin > 0.0))
+    throw InputError("skin must be positive, got " + std::to_string(options_.skin));
   cell_ = config.cell;
   diameters_ = config.diameters;
   density_ = config.density;
@@ -40,6 +43,7 @@ Simulation::Simulation(Configuration config, const ContactModel& model, const Si
   time_ = config.time;
   step_ = config.step;
   rng_state_ = config.rng_state;
+  properties_ = config.properties;
   const std::size_t n = p_.size();
   flowing_ = p_.count(Body::kFlowing);
   inv_mass_.resize(n);
@@ -58,8 +62,8 @@ Simulation::Simulation(Configuration config, const ContactModel& model, const Si
     if (model_.dt > 0.2 * t_min) {
       std::ostringstream msg;
       msg << "--dt-fraction: the time step " << model_.dt << " is too large for the stiffness: "
-          << "a collision of the two lightest grains lasts " << t_min << " and needs dt <= "
-          << 0.2 * t_min << "; lower --dt-fraction or --kn";
+          << "a collision of the two lightest grains lasts " << t_min
+          << " and needs dt <= " << 0.2 * t_min << "; lower --dt-fraction or --kn";
       throw InputError(msg.str());
     }
   }
@@ -83,6 +87,7 @@ Simulation::Simulation(Configuration config, const ContactModel& model, const Si
   // A new configuration needs the forces of its initial state; like LAMMPS's setup, this
   // evaluation does not advance the tangential springs.
   if (!restart) compute_forces(0.0);
+  if (record_) contacts_step_ = step_;
 }
 
 void Simulation::index_walls() {
@@ -181,7 +186,8 @@ void Simulation::rebuild_with(std::vector<ContactHistory> old_history) {
     p_.y[i] = cell_.wrap_y(p_.y[i]);
   }
   // Reorder the disks by grid cell, so that neighbours sit close in memory.
-  PairQuery q{&cell_, p_.x.data(), p_.y.data(), p_.radius.data(), p_.body.data(), p_.size(), options_.skin};
+  PairQuery q{&cell_,         p_.x.data(), p_.y.data(),  p_.radius.data(),
+              p_.body.data(), p_.size(),   options_.skin};
   grid_.build(q);
   const std::vector<std::uint32_t> order = grid_.cell_order();
   p_.permute(order);
@@ -196,7 +202,8 @@ void Simulation::rebuild_with(std::vector<ContactHistory> old_history) {
 void Simulation::build_pair_list(const std::vector<double>& xs, const std::vector<double>& ys,
                                  std::vector<ContactHistory> old_history) {
   ++rebuilds_;
-  PairQuery q{&cell_, xs.data(), ys.data(), p_.radius.data(), p_.body.data(), p_.size(), options_.skin};
+  PairQuery q{&cell_,         xs.data(), ys.data(),    p_.radius.data(),
+              p_.body.data(), p_.size(), options_.skin};
   grid_.build(q);
   grid_.find_pairs(q, candidates_);
   const std::size_t m = candidates_.size();
@@ -217,7 +224,8 @@ void Simulation::build_pair_list(const std::vector<double>& xs, const std::vecto
     // Contact history follows the pair of ids across rebuilds.
     const ContactHistory probe{p_.id[c.i], p_.id[c.j], 0.0};
     const auto it = std::lower_bound(old_history.begin(), old_history.end(), probe, by_key);
-    pair_xi_[k] = (it != old_history.end() && it->lo == probe.lo && it->hi == probe.hi) ? it->xi : 0.0;
+    pair_xi_[k] =
+        (it != old_history.end() && it->lo == probe.lo && it->hi == probe.hi) ? it->xi : 0.0;
   }
 }
 
@@ -258,7 +266,8 @@ void Simulation::pair_loop(double spring_dt) {
     const double eta = pair_damping_[k];
     const double fn = contact::normal_force(overlap, vn, kn, eta);
     const double vt = contact::tangential_velocity(dvx, dvy, -ny, nx, w[i], rad[i], w[j], rad[j]);
-    const double ft = contact::tangential_force(pair_xi_[k], vt, fn, kt, eta_t_ratio * eta, mu, spring_dt);
+    const double ft =
+        contact::tangential_force(pair_xi_[k], vt, fn, kt, eta_t_ratio * eta, mu, spring_dt);
     const double fcx = fn * nx - ft * ny, fcy = fn * ny + ft * nx;
     fx[i] += fcx;
     fy[i] += fcy;
@@ -266,7 +275,8 @@ void Simulation::pair_loop(double spring_dt) {
     fy[j] -= fcy;
     tq[i] += contact::torque_on(rad[i], ft);
     tq[j] += contact::torque_on(rad[j], ft);
-    if constexpr (kRecord) contacts_.push_back({i, j, dx, dy, fcx, fcy, fn, ft, overlap, pair_xi_[k]});
+    if constexpr (kRecord)
+      contacts_.push_back({i, j, dx, dy, fcx, fcy, fn, ft, overlap, pair_xi_[k]});
   }
   if (too_deep) {
     for (std::size_t k = 0; k < m; ++k) {  // name the offending pair (rare path)
@@ -309,8 +319,9 @@ void Simulation::compute_forces_reference(double spring_dt) {
       const std::uint64_t key = pair_key(p_.id[i], p_.id[j]);
       const auto it = reference_history_.find(key);
       double xi = it == reference_history_.end() ? 0.0 : it->second;
-      const double ft = contact::tangential_force(xi, vt, fn, kt, model_.material.tangential_damping * eta,
-                                                  model_.material.friction, spring_dt);
+      const double ft =
+          contact::tangential_force(xi, vt, fn, kt, model_.material.tangential_damping * eta,
+                                    model_.material.friction, spring_dt);
       next[key] = xi;
       const double fcx = fn * nx - ft * ny, fcy = fn * ny + ft * nx;
       fx_[i] += fcx;
@@ -329,10 +340,7 @@ void Simulation::compute_forces(double spring_dt) {
   std::fill(fx_.begin(), fx_.end(), 0.0);
   std::fill(fy_.begin(), fy_.end(), 0.0);
   std::fill(torque_.begin(), torque_.end(), 0.0);
-  if (record_) {
-    contacts_.clear();
-    contacts_step_ = step_;
-  }
+  if (record_) contacts_.clear();
   if (options_.reference)
     compute_forces_reference(spring_dt);
   else if (record_)
@@ -391,7 +399,8 @@ void Simulation::step() {
   cell_.wall_top += dt * walls_.top_vy;
   if (options_.reference) {
     for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(x[i]) || !std::isfinite(y[i])) fail("a disk has a non-finite position (NaN)");
+      if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+        fail("a disk has a non-finite position (NaN)");
   } else if (stale) {
     rebuild();
   }
@@ -407,6 +416,7 @@ void Simulation::step() {
   }
   time_ += dt;
   ++step_;
+  if (record_) contacts_step_ = step_;
 }
 
 void Simulation::run(std::uint64_t steps) {
@@ -424,6 +434,7 @@ Configuration Simulation::configuration() const {
   c.time = time_;
   c.step = step_;
   c.rng_state = rng_state_;
+  c.properties = properties_;
   c.fx = fx_;
   c.fy = fy_;
   c.torque = torque_;
@@ -446,7 +457,8 @@ double Simulation::kinetic_energy() const {
 double Simulation::elastic_energy() const {
   const double kn = model_.material.stiffness, kt = kn * model_.material.stiffness_ratio;
   double e = 0.0;
-  for (const ContactRecord& c : contacts_) e += 0.5 * kn * c.overlap * c.overlap + 0.5 * kt * c.xi * c.xi;
+  for (const ContactRecord& c : contacts_)
+    e += 0.5 * kn * c.overlap * c.overlap + 0.5 * kt * c.xi * c.xi;
   return e;
 }
 

@@ -55,7 +55,8 @@ class Reader {
   double number(const std::string& text) {
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size()) fail("'" + text + "' is not a number");
+    if (ec != std::errc() || ptr != text.data() + text.size())
+      fail("'" + text + "' is not a number");
     return v;
   }
   unsigned long long integer(const std::string& text) {
@@ -80,8 +81,8 @@ class Reader {
 std::string format_configuration(const Configuration& c) {
   std::string out = "granflow-configuration " + std::to_string(kConfigFormatVersion) + "\n";
   out += "# lengths in d, masses in m_p, times in 1/gamma_w (see docs/units.md)\n";
-  line(out, "cell", c.cell.length, c.cell.periodic_y ? 1 : 0, c.cell.box_height,
-       c.cell.wall_bottom, c.cell.wall_top, c.cell.wall_thickness);
+  line(out, "cell", c.cell.length, c.cell.periodic_y ? 1 : 0, c.cell.box_height, c.cell.wall_bottom,
+       c.cell.wall_top, c.cell.wall_thickness);
   out += "diameters " + c.diameters.to_string() + "\n";
   line(out, "density", c.density);
   line(out, "time", c.time);
@@ -89,15 +90,18 @@ std::string format_configuration(const Configuration& c) {
   const WallState& w = c.walls;
   line(out, "walls", w.top_vx, w.bottom_vx, w.top_vy, w.top_fx, w.top_fy, w.bottom_fx, w.bottom_fy);
   out += "rng " + (c.rng_state.empty() ? std::string("none") : c.rng_state) + "\n";
+  for (const auto& [key, value] : c.properties) out += "property " + key + " " + value + "\n";
   const Particles& p = c.particles;
   const bool forces = !c.fx.empty(), list = !c.list_x.empty();
-  out += "disks " + std::to_string(p.size()) + " " + (forces ? "1" : "0") + " " + (list ? "1" : "0") + "\n";
+  out += "disks " + std::to_string(p.size()) + " " + (forces ? "1" : "0") + " " +
+         (list ? "1" : "0") + "\n";
   out += "# id body radius mass x y vx vy omega angle";
   out += forces ? " fx fy torque" : "";
   out += list ? " list_x list_y\n" : "\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
     out += std::to_string(p.id[i]) + " " + std::to_string(static_cast<int>(p.body[i]));
-    for (double v : {p.radius[i], p.mass[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.angle[i]}) {
+    for (double v :
+         {p.radius[i], p.mass[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.angle[i]}) {
       out += ' ';
       put(out, v);
     }
@@ -157,15 +161,23 @@ Configuration parse_configuration(const std::string& text, const std::string& so
   if (!(f.size() == 2 && f[1] == "none")) {
     for (std::size_t k = 1; k < f.size(); ++k) c.rng_state += (k > 1 ? " " : "") + f[k];
   }
-  f = r.expect("disks", 3);
+  for (;;) {
+    if (!r.next(f)) r.fail("file ends before 'disks' (truncated?)");
+    if (f[0] != "property") break;
+    if (f.size() != 3) r.fail("'property' needs a key and a value");
+    c.properties.emplace_back(f[1], f[2]);
+  }
+  if (f[0] != "disks" || f.size() != 4) r.fail("expected 'disks N FORCES LIST'");
   const std::size_t n = r.integer(f[1]);
   const bool forces = r.integer(f[2]) != 0, list = r.integer(f[3]) != 0;
   const std::size_t columns = 10 + (forces ? 3 : 0) + (list ? 2 : 0);
   Particles& p = c.particles;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!r.next(f)) r.fail("file ends after " + std::to_string(i) + " of " + std::to_string(n) + " disks");
+    if (!r.next(f))
+      r.fail("file ends after " + std::to_string(i) + " of " + std::to_string(n) + " disks");
     if (f.size() != columns)
-      r.fail("disk row has " + std::to_string(f.size()) + " columns, expected " + std::to_string(columns));
+      r.fail("disk row has " + std::to_string(f.size()) + " columns, expected " +
+             std::to_string(columns));
     const auto body = r.integer(f[1]);
     if (body > 2) r.fail("body must be 0 (flowing), 1 (bottom wall) or 2 (top wall), got " + f[1]);
     p.id.push_back(static_cast<std::uint32_t>(r.integer(f[0])));

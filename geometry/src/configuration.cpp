@@ -7,6 +7,21 @@
 
 namespace granflow {
 
+std::string Configuration::property(const std::string& key, const std::string& fallback) const {
+  for (const auto& [k, v] : properties)
+    if (k == key) return v;
+  return fallback;
+}
+
+void Configuration::set_property(const std::string& key, const std::string& value) {
+  for (auto& [k, v] : properties)
+    if (k == key) {
+      v = value;
+      return;
+    }
+  properties.emplace_back(key, value);
+}
+
 void Configuration::validate(const std::string& source) const {
   const Particles& p = particles;
   const std::size_t n = p.size();
@@ -47,7 +62,8 @@ void Configuration::validate(const std::string& source) const {
     const double vals[] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.radius[i], p.mass[i]};
     for (double v : vals)
       if (!std::isfinite(v))
-        throw InputError(source + ": disk id " + std::to_string(p.id[i]) + " has a non-finite value");
+        throw InputError(source + ": disk id " + std::to_string(p.id[i]) +
+                         " has a non-finite value");
     if (!(p.radius[i] > 0.0) || !(p.mass[i] > 0.0))
       throw InputError(source + ": disk id " + std::to_string(p.id[i]) +
                        " needs a positive radius and mass");

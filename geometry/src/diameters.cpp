@@ -34,11 +34,11 @@ double positive_number(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-DiameterDistribution DiameterDistribution::parse(const std::string& text,
-                                                 const std::string& what) {
+DiameterDistribution DiameterDistribution::parse(const std::string& text, const std::string& what) {
   const auto parts = split(text, ':');
   const std::string allowed =
-      "allowed: mono, mono:D, uniform:LO:HI (0 < LO <= HI), binary:D1:D2:FRACTION (0 < FRACTION < 1)";
+      "allowed: mono, mono:D, uniform:LO:HI (0 < LO <= HI), binary:D1:D2:FRACTION (0 < FRACTION < "
+      "1)";
   DiameterDistribution d;
   if (parts.empty()) throw InputError(what + ": empty; " + allowed);
   if (parts[0] == "mono" && parts.size() <= 2) {
@@ -65,28 +65,40 @@ std::string DiameterDistribution::to_string() const {
   std::ostringstream out;
   out.precision(17);
   switch (kind) {
-    case Kind::kMono: out << "mono:" << lo; break;
-    case Kind::kUniform: out << "uniform:" << lo << ':' << hi; break;
-    case Kind::kBinary: out << "binary:" << lo << ':' << hi << ':' << fraction; break;
+    case Kind::kMono:
+      out << "mono:" << lo;
+      break;
+    case Kind::kUniform:
+      out << "uniform:" << lo << ':' << hi;
+      break;
+    case Kind::kBinary:
+      out << "binary:" << lo << ':' << hi << ':' << fraction;
+      break;
   }
   return out.str();
 }
 
 double DiameterDistribution::mean() const {
   switch (kind) {
-    case Kind::kMono: return lo;
-    case Kind::kUniform: return 0.5 * (lo + hi);
-    case Kind::kBinary: return fraction * lo + (1.0 - fraction) * hi;
+    case Kind::kMono:
+      return lo;
+    case Kind::kUniform:
+      return 0.5 * (lo + hi);
+    case Kind::kBinary:
+      return fraction * lo + (1.0 - fraction) * hi;
   }
   return lo;
 }
 
 double DiameterDistribution::mean_square() const {
   switch (kind) {
-    case Kind::kMono: return lo * lo;
+    case Kind::kMono:
+      return lo * lo;
     // <D^2> of a uniform law on [a, b] is (a^2 + a b + b^2) / 3: 13/12 for [0.5, 1.5].
-    case Kind::kUniform: return (lo * lo + lo * hi + hi * hi) / 3.0;
-    case Kind::kBinary: return fraction * lo * lo + (1.0 - fraction) * hi * hi;
+    case Kind::kUniform:
+      return (lo * lo + lo * hi + hi * hi) / 3.0;
+    case Kind::kBinary:
+      return fraction * lo * lo + (1.0 - fraction) * hi * hi;
   }
   return lo * lo;
 }
@@ -97,9 +109,12 @@ double DiameterDistribution::density() const { return 1.0 / mean_area(); }
 
 double DiameterDistribution::draw(std::mt19937_64& rng) const {
   switch (kind) {
-    case Kind::kMono: return lo;
-    case Kind::kUniform: return lo + (hi - lo) * uniform01(rng);
-    case Kind::kBinary: return uniform01(rng) < fraction ? lo : hi;
+    case Kind::kMono:
+      return lo;
+    case Kind::kUniform:
+      return lo + (hi - lo) * uniform01(rng);
+    case Kind::kBinary:
+      return uniform01(rng) < fraction ? lo : hi;
   }
   return lo;
 }

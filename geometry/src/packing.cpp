@@ -104,7 +104,9 @@ class PlacementGrid {
   int row(double y) const {
     return std::min(ny_ - 1, std::max(0, static_cast<int>((y - y_lo_) / sy_)));
   }
-  std::size_t bin(double x, double y) const { return static_cast<std::size_t>(row(y)) * nx_ + col(x); }
+  std::size_t bin(double x, double y) const {
+    return static_cast<std::size_t>(row(y)) * nx_ + col(x);
+  }
   Cell cell_;
   double y_lo_;
   int nx_, ny_;
@@ -115,9 +117,10 @@ class PlacementGrid {
 
 /// Random sequential addition of the given diameters (placed largest first) at uniform
 /// positions drawn by `draw_position`; throws InputError after `max_tries` misses for one disk.
-std::vector<Disk> random_sequential(std::vector<double> diameters, PlacementGrid& grid,
-                                    const std::function<void(double r, double&, double&)>& draw_position,
-                                    const std::string& context) {
+std::vector<Disk> random_sequential(
+    std::vector<double> diameters, PlacementGrid& grid,
+    const std::function<void(double r, double&, double&)>& draw_position,
+    const std::string& context) {
   std::sort(diameters.begin(), diameters.end(), std::greater<double>());
   std::vector<Disk> placed;
   const int max_tries = 200000;

@@ -13,13 +13,13 @@ const char* to_string(DampingConvention c);
 
 /// What the user sets: the grains' material and the time step.
 struct Material {
-  double stiffness = 0.0;          ///< k_n, in m_p gamma_w^2 (force per overlap length)
-  double stiffness_ratio = 0.5;    ///< k_t / k_n
-  double restitution = 0.5;        ///< e_n of a binary collision
+  double stiffness = 0.0;        ///< k_n, in m_p gamma_w^2 (force per overlap length)
+  double stiffness_ratio = 0.5;  ///< k_t / k_n
+  double restitution = 0.5;      ///< e_n of a binary collision
   DampingConvention damping = DampingConvention::kRestitution;
-  double friction = 0.4;           ///< mu_p, Coulomb coefficient
-  double tangential_damping = 0.0; ///< eta_t / eta_n (0: none)
-  double dt_fraction = 1.0 / 25.0; ///< dt / t_c
+  double friction = 0.4;            ///< mu_p, Coulomb coefficient
+  double tangential_damping = 0.0;  ///< eta_t / eta_n (0: none)
+  double dt_fraction = 1.0 / 25.0;  ///< dt / t_c
 
   /// Throws InputError naming the option (\a prefix + name) of a value out of range.
   void validate(const std::string& prefix) const;

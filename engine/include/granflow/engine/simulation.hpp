@@ -36,7 +36,8 @@ struct ContactRecord {
 /// also reorders the disks by grid cell; contact history keyed by the pair of disk ids.
 class Simulation {
  public:
-  Simulation(Configuration config, const ContactModel& model, const SimulationOptions& options = {});
+  Simulation(Configuration config, const ContactModel& model,
+             const SimulationOptions& options = {});
 
   /// Top wall at +top_vx, bottom wall at -top_vx (in d gamma_w); a reversal is a sign flip.
   void set_wall_speed(double top_vx);
@@ -58,6 +59,8 @@ class Simulation {
   const ContactModel& model() const { return model_; }
   double time() const { return time_; }
   double dt() const { return model_.dt; }
+  /// Material density of the grains, in m_p / d^2.
+  double density() const { return density_; }
   std::uint64_t steps() const { return step_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t flowing_count() const { return flowing_; }
@@ -102,6 +105,7 @@ class Simulation {
   double time_ = 0.0;
   std::uint64_t step_ = 0;
   std::string rng_state_;
+  std::vector<std::pair<std::string, std::string>> properties_;
   std::size_t flowing_ = 0;
 
   std::vector<double> fx_, fy_, torque_, inv_mass_, inv_inertia_;

@@ -6,12 +6,12 @@ namespace granflow {
 /// The simulation cell: periodic in x; in y bounded by two rough walls or periodic.
 /// See units.hpp for the coordinate convention.
 struct Cell {
-  double length = 45.0;          ///< L, the period in x, in d
-  bool periodic_y = false;       ///< true for gas tests: no walls, period `box_height` in y
-  double box_height = 0.0;       ///< period in y when periodic_y, in d
-  double wall_bottom = 0.0;      ///< y_b, inner boundary of the bottom wall layer, in d
-  double wall_top = 0.0;         ///< y_t, inner boundary of the top wall layer, in d
-  double wall_thickness = 1.5;   ///< W, thickness of each wall layer, in d
+  double length = 45.0;         ///< L, the period in x, in d
+  bool periodic_y = false;      ///< true for gas tests: no walls, period `box_height` in y
+  double box_height = 0.0;      ///< period in y when periodic_y, in d
+  double wall_bottom = 0.0;     ///< y_b, inner boundary of the bottom wall layer, in d
+  double wall_top = 0.0;        ///< y_t, inner boundary of the top wall layer, in d
+  double wall_thickness = 1.5;  ///< W, thickness of each wall layer, in d
 
   /// H, height of the flowing region between the walls, in d (box height if periodic).
   double flow_height() const { return periodic_y ? box_height : wall_top - wall_bottom; }

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granflow/geometry/cell.hpp"
@@ -11,13 +12,13 @@ namespace granflow {
 
 /// Rigid motion of the walls. The sign convention is in units.hpp.
 struct WallState {
-  double top_vx = 0.0;      ///< x velocity of the top wall, in d gamma_w (+U_w in positive shear)
-  double bottom_vx = 0.0;   ///< x velocity of the bottom wall, in d gamma_w (-U_w)
-  double top_vy = 0.0;      ///< y velocity of the top wall (pressure control), in d gamma_w
-  double top_fx = 0.0;      ///< last force of the grains on the top wall, x, in m_p d gamma_w^2
-  double top_fy = 0.0;      ///< same, y
-  double bottom_fx = 0.0;   ///< last force of the grains on the bottom wall, x
-  double bottom_fy = 0.0;   ///< same, y
+  double top_vx = 0.0;     ///< x velocity of the top wall, in d gamma_w (+U_w in positive shear)
+  double bottom_vx = 0.0;  ///< x velocity of the bottom wall, in d gamma_w (-U_w)
+  double top_vy = 0.0;     ///< y velocity of the top wall (pressure control), in d gamma_w
+  double top_fx = 0.0;     ///< last force of the grains on the top wall, x, in m_p d gamma_w^2
+  double top_fy = 0.0;     ///< same, y
+  double bottom_fx = 0.0;  ///< last force of the grains on the bottom wall, x
+  double bottom_fy = 0.0;  ///< same, y
 };
 
 /// Tangential spring of one contact, keyed by the pair of disk ids (lo < hi). The
@@ -37,9 +38,15 @@ struct Configuration {
   Particles particles;
   WallState walls;
   std::vector<ContactHistory> history;
-  double time = 0.0;               ///< simulated time, in 1 / gamma_w
-  std::uint64_t step = 0;          ///< steps taken (soft engine) or events (eddm)
-  std::string rng_state;           ///< std::mt19937_64 state as its stream form; may be empty
+  double time = 0.0;       ///< simulated time, in 1 / gamma_w
+  std::uint64_t step = 0;  ///< steps taken (soft engine) or events (eddm)
+  std::string rng_state;   ///< std::mt19937_64 state as its stream form; may be empty
+  /// Named settings that travel with the configuration (the material it was made with, the
+  /// command that made it). Keys and values contain no white space.
+  std::vector<std::pair<std::string, std::string>> properties;
+  /// The value of a property, or \a fallback if absent.
+  std::string property(const std::string& key, const std::string& fallback = "") const;
+  void set_property(const std::string& key, const std::string& value);
 
   /// Force and torque on each disk from the last force evaluation (velocity Verlet needs
   /// them at the start of the next step). Empty when unknown (a new configuration).

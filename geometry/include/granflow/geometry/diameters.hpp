@@ -18,10 +18,10 @@ struct DiameterDistribution {
   /// The command-line form, parse(to_string()) gives the same distribution.
   std::string to_string() const;
 
-  double mean() const;            ///< <D>, in d
-  double mean_square() const;     ///< <D^2>, in d^2 (13/12 for the paper's uniform [0.5, 1.5])
-  double max_diameter() const;    ///< largest diameter that can be drawn, in d
-  double mean_area() const;       ///< pi/4 <D^2>, in d^2
+  double mean() const;          ///< <D>, in d
+  double mean_square() const;   ///< <D^2>, in d^2 (13/12 for the paper's uniform [0.5, 1.5])
+  double max_diameter() const;  ///< largest diameter that can be drawn, in d
+  double mean_area() const;     ///< pi/4 <D^2>, in d^2
   /// Material density making the mean grain mass 1: rho = 1 / (pi/4 <D^2>), in m_p / d^2.
   double density() const;
 

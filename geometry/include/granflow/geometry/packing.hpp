@@ -9,12 +9,13 @@ namespace granflow {
 
 /// A sheared cell of the paper: rough walls at the bottom and top, N flowing disks between.
 struct WallCellSpec {
-  std::size_t flowing = 800;         ///< N, number of flowing disks
-  double length = 45.0;              ///< L, in d
-  double height = 0.0;               ///< initial H of the flowing region, in d (0: from phi)
-  double packing_fraction = 0.45;    ///< initial area fraction of the flowing disks, used when height == 0
-  double wall_thickness = 1.5;       ///< W, in d
-  DiameterDistribution diameters;    ///< flowing and wall disks alike
+  std::size_t flowing = 800;  ///< N, number of flowing disks
+  double length = 45.0;       ///< L, in d
+  double height = 0.0;        ///< initial H of the flowing region, in d (0: from phi)
+  double packing_fraction =
+      0.45;  ///< initial area fraction of the flowing disks, used when height == 0
+  double wall_thickness = 1.5;     ///< W, in d
+  DiameterDistribution diameters;  ///< flowing and wall disks alike
   std::uint64_t seed = 1;
 };
 
@@ -31,9 +32,9 @@ Configuration make_wall_cell(const WallCellSpec& spec);
 
 /// A periodic box of flowing disks (no walls), for gas tests.
 struct BoxSpec {
-  std::size_t count = 1024;          ///< N
-  double packing_fraction = 0.3;     ///< area fraction
-  double aspect = 1.0;               ///< box height / box length (random placement only)
+  std::size_t count = 1024;       ///< N
+  double packing_fraction = 0.3;  ///< area fraction
+  double aspect = 1.0;            ///< box height / box length (random placement only)
   DiameterDistribution diameters;
   std::uint64_t seed = 1;
 };

@@ -1,0 +1,99 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "granflow/geometry/atomic_file.hpp"
+#include "granflow/geometry/error.hpp"
+
+namespace granflow::cli {
+
+bool parse(const std::vector<std::string>& args, const po::options_description& options,
+           po::variables_map& vm, const std::string& usage) {
+  try {
+    po::store(po::command_line_parser(args).options(options).run(), vm);
+    if (vm.count("help")) {
+      std::cout << usage << "\n\n" << options << "\n";
+      return false;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw InputError(std::string(e.what()) + " (see --help)");
+  }
+  return true;
+}
+
+po::options_description material_options() {
+  po::options_description o("Material (units: d, m_p, 1/gamma_w; see docs/units.md)");
+  o.add_options()("kn", po::value<double>(),
+                  "normal stiffness k_n, in m_p gamma_w^2 (force per overlap length)")(
+      "stiffness-number", po::value<double>(),
+      "k_n / (P d) at the pressure P (--pressure); instead of --kn")(
+      "kt-ratio", po::value<double>(), "k_t / k_n [0.5]")(
+      "restitution", po::value<double>(),
+      "normal restitution e_n of a binary collision, clip included [0.5]")(
+      "damping", po::value<std::string>(),
+      "damping convention: restitution (every pair bounces with e_n) | "
+      "lammps (gran/hooke/history: gamma_n per unit reduced mass) [restitution]")(
+      "friction", po::value<double>(), "Coulomb friction coefficient mu_p [0.4]")(
+      "tangential-damping", po::value<double>(), "eta_t / eta_n, tangential damping [0]")(
+      "dt-fraction", po::value<double>(),
+      "time step dt / t_c, t_c the collision time of two mean grains [0.04]");
+  return o;
+}
+
+Material material_from(const po::variables_map& vm, const Material& base, double pressure) {
+  Material m = base;
+  if (vm.count("kn") && vm.count("stiffness-number"))
+    throw InputError("--kn and --stiffness-number exclude each other; give one");
+  if (vm.count("kn")) m.stiffness = vm["kn"].as<double>();
+  if (vm.count("stiffness-number")) {
+    if (!(pressure > 0.0))
+      throw InputError(
+          "--stiffness-number needs --pressure P > 0 (the pressure k_n / (P d) refers to)");
+    m.stiffness = vm["stiffness-number"].as<double>() * pressure * 1.0;  // d = 1
+  }
+  if (vm.count("kt-ratio")) m.stiffness_ratio = vm["kt-ratio"].as<double>();
+  if (vm.count("restitution")) m.restitution = vm["restitution"].as<double>();
+  if (vm.count("damping")) m.damping = parse_damping(vm["damping"].as<std::string>(), "--damping");
+  if (vm.count("friction")) m.friction = vm["friction"].as<double>();
+  if (vm.count("tangential-damping")) m.tangential_damping = vm["tangential-damping"].as<double>();
+  if (vm.count("dt-fraction")) m.dt_fraction = vm["dt-fraction"].as<double>();
+  if (!(m.stiffness > 0.0))
+    throw InputError("no stiffness: give --kn K or --stiffness-number S with --pressure P");
+  m.validate("--");
+  return m;
+}
+
+void emit_json(const nlohmann::json& doc, const std::string& path) {
+  const std::string text = doc.dump(2) + "\n";
+  if (!path.empty()) write_file_atomic(path, text);
+  std::cout << text << std::flush;
+}
+
+ProgressFn terminal_progress(const std::string& label) {
+  if (!::isatty(STDERR_FILENO)) return {};
+  struct State {
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point last{};
+  };
+  auto state = std::make_shared<State>();
+  return [state, label](double fraction) {
+    const auto now = std::chrono::steady_clock::now();
+    if (fraction < 1.0 && now - state->last < std::chrono::milliseconds(500)) return;
+    state->last = now;
+    const double elapsed = std::chrono::duration<double>(now - state->start).count();
+    const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    std::fprintf(stderr, "\r%s %5.1f%%  elapsed %6.0f s  ETA %6.0f s", label.c_str(),
+                 100.0 * fraction, elapsed, eta);
+    if (fraction >= 1.0) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace granflow::cli

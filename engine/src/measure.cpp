@@ -1,0 +1,173 @@
+#include "granflow/engine/measure.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "granflow/geometry/strip.hpp"
+
+namespace granflow {
+namespace {
+
+/// Index range of strips [first, last) that a y-interval [lo, hi] can touch.
+std::pair<std::size_t, std::size_t> strip_range(const std::vector<double>& edges, double lo,
+                                                double hi) {
+  const auto first = std::upper_bound(edges.begin(), edges.end(), lo) - edges.begin();
+  const auto last = std::lower_bound(edges.begin(), edges.end(), hi) - edges.begin();
+  const std::size_t nstrip = edges.size() - 1;
+  std::size_t a = first == 0 ? 0 : static_cast<std::size_t>(first - 1);
+  std::size_t b = std::min(nstrip, static_cast<std::size_t>(last));
+  return {a, std::max(a, b)};
+}
+
+/// The strip holding height y, or edges.size() if none.
+std::size_t strip_of(const std::vector<double>& edges, double y) {
+  if (y < edges.front() || y >= edges.back()) return edges.size();
+  return static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), y) - edges.begin()) -
+         1;
+}
+
+}  // namespace
+
+std::vector<double> flow_bins(const Cell& cell, std::size_t bins) {
+  std::vector<double> edges(bins + 1);
+  const double y0 = cell.periodic_y ? 0.0 : cell.wall_bottom, h = cell.flow_height();
+  for (std::size_t k = 0; k <= bins; ++k) edges[k] = y0 + h * static_cast<double>(k) / bins;
+  return edges;
+}
+
+std::vector<double> central_band(const Cell& cell) {
+  const double yc = cell.centre_y(), half = cell.flow_height() / 6.0;
+  return {yc - half, yc + half};
+}
+
+double shear_sign(const WallState& walls) { return walls.top_vx >= walls.bottom_vx ? 1.0 : -1.0; }
+
+WallStress wall_stress(const Simulation& sim) {
+  const WallState& w = sim.walls();
+  const double L = sim.cell().length, s = shear_sign(w);
+  WallStress out;
+  out.pressure = 0.5 * (w.top_fy - w.bottom_fy) / L;
+  out.shear = 0.5 * (-s * w.top_fx + s * w.bottom_fx) / L;
+  return out;
+}
+
+StressTensor global_stress(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  StressTensor s;
+  double px = 0.0, py = 0.0, mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == Body::kFlowing) {
+      px += p.mass[i] * p.vx[i];
+      py += p.mass[i] * p.vy[i];
+      mass += p.mass[i];
+    }
+  const double ux = mass > 0.0 ? px / mass : 0.0, uy = mass > 0.0 ? py / mass : 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == Body::kFlowing) {
+      const double cx = p.vx[i] - ux, cy = p.vy[i] - uy;
+      s.xx += p.mass[i] * cx * cx;
+      s.xy += p.mass[i] * cx * cy;
+      s.yx += p.mass[i] * cx * cy;
+      s.yy += p.mass[i] * cy * cy;
+    }
+  for (const ContactRecord& c : sim.contacts()) {
+    s.xx += c.fx * c.lx;
+    s.xy += c.fx * c.ly;
+    s.yx += c.fy * c.lx;
+    s.yy += c.fy * c.ly;
+  }
+  const double area = sim.cell().flow_area();
+  s.xx /= area;
+  s.xy /= area;
+  s.yx /= area;
+  s.yy /= area;
+  return s;
+}
+
+double mean_coordination(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  double ends = 0.0;
+  for (const ContactRecord& c : sim.contacts()) {
+    ends += p.body[c.i] == Body::kFlowing;
+    ends += p.body[c.j] == Body::kFlowing;
+  }
+  return sim.flowing_count() ? ends / static_cast<double>(sim.flowing_count()) : 0.0;
+}
+
+StripFields measure_strips(const Simulation& sim, const std::vector<double>& edges) {
+  if (sim.contacts_step() != sim.steps())
+    throw std::logic_error("measure_strips needs the contacts of the last step (record_contacts)");
+  const Particles& p = sim.particles();
+  const Cell& cell = sim.cell();
+  const std::size_t ns = edges.size() - 1;
+  StripFields f;
+  f.edges = edges;
+  for (auto* v : {&f.phi, &f.u, &f.v, &f.temperature, &f.coordination, &f.kinetic_xx, &f.kinetic_xy,
+                  &f.kinetic_yy, &f.contact_xx, &f.contact_xy, &f.contact_yx, &f.contact_yy})
+    v->assign(ns, 0.0);
+  std::vector<double> mass(ns, 0.0), weight(ns, 0.0), centres(ns, 0.0);
+  // Pass 1: area, mass-weighted mean velocity.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i], yc = p.y[i], area = kPi * r * r;
+    const auto [a, b] = strip_range(edges, yc - r, yc + r);
+    for (std::size_t k = a; k < b; ++k) {
+      const double part = disk_strip_area(yc, r, edges[k], edges[k + 1]);
+      f.phi[k] += part;
+      if (p.body[i] != Body::kFlowing) continue;
+      const double w = part / area;
+      mass[k] += w * p.mass[i];
+      weight[k] += w;
+      f.u[k] += w * p.mass[i] * p.vx[i];
+      f.v[k] += w * p.mass[i] * p.vy[i];
+    }
+  }
+  for (std::size_t k = 0; k < ns; ++k) {
+    f.u[k] = mass[k] > 0.0 ? f.u[k] / mass[k] : 0.0;
+    f.v[k] = mass[k] > 0.0 ? f.v[k] / mass[k] : 0.0;
+  }
+  // Pass 2: fluctuations about the strip's mean flow.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.body[i] != Body::kFlowing) continue;
+    const double r = p.radius[i], yc = p.y[i], area = kPi * r * r;
+    const auto [a, b] = strip_range(edges, yc - r, yc + r);
+    for (std::size_t k = a; k < b; ++k) {
+      const double w = disk_strip_area(yc, r, edges[k], edges[k + 1]) / area;
+      const double cx = p.vx[i] - f.u[k], cy = p.vy[i] - f.v[k];
+      f.kinetic_xx[k] += w * p.mass[i] * cx * cx;
+      f.kinetic_xy[k] += w * p.mass[i] * cx * cy;
+      f.kinetic_yy[k] += w * p.mass[i] * cy * cy;
+      f.temperature[k] += 0.5 * w * p.mass[i] * (cx * cx + cy * cy);
+    }
+    const std::size_t home = strip_of(edges, yc);
+    if (home < ns) centres[home] += 1.0;
+  }
+  // Contacts: stress along the branch vector, coordination by centre.
+  for (const ContactRecord& c : sim.contacts()) {
+    const double yi = p.y[c.i], yj = yi - c.ly;
+    const auto [a, b] = strip_range(edges, std::min(yi, yj), std::max(yi, yj));
+    for (std::size_t k = a; k < b; ++k) {
+      const double share = segment_strip_fraction(yj, yi, edges[k], edges[k + 1]);
+      f.contact_xx[k] += share * c.fx * c.lx;
+      f.contact_xy[k] += share * c.fx * c.ly;
+      f.contact_yx[k] += share * c.fy * c.lx;
+      f.contact_yy[k] += share * c.fy * c.ly;
+    }
+    for (std::uint32_t end : {c.i, c.j}) {
+      if (p.body[end] != Body::kFlowing) continue;
+      const std::size_t home = strip_of(edges, p.y[end]);
+      if (home < ns) f.coordination[home] += 1.0;
+    }
+  }
+  for (std::size_t k = 0; k < ns; ++k) {
+    const double area = cell.length * (edges[k + 1] - edges[k]);
+    f.phi[k] /= area;
+    for (auto* v : {&f.kinetic_xx, &f.kinetic_xy, &f.kinetic_yy, &f.contact_xx, &f.contact_xy,
+                    &f.contact_yx, &f.contact_yy})
+      (*v)[k] /= area;
+    f.temperature[k] = weight[k] > 0.0 ? f.temperature[k] / weight[k] : 0.0;
+    f.coordination[k] = centres[k] > 0.0 ? f.coordination[k] / centres[k] : 0.0;
+  }
+  return f;
+}
+
+}  // namespace granflow

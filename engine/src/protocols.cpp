@@ -1,0 +1,316 @@
+#include "granflow/engine/protocols.hpp"
+
+#include <gsl/gsl_fit.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "granflow/engine/measure.hpp"
+#include "granflow/engine/statistics.hpp"
+#include "granflow/geometry/atomic_file.hpp"
+#include "granflow/geometry/error.hpp"
+
+namespace granflow {
+namespace {
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
+
+/// Strain rate imposed by the walls, |U_top - U_bottom| / H, in gamma_w.
+double wall_shear_rate(const Simulation& sim) {
+  return std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
+}
+
+/// Slope of u(y) by least squares over the strips whose centres lie in [lo, hi].
+double shear_rate_in(const std::vector<double>& centres, const std::vector<double>& u, double lo,
+                     double hi) {
+  std::vector<double> ys, us;
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    if (centres[k] >= lo && centres[k] <= hi) {
+      ys.push_back(centres[k]);
+      us.push_back(u[k]);
+    }
+  if (ys.size() < 2) return 0.0;
+  double c0, c1, cov00, cov01, cov11, sumsq;
+  gsl_fit_linear(ys.data(), 1, us.data(), 1, ys.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+  return c1;
+}
+
+/// Time series of one run's samples.
+struct Series {
+  std::vector<double> wall_p, wall_tau, central_p, central_tau, central_phi, phi_g, z, temperature;
+  std::vector<std::vector<double>> phi, u, temp, sxx, sxy, syy,
+      coord;  // [field][sample * bins + k]
+};
+
+}  // namespace
+
+void store_material(const Material& m, Configuration& config) {
+  config.set_property("material.kn", number_text(m.stiffness));
+  config.set_property("material.kt_ratio", number_text(m.stiffness_ratio));
+  config.set_property("material.restitution", number_text(m.restitution));
+  config.set_property("material.damping", to_string(m.damping));
+  config.set_property("material.friction", number_text(m.friction));
+  config.set_property("material.tangential_damping", number_text(m.tangential_damping));
+  config.set_property("material.dt_fraction", number_text(m.dt_fraction));
+}
+
+bool has_stored_material(const Configuration& config) {
+  return !config.property("material.kn").empty();
+}
+
+Material stored_material(const Configuration& config, const Material& fallback) {
+  Material m = fallback;
+  auto read = [&](const char* key, double& target) {
+    const std::string v = config.property(key);
+    if (v.empty()) return;
+    try {
+      target = std::stod(v);
+    } catch (const std::exception&) {
+      throw InputError(std::string("configuration property ") + key + ": '" + v +
+                       "' is not a number");
+    }
+  };
+  read("material.kn", m.stiffness);
+  read("material.kt_ratio", m.stiffness_ratio);
+  read("material.restitution", m.restitution);
+  read("material.friction", m.friction);
+  read("material.tangential_damping", m.tangential_damping);
+  read("material.dt_fraction", m.dt_fraction);
+  const std::string damping = config.property("material.damping");
+  if (!damping.empty())
+    m.damping = parse_damping(damping, "configuration property material.damping");
+  return m;
+}
+
+nlohmann::json model_json(const ContactModel& model) {
+  const Material& m = model.material;
+  return {{"kn", m.stiffness},
+          {"kt", m.stiffness * m.stiffness_ratio},
+          {"restitution", m.restitution},
+          {"damping", to_string(m.damping)},
+          {"friction", m.friction},
+          {"tangential_damping", m.tangential_damping},
+          {"zeta", model.zeta},
+          {"gamma_n", model.gamma_n},
+          {"collision_time", model.collision_time},
+          {"dt_fraction", m.dt_fraction},
+          {"dt", model.dt}};
+}
+
+nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
+  const Cell& cell = sim.cell();
+  const double rate = wall_shear_rate(sim);
+  if (!(rate > 0.0)) throw InputError("--wall-speed: the walls must move to shear (U_w > 0)");
+  if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
+  if (!(spec.discard >= 0.0 && spec.discard < spec.strain))
+    throw InputError("--discard must lie in [0, strain)");
+  const double dt = sim.dt();
+  const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (rate * dt)));
+  const auto skip = static_cast<std::uint64_t>(std::llround(spec.discard / (rate * dt)));
+  const auto every = std::max<std::uint64_t>(1, std::llround(spec.sample_every / (rate * dt)));
+  const std::size_t bins =
+      spec.bins ? spec.bins : std::max<std::size_t>(4, std::lround(cell.flow_height()));
+  const double shear_dir = shear_sign(sim.walls());
+
+  Series s;
+  std::vector<std::vector<double>>* fields[] = {&s.phi, &s.u,   &s.temp, &s.sxx,
+                                                &s.sxy, &s.syy, &s.coord};
+  for (auto* f : fields) f->assign(1, {});
+  std::vector<double> centres;
+  double stepping = 0.0;
+  const std::uint64_t start = sim.steps();
+  std::uint64_t done = 0;
+  while (done < total) {
+    // Run to the next sample step (or the end), recording contacts only on that step.
+    const std::uint64_t first = std::max<std::uint64_t>(skip, done + 1);
+    const std::uint64_t sample_at = (first + every - 1) / every * every;
+    const std::uint64_t target = std::min(total, sample_at);
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run(target - done - 1);
+    sim.record_contacts(true);
+    sim.step();
+    sim.record_contacts(false);
+    stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    done = target;
+    if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
+    if (done != sample_at) continue;
+    // One sample.
+    const std::vector<double> edges = flow_bins(sim.cell(), bins);
+    const StripFields f = measure_strips(sim, edges);
+    const StripFields c = measure_strips(sim, central_band(sim.cell()));
+    const WallStress w = wall_stress(sim);
+    s.wall_p.push_back(w.pressure);
+    s.wall_tau.push_back(w.shear);
+    s.central_p.push_back(c.sigma_yy(0));
+    s.central_tau.push_back(-shear_dir * c.sigma_xy(0));
+    s.central_phi.push_back(c.phi[0]);
+    double phi_sum = 0.0;
+    for (double v : f.phi) phi_sum += v;
+    s.phi_g.push_back(phi_sum / static_cast<double>(bins));
+    s.z.push_back(mean_coordination(sim));
+    double t_sum = 0.0;
+    for (double v : f.temperature) t_sum += v;
+    s.temperature.push_back(t_sum / static_cast<double>(bins));
+    centres.resize(bins);
+    for (std::size_t k = 0; k < bins; ++k) {
+      centres[k] = 0.5 * (edges[k] + edges[k + 1]) - sim.cell().centre_y();
+      s.phi[0].push_back(f.phi[k]);
+      s.u[0].push_back(f.u[k]);
+      s.temp[0].push_back(f.temperature[k]);
+      s.sxx[0].push_back(f.sigma_xx(k));
+      s.sxy[0].push_back(-shear_dir * f.sigma_xy(k));
+      s.syy[0].push_back(f.sigma_yy(k));
+      s.coord[0].push_back(f.coordination[k]);
+    }
+  }
+  const std::size_t samples = s.wall_p.size();
+  if (samples < 2)
+    throw InputError("--strain/--discard/--sample-every leave fewer than two samples");
+  const std::size_t nb = std::min(spec.blocks, samples);
+  nlohmann::json out;
+  out["walls"]["P"] = to_json(block_average(s.wall_p, nb));
+  out["walls"]["tau"] = to_json(block_average(s.wall_tau, nb));
+  out["walls"]["mu"] =
+      to_json(block_ratio(s.wall_tau, s.wall_p, nb, [](double t, double p) { return t / p; }));
+  out["central"]["P"] = to_json(block_average(s.central_p, nb));
+  out["central"]["tau"] = to_json(block_average(s.central_tau, nb));
+  out["central"]["mu"] = to_json(
+      block_ratio(s.central_tau, s.central_p, nb, [](double t, double p) { return t / p; }));
+  out["central"]["phi"] = to_json(block_average(s.central_phi, nb));
+  out["global"]["phi_G"] = to_json(block_average(s.phi_g, nb));
+  out["global"]["Z"] = to_json(block_average(s.z, nb));
+  out["global"]["T"] = to_json(block_average(s.temperature, nb));
+  // Inertial numbers: I = gamma d / sqrt(P / rho), block by block.
+  const double density = sim.density();
+  const double H = sim.cell().flow_height();
+  const double band = H / 6.0;
+  const std::size_t per_block = samples / nb;
+  std::vector<double> central_i, central_rate, global_i;
+  for (std::size_t b = 0; b < nb; ++b) {
+    std::vector<double> u_mean(bins, 0.0);
+    double pc = 0.0, pw = 0.0;
+    for (std::size_t t = b * per_block; t < (b + 1) * per_block; ++t) {
+      for (std::size_t k = 0; k < bins; ++k) u_mean[k] += s.u[0][t * bins + k] / per_block;
+      pc += s.central_p[t] / per_block;
+      pw += s.wall_p[t] / per_block;
+    }
+    const double g = shear_dir * shear_rate_in(centres, u_mean, -band, band);
+    central_rate.push_back(g);
+    central_i.push_back(pc > 0.0 ? g / std::sqrt(pc / density) : 0.0);
+    global_i.push_back(pw > 0.0 ? rate / std::sqrt(pw / density) : 0.0);
+  }
+  out["central"]["shear_rate"] = to_json(mean_sem(central_rate));
+  out["central"]["I"] = to_json(mean_sem(central_i));
+  out["global"]["I_G"] = to_json(mean_sem(global_i));
+  // Profiles: mean and standard error over blocks, bin by bin.
+  nlohmann::json prof;
+  prof["y"] = centres;
+  const std::pair<const char*, std::vector<double>*> named[] = {
+      {"phi", &s.phi[0]}, {"u", &s.u[0]},   {"T", &s.temp[0]}, {"sigma_xx", &s.sxx[0]},
+      {"tau", &s.sxy[0]}, {"P", &s.syy[0]}, {"Z", &s.coord[0]}};
+  for (const auto& [name, data] : named) {
+    std::vector<double> mean(bins), sem(bins);
+    for (std::size_t k = 0; k < bins; ++k) {
+      std::vector<double> series(samples);
+      for (std::size_t t = 0; t < samples; ++t) series[t] = (*data)[t * bins + k];
+      const MeanSem m = block_average(series, nb);
+      mean[k] = m.mean;
+      sem[k] = m.sem;
+    }
+    prof[name] = {{"mean", mean}, {"sem", sem}};
+  }
+  out["profiles"] = prof;
+  const std::uint64_t steps = sim.steps() - start;
+  out["steps"] = steps;
+  out["strain"] = spec.strain;
+  out["discard"] = spec.discard;
+  out["samples"] = samples;
+  out["stepping_seconds"] = stepping;
+  out["particle_steps_per_s"] =
+      stepping > 0.0 ? static_cast<double>(sim.flowing_count()) * steps / stepping : 0.0;
+  out["wall_speed"] = sim.walls().top_vx;
+  out["shear_rate"] = rate;
+  out["cell"] = {
+      {"N", sim.flowing_count()}, {"L", cell.length}, {"H", H}, {"W", cell.wall_thickness}};
+  out["model"] = model_json(sim.model());
+  out["rebuilds"] = sim.rebuilds();
+  return out;
+}
+
+nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
+  if (!(spec.pressure > 0.0)) throw InputError("--pressure: P_e must be positive");
+  if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
+  if (!(spec.shear_rate > 0.0)) throw InputError("--shear-rate must be positive");
+  sim.set_pressure_control(true, spec.pressure);
+  sim.set_shear_rate_follow(spec.shear_rate);
+  const double dt = sim.dt();
+  const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (spec.shear_rate * dt)));
+  const auto every = std::max<std::uint64_t>(1, total / 400);
+  std::vector<double> t, height, phi, wall_p, wall_tau;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::uint64_t done = 0; done < total;) {
+    const std::uint64_t target = std::min(total, done + every);
+    sim.run(target - done - 1);
+    sim.record_contacts(true);
+    sim.step();
+    sim.record_contacts(false);
+    done = target;
+    if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
+    const StripFields f = measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top});
+    const WallStress w = wall_stress(sim);
+    t.push_back(static_cast<double>(done) * dt * spec.shear_rate);
+    height.push_back(sim.cell().flow_height());
+    phi.push_back(f.phi[0]);
+    wall_p.push_back(w.pressure);
+    wall_tau.push_back(w.shear);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Freeze the walls in y: from here on the volume is constant.
+  sim.set_pressure_control(false);
+  sim.set_shear_rate_follow(0.0);
+  sim.set_wall_speed(0.5 * spec.shear_rate * sim.cell().flow_height());
+  auto tail = [](const std::vector<double>& v, double fraction) {
+    return std::vector<double>(v.end() - static_cast<std::ptrdiff_t>(fraction * v.size()), v.end());
+  };
+  const std::size_t nb = spec.blocks;
+  const auto h_tail = tail(height, 0.25), p_tail = tail(wall_p, 0.25),
+             tau_tail = tail(wall_tau, 0.25);
+  // Steadiness: slope of H over the last half of the strain, times that strain, relative to H.
+  const auto h_half = tail(height, 0.5), t_half = tail(t, 0.5);
+  double c0 = 0.0, c1 = 0.0, cov00, cov01, cov11, sumsq;
+  if (h_half.size() >= 2)
+    gsl_fit_linear(t_half.data(), 1, h_half.data(), 1, h_half.size(), &c0, &c1, &cov00, &cov01,
+                   &cov11, &sumsq);
+  const double span = t_half.empty() ? 0.0 : t_half.back() - t_half.front();
+  nlohmann::json out;
+  out["H"] = sim.cell().flow_height();
+  out["H_mean"] = to_json(block_average(h_tail, nb));
+  out["H_relative_drift"] = h_half.empty() ? 0.0 : c1 * span / sim.cell().flow_height();
+  out["phi_G"] = global_packing_fraction(sim.configuration());
+  out["walls"]["P"] = to_json(block_average(p_tail, nb));
+  out["walls"]["tau"] = to_json(block_average(tau_tail, nb));
+  out["walls"]["mu"] =
+      to_json(block_ratio(tau_tail, p_tail, nb, [](double a, double b) { return a / b; }));
+  out["pressure"] = spec.pressure;
+  out["strain"] = spec.strain;
+  out["steps"] = total;
+  out["seconds"] = seconds;
+  out["wall_speed"] = sim.walls().top_vx;
+  out["cell"] = {{"N", sim.flowing_count()},
+                 {"L", sim.cell().length},
+                 {"H", sim.cell().flow_height()},
+                 {"W", sim.cell().wall_thickness}};
+  out["model"] = model_json(sim.model());
+  return out;
+}
+
+}  // namespace granflow
