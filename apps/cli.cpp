@@ -30,20 +30,17 @@ bool parse(const std::vector<std::string>& args, const po::options_description& 
 
 po::options_description material_options() {
   po::options_description o("Material (units: d, m_p, 1/gamma_w; see docs/units.md)");
-  o.add_options()("kn", po::value<double>(),
-                  "normal stiffness k_n, in m_p gamma_w^2 (force per overlap length)")(
-      "stiffness-number", po::value<double>(),
-      "k_n / (P d) at the pressure P (--pressure); instead of --kn")(
-      "kt-ratio", po::value<double>(), "k_t / k_n [0.5]")(
-      "restitution", po::value<double>(),
-      "normal restitution e_n of a binary collision, clip included [0.5]")(
-      "damping", po::value<std::string>(),
-      "damping convention: restitution (every pair bounces with e_n) | "
-      "lammps (gran/hooke/history: gamma_n per unit reduced mass) [restitution]")(
-      "friction", po::value<double>(), "Coulomb friction coefficient mu_p [0.4]")(
-      "tangential-damping", po::value<double>(), "eta_t / eta_n, tangential damping [0]")(
-      "dt-fraction", po::value<double>(),
-      "time step dt / t_c, t_c the collision time of two mean grains [0.04]");
+  // clang-format off
+  o.add_options()
+    ("kn", po::value<double>(), "normal stiffness k_n, in m_p gamma_w^2 (force per overlap length)")
+    ("stiffness-number", po::value<double>(), "k_n / (P d) at the pressure P (--pressure); instead of --kn")
+    ("kt-ratio", po::value<double>(), "k_t / k_n [0.5]")
+    ("restitution", po::value<double>(), "normal restitution e_n of a binary collision, clip included [0.5]")
+    ("damping", po::value<std::string>(), "damping convention: restitution (every pair bounces with e_n) | lammps (gran/hooke/history: gamma_n per unit reduced mass) [restitution]")
+    ("friction", po::value<double>(), "Coulomb friction coefficient mu_p [0.4]")
+    ("tangential-damping", po::value<double>(), "eta_t / eta_n, tangential damping [0]")
+    ("dt-fraction", po::value<double>(), "time step dt / t_c, t_c the collision time of two mean grains [0.04]");
+  // clang-format on
   return o;
 }
 

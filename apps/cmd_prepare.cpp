@@ -11,26 +11,24 @@ namespace granflow::cli {
 
 int cmd_prepare(const std::vector<std::string>& args) {
   po::options_description o("granflow prepare");
-  o.add_options()("help,h", "this help")("n", po::value<std::size_t>()->default_value(800),
-                                         "N, number of flowing disks")(
-      "length", po::value<double>()->default_value(45.0), "L, cell length (period in x), in d")(
-      "height", po::value<double>(),
-      "initial height H of the flowing region, in d (instead of --phi)")(
-      "phi", po::value<double>()->default_value(0.45),
-      "initial area fraction of the flowing disks (random placement: at most ~0.5)")(
-      "wall-thickness", po::value<double>()->default_value(1.5),
-      "W, thickness of each rough wall layer, in d")(
-      "diameters", po::value<std::string>()->default_value("uniform:0.5:1.5"),
-      "mono[:D] | uniform:LO:HI | binary:D1:D2:FRACTION, in d")(
-      "seed", po::value<std::uint64_t>()->default_value(1), "random seed of the placement")(
-      "pressure", po::value<double>()->default_value(100.0),
-      "P_e, normal stress imposed on the top wall, in m_p gamma_w^2")(
-      "strain", po::value<double>()->default_value(20.0), "shear strain of the preparation")(
-      "shear-rate", po::value<double>()->default_value(1.0),
-      "shear rate gamma_w during preparation (U_w = gamma_w H / 2)")(
-      "skin", po::value<double>()->default_value(0.3), "Verlet skin, in d")(
-      "save", po::value<std::string>()->required(), "output configuration (granflow format)")(
-      "json", po::value<std::string>(), "also write the JSON summary to this file");
+  // clang-format off
+  o.add_options()
+    ("help,h", "this help")
+    ("n", po::value<std::size_t>()->default_value(800, "800"), "N, number of flowing disks")
+    ("length", po::value<double>()->default_value(45.0, "45"), "L, cell length (period in x), in d")
+    ("height", po::value<double>(), "initial height H of the flowing region, in d (instead of --phi)")
+    ("phi", po::value<double>()->default_value(0.45, "0.45"), "initial area fraction of the flowing disks (random placement: at most ~0.5)")
+    ("wall-thickness", po::value<double>()->default_value(1.5, "1.5"), "W, thickness of each rough wall layer, in d")
+    ("diameters", po::value<std::string>()->default_value("uniform:0.5:1.5"), "mono[:D] | uniform:LO:HI | binary:D1:D2:FRACTION, in d")
+    ("seed", po::value<std::uint64_t>()->default_value(1, "1"), "random seed of the placement")
+    ("pressure", po::value<double>()->default_value(100.0, "100"), "P_e, normal stress imposed on the top wall, in m_p gamma_w^2")
+    ("strain", po::value<double>()->default_value(30.0, "30"), "shear strain of the preparation")
+    ("shear-rate", po::value<double>()->default_value(1.0, "1"), "shear rate gamma_w during preparation (U_w = gamma_w H / 2)")
+    ("wall-speed-limit", po::value<double>()->default_value(2.0, "2"), "cap on the compressing top wall's speed, in d gamma_w")
+    ("skin", po::value<double>()->default_value(0.3, "0.3"), "Verlet skin, in d")
+    ("save", po::value<std::string>()->required(), "output configuration (granflow format)")
+    ("json", po::value<std::string>(), "also write the JSON summary to this file");
+  // clang-format on
   o.add(material_options());
   po::variables_map vm;
   if (!parse(
@@ -54,6 +52,8 @@ int cmd_prepare(const std::vector<std::string>& args) {
   prep.pressure = vm["pressure"].as<double>();
   prep.strain = vm["strain"].as<double>();
   prep.shear_rate = vm["shear-rate"].as<double>();
+  prep.wall_speed_limit = vm["wall-speed-limit"].as<double>();
+  if (!(prep.wall_speed_limit > 0.0)) throw InputError("--wall-speed-limit must be positive");
   if (!(prep.pressure > 0.0)) throw InputError("--pressure: P_e must be positive");
   const Material material = material_from(vm, Material{}, prep.pressure);
   SimulationOptions options;

@@ -12,27 +12,26 @@ namespace granflow::cli {
 
 int cmd_shear(const std::vector<std::string>& args) {
   po::options_description o("granflow shear");
-  o.add_options()("help,h", "this help")("config", po::value<std::string>()->required(),
-                                         "input configuration")(
-      "format", po::value<std::string>()->default_value("granflow"),
-      "input format: granflow | lammps")("wall-speed", po::value<double>(),
-                                         "U_w: top wall at +U_w, bottom at -U_w, in d gamma_w")(
-      "shear-rate", po::value<double>(), "G: U_w = G H / 2 (instead of --wall-speed) [1]")(
-      "pressure", po::value<double>(), "P for --stiffness-number, in m_p gamma_w^2")(
-      "strain", po::value<double>()->default_value(10.0), "total strain S of the run")(
-      "discard", po::value<double>()->default_value(2.0), "strain S0 discarded before averaging")(
-      "sample-every", po::value<double>()->default_value(0.02), "strain between samples")(
-      "bins", po::value<std::size_t>()->default_value(0),
-      "y-bins of the profiles (0: about one per d)")(
-      "blocks", po::value<std::size_t>()->default_value(10), "blocks for the standard errors")(
-      "seed", po::value<std::uint64_t>()->default_value(0),
-      "replica seed: nonzero adds a velocity perturbation of relative size 1e-6 U_w drawn from it")(
-      "skin", po::value<double>()->default_value(0.3), "Verlet skin, in d")(
-      "save", po::value<std::string>(),
-      "save the final configuration (granflow format, restartable)")(
-      "snapshots", po::value<std::string>(), "write snapshots to this LAMMPS dump file (OVITO)")(
-      "snapshot-every", po::value<double>()->default_value(1.0), "strain between snapshots")(
-      "json", po::value<std::string>(), "also write the JSON result to this file");
+  // clang-format off
+  o.add_options()
+    ("help,h", "this help")
+    ("config", po::value<std::string>()->required(), "input configuration")
+    ("format", po::value<std::string>()->default_value("granflow"), "input format: granflow | lammps")
+    ("wall-speed", po::value<double>(), "U_w: top wall at +U_w, bottom at -U_w, in d gamma_w")
+    ("shear-rate", po::value<double>(), "G: U_w = G H / 2 (instead of --wall-speed) [1]")
+    ("pressure", po::value<double>(), "P for --stiffness-number, in m_p gamma_w^2")
+    ("strain", po::value<double>()->default_value(10.0, "10"), "total strain S of the run")
+    ("discard", po::value<double>()->default_value(2.0, "2"), "strain S0 discarded before averaging")
+    ("sample-every", po::value<double>()->default_value(0.02, "0.02"), "strain between samples")
+    ("bins", po::value<std::size_t>()->default_value(0, "0"), "y-bins of the profiles (0: about one per d)")
+    ("blocks", po::value<std::size_t>()->default_value(10, "10"), "blocks for the standard errors")
+    ("seed", po::value<std::uint64_t>()->default_value(0, "0"), "replica seed: nonzero adds a velocity perturbation of relative size 1e-6 U_w drawn from it")
+    ("skin", po::value<double>()->default_value(0.3, "0.3"), "Verlet skin, in d")
+    ("save", po::value<std::string>(), "save the final configuration (granflow format, restartable)")
+    ("snapshots", po::value<std::string>(), "write snapshots to this LAMMPS dump file (OVITO)")
+    ("snapshot-every", po::value<double>()->default_value(1.0, "1"), "strain between snapshots")
+    ("json", po::value<std::string>(), "also write the JSON result to this file");
+  // clang-format on
   o.add(material_options());
   po::variables_map vm;
   if (!parse(

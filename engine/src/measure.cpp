@@ -26,6 +26,18 @@ std::size_t strip_of(const std::vector<double>& edges, double y) {
          1;
 }
 
+/// Vertical offsets of the periodic images of an object spanning [lo, hi] that can meet the
+/// strips: just {0} in a walled cell.
+std::vector<double> images(const Cell& cell, double lo, double hi,
+                           const std::vector<double>& edges) {
+  std::vector<double> out{0.0};
+  if (!cell.periodic_y) return out;
+  const double h = cell.box_height;
+  if (lo - h < edges.back() && hi - h > edges.front()) out.push_back(-h);
+  if (lo + h < edges.back() && hi + h > edges.front()) out.push_back(h);
+  return out;
+}
+
 }  // namespace
 
 std::vector<double> flow_bins(const Cell& cell, std::size_t bins) {
@@ -108,17 +120,20 @@ StripFields measure_strips(const Simulation& sim, const std::vector<double>& edg
   std::vector<double> mass(ns, 0.0), weight(ns, 0.0), centres(ns, 0.0);
   // Pass 1: area, mass-weighted mean velocity.
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double r = p.radius[i], yc = p.y[i], area = kPi * r * r;
-    const auto [a, b] = strip_range(edges, yc - r, yc + r);
-    for (std::size_t k = a; k < b; ++k) {
-      const double part = disk_strip_area(yc, r, edges[k], edges[k + 1]);
-      f.phi[k] += part;
-      if (p.body[i] != Body::kFlowing) continue;
-      const double w = part / area;
-      mass[k] += w * p.mass[i];
-      weight[k] += w;
-      f.u[k] += w * p.mass[i] * p.vx[i];
-      f.v[k] += w * p.mass[i] * p.vy[i];
+    const double r = p.radius[i], area = kPi * r * r;
+    for (double shift : images(cell, p.y[i] - r, p.y[i] + r, edges)) {
+      const double yc = p.y[i] + shift;
+      const auto [a, b] = strip_range(edges, yc - r, yc + r);
+      for (std::size_t k = a; k < b; ++k) {
+        const double part = disk_strip_area(yc, r, edges[k], edges[k + 1]);
+        f.phi[k] += part;
+        if (p.body[i] != Body::kFlowing) continue;
+        const double w = part / area;
+        mass[k] += w * p.mass[i];
+        weight[k] += w;
+        f.u[k] += w * p.mass[i] * p.vx[i];
+        f.v[k] += w * p.mass[i] * p.vy[i];
+      }
     }
   }
   for (std::size_t k = 0; k < ns; ++k) {
@@ -128,29 +143,35 @@ StripFields measure_strips(const Simulation& sim, const std::vector<double>& edg
   // Pass 2: fluctuations about the strip's mean flow.
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.body[i] != Body::kFlowing) continue;
-    const double r = p.radius[i], yc = p.y[i], area = kPi * r * r;
-    const auto [a, b] = strip_range(edges, yc - r, yc + r);
-    for (std::size_t k = a; k < b; ++k) {
-      const double w = disk_strip_area(yc, r, edges[k], edges[k + 1]) / area;
-      const double cx = p.vx[i] - f.u[k], cy = p.vy[i] - f.v[k];
-      f.kinetic_xx[k] += w * p.mass[i] * cx * cx;
-      f.kinetic_xy[k] += w * p.mass[i] * cx * cy;
-      f.kinetic_yy[k] += w * p.mass[i] * cy * cy;
-      f.temperature[k] += 0.5 * w * p.mass[i] * (cx * cx + cy * cy);
+    const double r = p.radius[i], area = kPi * r * r;
+    for (double shift : images(cell, p.y[i] - r, p.y[i] + r, edges)) {
+      const double yc = p.y[i] + shift;
+      const auto [a, b] = strip_range(edges, yc - r, yc + r);
+      for (std::size_t k = a; k < b; ++k) {
+        const double w = disk_strip_area(yc, r, edges[k], edges[k + 1]) / area;
+        const double cx = p.vx[i] - f.u[k], cy = p.vy[i] - f.v[k];
+        f.kinetic_xx[k] += w * p.mass[i] * cx * cx;
+        f.kinetic_xy[k] += w * p.mass[i] * cx * cy;
+        f.kinetic_yy[k] += w * p.mass[i] * cy * cy;
+        f.temperature[k] += 0.5 * w * p.mass[i] * (cx * cx + cy * cy);
+      }
     }
-    const std::size_t home = strip_of(edges, yc);
+    const std::size_t home = strip_of(edges, p.y[i]);
     if (home < ns) centres[home] += 1.0;
   }
   // Contacts: stress along the branch vector, coordination by centre.
   for (const ContactRecord& c : sim.contacts()) {
-    const double yi = p.y[c.i], yj = yi - c.ly;
-    const auto [a, b] = strip_range(edges, std::min(yi, yj), std::max(yi, yj));
-    for (std::size_t k = a; k < b; ++k) {
-      const double share = segment_strip_fraction(yj, yi, edges[k], edges[k + 1]);
-      f.contact_xx[k] += share * c.fx * c.lx;
-      f.contact_xy[k] += share * c.fx * c.ly;
-      f.contact_yx[k] += share * c.fy * c.lx;
-      f.contact_yy[k] += share * c.fy * c.ly;
+    const double lo = std::min(p.y[c.i], p.y[c.i] - c.ly), hi = std::max(p.y[c.i], p.y[c.i] - c.ly);
+    for (double shift : images(cell, lo, hi, edges)) {
+      const double yi = p.y[c.i] + shift, yj = yi - c.ly;
+      const auto [a, b] = strip_range(edges, std::min(yi, yj), std::max(yi, yj));
+      for (std::size_t k = a; k < b; ++k) {
+        const double share = segment_strip_fraction(yj, yi, edges[k], edges[k + 1]);
+        f.contact_xx[k] += share * c.fx * c.lx;
+        f.contact_xy[k] += share * c.fx * c.ly;
+        f.contact_yx[k] += share * c.fy * c.lx;
+        f.contact_yy[k] += share * c.fy * c.ly;
+      }
     }
     for (std::uint32_t end : {c.i, c.j}) {
       if (p.body[end] != Body::kFlowing) continue;

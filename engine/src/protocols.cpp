@@ -249,7 +249,7 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
   if (!(spec.pressure > 0.0)) throw InputError("--pressure: P_e must be positive");
   if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
   if (!(spec.shear_rate > 0.0)) throw InputError("--shear-rate must be positive");
-  sim.set_pressure_control(true, spec.pressure);
+  sim.set_pressure_control(true, spec.pressure, spec.wall_speed_limit);
   sim.set_shear_rate_follow(spec.shear_rate);
   const double dt = sim.dt();
   const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (spec.shear_rate * dt)));

@@ -76,6 +76,8 @@ Simulation::Simulation(Configuration config, const ContactModel& model,
   std::sort(config.history.begin(), config.history.end(), by_key);
   if (options_.reference) {
     for (const ContactHistory& h : config.history) reference_history_[pair_key(h.lo, h.hi)] = h.xi;
+    list_x_ = p_.x;  // unused by the reference path, which never rebuilds
+    list_y_ = p_.y;
   } else if (!config.list_x.empty()) {
     // Restart: rebuild exactly the list of the interrupted run, from its build positions.
     list_x_ = config.list_x;
@@ -120,13 +122,22 @@ void Simulation::set_wall_speed(double top_vx) {
   apply_wall_velocities();
 }
 
-void Simulation::set_pressure_control(bool enabled, double pressure) {
+void Simulation::set_pressure_control(bool enabled, double pressure, double speed_limit) {
   pressure_control_ = enabled;
   pressure_ = pressure;
+  wall_speed_limit_ = speed_limit;
   if (!enabled) {
     walls_.top_vy = 0.0;
     apply_wall_velocities();
   }
+}
+
+void Simulation::kick_top_wall(double half_dt) {
+  if (top_mass_ <= 0.0) return;
+  // The grains push the wall up with top_fy; the imposed stress pushes it down with P_e L.
+  double v = walls_.top_vy + half_dt * (walls_.top_fy - pressure_ * cell_.length) / top_mass_;
+  walls_.top_vy = std::max(-wall_speed_limit_, std::min(wall_speed_limit_, v));
+  for (std::uint32_t i : top_) p_.vy[i] = walls_.top_vy;
 }
 
 void Simulation::set_shear_rate_follow(double shear_rate) { follow_rate_ = shear_rate; }
@@ -371,10 +382,7 @@ void Simulation::sum_wall_forces() {
 void Simulation::step() {
   const double dt = model_.dt, half = 0.5 * dt;
   if (follow_rate_ != 0.0) set_wall_speed(0.5 * follow_rate_ * cell_.flow_height());
-  if (pressure_control_) {
-    walls_.top_vy += half * (walls_.top_fy - pressure_ * cell_.length) / top_mass_;
-    for (std::uint32_t i : top_) p_.vy[i] = walls_.top_vy;
-  }
+  if (pressure_control_) kick_top_wall(half);
   // Kick and drift, one loop for all disks: wall disks have zero inverse mass and move
   // with their imposed velocities.
   double* x = p_.x.data();
@@ -405,15 +413,16 @@ void Simulation::step() {
     rebuild();
   }
   compute_forces(dt);
+  // A rebuild reorders the arrays: fetch them again.
+  vx = p_.vx.data();
+  vy = p_.vy.data();
+  w = p_.omega.data();
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += half * fx_[i] * inv_mass_[i];
     vy[i] += half * fy_[i] * inv_mass_[i];
     w[i] += half * torque_[i] * inv_inertia_[i];
   }
-  if (pressure_control_) {
-    walls_.top_vy += half * (walls_.top_fy - pressure_ * cell_.length) / top_mass_;
-    for (std::uint32_t i : top_) p_.vy[i] = walls_.top_vy;
-  }
+  if (pressure_control_) kick_top_wall(half);
   time_ += dt;
   ++step_;
   if (record_) contacts_step_ = step_;

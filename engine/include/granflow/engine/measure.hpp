@@ -30,7 +30,8 @@ struct StripFields {
 /// Measures the strip fields from the simulation's last step. Needs the contacts of that step
 /// (Simulation::record_contacts(true) before it); throws std::logic_error otherwise.
 /// Contact stress is resolved in y along each branch vector (the share of its y-extent in a
-/// strip), so summing the strips gives the total exactly.
+/// strip), so summing the strips gives the total exactly; in a periodic box disks and
+/// branch vectors that cross the y boundary count with their periodic images.
 StripFields measure_strips(const Simulation& sim, const std::vector<double>& edges);
 
 /// Strip edges: \a bins equal bins over the flowing region [y_b, y_t].

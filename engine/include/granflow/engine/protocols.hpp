@@ -43,9 +43,10 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec);
 /// Preparation: compress under the imposed stress P_e on the top wall while shearing at
 /// rate gamma_w (U_w follows H), then freeze the walls in y.
 struct PrepareSpec {
-  double pressure = 100.0;  ///< P_e, in m_p gamma_w^2
-  double strain = 20.0;     ///< shear strain of the preparation
-  double shear_rate = 1.0;  ///< gamma_w during preparation
+  double pressure = 100.0;        ///< P_e, in m_p gamma_w^2
+  double strain = 30.0;           ///< shear strain of the preparation
+  double shear_rate = 1.0;        ///< gamma_w during preparation
+  double wall_speed_limit = 2.0;  ///< cap on the compressing wall speed, in d gamma_w
   std::size_t blocks = 10;
   ProgressFn progress;
 };

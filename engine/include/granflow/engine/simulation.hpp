@@ -42,8 +42,10 @@ class Simulation {
   /// Top wall at +top_vx, bottom wall at -top_vx (in d gamma_w); a reversal is a sign flip.
   void set_wall_speed(double top_vx);
   /// Imposes the normal stress P_e (in m_p gamma_w^2) on the top wall, which then moves in y
-  /// as one body of the mass of its disks; disabled: the top wall is fixed in y.
-  void set_pressure_control(bool enabled, double pressure = 0.0);
+  /// as one body of the mass of its disks, its speed capped at \a speed_limit (in d gamma_w;
+  /// the cap keeps a loose packing from being slammed during compression and is inactive
+  /// once the wall has settled); disabled: the top wall is fixed in y.
+  void set_pressure_control(bool enabled, double pressure = 0.0, double speed_limit = 1e300);
   /// Keeps U_w = shear_rate H / 2 while H changes (0: off), shear_rate in gamma_w.
   void set_shear_rate_follow(double shear_rate);
   /// A body force per unit mass on the flowing disks, in d gamma_w^2 (off by default).
@@ -91,6 +93,7 @@ class Simulation {
   void compute_forces_reference(double spring_dt);
   void sum_wall_forces();
   void apply_wall_velocities();
+  void kick_top_wall(double half_dt);
   void index_walls();
   double reduced_mass(std::uint32_t i, std::uint32_t j) const;
   [[noreturn]] void fail(const std::string& cause) const;
@@ -115,6 +118,7 @@ class Simulation {
   // Drive
   bool pressure_control_ = false;
   double pressure_ = 0.0;
+  double wall_speed_limit_ = 1e300;
   double follow_rate_ = 0.0;
   double gravity_x_ = 0.0, gravity_y_ = 0.0;
 

@@ -1,0 +1,291 @@
+// Soft-contact engine: closed-form mechanics, conservation laws, the fast path against the
+// reference path, restart bit-identity and the guards.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "granflow/engine/measure.hpp"
+#include "granflow/engine/simulation.hpp"
+#include "granflow/geometry/config_io.hpp"
+#include "granflow/geometry/error.hpp"
+#include "granflow/geometry/packing.hpp"
+#include "granflow/geometry/rng.hpp"
+#include "support.hpp"
+
+using namespace granflow;
+using granflow::test::index_of;
+
+TEST_CASE("a sliding disk ends rolling at 2/3 of its speed", "[engine][physics]") {
+  // A uniform disk (I = m r^2 / 2) sliding on a frictional plane: friction mu m g slows it
+  // and spins it up until v = omega r, which happens at v = 2/3 v0 (a sphere: 5/7);
+  // e.g. Landau & Lifshitz, Mechanics, ch. VI. The "plane" is a wall disk of radius 1000.
+  Configuration c = test::empty_wall_cell(5000.0, 10.0);
+  const double R = 1000.0, r = 0.5, g = 1.0, mu = 0.4, kn = 1e5;
+  c.particles.add(0, Body::kFlowing, 2500.0, r - 1.0 / kn, r, c.density);  // resting, m = 1
+  c.particles.add(1, Body::kBottomWall, 2500.0, -R, R, c.density);
+  c.particles.vx[0] = 1.0;
+  Simulation sim(c, ContactModel::make(test::material(kn, 0.5, mu)));
+  sim.set_gravity(0.0, -g);
+  sim.record_contacts(true);
+  const double t_slide = 1.0 / (3.0 * mu * g);  // v0 / (3 mu g)
+  bool coulomb_ok = true;
+  while (sim.time() < 3.0 * t_slide) {
+    sim.step();
+    for (const ContactRecord& k : sim.contacts())
+      coulomb_ok = coulomb_ok && std::abs(k.ft) <= mu * k.fn * (1.0 + 1e-12);
+  }
+  CHECK(coulomb_ok);
+  REQUIRE(sim.contacts().size() == 1);
+  const Particles& p = sim.particles();
+  const std::size_t i = index_of(p, 0);
+  CHECK(p.vx[i] == Approx(2.0 / 3.0).epsilon(5e-3));
+  CHECK(p.omega[i] * r == Approx(-p.vx[i]).epsilon(5e-3));  // rolling: clockwise for +x
+}
+
+namespace {
+
+/// An elastic frictionless gas in a periodic box with random velocities (zero total momentum).
+Configuration elastic_gas(std::size_t n, double phi, std::uint64_t seed) {
+  BoxSpec spec;
+  spec.count = n;
+  spec.packing_fraction = phi;
+  spec.seed = seed;
+  Configuration c = make_periodic_box(spec);
+  Rng rng(seed + 1);
+  double px = 0.0, py = 0.0, m = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.particles.vx[i] = 2.0 * uniform01(rng) - 1.0;
+    c.particles.vy[i] = 2.0 * uniform01(rng) - 1.0;
+    px += c.particles.mass[i] * c.particles.vx[i];
+    py += c.particles.mass[i] * c.particles.vy[i];
+    m += c.particles.mass[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    c.particles.vx[i] -= px / m;
+    c.particles.vy[i] -= py / m;
+  }
+  return c;
+}
+
+double max_energy_error(double dt_fraction, double duration) {
+  Material mat = test::material(1e4, 1.0, 0.0);
+  mat.dt_fraction = dt_fraction;
+  Simulation sim(elastic_gas(200, 0.4, 5), ContactModel::make(mat));
+  sim.record_contacts(true);
+  sim.step();
+  const double e0 = sim.kinetic_energy() + sim.elastic_energy();
+  double worst = 0.0;
+  while (sim.time() < duration) {
+    sim.step();
+    worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.elastic_energy() - e0) / e0);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("an elastic frictionless gas conserves energy and momentum", "[engine][physics]") {
+  // Velocity Verlet is symplectic: no drift, fluctuations of order (omega dt)^2.
+  const double coarse = max_energy_error(1.0 / 25.0, 5.0);
+  const double fine = max_energy_error(1.0 / 50.0, 5.0);
+  INFO("relative energy error: " << coarse << " at t_c/25, " << fine << " at t_c/50");
+  CHECK(coarse < 1e-3);
+  // Second order would give a quarter; the force's kink at contact onset (C1, not C2) adds a
+  // lower-order part, measured 0.39.
+  CHECK(fine < 0.5 * coarse);
+
+  Material mat = test::material(1e4, 1.0, 0.0);
+  Simulation sim(elastic_gas(300, 0.45, 9), ContactModel::make(mat));
+  sim.record_contacts(true);
+  std::size_t contacts_seen = 0;
+  for (int s = 0; s < 3000; ++s) {
+    sim.step();
+    const Particles& p = sim.particles();
+    double px = 0.0, py = 0.0, scale = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      px += p.mass[i] * p.vx[i];
+      py += p.mass[i] * p.vy[i];
+      scale += p.mass[i] * std::abs(p.vx[i]);
+    }
+    REQUIRE(std::abs(px) < 1e-12 * scale);
+    REQUIRE(std::abs(py) < 1e-12 * scale);
+    contacts_seen += sim.contacts().size();
+  }
+  CHECK(contacts_seen > 1000);
+}
+
+TEST_CASE("every contact obeys Newton's third law", "[engine]") {
+  // Evaluate each recorded contact from j's side with the reference path's formula and
+  // compare: the force on j is minus the force on i, and the forces sum to zero.
+  Material mat = test::material(1e4, 0.5, 0.4);
+  Configuration c = elastic_gas(300, 0.45, 4);
+  for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.omega[i] = 0.3 * std::sin(i);
+  Simulation sim(c, ContactModel::make(mat));
+  sim.run(200);
+  sim.record_contacts(true);
+  sim.step();
+  double fx = 0.0, fy = 0.0, scale = 0.0;
+  for (const ContactRecord& k : sim.contacts()) {
+    // Seen from j the normal and the tangent both flip (n_j = -n, t_j = -t) while the
+    // normal and tangential velocities, hence fn and ft, stay the same: F_j = fn n_j + ft t_j.
+    const double len = std::hypot(k.lx, k.ly);
+    const double nx = -k.lx / len, ny = -k.ly / len;
+    const double tx = -ny, ty = nx;
+    const double fjx = k.fn * nx + k.ft * tx, fjy = k.fn * ny + k.ft * ty;
+    CHECK(fjx == Approx(-k.fx).margin(1e-9));
+    CHECK(fjy == Approx(-k.fy).margin(1e-9));
+    scale += std::abs(k.fx);
+  }
+  for (double f : sim.configuration().fx) fx += f;
+  for (double f : sim.configuration().fy) fy += f;
+  CHECK(std::abs(fx) < 1e-12 * scale);
+  CHECK(std::abs(fy) < 1e-12 * scale);
+}
+
+namespace {
+
+Configuration sheared_cell(std::size_t n, double length, std::uint64_t seed) {
+  WallCellSpec spec;
+  spec.flowing = n;
+  spec.length = length;
+  spec.packing_fraction = 0.45;
+  spec.seed = seed;
+  return make_wall_cell(spec);
+}
+
+/// Compresses and shears a small cell so that it has many enduring frictional contacts.
+Configuration dense_sheared(std::size_t n, double length) {
+  Material mat = test::material(2e4, 0.5, 0.4);
+  Simulation sim(sheared_cell(n, length, 2), ContactModel::make(mat));
+  sim.set_pressure_control(true, 50.0, 0.5);
+  sim.set_shear_rate_follow(1.0);
+  sim.run(40000);
+  sim.set_pressure_control(false);
+  sim.set_shear_rate_follow(0.0);
+  return sim.configuration();
+}
+
+}  // namespace
+
+TEST_CASE("fast path and reference path agree; history survives list rebuilds",
+          "[engine][neighbours]") {
+  Configuration start = dense_sheared(120, 12.0);
+  REQUIRE(start.history.size() > 50);  // enduring contacts with loaded springs
+  start.list_x.clear();                // let each path build its own bookkeeping
+  start.list_y.clear();
+  Material mat = test::material(2e4, 0.5, 0.4);
+  SimulationOptions fast_opt, ref_opt;
+  fast_opt.skin = 0.05;  // small skin: many rebuilds
+  ref_opt.reference = true;
+  Simulation fast(start, ContactModel::make(mat), fast_opt);
+  Simulation ref(start, ContactModel::make(mat), ref_opt);
+  fast.set_wall_speed(0.5 * start.cell.flow_height());
+  ref.set_wall_speed(0.5 * start.cell.flow_height());
+  const std::uint64_t rebuilds0 = fast.rebuilds();
+  fast.run(400);
+  ref.run(400);
+  CHECK(fast.rebuilds() - rebuilds0 >= 10);
+  const Particles& a = fast.particles();
+  const Particles& b = ref.particles();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::size_t j = index_of(b, a.id[i]);
+    worst = std::max(worst, std::abs(start.cell.min_image_x(a.x[i] - b.x[j])));
+    worst = std::max(worst, std::abs(a.y[i] - b.y[j]));
+  }
+  CHECK(worst < 1e-9);
+  // The springs themselves, pair by pair.
+  const auto ha = fast.history(), hb = ref.history();
+  REQUIRE(ha.size() == hb.size());
+  for (std::size_t k = 0; k < ha.size(); ++k) {
+    CHECK(ha[k].lo == hb[k].lo);
+    CHECK(ha[k].hi == hb[k].hi);
+    CHECK(ha[k].xi == Approx(hb[k].xi).margin(1e-10));
+  }
+}
+
+TEST_CASE("runs are deterministic and a restart continues bit-identically", "[engine][restart]") {
+  Configuration start = dense_sheared(100, 10.0);
+  Material mat = test::material(2e4, 0.5, 0.4);
+  auto make = [&](const Configuration& c) {
+    Simulation s(c, ContactModel::make(mat));
+    s.set_wall_speed(0.5 * c.cell.flow_height());
+    return s;
+  };
+  Simulation straight = make(start);
+  straight.run(3000);
+  Simulation again = make(start);
+  again.run(3000);
+  CHECK(format_configuration(again.configuration()) ==
+        format_configuration(straight.configuration()));
+
+  Simulation first = make(start);
+  first.run(1300);
+  const std::string saved = format_configuration(first.configuration());
+  Simulation resumed = make(parse_configuration(saved, "checkpoint"));
+  resumed.run(1700);
+  CHECK(resumed.rebuilds() > 0);
+  CHECK(format_configuration(resumed.configuration()) ==
+        format_configuration(straight.configuration()));
+}
+
+TEST_CASE("guards stop a run with the cause and the step", "[engine][guards]") {
+  Configuration c = test::empty_box(20.0, 20.0);
+  c.particles.add(0, Body::kFlowing, 5.0, 10.0, 0.5, c.density);
+  c.particles.add(1, Body::kFlowing, 6.2, 10.0, 0.5, c.density);
+  // A time step too large for the stiffness is bad input.
+  Material m = test::material(1e4, 0.5, 0.4);
+  m.dt_fraction = 0.19;
+  Configuration light = c;
+  light.particles.mass[0] = light.particles.mass[1] = 0.1;  // light grains collide faster
+  light.particles.inertia[0] = light.particles.inertia[1] = 0.1 * 0.125;
+  CHECK_THROWS_WITH(Simulation(light, ContactModel::make(m)), Catch::Contains("--dt-fraction"));
+  m.dt_fraction = 0.3;
+  CHECK_THROWS_AS(Simulation(c, ContactModel::make(m)), InputError);
+  // An overlap beyond the guard: a head-on collision far too fast for a soft spring.
+  Configuration fast = c;
+  fast.particles.vx[0] = 50.0;
+  Simulation soft(fast, ContactModel::make(test::material(100.0, 0.5, 0.4)));
+  CHECK_THROWS_WITH(soft.run(100000), Catch::Contains("overlap") && Catch::Contains("at step"));
+  // A grain leaving through a wall.
+  Configuration walled = test::empty_wall_cell(20.0, 10.0);
+  walled.particles.add(0, Body::kFlowing, 5.0, 5.0, 0.5, walled.density);
+  walled.particles.vy[0] = -100.0;
+  Simulation leak(walled, ContactModel::make(test::material(1e4, 0.5, 0.4)));
+  CHECK_THROWS_WITH(leak.run(100000),
+                    Catch::Contains("left the cell") && Catch::Contains("at step"));
+  // A NaN in the state.
+  Configuration broken = c;
+  broken.particles.vx[1] = std::nan("");
+  CHECK_THROWS_AS(Simulation(broken, ContactModel::make(test::material(1e4, 0.5, 0.4))),
+                  InputError);
+}
+
+TEST_CASE("strip stresses add up to the whole-cell stress", "[engine][measure]") {
+  Configuration c = elastic_gas(300, 0.45, 8);
+  Simulation sim(c, ContactModel::make(test::material(1e4, 0.5, 0.4)));
+  sim.run(100);
+  sim.record_contacts(true);
+  sim.step();
+  // Strips cover the box; disks and contacts across the periodic y boundary wrap around.
+  const StressTensor whole = global_stress(sim);
+  const StripFields f = measure_strips(sim, flow_bins(sim.cell(), 1));
+  const StripFields bins = measure_strips(sim, flow_bins(sim.cell(), 13));
+  double phi = 0.0, syy = 0.0;
+  for (std::size_t k = 0; k < bins.size(); ++k) {
+    phi += bins.phi[k] / 13.0;
+    syy += bins.contact_yy[k] / 13.0;
+  }
+  CHECK(phi == Approx(global_packing_fraction(sim.configuration())).epsilon(1e-12));
+  CHECK(syy == Approx(f.contact_yy[0]).epsilon(1e-12));
+  // The whole-box virial from the contacts alone (global_stress minus its kinetic part).
+  double virial_yy = 0.0, virial_xy = 0.0;
+  for (const ContactRecord& k : sim.contacts()) {
+    virial_yy += k.fy * k.ly;
+    virial_xy += k.fx * k.ly;
+  }
+  virial_yy /= sim.cell().flow_area();
+  virial_xy /= sim.cell().flow_area();
+  CHECK(f.contact_yy[0] == Approx(virial_yy).epsilon(1e-12));
+  CHECK(f.contact_xy[0] == Approx(virial_xy).margin(1e-12 * std::abs(virial_yy)));
+  CHECK(whole.yy > virial_yy);  // plus the kinetic part
+}
