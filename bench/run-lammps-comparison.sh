@@ -17,6 +17,7 @@
 #   SAMPLE_EVERY=0.02  strain between two samples of the wall forces (granflow's default)
 #   BLOCKS=10          blocks for the standard errors (granflow's default)
 #   SEED=1             placement seed of the preparation
+#   REPEAT=1           timed runs of each code (alternating); the best speed of each counts
 #   WORKDIR=...        keep all files there (default: a temporary directory, removed)
 # Exit codes: 0 done, 1 a run failed, 2 a missing tool or bad argument.
 set -euo pipefail
@@ -35,6 +36,7 @@ DISCARD="${DISCARD:-2}"
 SAMPLE_EVERY="${SAMPLE_EVERY:-0.02}"
 BLOCKS="${BLOCKS:-10}"
 SEED="${SEED:-1}"
+REPEAT="${REPEAT:-1}"
 N=800
 LENGTH=45
 
@@ -45,6 +47,7 @@ if [[ "${1:-}" == "-h" || "${1:-}" == "--help" ]]; then
   exit 0
 fi
 [[ $# -le 1 ]] || die "at most one argument, the granflow binary (got $#)" 2
+[[ "$REPEAT" =~ ^[1-9][0-9]*$ ]] || die "REPEAT must be a positive integer (got '$REPEAT')" 2
 command -v "$LMP" > /dev/null 2>&1 || die "LAMMPS executable '$LMP' not found: install the
   Debian package (apt-get install lammps) or set LMP=/path/to/lmp" 2
 granflow="${1:-$repo/build/apps/granflow}"
@@ -106,37 +109,68 @@ kn="$(json_get prep.json model.kn)"
 U="$(calc "$H / 2")"   # shear rate 2 U / H = 1, the unit of time
 "$granflow" convert cell.gfc cell.data --to lammps > /dev/null || die "granflow convert failed"
 
-# 2. granflow: constant-volume shear, timed by granflow itself (stepping only).
-echo "granflow shear (strain $STRAIN) ..."
-"${pin[@]}" "$granflow" shear --config cell.gfc --kn "$kn" --damping lammps --restitution 0.5 \
-  --friction 0.4 --wall-speed "$U" --strain "$STRAIN" --discard "$DISCARD" \
-  --sample-every "$SAMPLE_EVERY" --blocks "$BLOCKS" --json granflow.json > /dev/null \
-  || die "granflow shear failed"
-steps="$(json_get granflow.json steps)"
-gf_psps="$(json_get granflow.json particle_steps_per_s)"
-gf_secs="$(json_get granflow.json stepping_seconds)"
-gf_samples="$(json_get granflow.json samples)"
-gamma_n="$(json_get granflow.json model.gamma_n)"
-dt="$(json_get granflow.json model.dt)"
-rate="$(json_get granflow.json shear_rate)"
-# The sampling granflow used: every `sample` steps from step `skip` on (protocols.cpp).
-sample="$(awk -v s="$SAMPLE_EVERY" -v r="$rate" -v dt="$dt" 'BEGIN { n = int(s / (r * dt) + 0.5); print (n < 1 ? 1 : n) }')"
-skip="$(awk -v s="$DISCARD" -v r="$rate" -v dt="$dt" 'BEGIN { print int(s / (r * dt) + 0.5) }')"
+run_granflow() {  # constant-volume shear, timed by granflow itself (stepping only)
+  "${pin[@]}" "$granflow" shear --config cell.gfc --kn "$kn" --damping lammps --restitution 0.5 \
+    --friction 0.4 --wall-speed "$U" --strain "$STRAIN" --discard "$DISCARD" \
+    --sample-every "$SAMPLE_EVERY" --blocks "$BLOCKS" --json granflow.json > /dev/null \
+    || die "granflow shear failed"
+}
+run_lammps() {  # the same cell, model, time step and number of steps; timed by LAMMPS
+  OMP_NUM_THREADS=1 "${pin[@]}" "$LMP" -in "$input" -log lammps.log -screen none -nocite \
+    -var data cell.data -var kn "$kn" -var gamman "$gamma_n" -var dt "$dt" -var U "$U" \
+    -var nsteps "$steps" -var sample "$sample" -var walls walls.dat \
+    || { tail -n 20 lammps.log >&2 || true; die "LAMMPS failed (log above)"; }
+}
+busy() {  # warns when other processes compete for the cores (timings are then unreliable)
+  local load cores
+  load="$(awk '{print $1}' /proc/loadavg 2>/dev/null)" || return 0
+  cores="$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)"
+  awk -v l="$load" -v c="$cores" 'BEGIN { exit !(l > c - 0.5) }' \
+    && echo "run-lammps-comparison: warning: load average $load on $cores cores before the $1 run: other processes compete, its timing is unreliable" >&2
+  return 0
+}
 
-# 3. LAMMPS: the same cell, model, time step and number of steps.
-echo "LAMMPS shear ($steps steps) ..."
-OMP_NUM_THREADS=1 "${pin[@]}" "$LMP" -in "$input" -log lammps.log -screen none -nocite \
-  -var data cell.data -var kn "$kn" -var gamman "$gamma_n" -var dt "$dt" -var U "$U" \
-  -var nsteps "$steps" -var sample "$sample" -var walls walls.dat \
-  || { tail -n 20 lammps.log >&2 || true; die "LAMMPS failed (log above)"; }
-loop="$(grep '^Loop time of' lammps.log)" || die "no 'Loop time' line in lammps.log"
-lmp_secs="$(awk '{print $4}' <<< "$loop")"
-lmp_steps="$(awk '{print $9}' <<< "$loop")"
-nflow="$(awk '/^GFBENCH/ {print $3; exit}' lammps.log)"
-natoms="$(awk '/^GFBENCH/ {print $5; exit}' lammps.log)"
-[[ "$lmp_steps" == "$steps" ]] || die "LAMMPS ran $lmp_steps steps, granflow $steps"
-[[ "$nflow" == "$N" ]] || die "LAMMPS counts $nflow flowing disks, expected $N"
-lmp_psps="$(calc "$nflow * $lmp_steps / $lmp_secs")"
+# 2-3. Both codes on one core, one after the other, REPEAT times alternately; the best
+# speed of each counts (the least disturbed run).
+gf_best=0; lmp_best=0; gf_all=""; lmp_all=""
+for ((r = 1; r <= REPEAT; r++)); do
+  echo "granflow shear (strain $STRAIN), run $r/$REPEAT ..."
+  busy granflow
+  run_granflow
+  if ((r == 1)); then
+    steps="$(json_get granflow.json steps)"
+    gf_samples="$(json_get granflow.json samples)"
+    gamma_n="$(json_get granflow.json model.gamma_n)"
+    dt="$(json_get granflow.json model.dt)"
+    rate="$(json_get granflow.json shear_rate)"
+    # The sampling granflow used: every `sample` steps from step `skip` on (protocols.cpp).
+    sample="$(awk -v s="$SAMPLE_EVERY" -v r="$rate" -v dt="$dt" 'BEGIN { n = int(s / (r * dt) + 0.5); print (n < 1 ? 1 : n) }')"
+    skip="$(awk -v s="$DISCARD" -v r="$rate" -v dt="$dt" 'BEGIN { print int(s / (r * dt) + 0.5) }')"
+  fi
+  psps="$(json_get granflow.json particle_steps_per_s)"
+  gf_all+=" $(printf '%.4g' "$psps")"
+  if awk -v a="$psps" -v b="$gf_best" 'BEGIN { exit !(a > b) }'; then
+    gf_best="$psps"; gf_secs="$(json_get granflow.json stepping_seconds)"
+  fi
+
+  echo "LAMMPS shear ($steps steps), run $r/$REPEAT ..."
+  busy LAMMPS
+  run_lammps
+  loop="$(grep '^Loop time of' lammps.log)" || die "no 'Loop time' line in lammps.log"
+  secs="$(awk '{print $4}' <<< "$loop")"
+  lmp_steps="$(awk '{print $9}' <<< "$loop")"
+  nflow="$(awk '/^GFBENCH/ {print $3; exit}' lammps.log)"
+  natoms="$(awk '/^GFBENCH/ {print $5; exit}' lammps.log)"
+  [[ "$lmp_steps" == "$steps" ]] || die "LAMMPS ran $lmp_steps steps, granflow $steps"
+  [[ "$nflow" == "$N" ]] || die "LAMMPS counts $nflow flowing disks, expected $N"
+  psps="$(calc "$nflow * $lmp_steps / $secs")"
+  lmp_all+=" $(printf '%.4g' "$psps")"
+  if awk -v a="$psps" -v b="$lmp_best" 'BEGIN { exit !(a > b) }'; then
+    lmp_best="$psps"; lmp_secs="$secs"
+  fi
+done
+gf_psps="$gf_best"
+lmp_psps="$lmp_best"
 
 # Wall stresses of the LAMMPS run exactly as granflow computes them (measure.cpp,
 # statistics.cpp): P = (F_top,y - F_bottom,y) / 2L, tau = (F_bottom,x - F_top,x) / 2L (the
@@ -155,9 +189,9 @@ read -r lmp_samples lmp_P lmp_Psem lmp_tau lmp_tausem lmp_mu lmp_musem < <(
       for (k = 1; k <= b; k++) {
         bp[k] = bt[k] = 0
         for (i = (k - 1) * len + 1; i <= k * len; i++) { bp[k] += p[i] / len; bt[k] += t[i] / len }
-        bm[k] = bt[k] / bp[k]; mp += bp[k] / b; mt += bt[k] / b; mm += bm[k] / b
+        bm[k] = (bp[k] != 0 ? bt[k] / bp[k] : 0); mp += bp[k] / b; mt += bt[k] / b; mm += bm[k] / b
       }
-      printf "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", n, sp / n, sem(bp, mp, b), st / n, sem(bt, mt, b), st / sp, sem(bm, mm, b)
+      printf "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", n, sp / n, sem(bp, mp, b), st / n, sem(bt, mt, b), (sp != 0 ? st / sp : 0), sem(bm, mm, b)
     }' walls.dat)
 [[ "$lmp_samples" == "$gf_samples" ]] \
   || echo "run-lammps-comparison: warning: $lmp_samples LAMMPS samples, $gf_samples granflow samples" >&2
@@ -173,6 +207,9 @@ printf '%-10s %10s %10s %22s\n' code steps seconds particle-steps/s
 printf '%-10s %10d %10.3f %22.4g\n' granflow "$steps" "$gf_secs" "$gf_psps"
 printf '%-10s %10d %10.3f %22.4g\n' LAMMPS "$lmp_steps" "$lmp_secs" "$lmp_psps"
 printf 'ratio granflow / LAMMPS: %.2f\n' "$ratio"
+if ((REPEAT > 1)); then
+  echo "(best of $REPEAT runs each; all runs, particle-steps/s: granflow$gf_all; LAMMPS$lmp_all)"
+fi
 for t in "$gf_secs" "$lmp_secs"; do
   awk -v t="$t" 'BEGIN { exit !(t < 5) }' \
     && echo "run-lammps-comparison: warning: a run took under 5 s; raise STRAIN for a steadier timing" >&2
