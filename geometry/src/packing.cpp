@@ -266,6 +266,51 @@ Configuration make_periodic_box(const BoxSpec& spec) {
   return config;
 }
 
+Configuration tile_x(const Configuration& config, int copies) {
+  if (copies < 1) throw InputError("tile_x: copies must be at least 1");
+  Configuration out = config;
+  out.particles = Particles{};
+  out.history.clear();
+  out.fx.clear();
+  out.fy.clear();
+  out.torque.clear();
+  out.list_x.clear();
+  out.list_y.clear();
+  out.cell.length = config.cell.length * copies;
+  std::uint32_t max_id = 0;
+  for (std::uint32_t id : config.particles.id) max_id = std::max(max_id, id);
+  const Particles& p = config.particles;
+  for (int k = 0; k < copies; ++k) {
+    const std::uint32_t offset = static_cast<std::uint32_t>(k) * (max_id + 1);
+    const double dx = k * config.cell.length;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      Particles& q = out.particles;
+      q.x.push_back(config.cell.wrap_x(p.x[i]) + dx);
+      q.y.push_back(p.y[i]);
+      q.vx.push_back(p.vx[i]);
+      q.vy.push_back(p.vy[i]);
+      q.omega.push_back(p.omega[i]);
+      q.angle.push_back(p.angle[i]);
+      q.radius.push_back(p.radius[i]);
+      q.mass.push_back(p.mass[i]);
+      q.inertia.push_back(p.inertia[i]);
+      q.id.push_back(p.id[i] + offset);
+      q.body.push_back(p.body[i]);
+      if (!config.fx.empty()) {
+        out.fx.push_back(config.fx[i]);
+        out.fy.push_back(config.fy[i]);
+        out.torque.push_back(config.torque[i]);
+      }
+    }
+    for (const ContactHistory& h : config.history)
+      out.history.push_back({h.lo + offset, h.hi + offset, h.xi});
+  }
+  // A contact across the original cell's periodic boundary now joins copy k to copy k+1:
+  // its spring is carried only approximately (kept on the pair inside copy k). That is fine
+  // for a benchmark start; the forces are recomputed from the next step on.
+  return out;
+}
+
 double global_packing_fraction(const Configuration& config) {
   const Cell& c = config.cell;
   const Particles& p = config.particles;

@@ -44,6 +44,11 @@ struct BoxSpec {
 /// diameter, so the box is near square; InputError if that cannot reach phi).
 Configuration make_periodic_box(const BoxSpec& spec);
 
+/// \a copies periodic copies of a configuration side by side in x (a cell \a copies times
+/// longer, same height): disk ids and contact histories are offset per copy, velocities,
+/// forces and springs copied, so the wider cell starts in the same state as the original.
+Configuration tile_x(const Configuration& config, int copies);
+
 /// Area fraction of all disks in the flowing region (exact strip areas; wall disks that
 /// reach into the region count with their inside part), or of the periodic box.
 double global_packing_fraction(const Configuration& config);
