@@ -3,9 +3,11 @@ add_library(granflow_geometry
   src/config_io.cpp
   src/configuration.cpp
   src/diameters.cpp
+  src/lammps_io.cpp
   src/neighbour_grid.cpp
   src/packing.cpp
   src/particles.cpp
+  src/snapshot_io.cpp
   src/strip.cpp
 )
 add_library(granflow::geometry ALIAS granflow_geometry)

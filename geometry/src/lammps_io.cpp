@@ -26,9 +26,12 @@ void check_lammps_types(const LammpsTypes& t) {
 
 int lammps_type(Body body, const LammpsTypes& t) {
   switch (body) {
-    case Body::kFlowing: return t.flowing;
-    case Body::kBottomWall: return t.bottom_wall;
-    case Body::kTopWall: return t.top_wall;
+    case Body::kFlowing:
+      return t.flowing;
+    case Body::kBottomWall:
+      return t.bottom_wall;
+    case Body::kTopWall:
+      return t.top_wall;
   }
   return t.flowing;
 }
@@ -50,6 +53,11 @@ LammpsBox lammps_box(const Cell& cell) {
   return b;
 }
 
+double lammps_mass(double diameter, double density) {
+  const double r = 0.5 * diameter;
+  return (kLammps4Pi3 * r * r * r) * density;
+}
+
 namespace {
 
 /// `v` with 17 significant digits, so that it reads back bit-identically.
@@ -57,12 +65,6 @@ std::string num(double v) {
   char buf[32];
   const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
   return std::string(buf, static_cast<std::size_t>(n));
-}
-
-/// Mass LAMMPS gives a sphere atom of this diameter and density (atom_vec_sphere.cpp).
-double lammps_mass(double diameter, double density) {
-  const double r = 0.5 * diameter;
-  return density * (kLammps4Pi3 * r * r * r);
 }
 
 /// Title and the `# granflow` metadata lines. Each stays well below LAMMPS's old 256
@@ -73,16 +75,20 @@ std::string data_header(const Configuration& c, const LammpsTypes& types) {
   out += "# granflow cell L=" + num(cell.length) + " periodic_y=" + (cell.periodic_y ? "1" : "0") +
          " box_height=" + num(cell.box_height) + " wall_bottom=" + num(cell.wall_bottom) +
          " wall_top=" + num(cell.wall_top) + " wall_thickness=" + num(cell.wall_thickness) + "\n";
-  out += "# granflow material diameters=" + c.diameters.to_string() + " rho=" + num(c.density) + "\n";
+  out +=
+      "# granflow material diameters=" + c.diameters.to_string() + " rho=" + num(c.density) + "\n";
   out += "# granflow state time=" + num(c.time) + " step=" + std::to_string(c.step) +
          " top_vx=" + num(c.walls.top_vx) + " top_vy=" + num(c.walls.top_vy) +
          " bottom_vx=" + num(c.walls.bottom_vx) + "\n";
+  for (const auto& [key, value] : c.properties)
+    out += "# granflow property " + key + " " + value + "\n";
   out += "# granflow id = LAMMPS id - 1; types " + describe_lammps_types(types) + "\n";
   out += "# LAMMPS mass = density * 4/3 pi r^3 (a sphere's volume, also in 2d) = disk mass\n";
   out += "# inertia: use fix nve/sphere disc (or set density/disc) for m r^2 / 2\n\n";
   const LammpsBox b = lammps_box(cell);
   const int ntypes = std::max({types.flowing, types.bottom_wall, types.top_wall});
-  out += std::to_string(c.particles.size()) + " atoms\n" + std::to_string(ntypes) + " atom types\n\n";
+  out +=
+      std::to_string(c.particles.size()) + " atoms\n" + std::to_string(ntypes) + " atom types\n\n";
   out += num(b.xlo) + " " + num(b.xhi) + " xlo xhi\n" + num(b.ylo) + " " + num(b.yhi) +
          " ylo yhi\n" + num(b.zlo) + " " + num(b.zhi) + " zlo zhi\n";
   return out;
@@ -121,7 +127,9 @@ struct Line {
   std::string comment;
   bool blank() const { return fields.empty(); }
   /// A section keyword line (`Atoms`, `Velocities`, `Pair Coeffs`, ...) starts with a letter.
-  bool keyword() const { return !blank() && std::isalpha(static_cast<unsigned char>(fields[0][0])); }
+  bool keyword() const {
+    return !blank() && std::isalpha(static_cast<unsigned char>(fields[0][0]));
+  }
   std::string joined() const {
     std::string s;
     for (const auto& f : fields) s += (s.empty() ? "" : " ") + f;
@@ -195,7 +203,12 @@ struct MetaValue {
   std::string text;
   int line = 0;
 };
-using Metadata = std::map<std::string, MetaValue>;
+/// The `# granflow` comment lines of the header.
+struct Metadata {
+  std::map<std::string, MetaValue> values;  ///< from the cell, material and state lines
+  std::vector<std::pair<std::string, std::string>> properties;  ///< Configuration::properties
+  bool empty() const { return values.empty() && properties.empty(); }
+};
 
 /// What the header of the data file says.
 struct DataHeader {
@@ -205,19 +218,28 @@ struct DataHeader {
   int end_line = 0;  ///< last header line, for messages about missing items
 };
 
-/// Reads `key=value` words of a `# granflow cell|material|state` comment into `meta`.
+/// Reads the `key=value` words of a `# granflow cell|material|state` comment, or the key
+/// and value of a `# granflow property KEY VALUE` comment, into `meta`.
 void read_metadata(const DataReader& r, const Line& l, Metadata& meta) {
   std::istringstream in(l.comment);
   std::string word, group;
   in >> word >> group;
-  if (word != "granflow" || (group != "cell" && group != "material" && group != "state")) return;
+  if (word != "granflow") return;
+  if (group == "property") {
+    std::string key, value, extra;
+    if (!(in >> key >> value) || in >> extra)
+      r.fail(l.number, "granflow property line needs exactly a key and a value");
+    meta.properties.emplace_back(key, value);
+    return;
+  }
+  if (group != "cell" && group != "material" && group != "state") return;
   while (in >> word) {
     const auto eq = word.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == word.size())
       r.fail(l.number, "granflow metadata '" + word + "' is not key=value");
     const std::string key = word.substr(0, eq);
-    if (meta.count(key)) r.fail(l.number, "granflow metadata '" + key + "' appears twice");
-    meta[key] = {word.substr(eq + 1), l.number};
+    if (meta.values.count(key)) r.fail(l.number, "granflow metadata '" + key + "' appears twice");
+    meta.values[key] = {word.substr(eq + 1), l.number};
   }
 }
 
@@ -228,7 +250,8 @@ void read_header_line(const DataReader& r, const Line& l, DataHeader& h) {
   std::string key;
   for (std::size_t j = k; j < l.fields.size(); ++j) key += (j > k ? " " : "") + l.fields[j];
   const bool box = key == "xlo xhi" || key == "ylo yhi" || key == "zlo zhi";
-  if (key == "xy xz yz") r.fail(l.number, "triclinic boxes are not supported (2D, periodic x only)");
+  if (key == "xy xz yz")
+    r.fail(l.number, "triclinic boxes are not supported (2D, periodic x only)");
   if (k != (box ? 2u : 1u))
     r.fail(l.number, "header line '" + key + "' needs " + (box ? "2 values" : "1 value") +
                          ", has " + std::to_string(k));
@@ -242,12 +265,12 @@ void read_header_line(const DataReader& r, const Line& l, DataHeader& h) {
     (key[0] == 'x' ? h.xhi : h.yhi) = hi;
     (key[0] == 'x' ? h.has_x : h.has_y) = true;
   } else if (key != "zlo zhi") {
-    static const char* const kIgnored[] = {
-        "atom types", "bonds", "angles", "dihedrals", "impropers", "bond types", "angle types",
-        "dihedral types", "improper types", "extra bond per atom", "extra angle per atom",
-        "extra dihedral per atom", "extra improper per atom", "extra special per atom",
-        "ellipsoids", "lines", "triangles", "bodies"};
-    if (std::find(std::begin(kIgnored), std::end(kIgnored), key) == std::end(kIgnored))
+    // Counts of things atom_style sphere does not have, or that this reader skips.
+    static const std::string kIgnored =
+        "|atom types|bonds|angles|dihedrals|impropers|bond types|angle types|dihedral types"
+        "|improper types|extra bond per atom|extra angle per atom|extra dihedral per atom"
+        "|extra improper per atom|extra special per atom|ellipsoids|lines|triangles|bodies|";
+    if (kIgnored.find("|" + key + "|") == std::string::npos)
       r.fail(l.number, "unknown header line '" + l.joined() + "'");
     r.integer(l, l.fields[0], "'" + key + "' count");
   }
@@ -331,7 +354,8 @@ AtomRow atom_row(const DataReader& r, const Line& l, std::size_t columns) {
   a.density = r.number(l, l.fields[3], "density");
   a.x = r.number(l, l.fields[4], "x");
   a.y = r.number(l, l.fields[5], "y");
-  r.number(l, l.fields[6], "z");
+  if (r.number(l, l.fields[6], "z") != 0.0)
+    r.fail(l.number, "z = " + l.fields[6] + ", a 2D data file has z = 0 for every atom");
   if (!(a.diameter > 0.0)) r.fail(l.number, "diameter must be positive, got " + l.fields[2]);
   if (!(a.density > 0.0)) r.fail(l.number, "density must be positive, got " + l.fields[3]);
   if (columns == 10) {
@@ -376,12 +400,16 @@ void read_velocities(DataReader& r, const Line& head, long long count, DataBody&
       r.fail(l->number, "Velocities line has " + std::to_string(l->fields.size()) +
                             " columns, expected 7 (atom_style sphere: id vx vy vz wx wy wz)");
     const auto it = b.index.find(atom_id(r, *l));
-    if (it == b.index.end()) r.fail(l->number, "Velocities for atom id " + l->fields[0] + ", not in Atoms");
-    if (seen[it->second]) r.fail(l->number, "atom id " + l->fields[0] + " appears twice in Velocities");
+    if (it == b.index.end())
+      r.fail(l->number, "Velocities for atom id " + l->fields[0] + ", not in Atoms");
+    if (seen[it->second])
+      r.fail(l->number, "atom id " + l->fields[0] + " appears twice in Velocities");
     seen[it->second] = true;
     b.vx[it->second] = r.number(*l, l->fields[1], "vx");
     b.vy[it->second] = r.number(*l, l->fields[2], "vy");
-    for (int k : {3, 4, 5}) r.number(*l, l->fields[k], k == 3 ? "vz" : "angular velocity");
+    for (int k : {3, 4, 5})
+      if (r.number(*l, l->fields[k], k == 3 ? "vz" : k == 4 ? "wx" : "wy") != 0.0)
+        r.fail(l->number, "vz, wx and wy must be 0 in a 2D data file, got " + l->fields[k]);
     b.omega[it->second] = r.number(*l, l->fields[6], "wz");
   }
 }
@@ -444,61 +472,76 @@ void fill_particles(const DataReader& r, const DataHeader& h, const DataBody& b,
   }
 }
 
+/// Typed access to the `# granflow` metadata, naming the line of a bad or missing value.
+class MetaAccess {
+ public:
+  /// `fallback_line` is named when a key is missing and no metadata line comes later.
+  MetaAccess(const DataReader& r, const Metadata& meta, int fallback_line)
+      : r_(r), meta_(meta), last_(fallback_line) {
+    static const char* const kKeys[] = {
+        "L",   "periodic_y", "box_height", "wall_bottom", "wall_top", "wall_thickness", "diameters",
+        "rho", "time",       "step",       "top_vx",      "top_vy",   "bottom_vx"};
+    for (const auto& [key, value] : meta.values) {
+      if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
+        r.fail(value.line, "unknown granflow metadata '" + key + "'");
+      last_ = std::max(last_, value.line);
+    }
+  }
+  const MetaValue& get(const std::string& key) const {
+    const auto it = meta_.values.find(key);
+    if (it == meta_.values.end()) r_.fail(last_, "granflow metadata lacks '" + key + "'");
+    return it->second;
+  }
+  double number(const std::string& key) const {
+    return r_.number(line_of(key), get(key).text, "granflow " + key);
+  }
+  std::uint64_t count(const std::string& key) const {
+    const long long n = r_.integer(line_of(key), get(key).text, "granflow " + key);
+    if (n < 0) r_.fail(get(key).line, "granflow " + key + " must not be negative");
+    return static_cast<std::uint64_t>(n);
+  }
+
+ private:
+  Line line_of(const std::string& key) const {
+    Line l;
+    l.number = get(key).line;
+    return l;
+  }
+  const DataReader& r_;
+  const Metadata& meta_;
+  int last_;
+};
+
 /// Applies the `# granflow` metadata; the box must agree with it.
 void apply_metadata(const DataReader& r, const Metadata& meta, const DataHeader& h,
                     Configuration& c) {
-  static const char* const kKeys[] = {"L",   "periodic_y", "box_height", "wall_bottom",
-                                      "wall_top", "wall_thickness", "diameters", "rho",
-                                      "time", "step",       "top_vx",     "top_vy",
-                                      "bottom_vx"};
-  for (const auto& [key, value] : meta)
-    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
-      r.fail(value.line, "unknown granflow metadata '" + key + "'");
-  int last = 0;
-  for (const auto& [key, value] : meta) last = std::max(last, value.line);
-  auto get = [&](const char* key) -> const MetaValue& {
-    const auto it = meta.find(key);
-    if (it == meta.end()) r.fail(last, std::string("granflow metadata lacks '") + key + "'");
-    return it->second;
-  };
-  auto value = [&](const char* key) {
-    const MetaValue& v = get(key);
-    Line l;
-    l.number = v.line;
-    return r.number(l, v.text, key);
-  };
-  auto integer = [&](const char* key) {
-    const MetaValue& v = get(key);
-    Line l;
-    l.number = v.line;
-    const long long n = r.integer(l, v.text, key);
-    if (n < 0) r.fail(v.line, std::string("granflow metadata '") + key + "' must not be negative");
-    return static_cast<std::uint64_t>(n);
-  };
+  const MetaAccess m(r, meta, h.end_line);
   Cell& cell = c.cell;
-  cell.length = value("L");
-  const std::uint64_t periodic = integer("periodic_y");
-  if (periodic > 1) r.fail(get("periodic_y").line, "granflow periodic_y must be 0 or 1");
+  cell.length = m.number("L");
+  const std::uint64_t periodic = m.count("periodic_y");
+  if (periodic > 1) r.fail(m.get("periodic_y").line, "granflow periodic_y must be 0 or 1");
   cell.periodic_y = periodic == 1;
-  cell.box_height = value("box_height");
-  cell.wall_bottom = value("wall_bottom");
-  cell.wall_top = value("wall_top");
-  cell.wall_thickness = value("wall_thickness");
-  c.diameters = DiameterDistribution::parse(get("diameters").text,
-                                            r.source() + ":" + std::to_string(get("diameters").line) +
-                                                ": diameters");
-  c.density = value("rho");
-  c.time = value("time");
-  c.step = integer("step");
-  c.walls.top_vx = value("top_vx");
-  c.walls.top_vy = value("top_vy");
-  c.walls.bottom_vx = value("bottom_vx");
+  cell.box_height = m.number("box_height");
+  cell.wall_bottom = m.number("wall_bottom");
+  cell.wall_top = m.number("wall_top");
+  cell.wall_thickness = m.number("wall_thickness");
+  const MetaValue& d = m.get("diameters");
+  c.diameters = DiameterDistribution::parse(
+      d.text, r.source() + ":" + std::to_string(d.line) + ": diameters");
+  c.density = m.number("rho");
+  c.time = m.number("time");
+  c.step = m.count("step");
+  c.walls.top_vx = m.number("top_vx");
+  c.walls.top_vy = m.number("top_vy");
+  c.walls.bottom_vx = m.number("bottom_vx");
+  c.properties = meta.properties;
   if (cell.length != h.xhi - h.xlo)
-    r.fail(get("L").line, "granflow L=" + num(cell.length) + " disagrees with the box, xhi - xlo = " +
-                              num(h.xhi - h.xlo));
+    r.fail(m.get("L").line, "granflow L=" + num(cell.length) +
+                                " disagrees with the box, xhi - xlo = " + num(h.xhi - h.xlo));
   if (cell.periodic_y && cell.box_height != h.yhi - h.ylo)
-    r.fail(get("box_height").line, "granflow box_height=" + num(cell.box_height) +
-                                       " disagrees with the box, yhi - ylo = " + num(h.yhi - h.ylo));
+    r.fail(m.get("box_height").line,
+           "granflow box_height=" + num(cell.box_height) +
+               " disagrees with the box, yhi - ylo = " + num(h.yhi - h.ylo));
 }
 
 /// Mean of `v` over the disks of one body (0 if there are none).
@@ -540,8 +583,8 @@ void infer_cell(const DataReader& r, const DataHeader& h, Configuration& c) {
   }
   if (p.size() > 0) {
     c.density = mass / area;
-    c.diameters.kind = lo == hi ? DiameterDistribution::Kind::kMono
-                                : DiameterDistribution::Kind::kUniform;
+    c.diameters.kind =
+        lo == hi ? DiameterDistribution::Kind::kMono : DiameterDistribution::Kind::kUniform;
     c.diameters.lo = lo;
     c.diameters.hi = hi;
   }
@@ -565,7 +608,8 @@ Configuration parse_lammps_data(const std::string& text, const std::string& sour
   } else {
     // Decided before filling, as it decides whether y is shifted: no wall atoms, periodic.
     bool walls = false;
-    for (const AtomRow& a : b.atoms) walls |= a.type == types.bottom_wall || a.type == types.top_wall;
+    for (const AtomRow& a : b.atoms)
+      walls |= a.type == types.bottom_wall || a.type == types.top_wall;
     c.cell.periodic_y = !walls;
   }
   fill_particles(r, h, b, types, c);
