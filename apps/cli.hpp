@@ -9,6 +9,7 @@
 
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/protocols.hpp"
+#include "granflow/geometry/lammps_io.hpp"
 
 namespace granflow::cli {
 
@@ -33,7 +34,8 @@ void emit_json(const nlohmann::json& doc, const std::string& path);
 ProgressFn terminal_progress(const std::string& label);
 
 /// Loads a configuration in the named format (granflow | lammps); InputError names the path.
-Configuration load_any(const std::string& path, const std::string& format);
+Configuration load_any(const std::string& path, const std::string& format,
+                       const LammpsTypes& types = {});
 
 int cmd_prepare(const std::vector<std::string>& args);
 int cmd_shear(const std::vector<std::string>& args);

@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/snapshot_io.hpp"
 
 namespace granflow {
 namespace {
@@ -116,6 +118,7 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (rate * dt)));
   const auto skip = static_cast<std::uint64_t>(std::llround(spec.discard / (rate * dt)));
   const auto every = std::max<std::uint64_t>(1, std::llround(spec.sample_every / (rate * dt)));
+  const auto snap_every = std::max<std::uint64_t>(1, std::llround(spec.snapshot_every / (rate * dt)));
   const std::size_t bins =
       spec.bins ? spec.bins : std::max<std::size_t>(4, std::lround(cell.flow_height()));
   const double shear_dir = shear_sign(sim.walls());
@@ -128,11 +131,15 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   double stepping = 0.0;
   const std::uint64_t start = sim.steps();
   std::uint64_t done = 0;
+  std::unique_ptr<AtomicFileWriter> snapshots;
+  if (!spec.snapshots.empty()) snapshots = std::make_unique<AtomicFileWriter>(spec.snapshots);
+  const LammpsTypes types;
   while (done < total) {
-    // Run to the next sample step (or the end), recording contacts only on that step.
+    // Run to the next sample, snapshot or the end, recording contacts only on the last step.
     const std::uint64_t first = std::max<std::uint64_t>(skip, done + 1);
     const std::uint64_t sample_at = (first + every - 1) / every * every;
-    const std::uint64_t target = std::min(total, sample_at);
+    const std::uint64_t snapshot_at = snapshots ? (done / snap_every + 1) * snap_every : total;
+    const std::uint64_t target = std::min({total, sample_at, snapshot_at});
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(target - done - 1);
     sim.record_contacts(true);
@@ -141,6 +148,8 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
     stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     done = target;
     if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
+    if (snapshots && done == snapshot_at)
+      snapshots->append(format_lammps_dump(sim.configuration(), types, sim.steps()));
     if (done != sample_at) continue;
     // One sample.
     const std::vector<double> edges = flow_bins(sim.cell(), bins);
@@ -171,6 +180,7 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
       s.coord[0].push_back(f.coordination[k]);
     }
   }
+  if (snapshots) snapshots->commit();
   const std::size_t samples = s.wall_p.size();
   if (samples < 2)
     throw InputError("--strain/--discard/--sample-every leave fewer than two samples");
