@@ -1,6 +1,7 @@
 find_package(Catch2 2 REQUIRED)
 add_executable(granflow_tests
   main.cpp
+  test_allocation.cpp
   test_collisions.cpp
   test_config_io.cpp
   test_damping.cpp
@@ -11,3 +12,5 @@ add_executable(granflow_tests
 target_link_libraries(granflow_tests PRIVATE granflow::engine Catch2::Catch2)
 include(Catch)
 catch_discover_tests(granflow_tests)
+
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granflow>)

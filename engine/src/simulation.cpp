@@ -82,9 +82,9 @@ Simulation::Simulation(Configuration config, const ContactModel& model,
     // Restart: rebuild exactly the list of the interrupted run, from its build positions.
     list_x_ = config.list_x;
     list_y_ = config.list_y;
-    build_pair_list(list_x_, list_y_, std::move(config.history));
+    build_pair_list(list_x_, list_y_, config.history);
   } else {
-    rebuild_with(std::move(config.history));
+    rebuild_with(config.history);
   }
   // A new configuration needs the forces of its initial state; like LAMMPS's setup, this
   // evaluation does not advance the tangential springs.
@@ -166,6 +166,12 @@ void Simulation::fail(const std::string& cause) const {
 
 std::vector<ContactHistory> Simulation::history() const {
   std::vector<ContactHistory> out;
+  collect_history(out);
+  return out;
+}
+
+void Simulation::collect_history(std::vector<ContactHistory>& out) const {
+  out.clear();
   if (options_.reference) {
     for (const auto& [key, xi] : reference_history_)
       if (xi != 0.0)
@@ -175,12 +181,22 @@ std::vector<ContactHistory> Simulation::history() const {
       if (pair_xi_[k] != 0.0) out.push_back({p_.id[pair_i_[k]], p_.id[pair_j_[k]], pair_xi_[k]});
   }
   std::sort(out.begin(), out.end(), by_key);
-  return out;
 }
 
-void Simulation::rebuild() { rebuild_with(history()); }
+void Simulation::rebuild() {
+  collect_history(history_scratch_);
+  rebuild_with(history_scratch_);
+}
 
-void Simulation::rebuild_with(std::vector<ContactHistory> old_history) {
+void Simulation::reorder(const std::vector<std::uint32_t>& order) {
+  for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.angle, &p_.radius, &p_.mass,
+                  &p_.inertia, &fx_, &fy_, &torque_, &inv_mass_, &inv_inertia_})
+    permute_vector(*v, order, scratch_double_);
+  permute_vector(p_.id, order, scratch_u32_);
+  permute_vector(p_.body, order, scratch_body_);
+}
+
+void Simulation::rebuild_with(const std::vector<ContactHistory>& old_history) {
   const double y_lo = cell_.wall_bottom - cell_.wall_thickness;
   const double y_hi = cell_.wall_top + cell_.wall_thickness;
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -200,18 +216,16 @@ void Simulation::rebuild_with(std::vector<ContactHistory> old_history) {
   PairQuery q{&cell_,         p_.x.data(), p_.y.data(),  p_.radius.data(),
               p_.body.data(), p_.size(),   options_.skin};
   grid_.build(q);
-  const std::vector<std::uint32_t> order = grid_.cell_order();
-  p_.permute(order);
-  std::vector<double> tmp;
-  for (auto* v : {&fx_, &fy_, &torque_, &inv_mass_, &inv_inertia_}) permute_vector(*v, order, tmp);
+  order_ = grid_.cell_order();
+  reorder(order_);
   index_walls();
   list_x_ = p_.x;
   list_y_ = p_.y;
-  build_pair_list(list_x_, list_y_, std::move(old_history));
+  build_pair_list(list_x_, list_y_, old_history);
 }
 
 void Simulation::build_pair_list(const std::vector<double>& xs, const std::vector<double>& ys,
-                                 std::vector<ContactHistory> old_history) {
+                                 const std::vector<ContactHistory>& old_history) {
   ++rebuilds_;
   PairQuery q{&cell_,         xs.data(), ys.data(),    p_.radius.data(),
               p_.body.data(), p_.size(), options_.skin};

@@ -68,8 +68,8 @@ void NeighbourGrid::build(const PairQuery& q) {
     ++start_[cell_of_[i] + 1];
   }
   for (std::size_t k = 0; k < ncell; ++k) start_[k + 1] += start_[k];
-  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (std::uint32_t i = 0; i < q.count; ++i) sorted_[fill[cell_of_[i]]++] = i;
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (std::uint32_t i = 0; i < q.count; ++i) sorted_[fill_[cell_of_[i]]++] = i;
 }
 
 void NeighbourGrid::find_pairs(const PairQuery& q, std::vector<PairCandidate>& out) const {

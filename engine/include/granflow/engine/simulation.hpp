@@ -84,9 +84,12 @@ class Simulation {
 
  private:
   void rebuild();
-  void rebuild_with(std::vector<ContactHistory> old_history);
+  /// Wraps, reorders by grid cell and builds the list; \a old_history sorted by pair.
+  void rebuild_with(const std::vector<ContactHistory>& old_history);
   void build_pair_list(const std::vector<double>& xs, const std::vector<double>& ys,
-                       std::vector<ContactHistory> old_history);
+                       const std::vector<ContactHistory>& old_history);
+  void collect_history(std::vector<ContactHistory>& out) const;
+  void reorder(const std::vector<std::uint32_t>& order);
   void compute_forces(double spring_dt);
   template <bool kRecord>
   void pair_loop(double spring_dt);
@@ -128,6 +131,11 @@ class Simulation {
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<double> shift_x_, shift_y_, pair_damping_, pair_xi_;
   std::vector<double> list_x_, list_y_;
+  // Scratch of the rebuild, kept so that a rebuild allocates nothing once warmed up.
+  std::vector<ContactHistory> history_scratch_;
+  std::vector<std::uint32_t> order_, scratch_u32_;
+  std::vector<double> scratch_double_;
+  std::vector<Body> scratch_body_;
   std::uint64_t rebuilds_ = 0;
 
   // Reference path: contact history by pair key (lo id << 32 | hi id).

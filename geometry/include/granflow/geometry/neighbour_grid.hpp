@@ -50,7 +50,7 @@ class NeighbourGrid {
   bool reference_ = false;
   int nx_ = 1, ny_ = 1;
   double side_x_ = 1.0, side_y_ = 1.0, y0_ = 0.0;
-  std::vector<std::uint32_t> cell_of_, start_, sorted_;
+  std::vector<std::uint32_t> cell_of_, start_, sorted_, fill_;
 };
 
 }  // namespace granflow

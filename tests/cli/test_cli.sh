@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Command-line behaviour: exit codes, messages that name the option, nothing half-written,
+# and a small prepare -> shear -> convert round trip. Usage: test_cli.sh path/to/granflow
+set -uo pipefail
+gf=$(realpath "$1")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+failures=0
+passes=0
+check() {  # check NAME EXPECTED_CODE PATTERN -- command...
+  local name=$1 code=$2 pattern=$3
+  shift 4
+  "$@" >out.txt 2>err.txt
+  local got=$?
+  if [ "$got" != "$code" ] || ! grep -qE -- "$pattern" out.txt err.txt; then
+    echo "FAIL: $name: exit $got (want $code), output does not match '$pattern'"
+    sed 's/^/  | /' err.txt | head -5
+    failures=$((failures + 1))
+  else
+    passes=$((passes + 1))
+  fi
+}
+
+check "usage without a command" 2 "Usage: granflow COMMAND" -- "$gf"
+check "help" 0 "Commands:" -- "$gf" --help
+check "unknown command" 2 "unknown command 'frobnicate'" -- "$gf" frobnicate
+check "unknown option" 2 "unrecognised option|unrecognized option" -- "$gf" prepare --save x.gfc --bogus 1
+check "restitution out of range" 2 "restitution" -- "$gf" prepare --save x.gfc --restitution 1.5 --kn 1e5
+check "two stiffnesses" 2 "exclude each other" -- "$gf" prepare --save x.gfc --kn 1e5 --stiffness-number 10
+check "negative pressure" 2 "--pressure" -- "$gf" prepare --save x.gfc --kn 1e5 --pressure -1
+check "missing file named" 2 "/nonexistent.gfc" -- "$gf" shear --config /nonexistent.gfc --kn 1e5
+check "bad diameters" 2 "--diameters" -- "$gf" prepare --save x.gfc --diameters gauss:1 --kn 1e5
+check "dt too large" 2 "dt-fraction" -- "$gf" prepare --save x.gfc --kn 1e5 --dt-fraction 0.5
+[ ! -e x.gfc ] || { echo "FAIL: a failed prepare left x.gfc"; failures=$((failures + 1)); }
+
+check "prepare" 0 '"phi_G"' -- "$gf" prepare --n 100 --length 12 --pressure 20 --stiffness-number 1e4 \
+  --strain 4 --save cell.gfc --json prep.json
+[ -s cell.gfc ] && [ -s prep.json ] || { echo "FAIL: prepare wrote no outputs"; failures=$((failures + 1)); }
+check "shear" 0 '"particle_steps_per_s"' -- "$gf" shear --config cell.gfc --strain 2 --discard 0.5 \
+  --save sheared.gfc --json shear.json
+for key in '"walls"' '"central"' '"global"' '"phi_G"' '"I_G"' '"mu"' '"sem"' '"steps"'; do
+  grep -q "$key" shear.json || { echo "FAIL: shear JSON lacks $key"; failures=$((failures + 1)); }
+done
+check "a guard stops the run, exit 3" 3 "run stopped: overlap" -- "$gf" shear --config cell.gfc --kn 30 \
+  --dt-fraction 0.04 --strain 50 --save broken.gfc --json broken.json
+[ ! -e broken.gfc ] && [ ! -e broken.json ] || { echo "FAIL: a stopped run left outputs"; failures=$((failures + 1)); }
+ls ./*.tmp.* >/dev/null 2>&1 && { echo "FAIL: temporary files left behind"; failures=$((failures + 1)); }
+
+check "to LAMMPS" 0 "granflow -> lammps" -- "$gf" convert sheared.gfc cell.data
+check "from LAMMPS" 0 "lammps -> granflow" -- "$gf" convert cell.data back.gfc
+check "shear a LAMMPS file" 0 '"walls"' -- "$gf" shear --config cell.data --format lammps --strain 1 --discard 0.5
+check "VTK" 0 "-> vtk" -- "$gf" convert sheared.gfc cell.vtk
+grep -q "POINTS" cell.vtk || { echo "FAIL: VTK has no POINTS"; failures=$((failures + 1)); }
+check "bad LAMMPS file" 2 "bad.data" -- bash -c "echo garbage > bad.data; '$gf' convert bad.data x.gfc"
+
+echo "cli: $passes passed, $failures failed"
+[ "$failures" = 0 ]
