@@ -66,7 +66,7 @@ echo "preparing the cell (P_e = $PRESSURE, k_n/P = $STIFFNESS_NUMBER, strain $PR
   --stiffness-number "$STIFFNESS_NUMBER" --damping lammps --restitution 0.5 --friction 0.4 \
   --strain "$PREP_STRAIN" --seed "$SEED" --save cell.gfc --json prep.json > /dev/null \
   || die "granflow prepare failed"
-"$granflow" convert cell.gfc start.data --to lammps > /dev/null || die "granflow convert failed"
+"$granflow" convert cell.gfc start.data --to lammps > /dev/null 2>> convert.log || { cat convert.log >&2; die "granflow convert failed"; }
 H="$(json_get prep.json H)"
 kn="$(json_get prep.json model.kn)"
 dt="$(json_get prep.json model.dt)"
@@ -110,8 +110,8 @@ for mu in 0.4 0; do
       --save "gf.$mu.$n.gfc" --json "gf.$mu.$n.json" > /dev/null || die "granflow shear failed"
     gsteps="$(json_get "gf.$mu.$n.json" steps)"
     [[ "$gsteps" == "$n" ]] || die "granflow ran $gsteps steps instead of $n"
-    "$granflow" convert "gf.$mu.$n.gfc" "gf.$mu.$n.data" --to lammps > /dev/null \
-      || die "granflow convert failed"
+    "$granflow" convert "gf.$mu.$n.gfc" "gf.$mu.$n.data" --to lammps > /dev/null 2>> convert.log \
+      || { cat convert.log >&2; die "granflow convert failed"; }
     "$LMP" -in "$input" -log none -screen none -nocite -var data start.data -var kn "$kn" \
       -var gamman "$gamma_n" -var dt "$dt" -var U "$U" -var nsteps "$n" -var mu "$mu" \
       -var walls "walls.$mu.$n.dat" -var dumpfinal 1 -var final "lmp.$mu.$n.dump" \

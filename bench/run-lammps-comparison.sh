@@ -107,7 +107,7 @@ H="$(json_get prep.json H)"
 phi_G="$(json_get prep.json phi_G)"
 kn="$(json_get prep.json model.kn)"
 U="$(calc "$H / 2")"   # shear rate 2 U / H = 1, the unit of time
-"$granflow" convert cell.gfc cell.data --to lammps > /dev/null || die "granflow convert failed"
+"$granflow" convert cell.gfc cell.data --to lammps > /dev/null 2>> convert.log || { cat convert.log >&2; die "granflow convert failed"; }
 
 run_granflow() {  # constant-volume shear, timed by granflow itself (stepping only)
   "${pin[@]}" "$granflow" shear --config cell.gfc --kn "$kn" --damping lammps --restitution 0.5 \
