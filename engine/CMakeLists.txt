@@ -3,6 +3,7 @@ add_library(granflow_engine
   src/material.cpp
   src/measure.cpp
   src/protocols.cpp
+  src/reversal.cpp
   src/simulation.cpp
   src/statistics.cpp
 )

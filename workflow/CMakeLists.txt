@@ -1,0 +1,13 @@
+add_library(granflow_workflow
+  src/execute.cpp
+  src/graph.cpp
+  src/manifest.cpp
+  src/manifest_schema.cpp
+  src/runner.cpp
+  src/sha256.cpp
+  src/system.cpp
+  src/workspace.cpp
+)
+add_library(granflow::workflow ALIAS granflow_workflow)
+target_include_directories(granflow_workflow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granflow_workflow PUBLIC granflow::engine nlohmann_json::nlohmann_json)

@@ -1,0 +1,21 @@
+#pragma once
+/// \file execute.hpp
+/// Runs one task in this process: what `granflow task DIR` does, and what both executors
+/// launch. The task reads <partial>/task.json and its inputs' outputs, writes its own
+/// outputs into the partial directory (long tasks checkpoint there after every cycle and
+/// resume from the last checkpoint), then writes record.json and renames the partial
+/// directory to work/<study>/tasks/<dir> in one step.
+#include <string>
+
+#include "granflow/workflow/system.hpp"
+
+namespace granflow::workflow {
+
+/// Outputs of each task kind (the files its record hashes).
+std::vector<std::string> task_outputs(const std::string& kind);
+
+/// Runs the task in \a partial_dir. Throws InputError / RunError on failure; the partial
+/// directory (with its log and checkpoints) stays for the next attempt.
+void run_task(const std::string& partial_dir, FileSystem& fs);
+
+}  // namespace granflow::workflow

@@ -1,0 +1,45 @@
+#pragma once
+/// \file graph.hpp
+/// The task graph of a study: prepare(cell, P_e) -> steady -> reversal chunks (chained within
+/// a replica) -> ... . A task's identity is the SHA-256 of a canonical JSON form of
+/// everything that determines its output: its kind, its parameters, its inputs' identities
+/// and the engine version. Fields that cannot change a result (titles, report options) are
+/// not in any simulation task's parameters.
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "granflow/workflow/manifest.hpp"
+
+namespace granflow::workflow {
+
+struct Task {
+  std::string kind;                 ///< prepare | steady | reversal
+  std::string label;                ///< readable name, e.g. H1/P_e=300/r0/c2
+  nlohmann::json params;            ///< what determines the output besides the inputs
+  std::vector<std::size_t> inputs;  ///< indices of the input tasks in the graph
+  std::string id;                   ///< 64 hex digits
+  double particle_steps = 0.0;      ///< cost estimate: flowing disks x steps
+  /// Directory name under work/<study>/tasks/: kind-label-id12, readable and unique.
+  std::string dir() const;
+  /// The canonical JSON whose hash is the id (kind, params, input ids, engine version).
+  nlohmann::json identity(const std::vector<Task>& all) const;
+};
+
+struct TaskGraph {
+  std::vector<Task> tasks;  ///< in dependency order: inputs come before their users
+  /// Index of the task with this id or directory name or label; tasks.size() if none.
+  std::size_t find(const std::string& name) const;
+};
+
+/// The engine version that enters every identity; bump when results change.
+std::string engine_version();
+
+/// Builds the graph of a study and computes the identities.
+TaskGraph build_graph(const Study& study);
+
+/// Seeds derived from the master seed and a purpose, stable under reordering of the manifest.
+std::uint64_t derived_seed(std::uint64_t master, const std::string& purpose);
+
+}  // namespace granflow::workflow

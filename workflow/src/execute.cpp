@@ -1,0 +1,222 @@
+#include "granflow/workflow/execute.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "granflow/engine/protocols.hpp"
+#include "granflow/engine/reversal.hpp"
+#include "granflow/geometry/config_io.hpp"
+#include "granflow/geometry/error.hpp"
+#include "granflow/geometry/packing.hpp"
+#include "granflow/geometry/rng.hpp"
+#include "granflow/workflow/workspace.hpp"
+
+namespace granflow::workflow {
+namespace {
+
+using json = nlohmann::json;
+
+Material material_from(const json& m) {
+  Material out;
+  out.stiffness = m["kn"].get<double>();
+  out.stiffness_ratio = m["kt_ratio"].get<double>();
+  out.restitution = m["restitution"].get<double>();
+  out.damping = parse_damping(m["damping"].get<std::string>(), "material.damping");
+  out.friction = m["friction"].get<double>();
+  out.tangential_damping = m["tangential_damping"].get<double>();
+  out.dt_fraction = m["dt_fraction"].get<double>();
+  return out;
+}
+
+std::string put(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// Writes the fraction done to <dir>/progress at most once a second (read by `make`).
+ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [dir, &fs, last](double f) {
+    const auto now = std::chrono::steady_clock::now();
+    if (f < 1.0 && now - *last < std::chrono::seconds(1)) return;
+    *last = now;
+    fs.write_atomic(dir + "/progress", put(f) + "\n");
+  };
+}
+
+/// The CSV rows of one reversal sample: one per bin, then one for the central band.
+std::string sample_rows(const ReversalSample& s, double centre) {
+  std::string out;
+  auto row = [&](const char* region, std::size_t k, const StripFields& f, double y) {
+    const double tau = -s.direction * f.sigma_xy(k);  // along the drive (units.hpp)
+    out += std::to_string(s.half) + "," + (s.direction > 0 ? "1" : "-1") + "," +
+           std::to_string(s.time_index) + "," + put(s.time) + "," + region + "," +
+           std::to_string(k) + "," + put(y) + "," + put(f.phi[k]) + "," +
+           put(s.direction * f.u[k]) + "," + put(f.sigma_yy(k)) + "," + put(tau) + "," +
+           put(f.temperature[k]) + "," + put(f.coordination[k]) + "," + put(s.walls.pressure) +
+           "," + put(s.walls.shear) + "\n";
+  };
+  for (std::size_t k = 0; k < s.bins.size(); ++k)
+    row("bin", k, s.bins, 0.5 * (s.bins.edges[k] + s.bins.edges[k + 1]) - centre);
+  row("band", 0, s.band, 0.0);
+  return out;
+}
+
+const char* kSampleHeader =
+    "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau\n";
+
+Configuration input_state(const json& task, const std::string& work) {
+  const std::string dir = task["inputs"][0]["dir"].get<std::string>();
+  return load_configuration(work + "/tasks/" + dir + "/state.gfc");
+}
+
+void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) {
+  const json& p = task["params"];
+  const json& c = p["cell"];
+  WallCellSpec spec;
+  spec.flowing = c["N"].get<std::size_t>();
+  spec.length = c["L"].get<double>();
+  spec.wall_thickness = c["W"].get<double>();
+  spec.diameters = DiameterDistribution::parse(c["diameters"].get<std::string>(), "cell.diameters");
+  spec.packing_fraction = c["initial_phi"].get<double>();
+  spec.seed = c["seed"].get<std::uint64_t>();
+  const Material m = material_from(p["material"]);
+  Configuration start = make_wall_cell(spec);
+  store_material(m, start);
+  Simulation sim(std::move(start), ContactModel::make(m));
+  PrepareSpec prep;
+  prep.pressure = p["P_e"].get<double>();
+  prep.strain = p["strain"].get<double>();
+  prep.wall_speed_limit = p["wall_speed_limit"].get<double>();
+  prep.progress = progress_file(dir, fs);
+  const json summary = run_prepare(sim, prep);
+  fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
+  fs.write_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+}
+
+void run_steady_task(const json& task, const std::string& dir, FileSystem& fs) {
+  const json& p = task["params"];
+  Configuration start = input_state(task, task["work"].get<std::string>());
+  const Material m = stored_material(start, Material{});
+  Simulation sim(std::move(start), ContactModel::make(m));
+  sim.set_wall_speed(0.5 * p["shear_rate"].get<double>() * sim.cell().flow_height());
+  ShearSpec spec;
+  spec.strain = p["strain"].get<double>();
+  spec.discard = 0.25 * spec.strain;
+  spec.bins = p["bins"].get<std::size_t>();
+  spec.progress = progress_file(dir, fs);
+  const json result = run_shear(sim, spec);
+  fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
+  fs.write_atomic(dir + "/shear.json", result.dump(2) + "\n");
+}
+
+void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs) {
+  const json& p = task["params"];
+  const std::size_t cycles = p["cycles"].get<std::size_t>();
+  const std::size_t first_cycle = p["first_cycle"].get<std::size_t>();
+  // Resume from the last checkpoint, or start from the input's final state.
+  std::size_t done = 0;
+  std::string rows = kSampleHeader;
+  Configuration start;
+  if (fs.exists(dir + "/checkpoint.json")) {
+    const json cp = json::parse(fs.read(dir + "/checkpoint.json"));
+    done = cp["cycles_done"].get<std::size_t>();
+    start = parse_configuration(fs.read(dir + "/" + cp["state"].get<std::string>()),
+                                dir + "/checkpoint state");
+    rows = fs.read(dir + "/" + cp["samples"].get<std::string>());
+  } else {
+    start = input_state(task, task["work"].get<std::string>());
+    const std::uint64_t seed = p["replica_seed"].get<std::uint64_t>();
+    if (seed != 0) {  // an independent replica: a tiny perturbation of the steady state
+      Rng rng(seed);
+      const double u = std::abs(start.walls.top_vx);
+      for (std::size_t i = 0; i < start.particles.size(); ++i)
+        if (start.particles.body[i] == Body::kFlowing) {
+          start.particles.vx[i] += 1e-6 * u * (2.0 * uniform01(rng) - 1.0);
+          start.particles.vy[i] += 1e-6 * u * (2.0 * uniform01(rng) - 1.0);
+        }
+    }
+  }
+  const Material m = stored_material(start, Material{});
+  Simulation sim(std::move(start), ContactModel::make(m));
+  if (done < cycles) {
+    ReversalSpec spec;
+    spec.half_period = p["half_period"].get<double>();
+    spec.cycles = cycles - done;
+    spec.times = p["times"].get<std::vector<double>>();
+    spec.bins = p["bins"].get<std::size_t>();
+    spec.first_half = 2 * (first_cycle + done);
+    spec.sample = [&](const ReversalSample& s) { rows += sample_rows(s, sim.cell().centre_y()); };
+    auto progress = progress_file(dir, fs);
+    spec.progress = [&, progress](double f) {
+      progress((static_cast<double>(done) + f * static_cast<double>(cycles - done)) /
+               static_cast<double>(cycles));
+    };
+    const std::size_t resumed_at = done;
+    spec.cycle_done = [&](std::size_t k) {
+      // A checkpoint: samples and state under names of their own, then the pointer to them.
+      const std::size_t total = resumed_at + k;
+      const std::string state = "checkpoint-" + std::to_string(total) + ".gfc";
+      const std::string samples = "samples-" + std::to_string(total) + ".csv";
+      fs.write_atomic(dir + "/" + samples, rows);
+      fs.write_atomic(dir + "/" + state, format_configuration(sim.configuration()));
+      fs.write_atomic(
+          dir + "/checkpoint.json",
+          json({{"cycles_done", total}, {"state", state}, {"samples", samples}}).dump() + "\n");
+      if (total > 1) {
+        fs.remove_all(dir + "/checkpoint-" + std::to_string(total - 1) + ".gfc");
+        fs.remove_all(dir + "/samples-" + std::to_string(total - 1) + ".csv");
+      }
+    };
+    run_reversals(sim, spec);
+  }
+  fs.write_atomic(dir + "/samples.csv", rows);
+  fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
+  const json summary = {{"cycles", cycles},
+                        {"first_cycle", first_cycle},
+                        {"steps", sim.steps()},
+                        {"time", sim.time()}};
+  fs.write_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace
+
+std::vector<std::string> task_outputs(const std::string& kind) {
+  if (kind == "prepare") return {"state.gfc", "summary.json"};
+  if (kind == "steady") return {"state.gfc", "shear.json"};
+  if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
+  throw InputError("unknown task kind '" + kind + "'");
+}
+
+void run_task(const std::string& partial_dir, FileSystem& fs) {
+  const json task = json::parse(fs.read(partial_dir + "/task.json"));
+  const std::string kind = task["kind"].get<std::string>();
+  const std::string start = now_iso8601();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (kind == "prepare")
+    run_prepare_task(task, partial_dir, fs);
+  else if (kind == "steady")
+    run_steady_task(task, partial_dir, fs);
+  else if (kind == "reversal")
+    run_reversal_task(task, partial_dir, fs);
+  else
+    throw InputError(partial_dir + "/task.json: unknown task kind '" + kind + "'");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const json record = make_record(task, task_outputs(kind), partial_dir, fs, start, seconds);
+  // Checkpoints are no longer needed once the outputs are complete.
+  for (const std::string& name : fs.list(partial_dir))
+    if (name.rfind("checkpoint", 0) == 0 || (name.rfind("samples-", 0) == 0))
+      fs.remove_all(partial_dir + "/" + name);
+  fs.write_atomic(partial_dir + "/record.json", record.dump(2) + "\n");
+  const std::string work = task["work"].get<std::string>();
+  fs.make_dirs(work + "/tasks");
+  fs.rename(partial_dir, work + "/tasks/" + task["dir"].get<std::string>());
+}
+
+}  // namespace granflow::workflow

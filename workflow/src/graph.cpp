@@ -1,0 +1,131 @@
+#include "granflow/workflow/graph.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "granflow/engine/material.hpp"
+#include "granflow/version.hpp"
+#include "granflow/workflow/sha256.hpp"
+
+namespace granflow::workflow {
+namespace {
+
+using json = nlohmann::json;
+
+json material_json(const Material& m) {
+  return {{"kn", m.stiffness},
+          {"kt_ratio", m.stiffness_ratio},
+          {"restitution", m.restitution},
+          {"damping", to_string(m.damping)},
+          {"friction", m.friction},
+          {"tangential_damping", m.tangential_damping},
+          {"dt_fraction", m.dt_fraction}};
+}
+
+std::string pressure_label(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", p);
+  return buf;
+}
+
+/// Steps of \a strain at gamma_w = 1 with the time step of material \a m.
+double steps_for(const Material& m, double strain) { return strain / ContactModel::make(m).dt; }
+
+}  // namespace
+
+std::string engine_version() { return std::string("granflow ") + kVersion; }
+
+std::uint64_t derived_seed(std::uint64_t master, const std::string& purpose) {
+  const std::string h = sha256_hex(std::to_string(master) + "/" + purpose);
+  return std::stoull(h.substr(0, 15), nullptr, 16);
+}
+
+std::string Task::dir() const {
+  std::string name = kind + "-";
+  for (char c : label)
+    name += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
+  return name + "-" + id.substr(0, 12);
+}
+
+json Task::identity(const std::vector<Task>& all) const {
+  json in = json::array();
+  for (std::size_t i : inputs) in.push_back(all[i].id);
+  return {{"kind", kind}, {"params", params}, {"inputs", in}, {"engine", engine_version()}};
+}
+
+std::size_t TaskGraph::find(const std::string& name) const {
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    if (tasks[i].id == name || tasks[i].dir() == name || tasks[i].label == name ||
+        (name.size() >= 8 && tasks[i].id.compare(0, name.size(), name) == 0))
+      return i;
+  return tasks.size();
+}
+
+TaskGraph build_graph(const Study& study) {
+  TaskGraph g;
+  auto add = [&](Task t) {
+    t.id = sha256_hex(t.identity(g.tasks).dump());
+    g.tasks.push_back(std::move(t));
+    return g.tasks.size() - 1;
+  };
+  const ProtocolSpec& pr = study.protocol;
+  const std::vector<double> times = study.sampling.times(pr.half_period);
+  for (const CellSpec& cell : study.cells) {
+    const json cell_json = {{"N", cell.flowing},
+                            {"L", cell.length},
+                            {"W", cell.wall_thickness},
+                            {"diameters", cell.diameters.to_string()},
+                            {"initial_phi", cell.initial_phi},
+                            {"seed", derived_seed(study.seed, "placement/" + cell.name)}};
+    for (double pe : study.pressures) {
+      Material m = study.material;
+      m.stiffness = study.stiffness_for(pe);
+      const std::string point = cell.name + "/P_e=" + pressure_label(pe);
+      const double n = static_cast<double>(cell.flowing);
+      Task prep{"prepare",
+                point,
+                {{"cell", cell_json},
+                 {"P_e", pe},
+                 {"material", material_json(m)},
+                 {"strain", pr.prepare_strain},
+                 {"wall_speed_limit", pr.wall_speed_limit}},
+                {},
+                "",
+                n * steps_for(m, pr.prepare_strain)};
+      const std::size_t ip = add(prep);
+      Task steady{
+          "steady",
+          point,
+          {{"strain", pr.steady_strain}, {"shear_rate", 1.0}, {"bins", study.sampling.bins}},
+          {ip},
+          "",
+          n * steps_for(m, pr.steady_strain)};
+      const std::size_t is = add(steady);
+      for (std::size_t r = 0; r < pr.replicas; ++r) {
+        std::size_t previous = is;
+        for (std::size_t first = 0, c = 0; first < pr.cycles; first += pr.cycles_per_chunk, ++c) {
+          const std::size_t cycles = std::min(pr.cycles_per_chunk, pr.cycles - first);
+          // Only the first chunk of a replica uses its seed (a perturbation of the steady state).
+          const std::uint64_t seed =
+              (c == 0 && r > 0) ? derived_seed(study.seed, point + "/replica/" + std::to_string(r))
+                                : 0;
+          Task chunk{"reversal",
+                     point + "/r" + std::to_string(r) + "/c" + std::to_string(c),
+                     {{"half_period", pr.half_period},
+                      {"cycles", cycles},
+                      {"first_cycle", first},
+                      {"replica_seed", seed},
+                      {"times", times},
+                      {"bins", study.sampling.bins}},
+                     {previous},
+                     "",
+                     n * steps_for(m, 2.0 * pr.half_period * cycles)};
+          previous = add(chunk);
+        }
+      }
+    }
+  }
+  return g;
+}
+
+}  // namespace granflow::workflow

@@ -1,0 +1,310 @@
+#include "granflow/workflow/manifest.hpp"
+
+#include <cmath>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "granflow/engine/material.hpp"
+#include "granflow/geometry/atomic_file.hpp"
+#include "granflow/geometry/error.hpp"
+
+namespace granflow::workflow {
+namespace {
+
+using json = nlohmann::json;
+
+const SchemaKey* find_key(const std::string& schema_pointer) {
+  for (const SchemaKey& k : manifest_schema())
+    if (k.pointer == schema_pointer) return &k;
+  return nullptr;
+}
+
+/// Names allowed directly below an object pointer, for "allowed here" messages.
+std::string children_of(const std::string& parent) {
+  std::string out;
+  for (const SchemaKey& k : manifest_schema()) {
+    if (k.pointer.size() <= parent.size() + 1 ||
+        k.pointer.compare(0, parent.size() + 1, parent + "/") != 0)
+      continue;
+    const std::string rest = k.pointer.substr(parent.size() + 1);
+    if (rest.find('/') != std::string::npos || rest == "*") continue;
+    out += (out.empty() ? "" : ", ") + rest;
+  }
+  return out;
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// "a number > 0 and <= 1, in d"-style description of what a key allows.
+std::string allowed(const SchemaKey& k) {
+  std::string text = k.type == "integer"  ? "an integer"
+                     : k.type == "number" ? "a number"
+                                          : "a " + k.type;
+  if (k.type == "integer" || k.type == "number") {
+    if (k.min > -1e299) text += std::string(k.min_exclusive ? " > " : " >= ") + number_text(k.min);
+    if (k.max < 1e299) text += (k.min > -1e299 ? " and <= " : " <= ") + number_text(k.max);
+  }
+  if (k.type == "array" && k.max < 1e299)
+    text += " of " + number_text(k.min) + " to " + number_text(k.max) + " elements";
+  if (!k.choices.empty()) text += ": one of " + k.choices;
+  if (k.pattern == "name")
+    text += " of letters, digits, '_', '.', '-' (1 to 64, not starting with '.' or '-')";
+  if (k.pattern == "diameters") text += " like uniform:0.5:1.5, mono, binary:1:1.4:0.5";
+  if (!k.unit.empty()) text += ", in " + k.unit;
+  return text;
+}
+
+class Validator {
+ public:
+  explicit Validator(std::string source) : source_(std::move(source)) {}
+
+  void walk(const json& v, const std::string& real, const std::string& schema) {
+    const SchemaKey* k = find_key(schema.empty() ? "/" : schema);
+    if (!schema.empty()) {
+      if (!k)
+        fail(real,
+             "unknown key; allowed in " + parent(real) + ": " + children_of(parent_schema(schema)));
+      check(v, *k, real);
+    }
+    if (v.is_object()) {
+      for (const SchemaKey& key : manifest_schema()) {  // required keys present?
+        if (!key.required || parent_schema(key.pointer) != schema) continue;
+        const std::string name = key.pointer.substr(schema.size() + 1);
+        if (!v.contains(name))
+          fail(real + "/" + name, "required key missing; it is " + allowed(key) + ": " + key.doc);
+      }
+      for (const auto& [name, child] : v.items())
+        walk(child, real + "/" + name, schema + "/" + name);
+    } else if (v.is_array()) {
+      for (std::size_t i = 0; i < v.size(); ++i)
+        walk(v[i], real + "/" + std::to_string(i), schema + "/*");
+    }
+  }
+
+  [[noreturn]] void fail(const std::string& pointer, const std::string& what) const {
+    throw InputError(source_ + ": " + pointer + ": " + what);
+  }
+
+ private:
+  static std::string parent(const std::string& p) {
+    const auto cut = p.rfind('/');
+    return cut == 0 ? "the top level" : p.substr(0, cut);
+  }
+  static std::string parent_schema(const std::string& p) { return p.substr(0, p.rfind('/')); }
+
+  void check(const json& v, const SchemaKey& k, const std::string& real) const {
+    const std::string got = v.dump();
+    const bool ok_type =
+        (k.type == "integer" && v.is_number_integer()) || (k.type == "number" && v.is_number()) ||
+        (k.type == "string" && v.is_string()) || (k.type == "boolean" && v.is_boolean()) ||
+        (k.type == "object" && v.is_object()) || (k.type == "array" && v.is_array());
+    if (!ok_type) fail(real, got.substr(0, 40) + " has the wrong type; allowed: " + allowed(k));
+    if (v.is_number()) {
+      const double x = v.get<double>();
+      const bool low = k.min_exclusive ? !(x > k.min) : !(x >= k.min);
+      if (!std::isfinite(x) || low || !(x <= k.max))
+        fail(real, got + " is out of range; allowed: " + allowed(k));
+    }
+    if (v.is_array() &&
+        (static_cast<double>(v.size()) < k.min || static_cast<double>(v.size()) > k.max))
+      fail(real, std::to_string(v.size()) + " elements; allowed: " + allowed(k));
+    if (v.is_string()) {
+      const std::string s = v.get<std::string>();
+      if (!k.choices.empty() && ("|" + k.choices + "|").find("|" + s + "|") == std::string::npos)
+        fail(real, "'" + s + "' is not allowed; allowed: " + allowed(k));
+      static const std::regex name("[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}");
+      if (k.pattern == "name" && !std::regex_match(s, name))
+        fail(real, "'" + s + "' is not a name; allowed: " + allowed(k));
+      if (k.pattern == "diameters") {
+        try {
+          DiameterDistribution::parse(s, "diameters");
+        } catch (const InputError& e) {
+          fail(real, e.what());
+        }
+      }
+    }
+  }
+
+  std::string source_;
+};
+
+/// Fills in the defaults of every optional key whose parent is present.
+void fill_defaults(json& doc) {
+  for (const SchemaKey& k : manifest_schema()) {
+    if (k.fallback.empty()) continue;
+    // Expand '*' over array elements.
+    std::vector<std::string> parents{""};
+    std::string rest = k.pointer.substr(0, k.pointer.rfind('/'));
+    std::vector<std::string> segments;
+    for (std::size_t pos = 1; pos <= rest.size();) {
+      const std::size_t next = rest.find('/', pos);
+      segments.push_back(
+          rest.substr(pos, next == std::string::npos ? std::string::npos : next - pos));
+      if (next == std::string::npos) break;
+      pos = next + 1;
+    }
+    for (const std::string& seg : segments) {
+      std::vector<std::string> expanded;
+      for (const std::string& p : parents) {
+        const json::json_pointer ptr(p);
+        if (!doc.contains(ptr)) continue;
+        if (seg == "*") {
+          for (std::size_t i = 0; i < doc.at(ptr).size(); ++i)
+            expanded.push_back(p + "/" + std::to_string(i));
+        } else {
+          expanded.push_back(p + "/" + seg);
+        }
+      }
+      parents.swap(expanded);
+    }
+    const std::string name = k.pointer.substr(k.pointer.rfind('/') + 1);
+    for (const std::string& p : parents) {
+      const json::json_pointer ptr(p);
+      if (!doc.contains(ptr) || !doc.at(ptr).is_object()) continue;
+      json& parent = doc.at(ptr);
+      if (!parent.contains(name)) parent[name] = json::parse(k.fallback);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<double> SamplingSpec::times(double half_period) const {
+  const double end = last > 0.0 ? last : half_period;
+  std::vector<double> t(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const double f = count > 1 ? static_cast<double>(k) / static_cast<double>(count - 1) : 0.0;
+    t[k] = spacing == "log" ? first * std::pow(end / first, f) : first + (end - first) * f;
+  }
+  return t;
+}
+
+double Study::stiffness_for(double pressure) const {
+  if (stiffness_number <= 0.0) return material.stiffness;
+  return stiffness_number * (reference_pressure > 0.0 ? reference_pressure : pressure);
+}
+
+Study parse_manifest(const std::string& text, const std::string& source) {
+  json doc;
+  try {
+    doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
+  }
+  Validator v(source);
+  if (!doc.is_object()) v.fail("/", "the manifest must be a JSON object");
+  if (doc.contains("schema") && doc["schema"].is_number_integer() &&
+      doc["schema"].get<int>() != kManifestSchema)
+    v.fail("/schema", "version " + doc["schema"].dump() +
+                          " is not supported; this granflow reads schema " +
+                          std::to_string(kManifestSchema));
+  v.walk(doc, "", "");
+  const bool has_kn = doc.contains("material") && doc["material"].contains("kn");
+  const bool has_number = doc.contains("material") && doc["material"].contains("stiffness_number");
+  if (has_kn && has_number)
+    v.fail("/material/kn", "excludes /material/stiffness_number; give one (docs/manifest.md)");
+  if (has_kn && doc["material"].contains("reference_pressure"))
+    v.fail("/material/reference_pressure",
+           "goes with /material/stiffness_number, not with /material/kn");
+  fill_defaults(doc);
+  if (has_kn) doc["material"].erase("stiffness_number");
+
+  Study s;
+  s.canonical = doc;
+  s.name = doc["study"].get<std::string>();
+  s.title = doc["title"].get<std::string>();
+  s.seed = doc["seed"].get<std::uint64_t>();
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < doc["cells"].size(); ++i) {
+    const json& c = doc["cells"][i];
+    CellSpec cell;
+    cell.name = c["name"].get<std::string>();
+    if (!names.insert(cell.name).second)
+      v.fail("/cells/" + std::to_string(i) + "/name", "'" + cell.name + "' appears twice");
+    cell.flowing = c["N"].get<std::size_t>();
+    cell.length = c["L"].get<double>();
+    cell.wall_thickness = c["W"].get<double>();
+    cell.diameters = DiameterDistribution::parse(c["diameters"].get<std::string>(), "diameters");
+    cell.initial_phi = c["initial_phi"].get<double>();
+    const double d_max = cell.diameters.max_diameter();
+    const double height = static_cast<double>(cell.flowing) * cell.diameters.mean_area() /
+                          (cell.initial_phi * cell.length);
+    if (cell.length <= 3.0 * d_max)
+      v.fail("/cells/" + std::to_string(i) + "/L",
+             "the cell must be longer than three largest diameters");
+    if (height < 4.0 * d_max)
+      v.fail(
+          "/cells/" + std::to_string(i) + "/N",
+          "the cell cannot hold a flowing region: N disks at initial_phi fill a height of only " +
+              number_text(height) + " d (at least 4 largest diameters)");
+    if (cell.wall_thickness < 0.5 * d_max)
+      v.fail("/cells/" + std::to_string(i) + "/W",
+             "walls thinner than half the largest diameter let grains through");
+    s.cells.push_back(cell);
+  }
+  for (const json& p : doc["state_points"]["P_e"]) s.pressures.push_back(p.get<double>());
+  for (std::size_t i = 1; i < s.pressures.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.pressures[i] == s.pressures[j])
+        v.fail("/state_points/P_e/" + std::to_string(i), "repeats a state point");
+  const json& m = doc["material"];
+  s.stiffness_number = has_kn ? 0.0 : m["stiffness_number"].get<double>();
+  s.reference_pressure =
+      m.contains("reference_pressure") ? m["reference_pressure"].get<double>() : 0.0;
+  s.material.stiffness = has_kn ? m["kn"].get<double>() : 0.0;
+  s.material.stiffness_ratio = m["kt_ratio"].get<double>();
+  s.material.restitution = m["restitution"].get<double>();
+  s.material.damping = parse_damping(m["damping"].get<std::string>(), "/material/damping");
+  s.material.friction = m["friction"].get<double>();
+  s.material.tangential_damping = m["tangential_damping"].get<double>();
+  s.material.dt_fraction = m["dt_fraction"].get<double>();
+  // A time step too large for the stiffness: the lightest pair's collision must last 5 steps.
+  for (const CellSpec& cell : s.cells) {
+    const double lightest =
+        cell.diameters.kind == DiameterDistribution::Kind::kMono
+            ? 1.0
+            : cell.diameters.lo * cell.diameters.lo / cell.diameters.mean_square();
+    Material probe = s.material;
+    probe.stiffness = s.stiffness_for(s.pressures.front());
+    const ContactModel model = ContactModel::make(probe);
+    if (model.dt > 0.2 * model.pair_collision_time(0.5 * lightest))
+      v.fail("/material/dt_fraction", number_text(s.material.dt_fraction) +
+                                          " is too large for the lightest grains of cell " +
+                                          cell.name +
+                                          ": their collisions would last fewer than 5 steps");
+  }
+  const json& pr = doc["protocol"];
+  s.protocol.prepare_strain = pr["prepare_strain"].get<double>();
+  s.protocol.wall_speed_limit = pr["wall_speed_limit"].get<double>();
+  s.protocol.steady_strain = pr["steady_strain"].get<double>();
+  s.protocol.half_period = pr["half_period"].get<double>();
+  s.protocol.cycles = pr["cycles"].get<std::size_t>();
+  s.protocol.cycles_per_chunk = pr["cycles_per_chunk"].get<std::size_t>();
+  s.protocol.replicas = pr["replicas"].get<std::size_t>();
+  const json& sa = doc["sampling"];
+  s.sampling.first = sa["first"].get<double>();
+  s.sampling.last = sa["last"].get<double>();
+  s.sampling.count = sa["count"].get<std::size_t>();
+  s.sampling.spacing = sa["spacing"].get<std::string>();
+  s.sampling.bins = sa["bins"].get<std::size_t>();
+  const double last = s.sampling.last > 0.0 ? s.sampling.last : s.protocol.half_period;
+  if (last > s.protocol.half_period)
+    v.fail("/protocol/half_period",
+           number_text(s.protocol.half_period) +
+               " is shorter than the sampling, which lasts until /sampling/last = " +
+               number_text(last));
+  if (s.sampling.first >= last)
+    v.fail("/sampling/first", "must come before the last sample time " + number_text(last));
+  s.analysis = doc["analysis"];
+  s.report = doc["report"];
+  return s;
+}
+
+Study load_manifest(const std::string& path) { return parse_manifest(read_file(path), path); }
+
+}  // namespace granflow::workflow

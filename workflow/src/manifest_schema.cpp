@@ -1,0 +1,61 @@
+// The manifest schema: one row per key. docs/manifest.md is checked against this table.
+#include "granflow/workflow/manifest.hpp"
+
+namespace granflow::workflow {
+
+const std::vector<SchemaKey>& manifest_schema() {
+  constexpr double kBig = 1e300;
+  // clang-format off
+  static const std::vector<SchemaKey> schema = {
+    {"/schema", "integer", "", "", 1, 1, false, "", "", "manifest schema version; this granflow reads 1", true},
+    {"/study", "string", "", "", 0, kBig, false, "", "name", "study name: names work/<study>/ and reports/<study>/ ([A-Za-z0-9_.-], at most 64)", true},
+    {"/title", "string", "", "\"\"", 0, kBig, false, "", "", "title of the report (does not affect any simulation)"},
+    {"/description", "string", "", "\"\"", 0, kBig, false, "", "", "free text for the report (does not affect any simulation)"},
+    {"/seed", "integer", "", "1", 0, 4294967295.0, false, "", "", "master seed: the placement seed of a cell and the replica seeds derive from it"},
+    {"/cells", "array", "", "", 1, 16, false, "", "", "cell heights of the study (1 to 16)", true},
+    {"/cells/*", "object", "", "", -kBig, kBig, false, "", "", "one cell"},
+    {"/cells/*/name", "string", "", "", 0, kBig, false, "", "name", "cell name, e.g. H1 (unique)", true},
+    {"/cells/*/N", "integer", "", "", 10, 1000000, false, "", "", "number of flowing disks (paper: 800 for H1, 1800 for H2)", true},
+    {"/cells/*/L", "number", "d", "45", 5, 100000, false, "", "", "cell length, the period in x"},
+    {"/cells/*/W", "number", "d", "1.5", 0.75, 10, false, "", "", "thickness of each rough wall layer"},
+    {"/cells/*/diameters", "string", "d", "\"uniform:0.5:1.5\"", 0, kBig, false, "", "diameters", "diameter law: mono[:D] | uniform:LO:HI | binary:D1:D2:FRACTION"},
+    {"/cells/*/initial_phi", "number", "", "0.45", 0.05, 0.5, false, "", "", "area fraction of the random start before compression (random placement jams near 0.5)"},
+    {"/state_points", "object", "", "", -kBig, kBig, false, "", "", "the state points of every cell", true},
+    {"/state_points/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "imposed wall stresses of the preparation, one state point each (1 to 64, increasing phi_G with P_e)", true},
+    {"/state_points/P_e/*", "number", "m_p gamma_w^2", "", 0, 1e12, true, "", "", "one imposed wall stress P_e > 0"},
+    {"/material", "object", "", "{}", -kBig, kBig, false, "", "", "the grains' material"},
+    {"/material/kn", "number", "m_p gamma_w^2", "", 0, 1e14, true, "", "", "normal stiffness k_n, the same for every state point (instead of stiffness_number; the paper: 1e10)"},
+    {"/material/stiffness_number", "number", "", "1e4", 10, 1e12, false, "", "", "k_n / (P d) at reference_pressure (default: each state point's P_e)"},
+    {"/material/reference_pressure", "number", "m_p gamma_w^2", "", 0, 1e12, true, "", "", "P of the stiffness number; absent: each state point's P_e"},
+    {"/material/kt_ratio", "number", "", "0.5", 0, 10, false, "", "", "k_t / k_n"},
+    {"/material/restitution", "number", "", "0.5", 0, 1, true, "", "", "normal restitution e_n of a binary collision, clip included"},
+    {"/material/damping", "string", "", "\"restitution\"", 0, kBig, false, "restitution|lammps", "", "damping convention (docs/model.md)"},
+    {"/material/friction", "number", "", "0.4", 0, 10, false, "", "", "Coulomb friction coefficient mu_p"},
+    {"/material/tangential_damping", "number", "", "0", 0, 10, false, "", "", "eta_t / eta_n"},
+    {"/material/dt_fraction", "number", "", "0.04", 0, 0.2, true, "", "", "time step dt / t_c, t_c the collision time of two mean grains (at most 0.2)"},
+    {"/protocol", "object", "", "{}", -kBig, kBig, false, "", "", "the simulation protocol"},
+    {"/protocol/prepare_strain", "number", "", "30", 0, 1e6, true, "", "", "shear strain of the preparation under P_e"},
+    {"/protocol/wall_speed_limit", "number", "d gamma_w", "2", 0, 1e6, true, "", "", "cap on the compressing wall's speed during preparation"},
+    {"/protocol/steady_strain", "number", "", "20", 0, 1e6, true, "", "", "constant-volume shear before the first reversal"},
+    {"/protocol/half_period", "number", "", "20", 0, 1e6, true, "", "", "strain between two reversals (the paper: more than 10 tau_2)"},
+    {"/protocol/cycles", "integer", "", "10", 1, 1000000, false, "", "", "reversal cycles per state point and replica (each cycle: two half periods)"},
+    {"/protocol/cycles_per_chunk", "integer", "", "5", 1, 1000000, false, "", "", "cycles per task: the unit of parallelism and of loss on a kill"},
+    {"/protocol/replicas", "integer", "", "1", 1, 1024, false, "", "", "independent replicas per state point (own seeds; run in parallel)"},
+    {"/sampling", "object", "", "{}", -kBig, kBig, false, "", "", "what is measured after each reversal"},
+    {"/sampling/first", "number", "", "0.01", 0, 1e6, true, "", "", "first sample time after a reversal"},
+    {"/sampling/last", "number", "", "0", 0, 1e6, false, "", "", "last sample time after a reversal (0: the half period)"},
+    {"/sampling/count", "integer", "", "40", 2, 10000, false, "", "", "number of sample times per half period"},
+    {"/sampling/spacing", "string", "", "\"log\"", 0, kBig, false, "log|linear", "", "spacing of the sample times (log: dense early, where the first phase is fast)"},
+    {"/sampling/bins", "integer", "", "0", 0, 10000, false, "", "", "y-bins of the profiles over H (0: about one per d)"},
+    {"/analysis", "object", "", "{}", -kBig, kBig, false, "", "", "analysis options"},
+    {"/analysis/bootstrap", "integer", "", "200", 0, 100000, false, "", "", "bootstrap resamples over cycles for tau_1 and tau_2 (0: none)"},
+    {"/analysis/kappa_band", "number", "d", "12", 2, 1e6, false, "", "", "height of the central band of the even 4th-degree fit of I(y) for kappa"},
+    {"/report", "object", "", "{}", -kBig, kBig, false, "", "", "report options (do not affect any simulation)"},
+    {"/report/figures", "boolean", "", "true", -kBig, kBig, false, "", "", "draw figures with gnuplot (the report says so if gnuplot is missing)"},
+    {"/report/paper_reference", "string", "", "\"H1\"", 0, kBig, false, "H1|H2|none", "", "which of the paper's values to print beside the fits"},
+  };
+  // clang-format on
+  return schema;
+}
+
+}  // namespace granflow::workflow

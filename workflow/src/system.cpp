@@ -1,0 +1,134 @@
+#include "granflow/workflow/system.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <thread>
+
+#include "granflow/geometry/atomic_file.hpp"
+#include "granflow/geometry/error.hpp"
+#include "granflow/workflow/sha256.hpp"
+
+namespace granflow::workflow {
+namespace fs = std::filesystem;
+
+bool RealFileSystem::exists(const std::string& path) const { return fs::exists(path); }
+
+std::optional<FileStat> RealFileSystem::stat(const std::string& path) const {
+  struct ::stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+  return FileStat{static_cast<std::uint64_t>(st.st_size),
+                  static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+}
+
+std::string RealFileSystem::read(const std::string& path) const { return read_file(path); }
+
+void RealFileSystem::write_atomic(const std::string& path, const std::string& content) {
+  write_file_atomic(path, content);
+}
+
+void RealFileSystem::make_dirs(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (ec) throw InputError("cannot create directory '" + path + "': " + ec.message());
+}
+
+void RealFileSystem::rename(const std::string& from, const std::string& to) {
+  if (std::rename(from.c_str(), to.c_str()) != 0)
+    throw InputError("cannot rename '" + from + "' to '" + to + "': " + std::strerror(errno));
+}
+
+void RealFileSystem::remove_all(const std::string& path) {
+  std::error_code ec;
+  fs::remove_all(path, ec);
+  if (ec) throw InputError("cannot remove '" + path + "': " + ec.message());
+}
+
+std::vector<std::string> RealFileSystem::list(const std::string& dir) const {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string RealFileSystem::hash(const std::string& path) const { return sha256_file(path); }
+
+int PosixProcessRunner::start(const std::vector<std::string>& argv, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw RunError(std::string("cannot start a task process: ") + std::strerror(errno));
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    const int null = ::open("/dev/null", O_RDONLY);
+    if (null >= 0) ::dup2(null, 0);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  return static_cast<int>(pid);
+}
+
+namespace {
+int exit_status(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 255;
+}
+}  // namespace
+
+std::pair<int, int> PosixProcessRunner::wait_any() {
+  int status = 0;
+  pid_t pid;
+  do {
+    pid = ::waitpid(-1, &status, 0);
+  } while (pid < 0 && errno == EINTR);
+  if (pid < 0) throw RunError(std::string("waiting for task processes: ") + std::strerror(errno));
+  return {static_cast<int>(pid), exit_status(status)};
+}
+
+std::optional<std::pair<int, int>> PosixProcessRunner::poll(int milliseconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(milliseconds);
+  for (;;) {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) return std::make_pair(static_cast<int>(pid), exit_status(status));
+    if (std::chrono::steady_clock::now() >= until) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+std::string self_executable() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("granflow") : p.string();
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  ::gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+std::string now_iso8601() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace granflow::workflow
