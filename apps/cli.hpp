@@ -41,5 +41,10 @@ int cmd_prepare(const std::vector<std::string>& args);
 int cmd_shear(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_convert(const std::vector<std::string>& args);
+int cmd_make(const std::vector<std::string>& args);
+int cmd_status(const std::vector<std::string>& args);
+int cmd_clean(const std::vector<std::string>& args);
+int cmd_validate(const std::vector<std::string>& args);
+int cmd_task(const std::vector<std::string>& args);
 
 }  // namespace granflow::cli

@@ -23,6 +23,11 @@ Commands:
   convert   convert configurations between the granflow format, LAMMPS data files, and
             snapshots for OVITO / ParaView (LAMMPS dump, legacy VTK)
   bench     benchmarks: `granflow bench engine` (particle-steps per second)
+  make      run a study's manifest: the tasks that are not up to date, in parallel (-j)
+  status    which tasks of a study are up to date, and why not
+  validate  check a manifest (exit 2 naming the key on error)
+  clean     remove a study's work directory
+  task      run one task of a study (what make's executors launch)
 
 Units: lengths in the mean diameter d, masses in the mean grain mass m_p, times in
 1/gamma_w (the imposed wall shear rate); see docs/units.md.
@@ -48,8 +53,13 @@ int main(int argc, char** argv) {
     if (command == "shear") return granflow::cli::cmd_shear(args);
     if (command == "convert") return granflow::cli::cmd_convert(args);
     if (command == "bench") return granflow::cli::cmd_bench(args);
+    if (command == "make") return granflow::cli::cmd_make(args);
+    if (command == "status") return granflow::cli::cmd_status(args);
+    if (command == "clean") return granflow::cli::cmd_clean(args);
+    if (command == "validate") return granflow::cli::cmd_validate(args);
+    if (command == "task") return granflow::cli::cmd_task(args);
     std::cerr << "granflow: unknown command '" << command
-              << "'; allowed: prepare, shear, convert, bench (granflow --help)\n";
+              << "'; allowed: prepare, shear, convert, bench, make, status, validate, clean, task (granflow --help)\n";
     return 2;
   } catch (const granflow::InputError& e) {
     std::cerr << "granflow " << command << ": error: " << e.what() << "\n";

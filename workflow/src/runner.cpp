@@ -96,13 +96,18 @@ double engine_speed(const TaskGraph& g, const Workspace& w, const FileSystem& fs
     }
   }
   if (seconds > 1.0) return steps / seconds;
-  // No history: time a dense frictional packing for about 0.3 s.
+  // No history: time a dense frictional packing (a hot triangular lattice at phi = 0.85,
+  // about as many contacts per disk as a sheared dense packing) for about 0.3 s.
   BoxSpec spec;
   spec.count = 800;
-  spec.packing_fraction = 0.45;
+  spec.packing_fraction = 0.85;
+  spec.diameters = DiameterDistribution::parse("mono", "speed probe");
   Configuration c = make_periodic_box(spec);
   Rng rng(1);
-  for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.vx[i] = uniform01(rng) - 0.5;
+  for (std::size_t i = 0; i < c.particles.size(); ++i) {
+    c.particles.vx[i] = uniform01(rng) - 0.5;
+    c.particles.vy[i] = uniform01(rng) - 0.5;
+  }
   Material m;
   m.stiffness = 1e5;
   Simulation sim(std::move(c), ContactModel::make(m));

@@ -1,0 +1,199 @@
+// granflow make / status / clean / validate / task: the manifest-driven pipeline.
+#include <unistd.h>
+
+#include <iostream>
+
+#include "cli.hpp"
+#include "granflow/geometry/error.hpp"
+#include "granflow/workflow/execute.hpp"
+#include "granflow/workflow/graph.hpp"
+#include "granflow/workflow/manifest.hpp"
+#include "granflow/workflow/runner.hpp"
+#include "granflow/workflow/workspace.hpp"
+
+namespace granflow::cli {
+namespace {
+
+namespace wf = granflow::workflow;
+
+struct Loaded {
+  wf::Study study;
+  wf::TaskGraph graph;
+  wf::Workspace work;
+};
+
+/// Parses the common options (MANIFEST, --work, --reports) plus \a extra; false on --help.
+bool parse_study_command(const std::vector<std::string>& args, po::options_description& o,
+                         po::variables_map& vm, const std::string& usage) {
+  // clang-format off
+  o.add_options()
+    ("help,h", "this help")
+    ("manifest", po::value<std::string>()->required(), "the study manifest (JSON, comments allowed)")
+    ("work", po::value<std::string>(), "work directory of the study [work/<study>]")
+    ("reports", po::value<std::string>(), "report directory of the study [reports/<study>]");
+  // clang-format on
+  po::positional_options_description pos;
+  pos.add("manifest", 1).add("target", -1);
+  try {
+    po::store(po::command_line_parser(args).options(o).positional(pos).run(), vm);
+    if (vm.count("help")) {
+      std::cout << usage << "\n\n" << o << "\n";
+      return false;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw InputError(std::string(e.what()) + " (see --help)");
+  }
+  return true;
+}
+
+Loaded load(const po::variables_map& vm) {
+  Loaded l;
+  l.study = wf::load_manifest(vm["manifest"].as<std::string>());
+  l.graph = wf::build_graph(l.study);
+  l.work.root = vm.count("work") ? vm["work"].as<std::string>() : "work/" + l.study.name;
+  return l;
+}
+
+}  // namespace
+
+int cmd_make(const std::vector<std::string>& args) {
+  po::options_description o("granflow make");
+  // clang-format off
+  o.add_options()
+    ("jobs,j", po::value<int>()->default_value(1), "tasks at once (local executor)")
+    ("dry-run,n", po::bool_switch(), "list the tasks that would run, with the reason and the estimated cost")
+    ("explain", po::bool_switch(), "say for every task why it is or is not up to date")
+    ("keep-going", po::bool_switch(), "after a failure, run every task that does not depend on it")
+    ("executor", po::value<std::string>()->default_value("local"), "local | slurm")
+    ("target", po::value<std::vector<std::string>>(), "kinds, labels or label prefixes (default: all)");
+  // clang-format on
+  po::variables_map vm;
+  if (!parse_study_command(
+          args, o, vm,
+          "Usage: granflow make MANIFEST [-j N] [-n|--dry-run] [--explain] [--keep-going]\n"
+          "       [--executor local|slurm] [--work DIR] [TARGET...]\n\n"
+          "Runs the study's tasks that are not up to date (prepare -> steady -> reversal\n"
+          "chunks), independent ones in parallel, each as its own `granflow task` process.\n"
+          "A second make while one runs is refused; a killed run's lock is taken over and\n"
+          "its interrupted tasks resume from their checkpoints."))
+    return 0;
+  Loaded l = load(vm);
+  wf::MakeOptions opt;
+  opt.jobs = vm["jobs"].as<int>();
+  if (opt.jobs < 1) throw InputError("--jobs must be at least 1");
+  opt.dry_run = vm["dry-run"].as<bool>();
+  opt.explain = vm["explain"].as<bool>();
+  opt.keep_going = vm["keep-going"].as<bool>();
+  if (vm.count("target")) opt.targets = vm["target"].as<std::vector<std::string>>();
+  const std::string executor = vm["executor"].as<std::string>();
+  if (executor != "local")
+    throw InputError("--executor: '" + executor + "' is not available yet; allowed: local");
+  opt.terminal = ::isatty(STDOUT_FILENO) != 0;
+  wf::RealFileSystem fs;
+  wf::select_tasks(l.graph, opt.targets);  // reject unknown targets before touching anything
+  wf::PosixProcessRunner runner;
+  if (opt.dry_run) {  // touches nothing: no work directory is created
+    opt.particle_steps_per_s = wf::engine_speed(l.graph, l.work, fs);
+    return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
+  }
+  fs.make_dirs(l.work.root);
+  wf::WorkLock lock(l.work.lock());
+  if (lock.took_over()) std::cout << "granflow make: took over the lock of a run that was killed\n";
+  return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
+}
+
+int cmd_status(const std::vector<std::string>& args) {
+  po::options_description o("granflow status");
+  o.add_options()("json", po::bool_switch(), "print JSON");
+  po::variables_map vm;
+  if (!parse_study_command(args, o, vm, "Usage: granflow status MANIFEST [--json] [--work DIR]"))
+    return 0;
+  Loaded l = load(vm);
+  wf::RealFileSystem fs;
+  const auto status = wf::scan(l.graph, l.work, fs);
+  std::size_t done = 0;
+  nlohmann::json doc = {
+      {"study", l.study.name}, {"work", l.work.root}, {"tasks", nlohmann::json::array()}};
+  for (std::size_t i = 0; i < l.graph.tasks.size(); ++i) {
+    const wf::Task& t = l.graph.tasks[i];
+    done += status[i].up_to_date();
+    doc["tasks"].push_back({{"kind", t.kind},
+                            {"label", t.label},
+                            {"id", t.id},
+                            {"dir", t.dir()},
+                            {"state", wf::to_string(status[i].state)},
+                            {"reason", status[i].reason}});
+  }
+  doc["up_to_date"] = done;
+  doc["total"] = l.graph.tasks.size();
+  if (vm["json"].as<bool>()) {
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    for (const auto& t : doc["tasks"])
+      std::cout << (t["state"] == "up to date" ? "  done  " : "  todo  ")
+                << t["kind"].get<std::string>() << " " << t["label"].get<std::string>() << ": "
+                << t["reason"].get<std::string>() << "\n";
+    std::cout << l.study.name << ": " << done << " of " << l.graph.tasks.size()
+              << " tasks up to date\n";
+  }
+  return 0;
+}
+
+int cmd_clean(const std::vector<std::string>& args) {
+  po::options_description o("granflow clean");
+  o.add_options()("partial-only", po::bool_switch(),
+                  "remove only interrupted tasks' partial directories");
+  po::variables_map vm;
+  if (!parse_study_command(args, o, vm,
+                           "Usage: granflow clean MANIFEST [--partial-only] [--work DIR]\n\n"
+                           "Removes the study's work directory (finished tasks, partial tasks)."))
+    return 0;
+  Loaded l = load(vm);
+  wf::RealFileSystem fs;
+  if (!fs.exists(l.work.root)) {
+    std::cout << "granflow clean: nothing to remove (" << l.work.root << " does not exist)\n";
+    return 0;
+  }
+  {
+    wf::WorkLock lock(l.work.lock());
+    fs.remove_all(vm["partial-only"].as<bool>() ? l.work.partial() : l.work.tasks());
+    if (!vm["partial-only"].as<bool>()) fs.remove_all(l.work.partial());
+  }
+  if (!vm["partial-only"].as<bool>()) fs.remove_all(l.work.root);
+  std::cout << "granflow clean: removed "
+            << (vm["partial-only"].as<bool>() ? l.work.partial() : l.work.root) << "\n";
+  return 0;
+}
+
+int cmd_validate(const std::vector<std::string>& args) {
+  po::options_description o("granflow validate");
+  po::variables_map vm;
+  if (!parse_study_command(
+          args, o, vm, "Usage: granflow validate MANIFEST\n\nChecks a manifest; exit 2 on error."))
+    return 0;
+  Loaded l = load(vm);
+  std::size_t counts[3] = {0, 0, 0};
+  for (const wf::Task& t : l.graph.tasks)
+    counts[t.kind == "prepare" ? 0 : t.kind == "steady" ? 1 : 2]++;
+  std::cout << vm["manifest"].as<std::string>() << ": valid (schema " << wf::kManifestSchema
+            << "), study '" << l.study.name << "': " << l.study.cells.size() << " cell(s) x "
+            << l.study.pressures.size() << " state point(s); " << l.graph.tasks.size() << " tasks ("
+            << counts[0] << " prepare, " << counts[1] << " steady, " << counts[2]
+            << " reversal chunks)\n";
+  return 0;
+}
+
+int cmd_task(const std::vector<std::string>& args) {
+  if (args.size() != 1 || args[0] == "--help" || args[0] == "-h") {
+    std::cout << "Usage: granflow task PARTIAL_DIR\n\nRuns one task from its task.json (what the "
+                 "executors "
+                 "launch; see granflow make).\n";
+    return args.size() == 1 ? 0 : 2;
+  }
+  wf::RealFileSystem fs;
+  wf::run_task(args[0], fs);
+  return 0;
+}
+
+}  // namespace granflow::cli
