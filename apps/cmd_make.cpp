@@ -167,10 +167,16 @@ int cmd_clean(const std::vector<std::string>& args) {
 }
 
 int cmd_validate(const std::vector<std::string>& args) {
+  if (args.size() == 1 && args[0] == "--schema-markdown") {  // the table of docs/manifest.md
+    std::cout << wf::schema_markdown();
+    return 0;
+  }
   po::options_description o("granflow validate");
   po::variables_map vm;
-  if (!parse_study_command(
-          args, o, vm, "Usage: granflow validate MANIFEST\n\nChecks a manifest; exit 2 on error."))
+  if (!parse_study_command(args, o, vm,
+                           "Usage: granflow validate MANIFEST | --schema-markdown\n\nChecks a "
+                           "manifest; exit 2 naming the key on error. --schema-markdown "
+                           "prints\nthe reference table of docs/manifest.md."))
     return 0;
   Loaded l = load(vm);
   std::size_t counts[3] = {0, 0, 0};

@@ -5,12 +5,17 @@ add_executable(granflow_tests
   test_collisions.cpp
   test_config_io.cpp
   test_damping.cpp
+  test_eddm_core.cpp
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp
+  test_workflow.cpp
 )
-target_link_libraries(granflow_tests PRIVATE granflow::engine Catch2::Catch2)
+target_link_libraries(granflow_tests PRIVATE granflow::engine granflow::eddm granflow::workflow Catch2::Catch2)
+target_compile_definitions(granflow_tests PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(Catch)
 catch_discover_tests(granflow_tests)
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granflow>)
+add_test(NAME workflow_make COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_make.sh
+         $<TARGET_FILE:granflow> ${PROJECT_SOURCE_DIR}/manifests)

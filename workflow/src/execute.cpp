@@ -67,6 +67,19 @@ std::string sample_rows(const ReversalSample& s, double centre) {
   return out;
 }
 
+/// Writes a result document without its wall-clock fields, which go to timing.json (not
+/// an output: results must be byte-identical run to run, timings are not).
+void write_result(const std::string& dir, const std::string& name, json doc, FileSystem& fs) {
+  json timing = json::object();
+  for (const char* key : {"seconds", "stepping_seconds", "particle_steps_per_s"})
+    if (doc.contains(key)) {
+      timing[key] = doc[key];
+      doc.erase(key);
+    }
+  fs.write_atomic(dir + "/" + name, doc.dump(2) + "\n");
+  fs.write_atomic(dir + "/timing.json", timing.dump(2) + "\n");
+}
+
 const char* kSampleHeader =
     "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau\n";
 
@@ -96,7 +109,7 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
   prep.progress = progress_file(dir, fs);
   const json summary = run_prepare(sim, prep);
   fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
-  fs.write_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  write_result(dir, "summary.json", summary, fs);
 }
 
 void run_steady_task(const json& task, const std::string& dir, FileSystem& fs) {
@@ -112,7 +125,7 @@ void run_steady_task(const json& task, const std::string& dir, FileSystem& fs) {
   spec.progress = progress_file(dir, fs);
   const json result = run_shear(sim, spec);
   fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
-  fs.write_atomic(dir + "/shear.json", result.dump(2) + "\n");
+  write_result(dir, "shear.json", result, fs);
 }
 
 void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs) {

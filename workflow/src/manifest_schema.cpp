@@ -1,4 +1,6 @@
 // The manifest schema: one row per key. docs/manifest.md is checked against this table.
+#include <cstdio>
+
 #include "granflow/workflow/manifest.hpp"
 
 namespace granflow::workflow {
@@ -56,6 +58,43 @@ const std::vector<SchemaKey>& manifest_schema() {
   };
   // clang-format on
   return schema;
+}
+
+}  // namespace granflow::workflow
+
+namespace granflow::workflow {
+
+std::string schema_markdown() {
+  std::string out =
+      "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  for (const SchemaKey& k : manifest_schema()) {
+    std::string range;
+    auto num = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", v);
+      return std::string(buf);
+    };
+    if (k.type == "number" || k.type == "integer") {
+      if (k.min > -1e299) range += (k.min_exclusive ? "> " : ">= ") + num(k.min);
+      if (k.max < 1e299) range += (range.empty() ? "<= " : ", <= ") + num(k.max);
+    } else if (k.type == "array") {
+      range = num(k.min) + " to " + num(k.max) + " elements";
+    } else if (!k.choices.empty()) {
+      range = k.choices;
+      for (auto& c : range)
+        if (c == '|') c = ',';
+    } else if (k.pattern == "name") {
+      range = "name: [A-Za-z0-9_][A-Za-z0-9_.-]{0,63}";
+    } else if (k.pattern == "diameters") {
+      range = "mono[:D], uniform:LO:HI, binary:D1:D2:F";
+    }
+    const std::string fallback = k.required           ? "required"
+                                 : k.fallback.empty() ? "(none)"
+                                                      : "`" + k.fallback + "`";
+    out += "| `" + k.pointer + "` | " + k.type + " | " + k.unit + " | " + fallback + " | " + range +
+           " | " + k.doc + " |\n";
+  }
+  return out;
 }
 
 }  // namespace granflow::workflow

@@ -90,3 +90,8 @@ Study parse_manifest(const std::string& text, const std::string& source);
 Study load_manifest(const std::string& path);
 
 }  // namespace granflow::workflow
+
+namespace granflow::workflow {
+/// The schema as a Markdown table (docs/manifest.md holds exactly this between its markers).
+std::string schema_markdown();
+}  // namespace granflow::workflow

@@ -1,0 +1,326 @@
+// The workflow: manifest validation, task identities (which changes rerun what), the scan
+// and the runner, with the file system and the process runner faked behind their interfaces.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "granflow/geometry/error.hpp"
+#include "granflow/workflow/graph.hpp"
+#include "granflow/workflow/manifest.hpp"
+#include "granflow/workflow/runner.hpp"
+#include "granflow/workflow/sha256.hpp"
+#include "granflow/workflow/workspace.hpp"
+
+using namespace granflow;
+using namespace granflow::workflow;
+using json = nlohmann::json;
+
+namespace {
+
+const char* kSmoke = R"({
+  // comments are allowed
+  "schema": 1, "study": "t", "title": "a title",
+  "cells": [{ "name": "S", "N": 150, "L": 15 }],
+  "state_points": { "P_e": [20, 60, 180] },
+  "material": { "stiffness_number": 10000 },
+  "protocol": { "prepare_strain": 10, "steady_strain": 4, "half_period": 4, "cycles": 4, "cycles_per_chunk": 2 },
+  "sampling": { "first": 0.02, "count": 16, "bins": 8 }
+})";
+
+json smoke() { return json::parse(kSmoke, nullptr, true, true); }
+Study study_of(const json& j) { return parse_manifest(j.dump(), "test.json"); }
+
+std::map<std::string, std::string> ids(const json& j) {
+  std::map<std::string, std::string> out;
+  for (const Task& t : build_graph(study_of(j)).tasks) out[t.kind + " " + t.label] = t.id;
+  return out;
+}
+
+/// Labels whose identity differs between two manifests (or that exist in only one).
+std::set<std::string> changed(const json& a, const json& b) {
+  const auto x = ids(a), y = ids(b);
+  std::set<std::string> out;
+  for (const auto& [label, id] : y)
+    if (!x.count(label) || x.at(label) != id) out.insert(label);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("SHA-256 matches the FIPS 180-4 test vectors", "[workflow]") {
+  CHECK(sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(sha256_hex(std::string(1000000, 'a')) ==
+        "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST_CASE("manifests: defaults, and errors that name the key", "[workflow][manifest]") {
+  const Study s = study_of(smoke());
+  CHECK(s.cells[0].length == 15.0);
+  CHECK(s.cells[0].wall_thickness == 1.5);  // default
+  CHECK(s.material.restitution == 0.5);
+  CHECK(s.stiffness_for(60.0) == 10000.0 * 60.0);
+  CHECK(s.sampling.times(4.0).back() == Approx(4.0));
+  auto fails = [](json j, const std::string& what) {
+    CHECK_THROWS_WITH(study_of(j), Catch::Contains(what));
+  };
+  json j = smoke();
+  j["material"]["restitutoin"] = 0.5;
+  fails(j, "/material/restitutoin: unknown key; allowed in /material: kn, stiffness_number");
+  j = smoke();
+  j["material"]["restitution"] = 1.5;
+  fails(j, "/material/restitution: 1.5 is out of range; allowed: a number > 0 and <= 1");
+  j = smoke();
+  j["cells"][0]["N"] = "many";
+  fails(j, "/cells/0/N: \"many\" has the wrong type; allowed: an integer");
+  j = smoke();
+  j.erase("state_points");
+  fails(j, "/state_points: required key missing");
+  j = smoke();
+  j["schema"] = 2;
+  fails(j, "/schema: version 2 is not supported");
+  j = smoke();
+  j["study"] = "..";
+  fails(j, "/study: '..' is not a name");
+  j = smoke();
+  j["material"]["kn"] = 1e6;
+  fails(j, "/material/kn: excludes /material/stiffness_number");
+  j = smoke();
+  j["protocol"]["half_period"] = 1.0;
+  j["sampling"]["last"] = 2.0;
+  fails(j, "/protocol/half_period: 1 is shorter than the sampling");
+  j = smoke();
+  j["material"]["dt_fraction"] = 0.19;
+  j["cells"][0]["diameters"] = "uniform:0.2:1.8";
+  fails(j, "/material/dt_fraction: 0.19 is too large for the lightest grains");
+  j = smoke();
+  j["cells"][0]["N"] = 10;
+  fails(j, "/cells/0/N: the cell cannot hold a flowing region");
+  j = smoke();
+  j["state_points"]["P_e"] = {20, 20};
+  fails(j, "/state_points/P_e/1: repeats a state point");
+  CHECK_THROWS_WITH(parse_manifest("{ \"schema\": 1, ", "bad.json"),
+                    Catch::Contains("bad.json: not valid JSON"));
+}
+
+TEST_CASE("docs/manifest.md holds the schema table", "[workflow][docs]") {
+  std::ifstream in(GRANFLOW_SOURCE_DIR "/docs/manifest.md");
+  REQUIRE(in);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string doc = buf.str();
+  const std::string begin = "-->\n", end_marker = "<!-- end of schema table -->";
+  const auto a = doc.find(begin, doc.find("<!-- schema table")) + begin.size();
+  const auto b = doc.find(end_marker);
+  REQUIRE(b != std::string::npos);
+  CHECK(doc.substr(a, b - a) ==
+        schema_markdown());  // regenerate: granflow validate --schema-markdown
+}
+
+TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
+  const json base = smoke();
+  const TaskGraph g = build_graph(study_of(base));
+  CHECK(g.tasks.size() == 3 * (1 + 1 + 2));
+  CHECK(changed(base, base).empty());
+  json j = base;
+  j["title"] = "another title";  // does not affect any task
+  j["report"] = {{"figures", false}};
+  CHECK(changed(base, j).empty());
+  j = base;
+  j["material"]["restitution"] = 0.6;  // everything downstream of preparation
+  CHECK(changed(base, j).size() == g.tasks.size());
+  j = base;
+  j["protocol"]["half_period"] = 5.0;  // only the reversal chunks
+  const auto hp = changed(base, j);
+  CHECK(hp.size() == 6);
+  for (const auto& label : hp) CHECK(label.rfind("reversal ", 0) == 0);
+  j = base;
+  j["protocol"]["cycles"] = 6;  // one more chunk per state point, the others reused
+  const auto more = changed(base, j);
+  CHECK(more == std::set<std::string>{"reversal S/P_e=20/r0/c2", "reversal S/P_e=60/r0/c2",
+                                      "reversal S/P_e=180/r0/c2"});
+  j = base;
+  j["state_points"]["P_e"] = {20, 60, 180, 500};  // a new state point adds its own tasks only
+  CHECK(changed(base, j).size() == 4);
+  j = base;
+  j["protocol"]["replicas"] = 2;  // a second replica: its chunks only
+  CHECK(changed(base, j).size() == 6);
+  j = base;
+  j["cells"].push_back(
+      {{"name", "T"}, {"N", 200}, {"L", 15}});  // adding a cell keeps the seeds of S
+  CHECK(changed(base, j).size() == 12);
+}
+
+namespace {
+
+/// An in-memory file system.
+class FakeFileSystem : public FileSystem {
+ public:
+  std::map<std::string, std::string> files;
+  std::set<std::string> dirs;
+  std::int64_t clock = 1;
+  std::map<std::string, std::int64_t> mtimes;
+
+  bool exists(const std::string& p) const override { return files.count(p) || dirs.count(p); }
+  std::optional<FileStat> stat(const std::string& p) const override {
+    if (!files.count(p)) return std::nullopt;
+    return FileStat{files.at(p).size(), mtimes.at(p)};
+  }
+  std::string read(const std::string& p) const override {
+    if (!files.count(p)) throw InputError("no file " + p);
+    return files.at(p);
+  }
+  void write_atomic(const std::string& p, const std::string& c) override {
+    files[p] = c;
+    mtimes[p] = ++clock;
+  }
+  void make_dirs(const std::string& p) override { dirs.insert(p); }
+  void rename(const std::string& from, const std::string& to) override {
+    std::map<std::string, std::string> moved;
+    for (auto it = files.begin(); it != files.end();) {
+      if (it->first.rfind(from + "/", 0) == 0) {
+        const std::string n = to + it->first.substr(from.size());
+        moved[n] = it->second;
+        mtimes[n] = mtimes[it->first];
+        it = files.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    files.insert(moved.begin(), moved.end());
+    dirs.erase(from);
+    dirs.insert(to);
+  }
+  void remove_all(const std::string& p) override {
+    for (auto it = files.begin(); it != files.end();)
+      it = it->first.rfind(p, 0) == 0 ? files.erase(it) : ++it;
+    dirs.erase(p);
+  }
+  std::vector<std::string> list(const std::string& dir) const override {
+    std::set<std::string> names;
+    for (const std::string& d : dirs)
+      if (d.rfind(dir + "/", 0) == 0 && d.find('/', dir.size() + 1) == std::string::npos)
+        names.insert(d.substr(dir.size() + 1));
+    return {names.begin(), names.end()};
+  }
+  std::string hash(const std::string& p) const override { return sha256_hex(read(p)); }
+};
+
+/// "Runs" a task by writing its outputs and record and renaming its directory, as
+/// `granflow task` does; fails the labels in `failing`.
+class FakeRunner : public ProcessRunner {
+ public:
+  explicit FakeRunner(FakeFileSystem& fs) : fs_(fs) {}
+  std::set<std::string> failing;
+  std::vector<std::string> order;
+  int most_at_once = 0;
+
+  int start(const std::vector<std::string>& argv, const std::string&) override {
+    const std::string dir = argv.at(2);
+    pending_.push_back({++handle_, dir});
+    most_at_once = std::max(most_at_once, static_cast<int>(pending_.size()));
+    return handle_;
+  }
+  std::pair<int, int> wait_any() override { return *poll(0); }
+  std::optional<std::pair<int, int>> poll(int) override {
+    if (pending_.empty()) return std::nullopt;
+    const auto [h, dir] = pending_.front();
+    pending_.erase(pending_.begin());
+    const json task = json::parse(fs_.read(dir + "/task.json"));
+    const std::string name =
+        task["kind"].get<std::string>() + " " + task["label"].get<std::string>();
+    order.push_back(name);
+    if (failing.count(name)) return std::make_pair(h, 3);
+    fs_.write_atomic(dir + "/out.txt", task["id"].get<std::string>());
+    json record = task;
+    record["outputs"] = {{"out.txt",
+                          {{"size", 64},
+                           {"mtime_ns", fs_.mtimes[dir + "/out.txt"]},
+                           {"sha256", fs_.hash(dir + "/out.txt")}}}};
+    fs_.write_atomic(dir + "/record.json", record.dump());
+    fs_.make_dirs(task["work"].get<std::string>() + "/tasks");
+    fs_.rename(dir, task["work"].get<std::string>() + "/tasks/" + task["dir"].get<std::string>());
+    return std::make_pair(h, 0);
+  }
+
+ private:
+  FakeFileSystem& fs_;
+  std::vector<std::pair<int, std::string>> pending_;
+  int handle_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("make runs what is out of date, in dependency order, and says why",
+          "[workflow][runner]") {
+  FakeFileSystem fs;
+  FakeRunner runner(fs);
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  o.jobs = 2;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order.size() == g.tasks.size());
+  CHECK(runner.most_at_once <= 2);
+  std::map<std::string, std::size_t> position;
+  for (std::size_t k = 0; k < runner.order.size(); ++k) position[runner.order[k]] = k;
+  auto name = [](const Task& t) { return t.kind + " " + t.label; };
+  for (const Task& t : g.tasks)
+    for (std::size_t in : t.inputs) CHECK(position[name(g.tasks[in])] < position[name(t)]);
+  for (const TaskStatus& s : scan(g, w, fs)) CHECK(s.up_to_date());
+  // A second make runs nothing.
+  runner.order.clear();
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order.empty());
+  // A changed parameter: the reason names it.
+  json j = smoke();
+  j["protocol"]["half_period"] = 5.0;
+  const TaskGraph g2 = build_graph(study_of(j));
+  const auto status = scan(g2, w, fs);
+  const std::size_t chunk = g2.find("S/P_e=20/r0/c0");
+  CHECK(status[chunk].state == TaskState::kParamsChanged);
+  CHECK_THAT(status[chunk].reason, Catch::Contains("half_period 4.0 -> 5.0"));
+  CHECK(status[g2.find("S/P_e=20")].up_to_date());
+  // A damaged output is detected and the task redone.
+  const Task& prep = g.tasks[g.find("S/P_e=60")];
+  fs.write_atomic(w.done_dir(prep) + "/out.txt", "damaged");
+  CHECK(scan(g, w, fs)[g.find("S/P_e=60")].state == TaskState::kCorrupt);
+  runner.order.clear();
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order == std::vector<std::string>{"prepare S/P_e=60"});
+}
+
+TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
+          "[workflow][runner]") {
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  {
+    FakeFileSystem fs;
+    FakeRunner runner(fs);
+    runner.failing = {"prepare S/P_e=20"};
+    CHECK(make(g, w, fs, runner, o, out) == 1);
+    CHECK(runner.order ==
+          std::vector<std::string>{"prepare S/P_e=20"});  // stopped at the first failure
+  }
+  {
+    FakeFileSystem fs;
+    FakeRunner runner(fs);
+    runner.failing = {"prepare S/P_e=20"};
+    o.keep_going = true;
+    CHECK(make(g, w, fs, runner, o, out) == 1);
+    CHECK(runner.order.size() == 1 + 2 * 4);  // the other two state points ran through
+    for (const std::string& label : runner.order)
+      CHECK((label == "prepare S/P_e=20" || label.find("S/P_e=20") == std::string::npos));
+  }
+  CHECK_THROWS_WITH(select_tasks(g, {"H9"}), Catch::Contains("target 'H9' matches no task"));
+  CHECK(select_tasks(g, {"S/P_e=60/r0/c1"}).size() == 4);  // the chunk and its inputs
+}

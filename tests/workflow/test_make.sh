@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# granflow make end to end on real processes: validation creates nothing, a second make
+# runs nothing, kill -9 of the runner and its tasks followed by make gives outputs
+# byte-identical to an uninterrupted run, damaged task directories are redone, a second
+# make on a busy work directory is refused, a killed run's lock is taken over.
+# Usage: test_make.sh path/to/granflow path/to/manifests
+set -uo pipefail
+gf=$(realpath "$1")
+manifests=$(realpath "$2")
+work=$(mktemp -d)
+trap 'pkill -9 -f "granflow task $work" 2>/dev/null; rm -rf "$work"' EXIT
+cd "$work"
+failures=0
+passes=0
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# A study small enough for CI, long enough that a kill lands inside tasks.
+cat > study.json <<'JSON'
+{ "schema": 1, "study": "e2e", "cells": [{ "name": "S", "N": 150, "L": 15 }],
+  "state_points": { "P_e": [20, 60, 180] }, "material": { "stiffness_number": 30000 },
+  "protocol": { "prepare_strain": 10, "steady_strain": 4, "half_period": 4, "cycles": 6, "cycles_per_chunk": 3 },
+  "sampling": { "first": 0.02, "count": 16, "bins": 8 } }
+JSON
+"$gf" validate "$manifests/smoke.json" >/dev/null && ok || bad "smoke.json does not validate"
+echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }' > invalid.json
+"$gf" make invalid.json >out.txt 2>err.txt
+[ $? = 2 ] && grep -q "/cells" err.txt && ok || bad "an invalid manifest: want exit 2 naming /cells"
+[ ! -e work ] && ok || bad "an invalid manifest created a work directory"
+"$gf" make study.json -n >out.txt 2>&1 && grep -q "would run" out.txt && [ ! -e work ] && ok || bad "dry run"
+
+"$gf" make study.json -j 2 --work ref >ref.log 2>&1 && ok || { bad "reference make"; cat ref.log; }
+"$gf" make study.json -j 2 --work ref >again.log 2>&1
+grep -q "nothing to do" again.log && ok || bad "a second make ran something: $(cat again.log)"
+
+# Interrupted run: kill -9 the runner and its task processes twice, then finish.
+interrupted=0
+for delay in 2 4; do
+  "$gf" make study.json -j 2 --work cut >/dev/null 2>&1 &
+  runner=$!
+  sleep $delay
+  kill -9 $runner 2>/dev/null
+  pkill -9 -f "granflow task cut/" 2>/dev/null
+  wait $runner 2>/dev/null
+  [ -n "$(ls cut/partial 2>/dev/null)" ] && interrupted=$((interrupted + 1))
+done
+[ $interrupted -ge 1 ] && ok || bad "no kill landed inside a task (the machine is very fast?)"
+"$gf" make study.json -j 2 --work cut >cut.log 2>&1 && ok || { bad "make after kills"; cat cut.log; }
+differ=0
+for d in ref/tasks/*; do
+  for f in "$d"/state.gfc "$d"/samples.csv "$d"/summary.json "$d"/shear.json; do
+    [ -f "$f" ] || continue
+    cmp -s "$f" "cut/tasks/$(basename "$d")/$(basename "$f")" || { differ=1; echo "  differs: $f"; }
+  done
+done
+[ $differ = 0 ] && ok || bad "outputs after kill -9 and resume differ from the uninterrupted run"
+
+# Damaged task directories are detected and redone, giving the same bytes.
+chunk=$(ls -d cut/tasks/reversal-S_P_e_60_r0_c1-* | head -1)
+cp "$chunk/samples.csv" saved.csv
+echo "garbage" >> "$chunk/samples.csv"
+rm "$(ls -d cut/tasks/steady-S_P_e_180-* | head -1)/record.json"
+"$gf" status study.json --work cut | grep -c "corrupt" | grep -q 2 && ok || bad "status does not show two corrupt tasks"
+"$gf" make study.json --work cut >redo.log 2>&1
+grep -q "2 run" redo.log && cmp -s saved.csv "$chunk/samples.csv" && ok || bad "damaged tasks not redone identically: $(tail -1 redo.log)"
+
+# A second make on a busy work directory is refused; a dead run's lock is taken over.
+"$gf" make study.json --work busy >/dev/null 2>&1 &
+first=$!
+sleep 0.5
+"$gf" make study.json --work busy >out.txt 2>err.txt
+code=$?
+kill -9 $first 2>/dev/null
+pkill -9 -f "granflow task busy/" 2>/dev/null
+wait $first 2>/dev/null
+[ $code = 2 ] && grep -q "in use by another granflow make" err.txt && ok || bad "concurrent make not refused (exit $code)"
+"$gf" make study.json --work busy >out.txt 2>&1
+grep -q "took over the lock" out.txt && ok || bad "a killed run's lock was not taken over"
+
+echo "workflow: $passes passed, $failures failed"
+[ $failures = 0 ]
