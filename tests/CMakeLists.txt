@@ -6,6 +6,7 @@ add_executable(granflow_tests
   test_config_io.cpp
   test_damping.cpp
   test_eddm_core.cpp
+  test_eddm_reference.cpp
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp

@@ -1,0 +1,11 @@
+add_library(granflow_eddm
+  src/collision_rule.cpp
+  src/event_loop.cpp
+  src/event_queue.cpp
+  src/scheduler.cpp
+  src/simulation.cpp
+  src/streaming.cpp
+)
+add_library(granflow::eddm ALIAS granflow_eddm)
+target_include_directories(granflow_eddm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granflow_eddm PUBLIC granflow::engine)

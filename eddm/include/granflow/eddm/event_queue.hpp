@@ -1,0 +1,109 @@
+#pragma once
+/// \file event_queue.hpp
+/// The future event list: one predicted event per disk, sorted by time, with cheap
+/// invalidation by per-disk event counters. Two sorters: a binary heap (fast) and a linear
+/// scan (the reference, DynamO's ReferenceFEL).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "granflow/eddm/kinematics.hpp"
+
+namespace granflow::eddm {
+
+enum class EventKind : std::uint8_t {
+  kNone,       ///< nothing predicted (time kNever)
+  kCollision,  ///< contact with disk `partner`
+  kCrossing,   ///< the disk enters the next cell of the scheduler's grid (direction `partner`)
+  kWrap,       ///< the disk is moved by one period (direction `partner`)
+};
+
+/// Directions of crossings and wraps: +x, -x, +y, -y.
+enum Direction : std::uint32_t { kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3 };
+
+/// One predicted event of a disk (its owner).
+struct Event {
+  double time = kNever;              ///< local time of the event, in 1/gamma_w
+  std::uint32_t partner = 0;         ///< collision: the other disk; crossing, wrap: a Direction
+  std::uint32_t partner_events = 0;  ///< collision: the partner's event count at prediction
+  EventKind kind = EventKind::kNone;
+};
+
+/// Indexed binary min-heap over one time per disk; ties go to the lower disk index.
+/// update() is O(log N).
+class HeapSorter {
+ public:
+  void reset(std::size_t n);
+  void update(std::uint32_t disk, double time) {
+    const std::uint32_t at = where_[disk];
+    const double old = heap_[at].time;
+    heap_[at].time = time;
+    if (time < old)
+      sift_up(at);
+    else
+      sift_down(at);
+  }
+  std::uint32_t top() const { return heap_[0].disk; }
+
+ private:
+  struct Node {
+    double time;
+    std::uint32_t disk;
+  };
+  static bool before(const Node& a, const Node& b) {
+    return a.time < b.time || (a.time == b.time && a.disk < b.disk);
+  }
+  void sift_up(std::uint32_t at);
+  void sift_down(std::uint32_t at);
+  std::vector<Node> heap_;
+  std::vector<std::uint32_t> where_;
+};
+
+/// The reference sorter: times in a plain array, the earliest found by a linear scan
+/// (same tie rule as HeapSorter). O(N) per query; slow and obviously correct.
+class LinearSorter {
+ public:
+  void reset(std::size_t n) { time_.assign(n, kNever); }
+  void update(std::uint32_t disk, double time) { time_[disk] = time; }
+  std::uint32_t top() const;
+
+ private:
+  std::vector<double> time_;
+};
+
+/// The event list. Contract (DynamO FEL.hpp, made explicit):
+///   - each disk owns exactly one event, its earliest predicted one; schedule() replaces it;
+///   - invalidate(i) makes every event that involves disk i stale: it bumps i's event count,
+///     and a collision event remembers the partner's count at prediction, so stale(e) is a
+///     comparison. The owner's own event is always fresh, because the owner is re-predicted
+///     (schedule()) whenever it changes;
+///   - next() is the owner of the earliest event; a stale one is discarded by the caller,
+///     which re-predicts its owner. For any pair, the earlier of the two owners' events is
+///     no later than the pair's next contact, so the earliest fresh event is the next event.
+template <class Sorter>
+class EventList {
+ public:
+  void reset(std::size_t n) {
+    events_.assign(n, Event{});
+    count_.assign(n, 0);
+    sorter_.reset(n);
+  }
+  void schedule(std::uint32_t disk, const Event& e) {
+    events_[disk] = e;
+    sorter_.update(disk, e.time);
+  }
+  std::uint32_t next() const { return sorter_.top(); }
+  const Event& event(std::uint32_t disk) const { return events_[disk]; }
+  void invalidate(std::uint32_t disk) { ++count_[disk]; }
+  std::uint32_t count(std::uint32_t disk) const { return count_[disk]; }
+  bool stale(const Event& e) const {
+    return e.kind == EventKind::kCollision && count_[e.partner] != e.partner_events;
+  }
+
+ private:
+  std::vector<Event> events_;
+  std::vector<std::uint32_t> count_;
+  Sorter sorter_;
+};
+
+}  // namespace granflow::eddm

@@ -1,0 +1,120 @@
+#pragma once
+/// \file scheduler.hpp
+/// Which pairs of disks to test for collisions: a cell grid (fast) and all pairs (the
+/// reference, DynamO's SDumb). Both hand each candidate partner over with the periodic image
+/// to use: the separation is (x_i - x_j + shift_x, y_i - y_j + shift_y).
+#include <cstdint>
+#include <vector>
+
+#include "granflow/eddm/event_queue.hpp"
+#include "granflow/eddm/streaming.hpp"
+#include "granflow/geometry/cell.hpp"
+
+namespace granflow::eddm {
+
+/// A uniform grid of cells at least one contact distance wide (the largest r_i + r_j, so
+/// polydisperse disks are handled by the cell size), so a disk can touch only disks in the
+/// 3 x 3 block around its cell. Each disk carries unwrapped cell coordinates (ux, uy), moved
+/// by one at each crossing event and by one period at each wrap; its bin is (ux mod nx,
+/// uy mod ny). Nothing is re-binned from a coordinate between builds, so round-off cannot put
+/// a disk in the wrong bin, and the periodic image of a partner follows exactly from the
+/// coordinates. With walls the grid spans both wall layers plus one cell in y.
+class CellScheduler {
+ public:
+  /// Bins the disks (positions at the clock, wrapped into the cell) on cells of side >=
+  /// \a reach (in d). Returns false, leaving the grid unusable, if a periodic direction has
+  /// fewer than 3 cells (the caller falls back to AllPairsScheduler).
+  bool build(const Cell& cell, const DiskStreams& disks, double reach);
+
+  /// Calls f(j, shift_x, shift_y) for every other disk j in the 3 x 3 block around disk i.
+  template <class F>
+  void for_each_neighbour(std::uint32_t i, F&& f) const;
+
+  /// The first time disk i reaches a face of its cell, as an event (local time, kNever if
+  /// at rest). Computed from the disk's stored state alone, so it does not depend on when
+  /// it is asked.
+  Event next_crossing(std::uint32_t i, const DiskStreams& disks) const;
+  /// Moves disk i into the neighbouring cell in direction d. False if that leaves the grid
+  /// (a grain escaping through a wall).
+  bool cross(std::uint32_t i, Direction d);
+  /// Follows a periodic wrap: disk i left the cell in direction d (kPlusX: through x = L)
+  /// and was moved back by one period.
+  void wrap(std::uint32_t i, Direction d);
+
+  /// Disk indices bin by bin (row-major), increasing within a bin: a cache-friendly order.
+  std::vector<std::uint32_t> bin_order() const;
+
+  int columns() const { return nx_; }
+  int rows() const { return ny_; }
+
+ private:
+  std::uint32_t bin(std::int32_t cx, std::int32_t cy) const {
+    return static_cast<std::uint32_t>(cy * nx_ + cx);
+  }
+  void insert(std::uint32_t i);
+  void remove(std::uint32_t i);
+
+  static constexpr std::uint32_t kEnd = 0xffffffffu;
+  int nx_ = 0, ny_ = 0;
+  bool periodic_y_ = false;
+  double length_ = 0.0, height_ = 0.0;  // periods, in d
+  double side_x_ = 1.0, side_y_ = 1.0, y0_ = 0.0;
+  std::vector<std::uint32_t> head_, next_, prev_;
+  std::vector<std::int32_t> ux_, uy_, cx_, cy_;  // unwrapped and binned coordinates
+};
+
+/// The reference scheduler: every other disk, in each of its periodic images next to the
+/// cell (x: -L, 0, +L; y likewise in a periodic box). Positions stay within the cell (wrap
+/// events), so the images cover every contact before the next wrap. O(N) per prediction;
+/// slow and obviously correct.
+class AllPairsScheduler {
+ public:
+  bool build(const Cell& cell, const DiskStreams& disks, double) {
+    count_ = static_cast<std::uint32_t>(disks.size());
+    length_ = cell.length;
+    height_ = cell.periodic_y ? cell.box_height : 0.0;
+    return true;
+  }
+  template <class F>
+  void for_each_neighbour(std::uint32_t i, F&& f) const {
+    const int ky = height_ > 0.0 ? 1 : 0;
+    for (std::uint32_t j = 0; j < count_; ++j) {
+      if (j == i) continue;
+      for (int oy = -ky; oy <= ky; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) f(j, ox * length_, oy * height_);
+    }
+  }
+  Event next_crossing(std::uint32_t, const DiskStreams&) const { return {}; }
+  bool cross(std::uint32_t, Direction) { return true; }
+  void wrap(std::uint32_t, Direction) {}
+
+ private:
+  std::uint32_t count_ = 0;
+  double length_ = 0.0, height_ = 0.0;
+};
+
+template <class F>
+void CellScheduler::for_each_neighbour(std::uint32_t i, F&& f) const {
+  const std::int32_t ux = ux_[i], uy = uy_[i], cx = cx_[i], cy = cy_[i];
+  for (std::int32_t oy = -1; oy <= 1; ++oy) {
+    std::int32_t row = cy + oy;
+    if (periodic_y_) {
+      row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
+    } else if (row < 0 || row >= ny_) {
+      continue;
+    }
+    for (std::int32_t ox = -1; ox <= 1; ++ox) {
+      std::int32_t col = cx + ox;
+      col = col < 0 ? col + nx_ : (col >= nx_ ? col - nx_ : col);
+      for (std::uint32_t j = head_[bin(col, row)]; j != kEnd; j = next_[j]) {
+        if (j == i) continue;
+        // The image of j next to i: ux_j + k nx = ux + ox exactly, k an integer.
+        const std::int32_t kx = (ux + ox - ux_[j]) / nx_;
+        const std::int32_t ky = periodic_y_ ? (uy + oy - uy_[j]) / ny_ : 0;
+        f(j, -kx * length_, -ky * height_);
+      }
+    }
+  }
+}
+
+}  // namespace granflow::eddm

@@ -1,0 +1,191 @@
+#pragma once
+/// \file simulation.hpp
+/// The event-driven hard-disk engine: a live simulation bound to a Configuration (the same
+/// cells, disks and walls as the soft engine) and a CollisionModel. Structure after DynamO:
+/// streaming (streaming.hpp), collision rule (collision_rule.hpp), scheduler (scheduler.hpp)
+/// and event list (event_queue.hpp); this class runs the event loop and the system events.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "granflow/eddm/collision_rule.hpp"
+#include "granflow/eddm/event_queue.hpp"
+#include "granflow/eddm/scheduler.hpp"
+#include "granflow/eddm/streaming.hpp"
+#include "granflow/geometry/configuration.hpp"
+
+namespace granflow::eddm {
+
+enum class SchedulerKind {
+  kCells,     ///< cell grid (falls back to all pairs when a periodic side has < 3 cells)
+  kAllPairs,  ///< the reference: every pair in every nearby image
+};
+enum class SorterKind {
+  kHeap,    ///< binary heap
+  kLinear,  ///< the reference: linear scan
+};
+
+struct Options {
+  SchedulerKind scheduler = SchedulerKind::kCells;
+  SorterKind sorter = SorterKind::kHeap;
+  /// Cells are at least this multiple of the largest contact distance (>= 1; growth needs
+  /// room for the final radii), dimensionless.
+  double reach_factor = 1.0;
+};
+
+/// Running totals since the simulation was made, for time-averaged measurements: the
+/// difference of two totals over the time between them gives the averages (measure.hpp).
+struct CollisionTotals {
+  double time = 0.0;             ///< absolute time of these totals, in 1/gamma_w
+  std::uint64_t collisions = 0;  ///< collisions with an impulse, walls included
+  std::uint64_t wall_collisions = 0;
+  std::uint64_t tc_elastic = 0;  ///< collisions made elastic by the TC model
+  std::uint64_t sliding = 0;     ///< collisions in Walton's sliding branch
+  std::uint64_t grazing = 0;     ///< predicted contacts found not approaching (no impulse)
+  /// Sum over collisions of J_a l_b: J the impulse on disk i, l = r_i - r_j at contact, in
+  /// m_p d^2 gamma_w; divided by area and time it is the collisional stress.
+  double virial_xx = 0.0, virial_xy = 0.0, virial_yx = 0.0, virial_yy = 0.0;
+  /// Time integral of sum_flowing m v_a v_b, in m_p d^2 gamma_w.
+  double kinetic_xx = 0.0, kinetic_xy = 0.0, kinetic_yy = 0.0;
+  /// Time integral of sum_flowing m v, in m_p d.
+  double momentum_x = 0.0, momentum_y = 0.0;
+  /// Impulse of the grains on each wall, in m_p d gamma_w.
+  double top_x = 0.0, top_y = 0.0, bottom_x = 0.0, bottom_y = 0.0;
+};
+
+/// One processed collision, for traces and the fast-vs-reference comparison.
+struct EventRecord {
+  double time = 0.0;        ///< absolute, in 1/gamma_w
+  std::uint32_t id_lo = 0;  ///< disk ids, lower first
+  std::uint32_t id_hi = 0;
+  bool operator==(const EventRecord&) const = default;
+};
+
+class Simulation {
+ public:
+  /// Binds the configuration; throws InputError if it is invalid or the cell is shorter than
+  /// two contact distances. Disks are reordered by grid cell (ids stay).
+  Simulation(Configuration config, const CollisionModel& model, const Options& options = {});
+
+  /// Processes every event before absolute time \a t, then moves the clock to t: the call
+  /// site of a scheduled system event (sampling, output). Throws RunError naming the cause.
+  void advance_to(double t);
+  /// Processes events until \a n more collisions have happened (clock at the last one).
+  void run_collisions(std::uint64_t n);
+
+  /// A checkpoint: every disk brought to the clock and wrapped into the cell, local time
+  /// restarted, the event list rebuilt from scratch. A run continued after synchronize() and
+  /// a run restarted from the configuration() saved right after it are identical by
+  /// construction, because both rebuild from the same stored state.
+  void synchronize();
+  /// Top wall at +top_vx, bottom wall at -top_vx, in d gamma_w (a reversal is a sign flip).
+  /// Synchronizes first.
+  void set_wall_speed(double top_vx);
+  /// Lubachevsky-Stillinger growth from now on: every radius grows as r (1 + rate t), rate in
+  /// gamma_w (0: off); collisions push the surfaces apart faster than they grow. The grid
+  /// must have room (Options::reach_factor). Synchronizes first (radii rebased).
+  void set_growth_rate(double rate);
+  /// Multiplies the velocities and spins of the flowing disks by \a factor (thermostat step).
+  /// Synchronizes first.
+  void scale_velocities(double factor);
+
+  double time() const { return epoch_ + disks_.now(); }  ///< absolute, in 1/gamma_w
+  std::uint64_t collisions() const { return totals_.collisions; }
+  /// Every processed event: collisions, crossings, wraps and stale events discarded.
+  std::uint64_t events() const { return events_; }
+  std::size_t size() const { return disks_.size(); }
+  std::size_t flowing_count() const { return flowing_; }
+  const Cell& cell() const { return cell_; }
+  const WallState& walls() const { return walls_; }
+  const CollisionModel& model() const { return model_; }
+  double density() const { return density_; }     ///< in m_p / d^2
+  double growth_rate() const { return growth_; }  ///< in gamma_w
+  bool uses_cells() const { return use_cells_; }
+
+  /// Disk i at the clock (index order is internal; id(i) names the disk).
+  double x(std::size_t i) const { return disks_.x(i); }          ///< in d, not wrapped
+  double y(std::size_t i) const { return disks_.y(i); }          ///< in d
+  double vx(std::size_t i) const { return disks_.vx(i); }        ///< in d gamma_w
+  double vy(std::size_t i) const { return disks_.vy(i); }        ///< in d gamma_w
+  double omega(std::size_t i) const { return disks_.omega(i); }  ///< in gamma_w
+  double radius(std::size_t i) const { return disks_.radius(i) * (1.0 + growth_ * disks_.now()); }
+  double mass(std::size_t i) const { return disks_.mass(i); }  ///< in m_p
+  Body body(std::size_t i) const { return disks_.body(i); }
+  std::uint32_t id(std::size_t i) const { return disks_.id(i); }
+
+  /// Totals up to the clock (see CollisionTotals).
+  CollisionTotals totals() const;
+  /// Translational + rotational kinetic energy of the flowing disks, in m_p d^2 gamma_w^2.
+  double kinetic_energy() const;
+  /// Total momentum of the flowing disks, in m_p d gamma_w.
+  double momentum_x() const;
+  double momentum_y() const;
+  /// Largest overlap r_i + r_j - |r_ij| over all pairs in neighbouring cells, in d (0: none).
+  double max_overlap() const;
+  /// The state at the clock as a restartable configuration (step = collisions). Exact only
+  /// right after synchronize() (positions are otherwise extrapolated); no side effect.
+  Configuration configuration() const;
+
+  /// Appends every collision to *log from now on (nullptr: off).
+  void set_event_log(std::vector<EventRecord>* log) { log_ = log; }
+
+ private:
+  template <class Sched, class List>
+  void run_loop(Sched& sched, List& list, double stop, std::uint64_t max_collisions);
+  template <class Sched, class List>
+  void predict(Sched& sched, List& list, std::uint32_t i);
+  template <class Sched, class List>
+  void handle(Sched& sched, List& list, std::uint32_t i, const Event& e);
+  template <class F>
+  void dispatch(F&& f);
+  void run(double stop_local, std::uint64_t max_collisions);
+  void predict_all();
+  double pair_time(std::uint32_t i, std::uint32_t j, double shift_x, double shift_y) const;
+  Event next_wrap(std::uint32_t i) const;
+  /// Executes the contact of i and j at the clock; true if an impulse was exchanged.
+  bool collide(std::uint32_t i, std::uint32_t j);
+  void record_collision(std::uint32_t i, std::uint32_t j, double jx, double jy, double lx,
+                        double ly, bool tc_elastic, bool sliding);
+  void kinetic_add(std::uint32_t i, double sign);
+  void integrate_kinetic();
+  void bring_to_clock();
+  void rebuild();
+  void recompute_kinetic();
+  [[noreturn]] void fail(const std::string& cause) const;
+
+  Cell cell_;
+  DiameterDistribution diameters_;
+  double density_ = 0.0;
+  WallState walls_;
+  CollisionModel model_;
+  Options options_;
+  std::string rng_state_;
+  std::vector<std::pair<std::string, std::string>> properties_;
+  std::size_t flowing_ = 0;
+
+  DiskStreams disks_;
+  double epoch_ = 0.0;   // absolute time of local time 0
+  double growth_ = 0.0;  // radius growth rate, in gamma_w
+  double reach_ = 0.0;   // grid cell side lower bound, in d
+  std::vector<double> inv_mass_, inv_inertia_;
+  std::vector<double> last_collision_;  // local time of the last collision (TC model)
+
+  bool use_cells_ = false;
+  CellScheduler cells_;
+  AllPairsScheduler all_pairs_;
+  EventList<HeapSorter> heap_;
+  EventList<LinearSorter> linear_;
+  std::uint64_t events_ = 0;
+
+  CollisionTotals totals_;     // kinetic integrals up to kinetic_time_
+  double kinetic_time_ = 0.0;  // local time of the last kinetic integration
+  double sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0, spx_ = 0.0, spy_ = 0.0;  // sum m v v, m v
+  std::vector<EventRecord>* log_ = nullptr;
+};
+
+/// The collision model stored in a configuration by Simulation::configuration() (keys
+/// `eddm.*`), or \a fallback's values for missing keys.
+CollisionModel stored_collision_model(const Configuration& config, const CollisionModel& fallback);
+
+}  // namespace granflow::eddm

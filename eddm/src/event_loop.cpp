@@ -1,0 +1,236 @@
+// The event loop of eddm::Simulation: prediction, the events and the collision itself.
+// Templated on the scheduler and the sorter so the fast and the reference paths share
+// every line of physics and differ only in which pairs are tested and how events are sorted.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "granflow/eddm/simulation.hpp"
+
+namespace granflow::eddm {
+
+template <class F>
+void Simulation::dispatch(F&& f) {
+  const bool heap = options_.sorter == SorterKind::kHeap;
+  if (use_cells_) {
+    if (heap)
+      f(cells_, heap_);
+    else
+      f(cells_, linear_);
+  } else {
+    if (heap)
+      f(all_pairs_, heap_);
+    else
+      f(all_pairs_, linear_);
+  }
+}
+
+double Simulation::pair_time(std::uint32_t i, std::uint32_t j, double shift_x,
+                             double shift_y) const {
+  // Predicted from the stored states at the later of the two stamps, so the answer depends
+  // only on the states, not on when (or by which scheduler) the pair is asked about.
+  const double t = std::max(disks_.stamp(i), disks_.stamp(j));
+  const double dx = disks_.x_at(i, t) - disks_.x_at(j, t) + shift_x;
+  const double dy = disks_.y_at(i, t) - disks_.y_at(j, t) + shift_y;
+  const double s0 = disks_.radius(i) + disks_.radius(j);
+  const double rate = s0 * growth_;
+  return t + time_to_contact(dx, dy, disks_.vx(i) - disks_.vx(j), disks_.vy(i) - disks_.vy(j),
+                             s0 + rate * t, rate);
+}
+
+Event Simulation::next_wrap(std::uint32_t i) const {
+  const double t0 = disks_.stamp(i);
+  const double vx = disks_.vx(i), vy = disks_.vy(i);
+  const double tx = time_to_leave(disks_.x_at(i, t0), vx, 0.0, cell_.length);
+  const double ty =
+      cell_.periodic_y ? time_to_leave(disks_.y_at(i, t0), vy, 0.0, cell_.box_height) : kNever;
+  Event e;
+  if (tx == kNever && ty == kNever) return e;
+  e.kind = EventKind::kWrap;
+  if (tx <= ty) {
+    e.time = t0 + tx;
+    e.partner = vx > 0.0 ? kPlusX : kMinusX;
+  } else {
+    e.time = t0 + ty;
+    e.partner = vy > 0.0 ? kPlusY : kMinusY;
+  }
+  return e;
+}
+
+template <class Sched, class List>
+void Simulation::predict(Sched& sched, List& list, std::uint32_t i) {
+  Event best = sched.next_crossing(i, disks_);
+  if (const Event w = next_wrap(i); w.time < best.time) best = w;
+  const bool wall = inv_mass_[i] == 0.0;
+  sched.for_each_neighbour(i, [&](std::uint32_t j, double sx, double sy) {
+    if (wall && inv_mass_[j] == 0.0) return;  // walls are rigid: no wall-wall contacts
+    const double t = pair_time(i, j, sx, sy);
+    if (t < best.time) {
+      best.time = t;
+      best.partner = j;
+      best.partner_events = list.count(j);
+      best.kind = EventKind::kCollision;
+    }
+  });
+  best.time = std::max(best.time, disks_.now());  // never schedule into the past
+  list.schedule(i, best);
+}
+
+void Simulation::predict_all() {
+  dispatch([&](auto& sched, auto& list) {
+    list.reset(disks_.size());
+    for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(sched, list, i);
+  });
+}
+
+template <class Sched, class List>
+void Simulation::handle(Sched& sched, List& list, std::uint32_t i, const Event& e) {
+  switch (e.kind) {
+    case EventKind::kCollision: {
+      if (list.stale(e)) break;
+      const std::uint32_t j = e.partner;
+      collide(i, j);
+      list.invalidate(i);
+      list.invalidate(j);
+      predict(sched, list, j);
+      break;
+    }
+    case EventKind::kCrossing:
+      if (!sched.cross(i, static_cast<Direction>(e.partner)))
+        fail("disk id " + std::to_string(disks_.id(i)) + " left the cell through a wall");
+      break;
+    case EventKind::kWrap: {
+      const double dx = e.partner == kPlusX    ? -cell_.length
+                        : e.partner == kMinusX ? cell_.length
+                                               : 0;
+      const double dy = e.partner == kPlusY    ? -cell_.box_height
+                        : e.partner == kMinusY ? cell_.box_height
+                                               : 0;
+      disks_.shift(i, dx, dy);
+      sched.wrap(i, static_cast<Direction>(e.partner));
+      // The stored state changed (same trajectory, new stamp): events with i are predicted
+      // afresh, so every path computes them from the same stored states.
+      list.invalidate(i);
+      break;
+    }
+    case EventKind::kNone:
+      break;
+  }
+  predict(sched, list, i);  // the owner's event was used up (or stale): predict afresh
+}
+
+template <class Sched, class List>
+void Simulation::run_loop(Sched& sched, List& list, double stop, std::uint64_t max_collisions) {
+  const std::uint64_t target = max_collisions > UINT64_MAX - totals_.collisions
+                                   ? UINT64_MAX
+                                   : totals_.collisions + max_collisions;
+  while (totals_.collisions < target) {
+    const std::uint32_t i = list.next();
+    const Event e = list.event(i);
+    if (!(e.time < stop) || e.kind == EventKind::kNone) break;
+    disks_.set_now(e.time);
+    ++events_;
+    handle(sched, list, i, e);
+  }
+}
+
+void Simulation::run(double stop_local, std::uint64_t max_collisions) {
+  if (disks_.size() == 0) return;
+  dispatch([&](auto& sched, auto& list) { run_loop(sched, list, stop_local, max_collisions); });
+}
+
+bool Simulation::collide(std::uint32_t i, std::uint32_t j) {
+  integrate_kinetic();
+  const double now = disks_.now();
+  // The separation at the clock; after the velocity update below both disks are stored at
+  // the clock, and the next prediction of this pair recomputes exactly these numbers.
+  const double dx = cell_.min_image_x(disks_.x(i) - disks_.x(j));
+  const double dy = cell_.min_image_y(disks_.y(i) - disks_.y(j));
+  const double vxi = disks_.vx(i), vyi = disks_.vy(i), wi = disks_.omega(i);
+  const double vxj = disks_.vx(j), vyj = disks_.vy(j), wj = disks_.omega(j);
+  const double dvx = vxi - vxj, dvy = vyi - vyj;
+  const double s0 = disks_.radius(i) + disks_.radius(j), rate = s0 * growth_;
+  // The same approach rate as time_to_contact's: the decision "approaching" is taken on
+  // identical numbers, so a pair judged not approaching is never predicted at once again.
+  const double b = dx * dvx + dy * dvy - (s0 + rate * now) * rate;
+  if (!(b < 0.0)) {
+    ++totals_.grazing;
+    disks_.set_velocity(i, vxi, vyi, wi);
+    disks_.set_velocity(j, vxj, vyj, wj);
+    return false;
+  }
+  const double dist = std::sqrt(dx * dx + dy * dy);
+  const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
+  const double grow = 1.0 + growth_ * now;
+  const double ri = disks_.radius(i) * grow, rj = disks_.radius(j) * grow;
+  const bool flowing_i = inv_mass_[i] > 0.0, flowing_j = inv_mass_[j] > 0.0;
+  const bool tc_elastic = model_.tc > 0.0 && ((flowing_i && now - last_collision_[i] < model_.tc) ||
+                                              (flowing_j && now - last_collision_[j] < model_.tc));
+  ContactKinematics k;
+  k.gn = b / dist;  // approach rate of the surfaces (growth included)
+  k.gt = dvx * tx + dvy * ty - (ri * wi + rj * wj);
+  k.inv_mass = inv_mass_[i] + inv_mass_[j];
+  k.inv_rotation = ri * ri * inv_inertia_[i] + rj * rj * inv_inertia_[j];
+  const Impulse J = tc_elastic ? collision_impulse(k, 1.0, 0.0, -1.0)
+                               : collision_impulse(k, model_.restitution, model_.friction,
+                                                   model_.tangential_restitution);
+  const double jx = J.normal * nx + J.tangential * tx, jy = J.normal * ny + J.tangential * ty;
+  kinetic_add(i, -1.0);
+  kinetic_add(j, -1.0);
+  disks_.set_velocity(i, vxi + jx * inv_mass_[i], vyi + jy * inv_mass_[i],
+                      wi - ri * J.tangential * inv_inertia_[i]);
+  disks_.set_velocity(j, vxj - jx * inv_mass_[j], vyj - jy * inv_mass_[j],
+                      wj - rj * J.tangential * inv_inertia_[j]);
+  kinetic_add(i, 1.0);
+  kinetic_add(j, 1.0);
+  if (flowing_i) last_collision_[i] = now;
+  if (flowing_j) last_collision_[j] = now;
+  record_collision(i, j, jx, jy, dx, dy, tc_elastic, J.sliding);
+  return true;
+}
+
+void Simulation::record_collision(std::uint32_t i, std::uint32_t j, double jx, double jy, double lx,
+                                  double ly, bool tc_elastic, bool sliding) {
+  CollisionTotals& t = totals_;
+  ++t.collisions;
+  t.tc_elastic += tc_elastic;
+  t.sliding += sliding;
+  t.virial_xx += jx * lx;
+  t.virial_xy += jx * ly;
+  t.virial_yx += jy * lx;
+  t.virial_yy += jy * ly;
+  // Impulse of the grain on a wall disk: -J if j is the wall, +J if i is.
+  for (const auto& [w, sign] : {std::pair{j, -1.0}, std::pair{i, 1.0}}) {
+    const Body b = disks_.body(w);
+    if (b == Body::kFlowing) continue;
+    ++t.wall_collisions;
+    (b == Body::kTopWall ? t.top_x : t.bottom_x) += sign * jx;
+    (b == Body::kTopWall ? t.top_y : t.bottom_y) += sign * jy;
+  }
+  if (log_) {
+    const std::uint32_t a = disks_.id(i), c = disks_.id(j);
+    log_->push_back({time(), std::min(a, c), std::max(a, c)});
+  }
+}
+
+void Simulation::kinetic_add(std::uint32_t i, double sign) {
+  if (inv_mass_[i] == 0.0) return;
+  const double m = sign * disks_.mass(i), vx = disks_.vx(i), vy = disks_.vy(i);
+  sxx_ += m * vx * vx;
+  sxy_ += m * vx * vy;
+  syy_ += m * vy * vy;
+  spx_ += m * vx;
+  spy_ += m * vy;
+}
+
+void Simulation::integrate_kinetic() {
+  const double dt = disks_.now() - kinetic_time_;
+  totals_.kinetic_xx += sxx_ * dt;
+  totals_.kinetic_xy += sxy_ * dt;
+  totals_.kinetic_yy += syy_ * dt;
+  totals_.momentum_x += spx_ * dt;
+  totals_.momentum_y += spy_ * dt;
+  kinetic_time_ = disks_.now();
+}
+
+}  // namespace granflow::eddm

@@ -1,0 +1,298 @@
+#include "granflow/eddm/simulation.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <unordered_map>
+
+#include "granflow/geometry/error.hpp"
+
+namespace granflow::eddm {
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size())
+    throw InputError("configuration property " + what + ": '" + text + "' is not a number");
+  return v;
+}
+
+constexpr double kLongAgo = -std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+Simulation::Simulation(Configuration config, const CollisionModel& model, const Options& options)
+    : cell_(config.cell),
+      diameters_(config.diameters),
+      density_(config.density),
+      walls_(config.walls),
+      model_(model),
+      options_(options),
+      rng_state_(config.rng_state),
+      epoch_(config.time) {
+  config.validate("configuration");
+  model_.validate("--");
+  if (!(options_.reach_factor >= 1.0)) throw InputError("eddm: reach_factor must be >= 1");
+  // Restart bookkeeping travels as properties; they are written afresh by configuration().
+  std::string tc_recent;
+  for (const auto& [key, value] : config.properties) {
+    if (key == "eddm.growth_rate")
+      growth_ = parse_number(value, key);
+    else if (key == "eddm.tc_recent")
+      tc_recent = value;
+    else if (key.rfind("eddm.", 0) != 0)
+      properties_.emplace_back(key, value);
+  }
+  totals_.collisions = config.step;
+  Particles& p = config.particles;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r_max = std::max(r_max, p.radius[i]);
+    if (p.body[i] == Body::kFlowing) continue;
+    // Walls move rigidly in x at their imposed speed (no pressure control in eddm).
+    p.vx[i] = p.body[i] == Body::kTopWall ? walls_.top_vx : walls_.bottom_vx;
+    p.vy[i] = 0.0;
+    p.omega[i] = 0.0;
+  }
+  walls_.top_vy = 0.0;
+  reach_ = 2.0 * r_max * options_.reach_factor;
+  if (!(cell_.length > 2.0 * reach_) || (cell_.periodic_y && !(cell_.box_height > 2.0 * reach_)))
+    throw InputError(
+        "eddm: the cell must be longer (and a periodic box higher) than two "
+        "largest contact distances, " +
+        number(2.0 * reach_) + " d");
+  last_collision_.assign(p.size(), kLongAgo);
+  if (!tc_recent.empty()) {
+    std::unordered_map<std::uint32_t, std::size_t> index;
+    for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = i;
+    std::size_t at = 0;
+    while (at < tc_recent.size()) {
+      const std::size_t colon = tc_recent.find(':', at), comma = tc_recent.find(',', at);
+      const std::string id = tc_recent.substr(at, colon - at);
+      const std::string t = tc_recent.substr(
+          colon + 1, comma == std::string::npos ? std::string::npos : comma - colon - 1);
+      const auto found = index.find(static_cast<std::uint32_t>(parse_number(id, "eddm.tc_recent")));
+      if (colon == std::string::npos || found == index.end())
+        throw InputError("configuration property eddm.tc_recent: bad entry '" + id + "'");
+      last_collision_[found->second] = parse_number(t, "eddm.tc_recent");
+      at = comma == std::string::npos ? tc_recent.size() : comma + 1;
+    }
+  }
+  disks_.reset(std::move(p));
+  rebuild();
+}
+
+void Simulation::bring_to_clock() {
+  integrate_kinetic();
+  const double elapsed = disks_.synchronize();
+  epoch_ += elapsed;
+  for (double& t : last_collision_) t -= elapsed;
+  kinetic_time_ = 0.0;
+  if (growth_ != 0.0) {
+    // Radii rebased to their current values; the absolute growth speed stays the same.
+    const double grow = 1.0 + growth_ * elapsed;
+    for (double& r : disks_.synchronized().radius) r *= grow;
+    growth_ /= grow;
+  }
+}
+
+void Simulation::rebuild() {
+  Particles& p = disks_.synchronized();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = cell_.wrap_x(p.x[i]);
+    p.y[i] = cell_.wrap_y(p.y[i]);
+  }
+  use_cells_ = options_.scheduler == SchedulerKind::kCells && cells_.build(cell_, disks_, reach_);
+  if (use_cells_) {
+    // Disks in grid order for locality (a stable order, so a restart repeats it).
+    const std::vector<std::uint32_t> order = cells_.bin_order();
+    p.permute(order);
+    std::vector<double> last(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) last[k] = last_collision_[order[k]];
+    last_collision_.swap(last);
+    cells_.build(cell_, disks_, reach_);
+  } else {
+    all_pairs_.build(cell_, disks_, reach_);
+  }
+  inv_mass_.resize(p.size());
+  inv_inertia_.resize(p.size());
+  flowing_ = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool flowing = p.body[i] == Body::kFlowing;
+    flowing_ += flowing;
+    inv_mass_[i] = flowing ? 1.0 / p.mass[i] : 0.0;
+    inv_inertia_[i] = flowing ? 1.0 / p.inertia[i] : 0.0;
+  }
+  recompute_kinetic();
+  predict_all();
+}
+
+void Simulation::recompute_kinetic() {
+  sxx_ = sxy_ = syy_ = spx_ = spy_ = 0.0;
+  for (std::uint32_t i = 0; i < disks_.size(); ++i) kinetic_add(i, 1.0);
+}
+
+void Simulation::synchronize() {
+  bring_to_clock();
+  rebuild();
+}
+
+void Simulation::set_wall_speed(double top_vx) {
+  bring_to_clock();
+  walls_.top_vx = top_vx;
+  walls_.bottom_vx = -top_vx;
+  Particles& p = disks_.synchronized();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] != Body::kFlowing) p.vx[i] = p.body[i] == Body::kTopWall ? top_vx : -top_vx;
+  rebuild();
+}
+
+void Simulation::set_growth_rate(double rate) {
+  if (!std::isfinite(rate) || rate < 0.0) throw InputError("eddm: growth rate must be >= 0");
+  bring_to_clock();
+  growth_ = rate;
+  rebuild();
+}
+
+void Simulation::scale_velocities(double factor) {
+  bring_to_clock();
+  Particles& p = disks_.synchronized();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == Body::kFlowing) {
+      p.vx[i] *= factor;
+      p.vy[i] *= factor;
+      p.omega[i] *= factor;
+    }
+  rebuild();
+}
+
+void Simulation::advance_to(double t) {
+  const double stop = t - epoch_;
+  run(stop, UINT64_MAX);
+  if (stop > disks_.now()) disks_.set_now(stop);
+}
+
+void Simulation::run_collisions(std::uint64_t n) { run(kNever, n); }
+
+CollisionTotals Simulation::totals() const {
+  CollisionTotals t = totals_;
+  const double dt = disks_.now() - kinetic_time_;
+  t.kinetic_xx += sxx_ * dt;
+  t.kinetic_xy += sxy_ * dt;
+  t.kinetic_yy += syy_ * dt;
+  t.momentum_x += spx_ * dt;
+  t.momentum_y += spy_ * dt;
+  t.time = time();
+  return t;
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < disks_.size(); ++i) {
+    if (disks_.body(i) != Body::kFlowing) continue;
+    const double vx = disks_.vx(i), vy = disks_.vy(i), w = disks_.omega(i);
+    e += 0.5 * disks_.mass(i) * (vx * vx + vy * vy) + 0.5 * disks_.inertia(i) * w * w;
+  }
+  return e;
+}
+
+double Simulation::momentum_x() const {
+  double p = 0.0;
+  for (std::size_t i = 0; i < disks_.size(); ++i)
+    if (disks_.body(i) == Body::kFlowing) p += disks_.mass(i) * disks_.vx(i);
+  return p;
+}
+
+double Simulation::momentum_y() const {
+  double p = 0.0;
+  for (std::size_t i = 0; i < disks_.size(); ++i)
+    if (disks_.body(i) == Body::kFlowing) p += disks_.mass(i) * disks_.vy(i);
+  return p;
+}
+
+double Simulation::max_overlap() const {
+  double worst = 0.0;
+  auto scan = [&](const auto& sched) {
+    for (std::uint32_t i = 0; i < disks_.size(); ++i)
+      sched.for_each_neighbour(i, [&](std::uint32_t j, double sx, double sy) {
+        if (inv_mass_[i] == 0.0 && inv_mass_[j] == 0.0) return;
+        const double dx = x(i) - x(j) + sx, dy = y(i) - y(j) + sy;
+        worst = std::max(worst, radius(i) + radius(j) - std::sqrt(dx * dx + dy * dy));
+      });
+  };
+  if (use_cells_)
+    scan(cells_);
+  else
+    scan(all_pairs_);
+  return worst;
+}
+
+Configuration Simulation::configuration() const {
+  Configuration c;
+  c.cell = cell_;
+  c.diameters = diameters_;
+  c.density = density_;
+  c.walls = walls_;
+  c.time = time();
+  c.step = totals_.collisions;
+  c.rng_state = rng_state_;
+  c.properties = properties_;
+  c.set_property("eddm.restitution", number(model_.restitution));
+  c.set_property("eddm.friction", number(model_.friction));
+  c.set_property("eddm.tangential_restitution", number(model_.tangential_restitution));
+  c.set_property("eddm.tc", number(model_.tc));
+  if (growth_ != 0.0) c.set_property("eddm.growth_rate", number(growth_));
+  std::string recent;
+  Particles& q = c.particles;
+  for (std::size_t i = 0; i < disks_.size(); ++i) {
+    q.x.push_back(cell_.wrap_x(x(i)));
+    q.y.push_back(cell_.wrap_y(y(i)));
+    q.vx.push_back(vx(i));
+    q.vy.push_back(vy(i));
+    q.omega.push_back(omega(i));
+    q.angle.push_back(disks_.angle(i));
+    q.radius.push_back(radius(i));
+    q.mass.push_back(mass(i));
+    q.inertia.push_back(disks_.inertia(i));
+    q.id.push_back(id(i));
+    q.body.push_back(body(i));
+    // TC memory: only collisions recent enough to matter from the clock on.
+    if (model_.tc > 0.0 && disks_.now() - last_collision_[i] < model_.tc) {
+      if (!recent.empty()) recent.push_back(',');
+      recent.append(std::to_string(id(i))).push_back(':');
+      recent.append(number(last_collision_[i] - disks_.now()));
+    }
+  }
+  if (!recent.empty()) c.set_property("eddm.tc_recent", recent);
+  return c;
+}
+
+void Simulation::fail(const std::string& cause) const {
+  throw RunError(cause + " at t = " + number(time()) + " after " +
+                 std::to_string(totals_.collisions) + " collisions");
+}
+
+CollisionModel stored_collision_model(const Configuration& config, const CollisionModel& fallback) {
+  CollisionModel m = fallback;
+  const std::pair<const char*, double*> keys[] = {
+      {"eddm.restitution", &m.restitution},
+      {"eddm.friction", &m.friction},
+      {"eddm.tangential_restitution", &m.tangential_restitution},
+      {"eddm.tc", &m.tc}};
+  for (const auto& [key, value] : keys) {
+    const std::string text = config.property(key);
+    if (!text.empty()) *value = parse_number(text, key);
+  }
+  return m;
+}
+
+}  // namespace granflow::eddm

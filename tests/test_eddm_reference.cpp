@@ -1,0 +1,96 @@
+// Event-driven hard disks: the fast path (cell grid, heap) against the references (all pairs,
+// linear scan), and restarts from a checkpoint (DynamO's ReferenceFEL / SDumb idea: one test
+// body over every scheduler and sorter).
+#include <catch2/catch.hpp>
+
+#include "granflow/eddm/simulation.hpp"
+#include "granflow/geometry/config_io.hpp"
+#include "granflow/geometry/packing.hpp"
+#include "granflow/geometry/rng.hpp"
+
+using namespace granflow;
+using namespace granflow::eddm;
+
+namespace {
+
+Configuration small_gas(std::size_t n, double phi, const char* diameters, std::uint64_t seed) {
+  BoxSpec spec;
+  spec.count = n;
+  spec.packing_fraction = phi;
+  spec.seed = seed;
+  spec.diameters = DiameterDistribution::parse(diameters, "test");
+  Configuration c = make_periodic_box(spec);
+  Rng rng(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    c.particles.vx[i] = 2.0 * uniform01(rng) - 1.0;
+    c.particles.vy[i] = 2.0 * uniform01(rng) - 1.0;
+    c.particles.omega[i] = 2.0 * uniform01(rng) - 1.0;
+  }
+  return c;
+}
+
+std::vector<EventRecord> trace(const Configuration& c, const CollisionModel& m, SchedulerKind s,
+                               SorterKind q, std::uint64_t collisions) {
+  Options o;
+  o.scheduler = s;
+  o.sorter = q;
+  Simulation sim(c, m, o);
+  CHECK(sim.uses_cells() == (s == SchedulerKind::kCells));
+  std::vector<EventRecord> log;
+  sim.set_event_log(&log);
+  sim.run_collisions(collisions);
+  return log;
+}
+
+}  // namespace
+
+TEST_CASE("fast scheduler and queue give the reference's event sequence bit for bit",
+          "[eddm][reference]") {
+  CollisionModel rough;
+  rough.restitution = 0.9;
+  rough.friction = 0.3;
+  rough.tangential_restitution = 0.5;
+  rough.tc = 1e-3;
+  const std::pair<const char*, CollisionModel> models[] = {{"elastic", CollisionModel{}},
+                                                           {"rough inelastic TC", rough}};
+  for (const char* d : {"mono", "uniform:0.5:1.5"})
+    for (const auto& [name, model] : models) {
+      INFO(d << ", " << name);
+      const Configuration c = small_gas(80, 0.4, d, 11);
+      const auto ref = trace(c, model, SchedulerKind::kAllPairs, SorterKind::kLinear, 4000);
+      REQUIRE(ref.size() == 4000);
+      for (auto [s, q] : {std::pair{SchedulerKind::kCells, SorterKind::kHeap},
+                          std::pair{SchedulerKind::kCells, SorterKind::kLinear},
+                          std::pair{SchedulerKind::kAllPairs, SorterKind::kHeap}}) {
+        const auto fast = trace(c, model, s, q, 4000);
+        std::size_t same = 0;
+        while (same < fast.size() && fast[same] == ref[same]) ++same;
+        CHECK(same == ref.size());
+      }
+    }
+}
+
+TEST_CASE("a run restarted from a checkpoint continues bit-identically", "[eddm][restart]") {
+  CollisionModel m;
+  m.restitution = 0.95;
+  m.friction = 0.2;
+  m.tangential_restitution = 0.3;
+  m.tc = 0.01;
+  Simulation a(small_gas(200, 0.45, "uniform:0.5:1.5", 5), m);
+  a.run_collisions(5000);
+  a.advance_to(a.time() + 0.05);
+  a.synchronize();  // the checkpoint
+  const std::string saved = format_configuration(a.configuration());
+  Simulation b(parse_configuration(saved, "checkpoint"),
+               stored_collision_model(parse_configuration(saved, "checkpoint"), {}));
+  std::vector<EventRecord> la, lb;
+  a.set_event_log(&la);
+  b.set_event_log(&lb);
+  a.run_collisions(5000);
+  b.run_collisions(5000);
+  REQUIRE(la.size() == 5000);
+  CHECK(la == lb);
+  a.synchronize();
+  b.synchronize();
+  CHECK(format_configuration(a.configuration()) == format_configuration(b.configuration()));
+}
