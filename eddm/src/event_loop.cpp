@@ -25,18 +25,22 @@ void Simulation::dispatch(F&& f) {
   }
 }
 
-double Simulation::pair_time(std::uint32_t i, std::uint32_t j, double shift_x,
-                             double shift_y) const {
-  // Predicted from the stored states at the later of the two stamps, so the answer depends
-  // only on the states, not on when (or by which scheduler) the pair is asked about.
-  const double t = std::max(disks_.stamp(i), disks_.stamp(j));
-  const double dx = disks_.x_at(i, t) - disks_.x_at(j, t) + shift_x;
-  const double dy = disks_.y_at(i, t) - disks_.y_at(j, t) + shift_y;
-  const double s0 = disks_.radius(i) + disks_.radius(j);
-  const double rate = s0 * growth_;
-  return t + time_to_contact(dx, dy, disks_.vx(i) - disks_.vx(j), disks_.vy(i) - disks_.vy(j),
-                             s0 + rate * t, rate);
+namespace {
+
+/// Time of contact of two disks in free flight (absolute local time, kNever if none),
+/// predicted at the later of the two stamps so that the answer depends only on the stored
+/// states, not on when (or by which scheduler) the pair is asked about. Symmetric in a, b
+/// to the last bit (the separation changes sign exactly).
+inline double contact_time(const Flight& a, const Flight& b, double sx, double sy, double growth) {
+  const double t = std::max(a.stamp, b.stamp);
+  const double dx = (a.x + a.vx * (t - a.stamp)) - (b.x + b.vx * (t - b.stamp)) + sx;
+  const double dy = (a.y + a.vy * (t - a.stamp)) - (b.y + b.vy * (t - b.stamp)) + sy;
+  const double s0 = a.radius + b.radius;
+  const double rate = s0 * growth;
+  return t + time_to_contact(dx, dy, a.vx - b.vx, a.vy - b.vy, s0 + rate * t, rate);
 }
+
+}  // namespace
 
 Event Simulation::next_wrap(std::uint32_t i) const {
   const double t0 = disks_.stamp(i);
@@ -57,28 +61,59 @@ Event Simulation::next_wrap(std::uint32_t i) const {
   return e;
 }
 
+template <class List>
+void Simulation::consider(List& list, const Flight& fi, bool wall_i, std::uint32_t j, double sx,
+                          double sy, Event& best) {
+  if (wall_i && inv_mass_[j] == 0.0) return;  // walls are rigid: no wall-wall contacts
+  const double t = contact_time(fi, disks_.flight(j), sx, sy, growth_);
+  if (t < best.time) {
+    best.time = t;
+    best.partner = j;
+    best.partner_events = list.count(j);
+    best.kind = EventKind::kCollision;
+  }
+}
+
 template <class Sched, class List>
-void Simulation::predict(Sched& sched, List& list, std::uint32_t i) {
-  Event best = sched.next_crossing(i, disks_);
+void Simulation::schedule(Sched& sched, List& list, std::uint32_t i) {
+  Event best = best_collision_[i];
+  if (const Event c = sched.next_crossing(i, disks_); c.time < best.time) best = c;
   if (const Event w = next_wrap(i); w.time < best.time) best = w;
-  const bool wall = inv_mass_[i] == 0.0;
-  sched.for_each_neighbour(i, [&](std::uint32_t j, double sx, double sy) {
-    if (wall && inv_mass_[j] == 0.0) return;  // walls are rigid: no wall-wall contacts
-    const double t = pair_time(i, j, sx, sy);
-    if (t < best.time) {
-      best.time = t;
-      best.partner = j;
-      best.partner_events = list.count(j);
-      best.kind = EventKind::kCollision;
-    }
-  });
   best.time = std::max(best.time, disks_.now());  // never schedule into the past
   list.schedule(i, best);
+}
+
+template <class Sched, class List>
+void Simulation::predict(Sched& sched, List& list, std::uint32_t i) {
+  Event best;
+  const Flight fi = disks_.flight(i);
+  const bool wall = inv_mass_[i] == 0.0;
+  sched.for_each_neighbour(
+      i, [&](std::uint32_t j, double sx, double sy) { consider(list, fi, wall, j, sx, sy, best); });
+  best_collision_[i] = best;
+  schedule(sched, list, i);
+}
+
+template <class Sched, class List>
+void Simulation::predict_after_crossing(Sched& sched, List& list, std::uint32_t i, Direction d) {
+  // Disk i has not changed since its last prediction. If its best collision is still fresh it
+  // is still the earliest over the old block (partners that changed since have predicted
+  // their pair with i themselves); only the three new cells need testing.
+  Event best = best_collision_[i];
+  if (list.stale(best)) return predict(sched, list, i);
+  const Flight fi = disks_.flight(i);
+  const bool wall = inv_mass_[i] == 0.0;
+  sched.for_each_new_neighbour(i, d, [&](std::uint32_t j, double sx, double sy) {
+    consider(list, fi, wall, j, sx, sy, best);
+  });
+  best_collision_[i] = best;
+  schedule(sched, list, i);
 }
 
 void Simulation::predict_all() {
   dispatch([&](auto& sched, auto& list) {
     list.reset(disks_.size());
+    best_collision_.assign(disks_.size(), Event{});
     for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(sched, list, i);
   });
 }
@@ -98,7 +133,7 @@ void Simulation::handle(Sched& sched, List& list, std::uint32_t i, const Event& 
     case EventKind::kCrossing:
       if (!sched.cross(i, static_cast<Direction>(e.partner)))
         fail("disk id " + std::to_string(disks_.id(i)) + " left the cell through a wall");
-      break;
+      return predict_after_crossing(sched, list, i, static_cast<Direction>(e.partner));
     case EventKind::kWrap: {
       const double dx = e.partner == kPlusX    ? -cell_.length
                         : e.partner == kMinusX ? cell_.length

@@ -87,35 +87,38 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
       at = comma == std::string::npos ? tc_recent.size() : comma + 1;
     }
   }
-  disks_.reset(std::move(p));
-  rebuild();
+  rebuild(std::move(p));
 }
 
-void Simulation::bring_to_clock() {
+Particles Simulation::bring_to_clock() {
   integrate_kinetic();
   const double elapsed = disks_.synchronize();
   epoch_ += elapsed;
   for (double& t : last_collision_) t -= elapsed;
   kinetic_time_ = 0.0;
+  Particles p = disks_.extract();
   if (growth_ != 0.0) {
     // Radii rebased to their current values; the absolute growth speed stays the same.
     const double grow = 1.0 + growth_ * elapsed;
-    for (double& r : disks_.synchronized().radius) r *= grow;
+    for (double& r : p.radius) r *= grow;
     growth_ /= grow;
   }
+  return p;
 }
 
-void Simulation::rebuild() {
-  Particles& p = disks_.synchronized();
+void Simulation::rebuild(Particles p) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.x[i] = cell_.wrap_x(p.x[i]);
     p.y[i] = cell_.wrap_y(p.y[i]);
   }
+  disks_.reset(std::move(p));
   use_cells_ = options_.scheduler == SchedulerKind::kCells && cells_.build(cell_, disks_, reach_);
   if (use_cells_) {
     // Disks in grid order for locality (a stable order, so a restart repeats it).
     const std::vector<std::uint32_t> order = cells_.bin_order();
+    p = disks_.extract();
     p.permute(order);
+    disks_.reset(std::move(p));
     std::vector<double> last(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) last[k] = last_collision_[order[k]];
     last_collision_.swap(last);
@@ -123,14 +126,14 @@ void Simulation::rebuild() {
   } else {
     all_pairs_.build(cell_, disks_, reach_);
   }
-  inv_mass_.resize(p.size());
-  inv_inertia_.resize(p.size());
   flowing_ = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const bool flowing = p.body[i] == Body::kFlowing;
+  inv_mass_.resize(disks_.size());
+  inv_inertia_.resize(disks_.size());
+  for (std::size_t i = 0; i < disks_.size(); ++i) {
+    const bool flowing = disks_.body(i) == Body::kFlowing;
     flowing_ += flowing;
-    inv_mass_[i] = flowing ? 1.0 / p.mass[i] : 0.0;
-    inv_inertia_[i] = flowing ? 1.0 / p.inertia[i] : 0.0;
+    inv_mass_[i] = flowing ? 1.0 / disks_.mass(i) : 0.0;
+    inv_inertia_[i] = flowing ? 1.0 / disks_.inertia(i) : 0.0;
   }
   recompute_kinetic();
   predict_all();
@@ -141,38 +144,33 @@ void Simulation::recompute_kinetic() {
   for (std::uint32_t i = 0; i < disks_.size(); ++i) kinetic_add(i, 1.0);
 }
 
-void Simulation::synchronize() {
-  bring_to_clock();
-  rebuild();
-}
+void Simulation::synchronize() { rebuild(bring_to_clock()); }
 
 void Simulation::set_wall_speed(double top_vx) {
-  bring_to_clock();
+  Particles p = bring_to_clock();
   walls_.top_vx = top_vx;
   walls_.bottom_vx = -top_vx;
-  Particles& p = disks_.synchronized();
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.body[i] != Body::kFlowing) p.vx[i] = p.body[i] == Body::kTopWall ? top_vx : -top_vx;
-  rebuild();
+  rebuild(std::move(p));
 }
 
 void Simulation::set_growth_rate(double rate) {
   if (!std::isfinite(rate) || rate < 0.0) throw InputError("eddm: growth rate must be >= 0");
-  bring_to_clock();
+  Particles p = bring_to_clock();
   growth_ = rate;
-  rebuild();
+  rebuild(std::move(p));
 }
 
 void Simulation::scale_velocities(double factor) {
-  bring_to_clock();
-  Particles& p = disks_.synchronized();
+  Particles p = bring_to_clock();
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.body[i] == Body::kFlowing) {
       p.vx[i] *= factor;
       p.vy[i] *= factor;
       p.omega[i] *= factor;
     }
-  rebuild();
+  rebuild(std::move(p));
 }
 
 void Simulation::advance_to(double t) {

@@ -30,6 +30,11 @@ class CellScheduler {
   template <class F>
   void for_each_neighbour(std::uint32_t i, F&& f) const;
 
+  /// Calls f(j, shift_x, shift_y) for the disks in the three cells that entered disk i's
+  /// 3 x 3 block when it crossed into its cell in direction d.
+  template <class F>
+  void for_each_new_neighbour(std::uint32_t i, Direction d, F&& f) const;
+
   /// The first time disk i reaches a face of its cell, as an event (local time, kNever if
   /// at rest). Computed from the disk's stored state alone, so it does not depend on when
   /// it is asked.
@@ -51,6 +56,8 @@ class CellScheduler {
   std::uint32_t bin(std::int32_t cx, std::int32_t cy) const {
     return static_cast<std::uint32_t>(cy * nx_ + cx);
   }
+  template <class F>
+  void visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const;
   void insert(std::uint32_t i);
   void remove(std::uint32_t i);
 
@@ -84,6 +91,8 @@ class AllPairsScheduler {
         for (int ox = -1; ox <= 1; ++ox) f(j, ox * length_, oy * height_);
     }
   }
+  template <class F>
+  void for_each_new_neighbour(std::uint32_t, Direction, F&&) const {}  // never crosses
   Event next_crossing(std::uint32_t, const DiskStreams&) const { return {}; }
   bool cross(std::uint32_t, Direction) { return true; }
   void wrap(std::uint32_t, Direction) {}
@@ -94,26 +103,40 @@ class AllPairsScheduler {
 };
 
 template <class F>
+void CellScheduler::visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const {
+  std::int32_t row = cy_[i] + oy;
+  if (periodic_y_)
+    row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
+  else if (row < 0 || row >= ny_)
+    return;
+  std::int32_t col = cx_[i] + ox;
+  col = col < 0 ? col + nx_ : (col >= nx_ ? col - nx_ : col);
+  const std::int32_t ux = ux_[i] + ox, uy = uy_[i] + oy;
+  for (std::uint32_t j = head_[bin(col, row)]; j != kEnd; j = next_[j]) {
+    if (j == i) continue;
+    // The image of j next to i: ux_j + k nx = ux exactly, k an integer, and k is -1, 0 or 1
+    // since wraps keep every unwrapped coordinate within one cell of the grid.
+    const std::int32_t dx = ux - ux_[j], dy = uy - uy_[j];
+    f(j, dx == 0 ? 0.0 : (dx > 0 ? -length_ : length_),
+      dy == 0 ? 0.0 : (dy > 0 ? -height_ : height_));
+  }
+}
+
+template <class F>
 void CellScheduler::for_each_neighbour(std::uint32_t i, F&& f) const {
-  const std::int32_t ux = ux_[i], uy = uy_[i], cx = cx_[i], cy = cy_[i];
-  for (std::int32_t oy = -1; oy <= 1; ++oy) {
-    std::int32_t row = cy + oy;
-    if (periodic_y_) {
-      row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
-    } else if (row < 0 || row >= ny_) {
-      continue;
-    }
-    for (std::int32_t ox = -1; ox <= 1; ++ox) {
-      std::int32_t col = cx + ox;
-      col = col < 0 ? col + nx_ : (col >= nx_ ? col - nx_ : col);
-      for (std::uint32_t j = head_[bin(col, row)]; j != kEnd; j = next_[j]) {
-        if (j == i) continue;
-        // The image of j next to i: ux_j + k nx = ux + ox exactly, k an integer.
-        const std::int32_t kx = (ux + ox - ux_[j]) / nx_;
-        const std::int32_t ky = periodic_y_ ? (uy + oy - uy_[j]) / ny_ : 0;
-        f(j, -kx * length_, -ky * height_);
-      }
-    }
+  for (std::int32_t oy = -1; oy <= 1; ++oy)
+    for (std::int32_t ox = -1; ox <= 1; ++ox) visit_cell(i, ox, oy, f);
+}
+
+template <class F>
+void CellScheduler::for_each_new_neighbour(std::uint32_t i, Direction d, F&& f) const {
+  const bool along_x = d == kPlusX || d == kMinusX;
+  const std::int32_t far = (d == kPlusX || d == kPlusY) ? 1 : -1;
+  for (std::int32_t k = -1; k <= 1; ++k) {
+    if (along_x)
+      visit_cell(i, far, k, f);
+    else
+      visit_cell(i, k, far, f);
   }
 }
 

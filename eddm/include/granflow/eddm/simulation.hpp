@@ -136,12 +136,18 @@ class Simulation {
   template <class Sched, class List>
   void predict(Sched& sched, List& list, std::uint32_t i);
   template <class Sched, class List>
+  void predict_after_crossing(Sched& sched, List& list, std::uint32_t i, Direction d);
+  template <class List>
+  void consider(List& list, const Flight& fi, bool wall_i, std::uint32_t j, double sx, double sy,
+                Event& best);
+  template <class Sched, class List>
+  void schedule(Sched& sched, List& list, std::uint32_t i);
+  template <class Sched, class List>
   void handle(Sched& sched, List& list, std::uint32_t i, const Event& e);
   template <class F>
   void dispatch(F&& f);
   void run(double stop_local, std::uint64_t max_collisions);
   void predict_all();
-  double pair_time(std::uint32_t i, std::uint32_t j, double shift_x, double shift_y) const;
   Event next_wrap(std::uint32_t i) const;
   /// Executes the contact of i and j at the clock; true if an impulse was exchanged.
   bool collide(std::uint32_t i, std::uint32_t j);
@@ -149,8 +155,10 @@ class Simulation {
                         double ly, bool tc_elastic, bool sliding);
   void kinetic_add(std::uint32_t i, double sign);
   void integrate_kinetic();
-  void bring_to_clock();
-  void rebuild();
+  /// Brings every disk to the clock and restarts local time; the disks come out for editing.
+  Particles bring_to_clock();
+  /// Wraps, orders and bins the disks and predicts every event afresh.
+  void rebuild(Particles p);
   void recompute_kinetic();
   [[noreturn]] void fail(const std::string& cause) const;
 
@@ -170,6 +178,7 @@ class Simulation {
   double reach_ = 0.0;   // grid cell side lower bound, in d
   std::vector<double> inv_mass_, inv_inertia_;
   std::vector<double> last_collision_;  // local time of the last collision (TC model)
+  std::vector<Event> best_collision_;   // earliest collision found at the last prediction
 
   bool use_cells_ = false;
   CellScheduler cells_;
