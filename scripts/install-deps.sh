@@ -4,6 +4,8 @@
 set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev libboost-dev libboost-program-options-dev
           nlohmann-json3-dev libgsl-dev catch2 gnuplot-nox)
+# The manifest fuzzer in .ci/run: clang with libFuzzer.
+if [ "${WITH_FUZZER:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 if [ "${WITH_LAMMPS:-0}" = 1 ]; then packages+=(lammps); fi
 missing=()
 for p in "${packages[@]}"; do

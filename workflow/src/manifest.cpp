@@ -193,7 +193,7 @@ Study parse_manifest(const std::string& text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
   }
   Validator v(source);
