@@ -228,6 +228,25 @@ TEST_CASE("runs are deterministic and a restart continues bit-identically", "[en
         format_configuration(straight.configuration()));
 }
 
+TEST_CASE("without pressure control the walls keep the volume constant", "[engine]") {
+  // A configuration saved during a compression carries the top wall's y velocity; a run
+  // without pressure control must not move the wall with it.
+  Configuration c = sheared_cell(100, 10.0, 3);
+  c.walls.top_vy = -5.0;
+  Simulation sim(c, ContactModel::make(test::material(1e5, 0.5, 0.4)));
+  sim.set_wall_speed(1.0);
+  const double top = sim.cell().wall_top;
+  sim.run(500);
+  CHECK(sim.cell().wall_top == top);
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    if (sim.particles().body[i] == Body::kTopWall) CHECK(sim.particles().vy[i] == 0.0);
+  // ... and with it, the stored velocity is where the compression resumes from.
+  Simulation resumed(c, ContactModel::make(test::material(1e5, 0.5, 0.4)));
+  resumed.set_pressure_control(true, 10.0);
+  resumed.step();
+  CHECK(resumed.cell().wall_top < top);
+}
+
 TEST_CASE("guards stop a run with the cause and the step", "[engine][guards]") {
   Configuration c = test::empty_box(20.0, 20.0);
   c.particles.add(0, Body::kFlowing, 5.0, 10.0, 0.5, c.density);

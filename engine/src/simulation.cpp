@@ -110,9 +110,12 @@ void Simulation::apply_wall_velocities() {
     p_.vx[i] = walls_.bottom_vx;
     p_.vy[i] = 0.0;
   }
+  // The top wall moves in y only under pressure control; its velocity stays in the state
+  // either way, so a restarted compression continues exactly.
+  const double top_vy = pressure_control_ ? walls_.top_vy : 0.0;
   for (std::uint32_t i : top_) {
     p_.vx[i] = walls_.top_vx;
-    p_.vy[i] = walls_.top_vy;
+    p_.vy[i] = top_vy;
   }
 }
 
@@ -126,10 +129,8 @@ void Simulation::set_pressure_control(bool enabled, double pressure, double spee
   pressure_control_ = enabled;
   pressure_ = pressure;
   wall_speed_limit_ = speed_limit;
-  if (!enabled) {
-    walls_.top_vy = 0.0;
-    apply_wall_velocities();
-  }
+  if (!enabled) walls_.top_vy = 0.0;  // frozen: from here on the volume is constant
+  apply_wall_velocities();
 }
 
 void Simulation::kick_top_wall(double half_dt) {
@@ -418,7 +419,7 @@ void Simulation::step() {
     const double ex = x[i] - list_x_[i], ey = y[i] - list_y_[i];
     stale |= !(ex * ex + ey * ey <= limit);  // also true for NaN
   }
-  cell_.wall_top += dt * walls_.top_vy;
+  if (pressure_control_) cell_.wall_top += dt * walls_.top_vy;
   if (options_.reference) {
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(x[i]) || !std::isfinite(y[i]))

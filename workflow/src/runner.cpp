@@ -96,27 +96,28 @@ double engine_speed(const TaskGraph& g, const Workspace& w, const FileSystem& fs
     }
   }
   if (seconds > 1.0) return steps / seconds;
-  // No history: time a dense frictional packing (a hot triangular lattice at phi = 0.85,
-  // about as many contacts per disk as a sheared dense packing) for about 0.3 s.
-  BoxSpec spec;
-  spec.count = 800;
-  spec.packing_fraction = 0.85;
-  spec.diameters = DiameterDistribution::parse("mono", "speed probe");
-  Configuration c = make_periodic_box(spec);
-  Rng rng(1);
-  for (std::size_t i = 0; i < c.particles.size(); ++i) {
-    c.particles.vx[i] = uniform01(rng) - 0.5;
-    c.particles.vy[i] = uniform01(rng) - 0.5;
-  }
-  Material m;
-  m.stiffness = 1e5;
-  Simulation sim(std::move(c), ContactModel::make(m));
-  sim.run(200);
+  // No history: what the tasks simulate, small: a wall cell compressed under P_e = 100 at
+  // k_n / P = 1e4, then timed in steady shear for about 0.3 s (about a second in all).
+  WallCellSpec spec;
+  spec.flowing = 300;
+  spec.length = 15.0;
+  Material stiff;
+  stiff.stiffness = 1e6;
+  Simulation pre(make_wall_cell(spec), ContactModel::make(stiff));
+  pre.set_pressure_control(true, 100.0, 2.0);
+  pre.set_shear_rate_follow(1.0);
+  pre.run(static_cast<std::uint64_t>(8.0 / pre.dt()));
+  Configuration c = pre.configuration();
+  c.list_x.clear();
+  c.list_y.clear();
+  Simulation sim(std::move(c), ContactModel::make(stiff));
+  sim.set_wall_speed(0.5 * sim.cell().flow_height());
+  sim.run(500);
   const auto t0 = Clock::now();
   std::uint64_t n = 0;
   while (std::chrono::duration<double>(Clock::now() - t0).count() < 0.3) {
-    sim.run(200);
-    n += 200;
+    sim.run(500);
+    n += 500;
   }
   return static_cast<double>(sim.flowing_count()) * static_cast<double>(n) /
          std::chrono::duration<double>(Clock::now() - t0).count();

@@ -33,7 +33,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
          const MakeOptions& options, std::ostream& out);
 
 /// Speed of the engine in mobile particle-steps per second: from finished tasks' records if
-/// there are any, else measured for about 0.3 s on a small dense packing.
+/// there are any, else measured on a small sheared wall cell (about half a second).
 double engine_speed(const TaskGraph& g, const Workspace& w, const FileSystem& fs);
 
 }  // namespace granflow::workflow
