@@ -1,7 +1,11 @@
 add_library(granflow_eddm
   src/collision_rule.cpp
+  src/eos.cpp
+  src/gas.cpp
   src/event_loop.cpp
   src/event_queue.cpp
+  src/growth.cpp
+  src/measure.cpp
   src/scheduler.cpp
   src/simulation.cpp
   src/streaming.cpp

@@ -6,7 +6,10 @@ add_executable(granflow_tests
   test_config_io.cpp
   test_damping.cpp
   test_eddm_core.cpp
+  test_eddm_dissipation.cpp
+  test_eddm_eos.cpp
   test_eddm_reference.cpp
+  test_eddm_walls.cpp
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp

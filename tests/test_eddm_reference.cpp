@@ -70,6 +70,34 @@ TEST_CASE("fast scheduler and queue give the reference's event sequence bit for 
     }
 }
 
+TEST_CASE("with walls too: fast path and reference agree event for event", "[eddm][reference]") {
+  WallCellSpec spec;
+  spec.flowing = 60;
+  spec.length = 10.0;
+  spec.packing_fraction = 0.5;
+  spec.seed = 3;
+  Configuration c = make_wall_cell(spec);
+  c.walls.top_vx = 0.7;
+  c.walls.bottom_vx = -0.7;
+  Rng rng(4);
+  for (std::size_t i = 0; i < c.particles.size(); ++i)
+    if (c.particles.body[i] == Body::kFlowing) {
+      c.particles.vx[i] = 2.0 * uniform01(rng) - 1.0;
+      c.particles.vy[i] = 2.0 * uniform01(rng) - 1.0;
+    }
+  CollisionModel m;
+  m.restitution = 0.8;
+  m.friction = 0.5;
+  m.tangential_restitution = 0.3;
+  m.tc = 1e-3;
+  const auto ref = trace(c, m, SchedulerKind::kAllPairs, SorterKind::kLinear, 3000);
+  const auto fast = trace(c, m, SchedulerKind::kCells, SorterKind::kHeap, 3000);
+  REQUIRE(ref.size() == 3000);
+  std::size_t same = 0;
+  while (same < fast.size() && fast[same] == ref[same]) ++same;
+  CHECK(same == ref.size());
+}
+
 TEST_CASE("a run restarted from a checkpoint continues bit-identically", "[eddm][restart]") {
   CollisionModel m;
   m.restitution = 0.95;

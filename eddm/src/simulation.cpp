@@ -173,6 +173,11 @@ void Simulation::scale_velocities(double factor) {
   rebuild(std::move(p));
 }
 
+void Simulation::set_model(const CollisionModel& model) {
+  model.validate("--");
+  model_ = model;
+}
+
 void Simulation::advance_to(double t) {
   const double stop = t - epoch_;
   run(stop, UINT64_MAX);

@@ -89,6 +89,8 @@ class Simulation {
   /// Multiplies the velocities and spins of the flowing disks by \a factor (thermostat step).
   /// Synchronizes first.
   void scale_velocities(double factor);
+  /// A new collision model from the next collision on (predictions do not depend on it).
+  void set_model(const CollisionModel& model);
 
   double time() const { return epoch_ + disks_.now(); }  ///< absolute, in 1/gamma_w
   std::uint64_t collisions() const { return totals_.collisions; }
