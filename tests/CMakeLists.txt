@@ -1,7 +1,12 @@
 find_package(Catch2 2 REQUIRED)
 add_executable(granflow_tests
   main.cpp
+  test_aggregate.cpp
   test_allocation.cpp
+  test_analysis_bootstrap.cpp
+  test_analysis_local.cpp
+  test_analysis_relaxation.cpp
+  test_analysis_steady.cpp
   test_collisions.cpp
   test_config_io.cpp
   test_damping.cpp
@@ -13,9 +18,10 @@ add_executable(granflow_tests
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp
+  test_slurm.cpp
   test_workflow.cpp
 )
-target_link_libraries(granflow_tests PRIVATE granflow::engine granflow::eddm granflow::workflow Catch2::Catch2)
+target_link_libraries(granflow_tests PRIVATE granflow::analysis granflow::engine granflow::eddm granflow::workflow Catch2::Catch2)
 target_compile_definitions(granflow_tests PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(Catch)
 catch_discover_tests(granflow_tests)

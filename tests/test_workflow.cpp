@@ -124,7 +124,7 @@ TEST_CASE("docs/manifest.md holds the schema table", "[workflow][docs]") {
 TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   const json base = smoke();
   const TaskGraph g = build_graph(study_of(base));
-  CHECK(g.tasks.size() == 3 * (1 + 1 + 2));
+  CHECK(g.tasks.size() == 3 * (1 + 1 + 2 + 1));  // prepare, steady, two chunks, aggregate
   CHECK(changed(base, base).empty());
   json j = base;
   j["title"] = "another title";  // does not affect any task
@@ -134,25 +134,27 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   j["material"]["restitution"] = 0.6;  // everything downstream of preparation
   CHECK(changed(base, j).size() == g.tasks.size());
   j = base;
-  j["protocol"]["half_period"] = 5.0;  // only the reversal chunks
+  j["protocol"]["half_period"] = 5.0;  // only the reversal chunks and what reads them
   const auto hp = changed(base, j);
-  CHECK(hp.size() == 6);
-  for (const auto& label : hp) CHECK(label.rfind("reversal ", 0) == 0);
+  CHECK(hp.size() == 6 + 3);
+  for (const auto& label : hp)
+    CHECK((label.rfind("reversal ", 0) == 0 || label.rfind("aggregate ", 0) == 0));
   j = base;
   j["protocol"]["cycles"] = 6;  // one more chunk per state point, the others reused
   const auto more = changed(base, j);
   CHECK(more == std::set<std::string>{"reversal S/P_e=20/r0/c2", "reversal S/P_e=60/r0/c2",
-                                      "reversal S/P_e=180/r0/c2"});
+                                      "reversal S/P_e=180/r0/c2", "aggregate S/P_e=20",
+                                      "aggregate S/P_e=60", "aggregate S/P_e=180"});
   j = base;
   j["state_points"]["P_e"] = {20, 60, 180, 500};  // a new state point adds its own tasks only
-  CHECK(changed(base, j).size() == 4);
+  CHECK(changed(base, j).size() == 5);
   j = base;
-  j["protocol"]["replicas"] = 2;  // a second replica: its chunks only
-  CHECK(changed(base, j).size() == 6);
+  j["protocol"]["replicas"] = 2;  // a second replica: its chunks, and the aggregates
+  CHECK(changed(base, j).size() == 6 + 3);
   j = base;
   j["cells"].push_back(
       {{"name", "T"}, {"N", 200}, {"L", 15}});  // adding a cell keeps the seeds of S
-  CHECK(changed(base, j).size() == 12);
+  CHECK(changed(base, j).size() == 15);
 }
 
 namespace {
@@ -317,7 +319,7 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
     runner.failing = {"prepare S/P_e=20"};
     o.keep_going = true;
     CHECK(make(g, w, fs, runner, o, out) == 1);
-    CHECK(runner.order.size() == 1 + 2 * 4);  // the other two state points ran through
+    CHECK(runner.order.size() == 1 + 2 * 5);  // the other two state points ran through
     for (const std::string& label : runner.order)
       CHECK((label == "prepare S/P_e=20" || label.find("S/P_e=20") == std::string::npos));
   }

@@ -1,10 +1,12 @@
 add_library(granflow_workflow
+  src/aggregate.cpp
   src/execute.cpp
   src/graph.cpp
   src/manifest.cpp
   src/manifest_schema.cpp
   src/runner.cpp
   src/sha256.cpp
+  src/slurm.cpp
   src/system.cpp
   src/workspace.cpp
 )

@@ -1,5 +1,7 @@
 #include "granflow/engine/measure.hpp"
 
+#include <gsl/gsl_fit.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -104,6 +106,20 @@ double mean_coordination(const Simulation& sim) {
     ends += p.body[c.j] == Body::kFlowing;
   }
   return sim.flowing_count() ? ends / static_cast<double>(sim.flowing_count()) : 0.0;
+}
+
+double shear_rate_in(const std::vector<double>& centres, const std::vector<double>& u, double lo,
+                     double hi) {
+  std::vector<double> ys, us;
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    if (centres[k] >= lo && centres[k] <= hi) {
+      ys.push_back(centres[k]);
+      us.push_back(u[k]);
+    }
+  if (ys.size() < 2) return 0.0;
+  double c0, c1, cov00, cov01, cov11, sumsq;
+  gsl_fit_linear(ys.data(), 1, us.data(), 1, ys.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+  return c1;
 }
 
 StripFields measure_strips(const Simulation& sim, const std::vector<double>& edges) {

@@ -30,21 +30,6 @@ double wall_shear_rate(const Simulation& sim) {
   return std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
 }
 
-/// Slope of u(y) by least squares over the strips whose centres lie in [lo, hi].
-double shear_rate_in(const std::vector<double>& centres, const std::vector<double>& u, double lo,
-                     double hi) {
-  std::vector<double> ys, us;
-  for (std::size_t k = 0; k < centres.size(); ++k)
-    if (centres[k] >= lo && centres[k] <= hi) {
-      ys.push_back(centres[k]);
-      us.push_back(u[k]);
-    }
-  if (ys.size() < 2) return 0.0;
-  double c0, c1, cov00, cov01, cov11, sumsq;
-  gsl_fit_linear(ys.data(), 1, us.data(), 1, ys.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
-  return c1;
-}
-
 /// Time series of one run's samples.
 struct Series {
   std::vector<double> wall_p, wall_tau, central_p, central_tau, central_phi, phi_g, z, temperature;
@@ -118,7 +103,8 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (rate * dt)));
   const auto skip = static_cast<std::uint64_t>(std::llround(spec.discard / (rate * dt)));
   const auto every = std::max<std::uint64_t>(1, std::llround(spec.sample_every / (rate * dt)));
-  const auto snap_every = std::max<std::uint64_t>(1, std::llround(spec.snapshot_every / (rate * dt)));
+  const auto snap_every =
+      std::max<std::uint64_t>(1, std::llround(spec.snapshot_every / (rate * dt)));
   const std::size_t bins =
       spec.bins ? spec.bins : std::max<std::size_t>(4, std::lround(cell.flow_height()));
   const double shear_dir = shear_sign(sim.walls());

@@ -13,6 +13,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/workflow/aggregate.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 namespace granflow::workflow {
@@ -197,12 +198,42 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
   fs.write_atomic(dir + "/summary.json", summary.dump(2) + "\n");
 }
 
+void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs) {
+  const std::string work = task["work"].get<std::string>();
+  const json& inputs = task["inputs"];
+  const std::string steady_dir = work + "/tasks/" + inputs[0]["dir"].get<std::string>();
+  const json steady = json::parse(fs.read(steady_dir + "/shear.json"));
+  const Configuration state =
+      parse_configuration(fs.read(steady_dir + "/state.gfc"), steady_dir + "/state.gfc");
+  std::vector<std::vector<SampleRow>> chunks;
+  for (std::size_t k = 1; k < inputs.size(); ++k) {
+    const std::string path =
+        work + "/tasks/" + inputs[k]["dir"].get<std::string>() + "/samples.csv";
+    chunks.push_back(parse_samples(fs.read(path), path));
+  }
+  const double height = steady["cell"]["H"].get<double>();
+  const Aggregate a = aggregate_samples(chunks, height, state.density);
+  fs.write_atomic(dir + "/profiles.csv", a.profiles);
+  fs.write_atomic(dir + "/central.csv", a.central);
+  fs.write_atomic(dir + "/halves.csv", a.halves);
+  json s = {
+      {"label", task["label"]},
+      {"H", height},
+      {"density", state.density},
+      {"half_periods", a.half_periods},
+      {"steady",
+       {{"walls", steady["walls"]}, {"central", steady["central"]}, {"global", steady["global"]}}},
+      {"profiles", steady["profiles"]}};
+  fs.write_atomic(dir + "/steady.json", s.dump(2) + "\n");
+}
+
 }  // namespace
 
 std::vector<std::string> task_outputs(const std::string& kind) {
   if (kind == "prepare") return {"state.gfc", "summary.json"};
   if (kind == "steady") return {"state.gfc", "shear.json"};
   if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
+  if (kind == "aggregate") return {"central.csv", "halves.csv", "profiles.csv", "steady.json"};
   throw InputError("unknown task kind '" + kind + "'");
 }
 
@@ -217,6 +248,8 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
     run_steady_task(task, partial_dir, fs);
   else if (kind == "reversal")
     run_reversal_task(task, partial_dir, fs);
+  else if (kind == "aggregate")
+    run_aggregate_task(task, partial_dir, fs);
   else
     throw InputError(partial_dir + "/task.json: unknown task kind '" + kind + "'");
   const double seconds =

@@ -101,6 +101,7 @@ TaskGraph build_graph(const Study& study) {
           "",
           n * steps_for(m, pr.steady_strain)};
       const std::size_t is = add(steady);
+      std::vector<std::size_t> chunks;
       for (std::size_t r = 0; r < pr.replicas; ++r) {
         std::size_t previous = is;
         for (std::size_t first = 0, c = 0; first < pr.cycles; first += pr.cycles_per_chunk, ++c) {
@@ -121,8 +122,14 @@ TaskGraph build_graph(const Study& study) {
                      "",
                      n * steps_for(m, 2.0 * pr.half_period * cycles)};
           previous = add(chunk);
+          chunks.push_back(previous);
         }
       }
+      // All half periods of all replicas of the state point, folded and averaged.
+      Task agg{"aggregate", point, {{"fold", "u and tau along the drive"}, {"band", "|y| <= H/6"}},
+               {is},        "",    0.0};
+      agg.inputs.insert(agg.inputs.end(), chunks.begin(), chunks.end());
+      add(agg);
     }
   }
   return g;

@@ -125,6 +125,9 @@ double engine_speed(const TaskGraph& g, const Workspace& w, const FileSystem& fs
 
 int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& runner,
          const MakeOptions& o, std::ostream& out) {
+  if (o.executor != "local")
+    throw InputError("make() is the local executor; --executor " + o.executor +
+                     " has its own entry point (slurm: make_slurm)");
   const std::vector<std::size_t> selected = select_tasks(g, o.targets);
   const std::vector<TaskStatus> status = scan(g, w, fs);
   std::vector<std::size_t> todo;

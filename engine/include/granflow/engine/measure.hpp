@@ -59,6 +59,11 @@ struct StressTensor {
 /// flowing area. Meant for periodic boxes, where it is the exact virial pressure tensor.
 StressTensor global_stress(const Simulation& sim);
 
+/// Slope du/dy (in gamma_w) by least squares (GSL) over the strips whose centres (in d) lie
+/// in [lo, hi]; 0 with fewer than two strips there.
+double shear_rate_in(const std::vector<double>& centres, const std::vector<double>& u, double lo,
+                     double hi);
+
 /// Contacts per flowing disk over the whole cell (wall contacts count for the flowing partner).
 double mean_coordination(const Simulation& sim);
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file graph.hpp
 /// The task graph of a study: prepare(cell, P_e) -> steady -> reversal chunks (chained within
-/// a replica) -> ... . A task's identity is the SHA-256 of a canonical JSON form of
-/// everything that determines its output: its kind, its parameters, its inputs' identities
+/// a replica) -> aggregate(cell, P_e) -> ... . A task's identity is the SHA-256 of a canonical JSON
+/// form of everything that determines its output: its kind, its parameters, its inputs' identities
 /// and the engine version. Fields that cannot change a result (titles, report options) are
 /// not in any simulation task's parameters.
 #include <cstddef>
@@ -15,7 +15,7 @@
 namespace granflow::workflow {
 
 struct Task {
-  std::string kind;                 ///< prepare | steady | reversal
+  std::string kind;                 ///< prepare | steady | reversal | aggregate
   std::string label;                ///< readable name, e.g. H1/P_e=300/r0/c2
   nlohmann::json params;            ///< what determines the output besides the inputs
   std::vector<std::size_t> inputs;  ///< indices of the input tasks in the graph

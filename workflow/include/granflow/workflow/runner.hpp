@@ -22,6 +22,7 @@ struct MakeOptions {
   double particle_steps_per_s = 3e7;  ///< engine speed for cost estimates (one core)
   bool terminal = false;              ///< redraw progress lines (stderr is a terminal)
   std::string granflow;               ///< executable that runs `task` (default: this one)
+  std::string executor = "local";     ///< local (make) | slurm (make_slurm in slurm.hpp)
 };
 
 /// The tasks selected by the targets, with their inputs, in graph order. InputError names

@@ -1,0 +1,35 @@
+#pragma once
+/// \file aggregate.hpp
+/// The aggregate task of a state point: all half periods of all replicas folded together
+/// (u and tau are already taken along the drive in samples.csv), averaged at equal time
+/// since reversal. Means with standard errors over half periods.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace granflow::workflow {
+
+/// One row of a reversal chunk's samples.csv.
+struct SampleRow {
+  std::size_t half = 0, time_index = 0, bin = 0;
+  double direction = 1.0, time = 0.0, y = 0.0;
+  bool band = false;
+  double phi = 0, u = 0, P = 0, tau = 0, T = 0, Z = 0, wall_P = 0, wall_tau = 0;
+};
+/// Parses samples.csv; InputError naming \a source and the line on a bad row.
+std::vector<SampleRow> parse_samples(const std::string& text, const std::string& source);
+
+/// The aggregated tables as CSV text, ready to be written.
+struct Aggregate {
+  std::string profiles;  ///< time_index,time,bin,y, then mean and sem of phi,u,P,tau,T,Z
+  std::string central;   ///< per time: phi_c, P_c, tau_c, mu_c, gamma_c, I_c (mean, sem), halves
+  std::string halves;  ///< per half period and time: phi_c, P_c, tau_c, gamma_c (for the bootstrap)
+  std::size_t half_periods = 0;
+};
+
+/// Aggregates the samples of every chunk (one vector per chunk; chunks of different
+/// replicas have their own half counters). \a height is H and \a density rho (for I).
+Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, double height,
+                            double density);
+
+}  // namespace granflow::workflow

@@ -1,0 +1,164 @@
+#include "granflow/workflow/aggregate.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "granflow/engine/measure.hpp"
+#include "granflow/engine/statistics.hpp"
+#include "granflow/geometry/error.hpp"
+
+namespace granflow::workflow {
+namespace {
+
+std::string put(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+double number(const std::string& s, const std::string& where) {
+  double v = 0.0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size())
+    throw InputError(where + ": '" + s + "' is not a number");
+  return v;
+}
+
+/// Appends ",value" (appending, not "," + string: GCC 12 warns falsely on that, PR 105329).
+void cell(std::string& out, double v) {
+  out += ',';
+  out += put(v);
+}
+
+/// Values of one quantity over half periods, for mean and standard error.
+struct Series {
+  std::vector<double> v;
+  MeanSem stats() const { return mean_sem(v); }
+};
+
+}  // namespace
+
+std::vector<SampleRow> parse_samples(const std::string& text, const std::string& source) {
+  std::vector<SampleRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (n == 1 || line.empty()) continue;  // header
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+    const std::string where = source + ":" + std::to_string(n);
+    if (f.size() != 15)
+      throw InputError(where + ": expected 15 columns, found " + std::to_string(f.size()));
+    SampleRow r;
+    r.half = static_cast<std::size_t>(number(f[0], where));
+    r.direction = number(f[1], where);
+    r.time_index = static_cast<std::size_t>(number(f[2], where));
+    r.time = number(f[3], where);
+    r.band = f[4] == "band";
+    r.bin = static_cast<std::size_t>(number(f[5], where));
+    r.y = number(f[6], where);
+    double* values[] = {&r.phi, &r.u, &r.P, &r.tau, &r.T, &r.Z, &r.wall_P, &r.wall_tau};
+    for (int k = 0; k < 8; ++k) *values[k] = number(f[7 + k], where);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, double height,
+                            double density) {
+  // profile[(time_index, bin)][field] over halves; central per (half key, time_index).
+  std::map<std::pair<std::size_t, std::size_t>, std::array<Series, 6>> profile;
+  std::map<std::pair<std::size_t, std::size_t>, double> bin_y;
+  std::map<std::size_t, double> times;
+  struct Central {
+    double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0;
+    std::vector<double> y, u;
+  };
+  std::map<std::pair<std::string, std::size_t>, Central> central;  // (chunk#half, time_index)
+  for (std::size_t c = 0; c < chunks.size(); ++c)
+    for (const SampleRow& r : chunks[c]) {
+      std::string half = std::to_string(c);  // (appending avoids GCC 12's false -Wrestrict)
+      half += '#';
+      half += std::to_string(r.half);
+      Central& ce = central[{half, r.time_index}];
+      times[r.time_index] = r.time;
+      if (r.band) {
+        ce.phi = r.phi;
+        ce.P = r.P;
+        ce.tau = r.tau;
+        ce.wall_P = r.wall_P;
+        ce.wall_tau = r.wall_tau;
+        continue;
+      }
+      ce.y.push_back(r.y);
+      ce.u.push_back(r.u);
+      auto& s = profile[{r.time_index, r.bin}];
+      const double fields[] = {r.phi, r.u, r.P, r.tau, r.T, r.Z};
+      for (int k = 0; k < 6; ++k) s[k].v.push_back(fields[k]);
+      bin_y[{r.time_index, r.bin}] = r.y;
+    }
+  Aggregate out;
+  out.profiles = "time_index,time,bin,y,phi,phi_sem,u,u_sem,P,P_sem,tau,tau_sem,T,T_sem,Z,Z_sem\n";
+  for (const auto& [key, s] : profile) {
+    out.profiles += std::to_string(key.first);
+    cell(out.profiles, times[key.first]);
+    out.profiles += ',';
+    out.profiles += std::to_string(key.second);
+    cell(out.profiles, bin_y[key]);
+    for (const Series& f : s) {
+      const MeanSem m = f.stats();
+      cell(out.profiles, m.mean);
+      cell(out.profiles, m.sem);
+    }
+    out.profiles += "\n";
+  }
+  // Central band: per half period the band's values and its shear rate (a straight-line fit
+  // of u over the bins in |y| <= H/6), then mean and standard error over half periods.
+  out.halves = "sample,time_index,time,phi_c,P_c,tau_c,gamma_c\n";
+  std::map<std::size_t, std::array<Series, 6>> per_time;  // phi, P, tau, gamma, wall_P, wall_tau
+  std::map<std::size_t, std::array<Series, 2>> ratios;    // mu and I per half
+  std::map<std::string, bool> seen;
+  for (const auto& [key, ce] : central) {
+    const double gamma = shear_rate_in(ce.y, ce.u, -height / 6.0, height / 6.0);
+    out.halves += key.first;
+    out.halves += ',';
+    out.halves += std::to_string(key.second);
+    for (double v : {times[key.second], ce.phi, ce.P, ce.tau, gamma}) cell(out.halves, v);
+    out.halves += '\n';
+    auto& s = per_time[key.second];
+    const double v[] = {ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau};
+    for (int k = 0; k < 6; ++k) s[k].v.push_back(v[k]);
+    ratios[key.second][0].v.push_back(ce.P > 0 ? ce.tau / ce.P : 0.0);
+    ratios[key.second][1].v.push_back(ce.P > 0 ? gamma / std::sqrt(ce.P / density) : 0.0);
+    seen[key.first] = true;
+  }
+  out.half_periods = seen.size();
+  out.central =
+      "time_index,time,phi_c,phi_c_sem,P_c,P_c_sem,tau_c,tau_c_sem,mu_c,mu_c_sem,gamma_c,gamma_c_"
+      "sem,I_c,I_c_sem,"
+      "wall_P,wall_tau,halves\n";
+  for (const auto& [t, s] : per_time) {
+    const MeanSem phi = s[0].stats(), P = s[1].stats(), tau = s[2].stats(), gamma = s[3].stats();
+    // mu and I from the means (ratio of means), their errors from the half-period scatter.
+    const double mu = P.mean > 0 ? tau.mean / P.mean : 0.0;
+    const double I = P.mean > 0 ? gamma.mean / std::sqrt(P.mean / density) : 0.0;
+    out.central += std::to_string(t);
+    for (double v : {times[t], phi.mean, phi.sem, P.mean, P.sem, tau.mean, tau.sem, mu,
+                     ratios[t][0].stats().sem, gamma.mean, gamma.sem, I, ratios[t][1].stats().sem,
+                     s[4].stats().mean, s[5].stats().mean})
+      cell(out.central, v);
+    out.central += ',';
+    out.central += std::to_string(s[0].v.size());
+    out.central += '\n';
+  }
+  return out;
+}
+
+}  // namespace granflow::workflow
