@@ -1,10 +1,12 @@
 add_executable(granflow
+  bench_eddm.cpp
   cli.cpp
   cmd_bench.cpp
   cmd_convert.cpp
+  cmd_hard_gas.cpp
   cmd_make.cpp
   cmd_prepare.cpp
   cmd_shear.cpp
   main.cpp
 )
-target_link_libraries(granflow PRIVATE granflow::engine granflow::workflow Boost::program_options)
+target_link_libraries(granflow PRIVATE granflow::engine granflow::eddm granflow::workflow Boost::program_options)

@@ -51,7 +51,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   // clang-format off
   o.add_options()
     ("help,h", "this help")
-    ("what", po::value<std::string>()->default_value("engine"), "what to measure: engine")
+    ("what", po::value<std::string>()->default_value("engine"), "what to measure: engine | eddm")
     ("json", po::bool_switch(), "print JSON instead of a table")
     ("pressure", po::value<double>()->default_value(300.0, "300"), "P_e of the H1 preparation, in m_p gamma_w^2 (phi_G ~ 0.78)")
     ("stiffness-number", po::value<double>()->default_value(1e4, "1e4"), "k_n / (P d)")
@@ -79,9 +79,11 @@ int cmd_bench(const std::vector<std::string>& args) {
   } catch (const po::error& e) {
     throw InputError(std::string(e.what()) + " (see --help)");
   }
+  if (vm["what"].as<std::string>() == "eddm")
+    return bench_eddm(vm["json"].as<bool>(), vm["seconds"].as<double>());
   if (vm["what"].as<std::string>() != "engine")
     throw InputError("bench: '" + vm["what"].as<std::string>() +
-                     "' is not a benchmark; allowed: engine");
+                     "' is not a benchmark; allowed: engine, eddm");
   const bool json = vm["json"].as<bool>();
   const double pressure = vm["pressure"].as<double>();
   const double seconds = vm["seconds"].as<double>();

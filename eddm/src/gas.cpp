@@ -96,13 +96,13 @@ nlohmann::json run_hard_gas(const HardGasSpec& spec) {
     trace = std::make_unique<AtomicFileWriter>(spec.trace);
     trace->append("collisions,time,T\n");
   }
+  const double e0 = sim.kinetic_energy(), t0 = temperature(sim), time0 = sim.time();
   auto trace_row = [&](std::uint64_t done) {
     char line[96];
     std::snprintf(line, sizeof line, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(done),
-                  sim.time(), temperature(sim));
+                  sim.time() - time0, temperature(sim));
     trace->append(line);
   };
-  const double e0 = sim.kinetic_energy(), t0 = temperature(sim), time0 = sim.time();
   const std::uint64_t c_start = sim.collisions(), events0 = sim.events();
   std::vector<double> z, rate, tc_share;
   double seconds = 0.0;

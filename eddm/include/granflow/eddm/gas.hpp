@@ -24,7 +24,8 @@ struct HardGasSpec {
   std::size_t samples = 100;     ///< intervals of the measured run (the Z series)
   std::size_t blocks = 10;       ///< blocks for the standard errors
   std::uint64_t seed = 1;
-  std::string trace;              ///< CSV file of collisions, time, T ("" for none)
+  /// CSV file of collisions, time (both since the measured run began) and T ("" for none).
+  std::string trace;
   std::uint64_t trace_every = 0;  ///< collisions between trace rows (0: N / 10)
   ProgressFn progress;
 };
