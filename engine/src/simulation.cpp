@@ -26,6 +26,43 @@ void permute_vector(std::vector<T>& v, const std::vector<std::uint32_t>& order,
   v.swap(tmp);
 }
 
+/// First half kick and drift of every disk; zeroes the forces for their next sum. Returns
+/// true if a disk has moved farther than sqrt(limit) from its list position (or is NaN).
+/// Separate arrays (restrict) so the loop vectorises.
+bool kick_drift(std::size_t n, double half, double dt, double limit, double* __restrict x,
+                double* __restrict y, double* __restrict vx, double* __restrict vy,
+                double* __restrict w, double* __restrict angle, double* __restrict fx,
+                double* __restrict fy, double* __restrict tq, const double* __restrict im,
+                const double* __restrict ii, const double* __restrict lx,
+                const double* __restrict ly) {
+  int stale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += half * fx[i] * im[i];
+    vy[i] += half * fy[i] * im[i];
+    w[i] += half * tq[i] * ii[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    angle[i] += dt * w[i];
+    fx[i] = 0.0;
+    fy[i] = 0.0;
+    tq[i] = 0.0;
+    const double ex = x[i] - lx[i], ey = y[i] - ly[i];
+    stale |= !(ex * ex + ey * ey <= limit);  // also true for NaN
+  }
+  return stale != 0;
+}
+
+/// Second half kick of every disk.
+void kick(std::size_t n, double half, double* __restrict vx, double* __restrict vy,
+          double* __restrict w, const double* __restrict fx, const double* __restrict fy,
+          const double* __restrict tq, const double* __restrict im, const double* __restrict ii) {
+  for (std::size_t i = 0; i < n; ++i) {
+    vx[i] += half * fx[i] * im[i];
+    vy[i] += half * fy[i] * im[i];
+    w[i] += half * tq[i] * ii[i];
+  }
+}
+
 }  // namespace
 
 Simulation::Simulation(Configuration config, const ContactModel& model,
@@ -362,10 +399,12 @@ void Simulation::compute_forces_reference(double spring_dt) {
   reference_history_.swap(next);
 }
 
-void Simulation::compute_forces(double spring_dt) {
-  std::fill(fx_.begin(), fx_.end(), 0.0);
-  std::fill(fy_.begin(), fy_.end(), 0.0);
-  std::fill(torque_.begin(), torque_.end(), 0.0);
+void Simulation::compute_forces(double spring_dt, bool zeroed) {
+  if (!zeroed) {
+    std::fill(fx_.begin(), fx_.end(), 0.0);
+    std::fill(fy_.begin(), fy_.end(), 0.0);
+    std::fill(torque_.begin(), torque_.end(), 0.0);
+  }
   if (record_) contacts_.clear();
   if (options_.reference)
     compute_forces_reference(spring_dt);
@@ -399,44 +438,24 @@ void Simulation::step() {
   if (follow_rate_ != 0.0) set_wall_speed(0.5 * follow_rate_ * cell_.flow_height());
   if (pressure_control_) kick_top_wall(half);
   // Kick and drift, one loop for all disks: wall disks have zero inverse mass and move
-  // with their imposed velocities.
-  double* x = p_.x.data();
-  double* y = p_.y.data();
-  double* vx = p_.vx.data();
-  double* vy = p_.vy.data();
-  double* w = p_.omega.data();
-  double* angle = p_.angle.data();
+  // with their imposed velocities. The forces are zeroed on the way for their next sum.
   const double limit = 0.25 * options_.skin * options_.skin;  // (skin / 2)^2
-  bool stale = false;
   const std::size_t n = p_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += half * fx_[i] * inv_mass_[i];
-    vy[i] += half * fy_[i] * inv_mass_[i];
-    w[i] += half * torque_[i] * inv_inertia_[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    angle[i] += dt * w[i];
-    const double ex = x[i] - list_x_[i], ey = y[i] - list_y_[i];
-    stale |= !(ex * ex + ey * ey <= limit);  // also true for NaN
-  }
+  const bool stale =
+      kick_drift(n, half, dt, limit, p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
+                 p_.omega.data(), p_.angle.data(), fx_.data(), fy_.data(), torque_.data(),
+                 inv_mass_.data(), inv_inertia_.data(), list_x_.data(), list_y_.data());
   if (pressure_control_) cell_.wall_top += dt * walls_.top_vy;
   if (options_.reference) {
     for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+      if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.y[i]))
         fail("a disk has a non-finite position (NaN)");
   } else if (stale) {
-    rebuild();
+    rebuild();  // reorders the arrays
   }
-  compute_forces(dt);
-  // A rebuild reorders the arrays: fetch them again.
-  vx = p_.vx.data();
-  vy = p_.vy.data();
-  w = p_.omega.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += half * fx_[i] * inv_mass_[i];
-    vy[i] += half * fy_[i] * inv_mass_[i];
-    w[i] += half * torque_[i] * inv_inertia_[i];
-  }
+  compute_forces(dt, /*zeroed=*/true);
+  kick(n, half, p_.vx.data(), p_.vy.data(), p_.omega.data(), fx_.data(), fy_.data(), torque_.data(),
+       inv_mass_.data(), inv_inertia_.data());
   if (pressure_control_) kick_top_wall(half);
   time_ += dt;
   ++step_;

@@ -90,7 +90,7 @@ class Simulation {
                        const std::vector<ContactHistory>& old_history);
   void collect_history(std::vector<ContactHistory>& out) const;
   void reorder(const std::vector<std::uint32_t>& order);
-  void compute_forces(double spring_dt);
+  void compute_forces(double spring_dt, bool zeroed = false);
   template <bool kRecord>
   void pair_loop(double spring_dt);
   void compute_forces_reference(double spring_dt);
