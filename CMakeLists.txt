@@ -44,6 +44,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/versi
 
 add_subdirectory(geometry)
 add_subdirectory(engine)
+add_subdirectory(analysis)
 add_subdirectory(eddm)
 add_subdirectory(workflow)
 add_subdirectory(apps)

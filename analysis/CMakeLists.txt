@@ -1,0 +1,13 @@
+add_library(granflow_analysis
+  src/bootstrap.cpp
+  src/derived.cpp
+  src/fit_result.cpp
+  src/fit_support.cpp
+  src/local_fits.cpp
+  src/relaxation.cpp
+  src/scaling.cpp
+  src/steady_fits.cpp
+)
+add_library(granflow::analysis ALIAS granflow_analysis)
+target_include_directories(granflow_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granflow_analysis PUBLIC granflow::engine GSL::gsl)

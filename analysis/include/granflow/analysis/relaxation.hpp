@@ -1,0 +1,87 @@
+#pragma once
+/// \file relaxation.hpp
+/// The relaxation after one reversal at one state point (SPEC "Fits"; the paper, "Time
+/// scales" and fig. 5): tau_1 from an exponential fit of Delta mu(t) in the first phase
+/// (t = 0+ until phi_c(t) is maximal), tau_2 from an exponential fit of the tail
+/// phi_c(t) - mean steady phi_c after the maximum, and the time and value of that maximum.
+/// Times t are strains since the reversal, in 1/gamma_w.
+#include <cstddef>
+#include <vector>
+
+#include "granflow/analysis/fit_result.hpp"
+
+namespace granflow::analysis {
+
+struct ExponentialOptions {
+  bool offset = false;         ///< fit y = A exp(-(t - t0) / tau) + c rather than c = 0
+  double time_origin = 0.0;    ///< t0, in 1/gamma_w (A is the decaying part at t0)
+  double min_r_squared = 0.9;  ///< below this the decay is reported kNotExponential
+};
+
+/// y(t) = A exp(-(t - t0) / tau) [+ c].
+struct ExponentialFit {
+  Estimate amplitude;        ///< A, unit of y
+  Estimate tau;              ///< decay time, in 1/gamma_w
+  Estimate rate;             ///< 1 / tau, in gamma_w (the fitted parameter; tau's error from it)
+  Estimate offset;           ///< c, unit of y ({0, 0} when not fitted)
+  double time_origin = 0.0;  ///< t0 used, in 1/gamma_w
+  FitQuality quality;
+  /// The fitted curve at t (NaN when not usable).
+  double at(double t) const;
+};
+
+/// Fits the exponential by gsl_multifit_nlinear in the parameters (A, 1/tau[, c]), so a
+/// growing signal shows as a negative rate (kNotDecaying) instead of a runaway tau; the
+/// start comes from a scan of 1/tau with A (and c) solved linearly at each value (variable
+/// projection; Golub & Pereyra, SIAM J. Numer. Anal. 10, 413 (1973)). tau's error is
+/// sigma(1/tau) tau^2 (first order). kNotExponential when R^2 < options.min_r_squared.
+ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<double>& y,
+                               const std::vector<double>& y_error = {},
+                               const ExponentialOptions& options = {});
+
+/// The maximum of a sampled series.
+struct PeakEstimate {
+  std::size_t index = 0;                           ///< sample with the largest value
+  double sample_time = kNaN, sample_value = kNaN;  ///< that sample
+  double time = kNaN;   ///< vertex of the parabola through the top three samples
+  double value = kNaN;  ///< the parabola's value there
+  FitQuality quality;   ///< kNoMaximum when the largest sample is the first or the last
+};
+
+/// Largest sample and its sub-sample refinement: the vertex of the parabola through the
+/// samples i-1, i, i+1 (any spacing; Press et al., Numerical Recipes, 2nd ed., eq. 10.2.1).
+PeakEstimate find_maximum(const std::vector<double>& t, const std::vector<double>& y);
+
+struct RelaxationOptions {
+  ExponentialOptions first_phase;  ///< tau_1 fit (its time_origin is set to 0)
+  ExponentialOptions tail;         ///< tau_2 fit (its time_origin is set to the maximum)
+  double tail_delay = 0.0;         ///< strain after the maximum before the tail fit starts
+};
+
+/// tau_1: fits Delta mu(t) over the samples with t > 0 up to and including the maximum of
+/// phi_c (peak.index). Fails with the peak's status when the peak is not usable.
+ExponentialFit fit_first_phase(const std::vector<double>& t, const std::vector<double>& delta_mu,
+                               const std::vector<double>& delta_mu_error, const PeakEstimate& peak,
+                               const ExponentialOptions& options = {});
+
+/// tau_2: fits phi_c(t) - phi_steady over the samples from the maximum (plus tail_delay) on.
+ExponentialFit fit_tail(const std::vector<double>& t, const std::vector<double>& phi_c,
+                        const std::vector<double>& phi_c_error, double phi_steady,
+                        const PeakEstimate& peak, const ExponentialOptions& options = {},
+                        double tail_delay = 0.0);
+
+/// Both phases of one relaxation.
+struct RelaxationFits {
+  PeakEstimate peak;    ///< maximum of phi_c(t): the end of the first phase
+  ExponentialFit tau1;  ///< Delta mu(t) in the first phase
+  ExponentialFit tau2;  ///< phi_c(t) - phi_steady after the maximum
+};
+
+/// The maximum of phi_c(t), then tau_1 and tau_2. Errors may be empty (unweighted fits).
+RelaxationFits fit_relaxation(const std::vector<double>& t, const std::vector<double>& delta_mu,
+                              const std::vector<double>& phi_c, double phi_steady,
+                              const std::vector<double>& delta_mu_error = {},
+                              const std::vector<double>& phi_c_error = {},
+                              const RelaxationOptions& options = {});
+
+}  // namespace granflow::analysis

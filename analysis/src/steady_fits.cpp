@@ -1,0 +1,116 @@
+#include "granflow/analysis/steady_fits.hpp"
+
+#include <gsl/gsl_fit.h>
+
+#include <cmath>
+
+#include "fit_support.hpp"
+
+namespace granflow::analysis {
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& y_error) {
+  LineFit out;
+  out.quality = detail::check_points(x, y, y_error, 2);
+  if (!out.quality.usable()) return out;
+  bool spread = false;
+  for (double v : x) spread = spread || v != x.front();
+  if (!spread) {
+    detail::fail(out.quality, FitStatus::kDegenerate, "all abscissae are equal");
+    return out;
+  }
+  const std::size_t n = x.size();
+  const std::vector<double> w = detail::weights_of(y_error, n);
+  double c0 = 0.0, c1 = 0.0, cov00 = 0.0, cov01 = 0.0, cov11 = 0.0, chi2 = 0.0;
+  std::vector<double> covariance;
+  if (y_error.empty()) {
+    gsl_fit_linear(x.data(), 1, y.data(), 1, n, &c0, &c1, &cov00, &cov01, &cov11, &chi2);
+    // gsl_fit_linear's covariance is already scaled by chi^2 / (n - 2) (undefined for n = 2);
+    // take the unscaled (X^T X)^-1 so that standard_errors applies the one rule.
+    double sx = 0.0, sxx = 0.0;
+    for (double v : x) {
+      sx += v;
+      sxx += v * v;
+    }
+    const double det = static_cast<double>(n) * sxx - sx * sx;
+    covariance = {sxx / det, -sx / det, -sx / det, static_cast<double>(n) / det};
+  } else {
+    gsl_fit_wlinear(x.data(), 1, w.data(), 1, y.data(), 1, n, &c0, &c1, &cov00, &cov01, &cov11,
+                    &chi2);
+    covariance = {cov00, cov01, cov01, cov11};
+  }
+  out.quality.chi_squared = chi2;
+  const auto err = detail::standard_errors(out.quality, covariance, 2, !y_error.empty());
+  std::vector<double> model(n);
+  for (std::size_t i = 0; i < n; ++i) model[i] = c0 + c1 * x[i];
+  detail::goodness(out.quality, y, model, w);
+  out.intercept = {c0, err[0]};
+  out.slope = {c1, err[1]};
+  out.covariance = std::isfinite(err[0]) ? covariance[1] : kNaN;
+  return out;
+}
+
+namespace {
+
+/// mu(I; mu1, mu2, I0) = mu1 + (mu2 - mu1) I / (I + I0) and its gradient.
+double mu_model(const double* p, double i, double* gradient) {
+  const double mu1 = p[0], mu2 = p[1], i0 = p[2];
+  const double f = i / (i + i0);
+  gradient[0] = 1.0 - f;
+  gradient[1] = f;
+  gradient[2] = -(mu2 - mu1) * i / ((i + i0) * (i + i0));
+  return mu1 + (mu2 - mu1) * f;
+}
+
+}  // namespace
+
+MuOfIFit fit_mu_of_i(const std::vector<double>& inertial_number, const std::vector<double>& mu,
+                     const std::vector<double>& mu_error, const MuOfI& guess) {
+  MuOfIFit out;
+  out.law = {kNaN, kNaN, kNaN};
+  out.quality = detail::check_points(inertial_number, mu, mu_error, 3);
+  if (!out.quality.usable()) return out;
+  for (double i : inertial_number)
+    if (!(i > 0.0)) {
+      detail::fail(out.quality, FitStatus::kInvalidInput,
+                   "steady inertial numbers must be positive (got " + std::to_string(i) + ")");
+      return out;
+    }
+  const std::vector<double> w = detail::weights_of(mu_error, mu.size());
+  detail::NonlinearSolution sol = detail::solve_nonlinear(mu_model, 3, inertial_number, mu, w,
+                                                          {guess.mu1, guess.mu2, guess.i0}, 500);
+  if (!sol.converged) {
+    detail::fail(out.quality, sol.failure(), sol.reason);
+    return out;
+  }
+  if (!(sol.params[2] > 0.0)) {
+    detail::fail(out.quality, FitStatus::kIllPosed,
+                 "fitted I0 = " + std::to_string(sol.params[2]) + " is not positive");
+    return out;
+  }
+  out.quality.chi_squared = sol.chi_squared;
+  const auto err = detail::standard_errors(out.quality, sol.covariance, 3, !mu_error.empty());
+  std::vector<double> model(mu.size()), g(3);
+  for (std::size_t k = 0; k < mu.size(); ++k)
+    model[k] = mu_model(sol.params.data(), inertial_number[k], g.data());
+  detail::goodness(out.quality, mu, model, w);
+  out.law = {sol.params[0], sol.params[1], sol.params[2]};
+  out.mu1 = {sol.params[0], err[0]};
+  out.mu2 = {sol.params[1], err[1]};
+  out.i0 = {sol.params[2], err[2]};
+  return out;
+}
+
+PackingLawFit fit_packing_law(const std::vector<double>& inertial_number,
+                              const std::vector<double>& phi,
+                              const std::vector<double>& phi_error) {
+  const LineFit line = fit_line(inertial_number, phi, phi_error);
+  PackingLawFit out;
+  out.quality = line.quality;
+  if (!line.quality.usable()) return out;
+  out.phi_max = line.intercept;
+  out.slope_m = {-line.slope.value, line.slope.error};
+  return out;
+}
+
+}  // namespace granflow::analysis
