@@ -1,0 +1,219 @@
+// Relaxation after a reversal: exponential fits, the maximum of phi_c, two-phase synthetic
+// relaxations, the time-scale laws across state points and the non-local collapse.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "granflow/analysis/relaxation.hpp"
+#include "granflow/analysis/scaling.hpp"
+#include "test_analysis_support.hpp"
+
+using namespace granflow;
+using namespace granflow::analysis;
+using granflow::test::Coverage;
+using granflow::test::gaussian;
+using granflow::test::linspace;
+
+namespace {
+
+/// Log-spaced sample times after a reversal (the manifests' default spacing), in 1/gamma_w.
+std::vector<double> log_times(double first, double last, std::size_t n) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = first * std::pow(last / first, i / (n - 1.0));
+  return t;
+}
+
+/// A synthetic two-phase relaxation: Delta mu = A1 exp(-t / tau1); phi_c rises from its
+/// steady value and falls back, phi_c - phi_ss = B (exp(-t / tau2) - exp(-t / tau1)), with
+/// its maximum at t* = ln(tau2 / tau1) tau1 tau2 / (tau2 - tau1).
+struct TwoPhase {
+  double tau1 = 0.3, tau2 = 3.0, a1 = 0.4, b = 0.02, phi_ss = 0.79;
+  double delta_mu(double t) const { return a1 * std::exp(-t / tau1); }
+  double phi(double t) const { return phi_ss + b * (std::exp(-t / tau2) - std::exp(-t / tau1)); }
+  double t_max() const { return std::log(tau2 / tau1) * tau1 * tau2 / (tau2 - tau1); }
+};
+
+}  // namespace
+
+TEST_CASE("an exact exponential decay is recovered", "[analysis]") {
+  const auto t = linspace(0.0, 5.0, 30);
+  std::vector<double> y, y_off;
+  for (double v : t) {
+    y.push_back(0.3 * std::exp(-v / 1.2));
+    y_off.push_back(0.3 * std::exp(-v / 1.2) + 0.05);
+  }
+  const ExponentialFit f = fit_exponential(t, y);
+  REQUIRE(f.quality.status == FitStatus::kOk);
+  CHECK(f.tau.value == Approx(1.2).epsilon(1e-8));
+  CHECK(f.amplitude.value == Approx(0.3).epsilon(1e-8));
+  CHECK(f.at(1.0) == Approx(0.3 * std::exp(-1.0 / 1.2)));
+  const ExponentialFit g = fit_exponential(t, y_off, {}, {.offset = true});
+  REQUIRE(g.quality.status == FitStatus::kOk);
+  CHECK(g.tau.value == Approx(1.2).epsilon(1e-6));
+  CHECK(g.offset.value == Approx(0.05).epsilon(1e-6));
+  // A time origin moves the amplitude, not tau.
+  const ExponentialFit h = fit_exponential(t, y, {}, {.time_origin = 1.0});
+  CHECK(h.tau.value == Approx(1.2).epsilon(1e-8));
+  CHECK(h.amplitude.value == Approx(0.3 * std::exp(-1.0 / 1.2)).epsilon(1e-8));
+}
+
+TEST_CASE("exponential fits: error bars of tau cover the truth about 68%", "[analysis]") {
+  // 40 points, dof 38 (37 with offset): expected coverage 0.68.
+  const auto t = log_times(0.01, 2.0, 40);
+  Rng rng(3);
+  Coverage tau, tau_offset, tau_weighted;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<double> y, yo, yw, err;
+    for (double v : t) {
+      const double clean = 0.4 * std::exp(-v / 0.3);
+      y.push_back(clean + 0.01 * gaussian(rng));
+      yo.push_back(clean - 0.02 + 0.01 * gaussian(rng));
+      const double s = 0.002 + 0.02 * clean;  // errors shrinking along the decay
+      yw.push_back(clean + s * gaussian(rng));
+      err.push_back(s);
+    }
+    const ExponentialFit f = fit_exponential(t, y);
+    REQUIRE(f.quality.status == FitStatus::kOk);
+    tau.add(f.tau, 0.3);
+    tau_offset.add(fit_exponential(t, yo, {}, {.offset = true}).tau, 0.3);
+    tau_weighted.add(fit_exponential(t, yw, err).tau, 0.3);
+  }
+  INFO("coverage tau " << tau.fraction() << ", with offset " << tau_offset.fraction()
+                       << ", weighted " << tau_weighted.fraction());
+  for (const Coverage* c : {&tau, &tau_offset, &tau_weighted}) {
+    CHECK(c->fraction() > 0.55);
+    CHECK(c->fraction() < 0.80);
+  }
+}
+
+TEST_CASE("growing, non-exponential and too short series fail with a reason", "[analysis]") {
+  const auto t = linspace(0.0, 3.0, 20);
+  std::vector<double> growing, wavy;
+  for (double v : t) {
+    growing.push_back(0.1 * std::exp(v / 2.0));
+    wavy.push_back(std::cos(4.0 * v));
+  }
+  const ExponentialFit g = fit_exponential(t, growing);
+  CHECK(g.quality.status == FitStatus::kNotDecaying);
+  CHECK(std::isnan(g.tau.value));
+  CHECK_FALSE(g.quality.reason.empty());
+  const ExponentialFit w = fit_exponential(t, wavy);
+  CHECK((w.quality.status == FitStatus::kNotExponential ||
+         w.quality.status == FitStatus::kNotDecaying));
+  CHECK(std::isnan(w.tau.value));
+  CHECK(fit_exponential({0.0}, {1.0}).quality.status == FitStatus::kTooFewPoints);
+  CHECK(fit_exponential({0.0, 1.0}, {1.0, 0.5}, {}, {.offset = true}).quality.status ==
+        FitStatus::kTooFewPoints);
+  const ExponentialFit two = fit_exponential({0.0, 1.0}, {1.0, 0.5});
+  CHECK(two.quality.status == FitStatus::kExactlyDetermined);
+  CHECK(two.tau.value == Approx(1.0 / std::log(2.0)));
+}
+
+TEST_CASE("the maximum: parabola vertex, or no maximum", "[analysis]") {
+  // Three samples of -(t - 1.3)^2 + 2 on uneven spacing: the vertex is exact.
+  const std::vector<double> t = {0.1, 0.5, 1.0, 1.7, 3.0};
+  std::vector<double> y;
+  for (double v : t) y.push_back(2.0 - (v - 1.3) * (v - 1.3));
+  const PeakEstimate p = find_maximum(t, y);
+  REQUIRE(p.quality.status == FitStatus::kOk);
+  CHECK(p.index == 2);  // y = 1.91 at t = 1.0, 1.84 at t = 1.7
+  CHECK(p.time == Approx(1.3));
+  CHECK(p.value == Approx(2.0));
+  const PeakEstimate falling = find_maximum(t, {5, 4, 3, 2, 1});
+  CHECK(falling.quality.status == FitStatus::kNoMaximum);
+  CHECK(falling.quality.reason.find("first") != std::string::npos);
+  const PeakEstimate rising = find_maximum(t, {1, 2, 3, 4, 5});
+  CHECK(rising.quality.status == FitStatus::kNoMaximum);
+  CHECK(std::isnan(fit_first_phase(t, y, {}, rising).tau.value));
+  CHECK(fit_tail(t, y, {}, 0.0, falling).quality.status == FitStatus::kNoMaximum);
+}
+
+TEST_CASE("two-phase relaxation: tau_1, tau_2 and the maximum are recovered", "[analysis]") {
+  const TwoPhase s;
+  const auto t = log_times(0.01, 30.0, 80);
+  std::vector<double> dm, phi;
+  for (double v : t) {
+    dm.push_back(s.delta_mu(v));
+    phi.push_back(s.phi(v));
+  }
+  const RelaxationFits exact = fit_relaxation(t, dm, phi, s.phi_ss);
+  REQUIRE(exact.peak.quality.usable());
+  CHECK(exact.peak.time == Approx(s.t_max()).epsilon(0.01));
+  REQUIRE(exact.tau1.quality.status == FitStatus::kOk);
+  CHECK(exact.tau1.tau.value == Approx(s.tau1).epsilon(1e-8));
+  REQUIRE(exact.tau2.quality.status == FitStatus::kOk);
+  // Right after the maximum the fast term is still tau1 / tau2 = 10% of the slow one: a
+  // single exponential from t* comes out ~7% long; starting 5 tau1 later it is not biased.
+  CHECK(exact.tau2.tau.value == Approx(s.tau2).epsilon(0.1));
+  CHECK(exact.tau2.tau.value > s.tau2);
+  RelaxationOptions later;
+  later.tail_delay = 5.0 * s.tau1;
+  const RelaxationFits delayed = fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, later);
+  CHECK(delayed.tau2.tau.value == Approx(s.tau2).epsilon(0.005));
+
+  // With noise on both series the fits stay within a few error bars.
+  Rng rng(42);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    dm[i] += 0.01 * gaussian(rng);
+    phi[i] += 2e-4 * gaussian(rng);
+  }
+  const RelaxationFits noisy = fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, later);
+  REQUIRE(noisy.tau1.quality.status == FitStatus::kOk);
+  REQUIRE(noisy.tau2.quality.status == FitStatus::kOk);
+  CHECK(std::abs(noisy.tau1.tau.value - s.tau1) < 3.0 * noisy.tau1.tau.error);
+  CHECK(std::abs(noisy.tau2.tau.value - s.tau2) < 3.0 * noisy.tau2.tau.error);
+}
+
+TEST_CASE("time-scale laws across state points", "[analysis]") {
+  // tau1 = 0.1 + 20 (phi*_G - phi_G), tau2 = 1 + 3000 (phi*_G - phi_G)^(3/2), phi*_G = 0.805.
+  const std::vector<double> phi_g = {0.767, 0.776, 0.785, 0.797, 0.803};
+  std::vector<double> tau1, tau2, err1, err2;
+  for (double p : phi_g) {
+    tau1.push_back(0.1 + 20.0 * (0.805 - p));
+    tau2.push_back(1.0 + 3000.0 * std::pow(0.805 - p, 1.5));
+    err1.push_back(0.01);
+    err2.push_back(0.1);
+  }
+  const LineFit l1 = fit_tau1_law(phi_g, tau1, err1, 0.805);
+  REQUIRE(l1.quality.usable());
+  CHECK(l1.slope.value == Approx(20.0));
+  CHECK(l1.intercept.value == Approx(0.1));
+  const LineFit l2 = fit_tau2_law(phi_g, tau2, err2, 0.805);
+  REQUIRE(l2.quality.usable());
+  CHECK(l2.slope.value == Approx(3000.0));
+  CHECK(l2.intercept.value == Approx(1.0));
+  const LineFit above = fit_tau2_law({0.79, 0.81}, {1.0, 2.0}, {}, 0.805);
+  CHECK(above.quality.status == FitStatus::kInvalidInput);
+}
+
+TEST_CASE("non-local collapse: chi(kappa) pooled over state points", "[analysis]") {
+  // Three state points whose first phases sample one curve chi = a k / (1 + b |k|).
+  const double a = -8.0, b = 12.0;
+  CollapsePoints pts;
+  Rng rng(8);
+  for (std::size_t sp = 0; sp < 3; ++sp) {
+    const auto t = log_times(0.01, 5.0, 40);
+    std::vector<double> kappa, dm;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double k = -(0.05 + 0.05 * sp) * std::exp(-t[i] / 0.4);
+      kappa.push_back(i < 2 ? NAN : k);  // failed kappa fits at the two earliest samples
+      dm.push_back(a * k / (1.0 + b * std::abs(k)) + 0.003 * gaussian(rng));
+    }
+    PeakEstimate peak;
+    peak.quality.status = FitStatus::kOk;
+    peak.index = 30;  // first phase: samples 0..30
+    add_first_phase(pts, sp, t, kappa, dm, {}, peak);
+  }
+  CHECK(pts.skipped == 3 * 2);
+  CHECK(pts.kappa.size() == 3 * 29);
+  const NonlocalCollapse c = fit_nonlocal_collapse(pts);
+  REQUIRE(c.quality.status == FitStatus::kOk);
+  CHECK(std::abs(c.a.value - a) < 3.0 * c.a.error);
+  CHECK(std::abs(c.b.value - b) < 3.0 * c.b.error);
+  CHECK(c.scatter == Approx(0.003).epsilon(0.25));
+  REQUIRE(c.scatter_by_state_point.size() == 3);
+  REQUIRE(c.linear_quality.usable());
+  // The small-kappa slope is close to a (the curve bends by b |kappa| <~ 0.5 there).
+  CHECK(c.linear_slope.value < 0.0);
+  CHECK(c.linear_slope.value > a);
+  CHECK(fit_nonlocal_collapse(CollapsePoints{}).quality.status == FitStatus::kTooFewPoints);
+}

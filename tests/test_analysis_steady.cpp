@@ -1,0 +1,170 @@
+// Steady-state fits over state points (mu(I), packing laws, straight lines) and the derived
+// quantities I and Delta mu.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "granflow/analysis/derived.hpp"
+#include "granflow/analysis/steady_fits.hpp"
+#include "test_analysis_support.hpp"
+
+using namespace granflow;
+using namespace granflow::analysis;
+using granflow::test::Coverage;
+using granflow::test::gaussian;
+using granflow::test::linspace;
+
+TEST_CASE("a line through exact points is recovered with zero error", "[analysis]") {
+  const auto x = linspace(0.0, 1.0, 6);
+  std::vector<double> y;
+  for (double v : x) y.push_back(2.0 - 3.0 * v);
+  const LineFit f = fit_line(x, y);
+  REQUIRE(f.quality.status == FitStatus::kOk);
+  CHECK(f.intercept.value == Approx(2.0));
+  CHECK(f.slope.value == Approx(-3.0));
+  CHECK(f.slope.error == Approx(0.0).margin(1e-12));
+  CHECK(f.quality.r_squared == Approx(1.0));
+  CHECK(f.at(0.5) == Approx(0.5));
+}
+
+TEST_CASE("line fits: error bars cover the truth about 68% of the time", "[analysis]") {
+  // 12 points: dof = 10, expected coverage P(|t_10| < 1) = 0.66 with residual scaling.
+  const auto x = linspace(0.0, 0.04, 12);
+  Rng rng(11);
+  Coverage slope, intercept, weighted_slope;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<double> y, yw, err;
+    for (double v : x) {
+      y.push_back(0.813 - 0.28 * v + 1e-3 * gaussian(rng));
+      const double s = 5e-4 * (1.0 + 40.0 * v);  // heteroscedastic, errors known
+      yw.push_back(0.813 - 0.28 * v + s * gaussian(rng));
+      err.push_back(s);
+    }
+    const LineFit f = fit_line(x, y);
+    slope.add(f.slope, -0.28);
+    intercept.add(f.intercept, 0.813);
+    weighted_slope.add(fit_line(x, yw, err).slope, -0.28);
+  }
+  INFO("coverage slope " << slope.fraction() << ", intercept " << intercept.fraction()
+                         << ", weighted slope " << weighted_slope.fraction());
+  for (const Coverage* c : {&slope, &intercept, &weighted_slope}) {
+    CHECK(c->fraction() > 0.55);
+    CHECK(c->fraction() < 0.80);
+  }
+}
+
+TEST_CASE("line fits refuse ill-posed inputs with a reason", "[analysis]") {
+  CHECK(fit_line({1.0}, {2.0}).quality.status == FitStatus::kTooFewPoints);
+  CHECK(fit_line({1.0, 1.0, 1.0}, {1.0, 2.0, 3.0}).quality.status == FitStatus::kDegenerate);
+  CHECK(fit_line({1.0, 2.0}, {1.0, 2.0, 3.0}).quality.status == FitStatus::kInvalidInput);
+  CHECK(fit_line({1.0, 2.0, 3.0}, {1.0, 2.0, 3.0}, {0.1, 0.0, 0.1}).quality.status ==
+        FitStatus::kInvalidInput);
+  const LineFit two = fit_line({0.0, 1.0}, {1.0, 3.0});
+  CHECK(two.quality.status == FitStatus::kExactlyDetermined);
+  CHECK(two.slope.value == Approx(2.0));
+  CHECK(std::isnan(two.slope.error));
+  CHECK_FALSE(two.quality.reason.empty());
+  // Two points with errors: exact, with the errors the data errors imply:
+  // slope = (y1 - y0) / (x1 - x0), sigma = sqrt(s0^2 + s1^2) / (x1 - x0).
+  const LineFit two_err = fit_line({0.0, 2.0}, {1.0, 3.0}, {0.3, 0.4});
+  CHECK(two_err.quality.status == FitStatus::kExactlyDetermined);
+  CHECK(two_err.slope.error == Approx(0.25));
+  const LineFit bad = fit_line({0.0, 0.0}, {1.0, 2.0});
+  CHECK(std::isnan(bad.slope.value));
+}
+
+TEST_CASE("the packing law phi = phi* - m I recovers the paper's values", "[analysis]") {
+  const auto i = linspace(0.005, 0.06, 8);
+  std::vector<double> phi;
+  for (double v : i) phi.push_back(0.813 - 0.28 * v);
+  const PackingLawFit f = fit_packing_law(i, phi);
+  REQUIRE(f.quality.usable());
+  CHECK(f.phi_max.value == Approx(0.813));
+  CHECK(f.slope_m.value == Approx(0.28));
+}
+
+namespace {
+std::vector<double> mu_points(const std::vector<double>& i, const MuOfI& law) {
+  std::vector<double> mu;
+  for (double v : i) mu.push_back(mu_of_i(law, v));
+  return mu;
+}
+}  // namespace
+
+TEST_CASE("mu(I) fits recover the paper's law, with honest error bars", "[analysis]") {
+  const auto i = linspace(0.01, 0.6, 20);
+  const MuOfIFit exact = fit_mu_of_i(i, mu_points(i, kPaperMuOfI), {}, {0.3, 0.7, 0.2});
+  REQUIRE(exact.quality.status == FitStatus::kOk);
+  CHECK(exact.mu1.value == Approx(0.277).epsilon(1e-8));
+  CHECK(exact.mu2.value == Approx(0.85).epsilon(1e-8));
+  CHECK(exact.i0.value == Approx(0.364).epsilon(1e-8));
+
+  // 20 points, 3 parameters: dof = 17, expected coverage 0.67.
+  Rng rng(5);
+  Coverage mu1, mu2, i0;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<double> mu = mu_points(i, kPaperMuOfI);
+    for (double& m : mu) m += 0.005 * gaussian(rng);
+    const MuOfIFit f = fit_mu_of_i(i, mu);
+    REQUIRE(f.quality.status == FitStatus::kOk);
+    mu1.add(f.mu1, 0.277);
+    mu2.add(f.mu2, 0.85);
+    i0.add(f.i0, 0.364);
+  }
+  INFO("coverage mu1 " << mu1.fraction() << ", mu2 " << mu2.fraction() << ", I0 " << i0.fraction());
+  for (const Coverage* c : {&mu1, &mu2, &i0}) {
+    CHECK(c->fraction() > 0.55);
+    CHECK(c->fraction() < 0.80);
+  }
+}
+
+TEST_CASE("mu(I) with 3 points is exactly determined; fewer are refused", "[analysis]") {
+  const std::vector<double> i = {0.02, 0.1, 0.5};
+  const std::vector<double> mu = mu_points(i, kPaperMuOfI);
+  const MuOfIFit no_errors = fit_mu_of_i(i, mu);
+  CHECK(no_errors.quality.status == FitStatus::kExactlyDetermined);
+  CHECK(no_errors.mu1.value == Approx(0.277).epsilon(1e-6));
+  CHECK(std::isnan(no_errors.mu1.error));
+  CHECK_FALSE(no_errors.quality.reason.empty());
+
+  // With data errors the errors come from them alone: linear propagation, which covers
+  // the truth about 68% of the time when the errors are small.
+  Rng rng(9);
+  Coverage mu1;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<double> noisy = mu, err(3, 0.002);
+    for (double& m : noisy) m += 0.002 * gaussian(rng);
+    const MuOfIFit f = fit_mu_of_i(i, noisy, err);
+    REQUIRE(f.quality.status == FitStatus::kExactlyDetermined);
+    mu1.add(f.mu1, 0.277);
+  }
+  INFO("coverage mu1 (3 points, data errors) " << mu1.fraction());
+  CHECK(mu1.fraction() > 0.55);
+  CHECK(mu1.fraction() < 0.80);
+
+  CHECK(fit_mu_of_i({0.1, 0.2}, {0.4, 0.5}).quality.status == FitStatus::kTooFewPoints);
+  CHECK(fit_mu_of_i({0.1, -0.2, 0.3}, {0.4, 0.5, 0.6}).quality.status == FitStatus::kInvalidInput);
+}
+
+TEST_CASE("derived quantities: I, mu(I) and Delta mu", "[analysis]") {
+  // I = gamma d / sqrt(P / rho): gamma = 0.5, P = 4, rho = 1 gives 0.25.
+  CHECK(inertial_number(0.5, 4.0, 1.0) == Approx(0.25));
+  CHECK(std::isnan(inertial_number(0.5, 0.0, 1.0)));
+  const auto profile = inertial_number_profile({0.5, 1.0}, {4.0, 1.0}, 1.0);
+  CHECK(profile[1] == Approx(1.0));
+  // mu(I0) = (mu1 + mu2) / 2; odd extension.
+  CHECK(mu_of_i(kPaperMuOfI, 0.364) == Approx(0.5 * (0.277 + 0.85)));
+  CHECK(mu_of_i(kPaperMuOfI, -0.364) == Approx(-0.5 * (0.277 + 0.85)));
+  CHECK(mu_of_i(kPaperMuOfI, 1e-12) == Approx(0.277));
+  // On the law Delta mu = 0; 10% below it Delta mu = 0.1.
+  const double i = 0.05, m = mu_of_i(kPaperMuOfI, i);
+  CHECK(delta_mu(kPaperMuOfI, i, m) == Approx(0.0).margin(1e-15));
+  CHECK(delta_mu(kPaperMuOfI, i, 0.9 * m) == Approx(0.1));
+  // Propagated error against a numerical derivative.
+  const Estimate d = delta_mu(kPaperMuOfI, Estimate{i, 1e-3}, Estimate{0.9 * m, 0.0});
+  const double h = 1e-7;
+  const double slope =
+      (delta_mu(kPaperMuOfI, i + h, 0.9 * m) - delta_mu(kPaperMuOfI, i - h, 0.9 * m)) / (2 * h);
+  CHECK(d.error == Approx(std::abs(slope) * 1e-3).epsilon(1e-5));
+  const auto series = delta_mu_series(kPaperMuOfI, {i, i}, {m, 0.9 * m});
+  CHECK(series[1] == Approx(0.1));
+}
