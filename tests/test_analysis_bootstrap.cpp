@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "granflow/analysis/bootstrap.hpp"
+#include "granflow/analysis/derived.hpp"
 #include "test_analysis_support.hpp"
 
 using namespace granflow;
@@ -117,4 +118,45 @@ TEST_CASE("bootstrap of tau_1 and tau_2 over noisy two-phase cycles", "[analysis
                                  << err2 / datasets);
   CHECK(bs1 / err1 == Approx(1.0).margin(0.2));
   CHECK(bs2 / err2 == Approx(1.0).margin(0.2));
+}
+
+TEST_CASE("bootstrap from the raw central series forms Delta mu from cycle means", "[analysis]") {
+  // mu_c = mu(I_c) (1 - 0.4 exp(-t / 0.3)) at fixed P_c = 10 and gamma_c = 0.5 (rho = 1),
+  // so Delta mu = 0.4 exp(-t / 0.3); noise on tau_c only.
+  const std::size_t cycles = 30, times = 60;
+  std::vector<double> t(times);
+  for (std::size_t j = 0; j < times; ++j) t[j] = 0.01 * std::pow(2500.0, j / (times - 1.0));
+  const double p = 10.0, gamma = 0.5, mu_local = mu_of_i(kPaperMuOfI, gamma / std::sqrt(p));
+  CentralCycles c;
+  for (CycleMatrix* m : {&c.phi_c, &c.pressure, &c.shear_stress, &c.shear_rate})
+    *m = CycleMatrix{cycles, times, {}};
+  Rng rng(4);
+  for (std::size_t k = 0; k < cycles; ++k)
+    for (double v : t) {
+      c.phi_c.values.push_back(0.79 + 0.02 * (std::exp(-v / 3.0) - std::exp(-v / 0.3)) +
+                               1e-3 * gaussian(rng));
+      c.pressure.values.push_back(p);
+      c.shear_rate.values.push_back(gamma);
+      c.shear_stress.values.push_back(p * mu_local * (1.0 - 0.4 * std::exp(-v / 0.3)) +
+                                      0.1 * gaussian(rng));
+    }
+  RelaxationOptions fit;
+  fit.tail_delay = 1.5;
+  BootstrapOptions options;
+  options.resamples = 100;
+  const RelaxationBootstrap bs =
+      bootstrap_relaxation_times(t, c, kPaperMuOfI, 1.0, 0.79, fit, options);
+  REQUIRE(bs.tau1.quality.status == FitStatus::kOk);
+  REQUIRE(bs.tau2.quality.status == FitStatus::kOk);
+  CHECK(std::abs(bs.tau1.value - 0.3) < 3.0 * bs.tau1.standard_error);
+  CHECK(std::abs(bs.tau2.value - 3.0) < 3.0 * bs.tau2.standard_error);
+  // The full-data value is the fit of Delta mu built from the cycle means.
+  std::vector<double> dm, phi;
+  const auto tau_mean = cycle_means(c.shear_stress), phi_mean = cycle_means(c.phi_c);
+  for (std::size_t j = 0; j < times; ++j) {
+    dm.push_back(delta_mu(kPaperMuOfI, gamma / std::sqrt(p), tau_mean[j].mean / p));
+    phi.push_back(phi_mean[j].mean);
+  }
+  const RelaxationFits direct = fit_relaxation(t, dm, phi, 0.79, {}, {}, fit);
+  CHECK(bs.tau1.value == Approx(direct.tau1.tau.value).epsilon(1e-9));
 }

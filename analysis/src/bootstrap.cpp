@@ -111,6 +111,26 @@ std::vector<BootstrapEstimate> bootstrap_cycles(const std::vector<CycleMatrix>& 
   return out;
 }
 
+namespace {
+
+/// Bootstraps tau_1, tau_2 and the peak time with \a estimator over \a channels.
+RelaxationBootstrap relaxation_bootstrap(const std::vector<double>& t,
+                                         const std::vector<CycleMatrix>& channels,
+                                         const CycleEstimator& estimator,
+                                         const BootstrapOptions& options) {
+  std::vector<BootstrapEstimate> e(3);
+  bool columns_match = true;
+  for (const CycleMatrix& m : channels) columns_match = columns_match && m.times == t.size();
+  if (columns_match)
+    e = bootstrap_cycles(channels, 3, estimator, options);
+  else
+    for (auto& x : e)
+      detail::fail(x.quality, FitStatus::kInvalidInput, "matrix columns differ from the times");
+  return {e[0], e[1], e[2]};
+}
+
+}  // namespace
+
 RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
                                                const CycleMatrix& delta_mu,
                                                const CycleMatrix& phi_c, double phi_steady,
@@ -130,19 +150,28 @@ RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
         fit_relaxation(t, dm, phi, phi_steady, dm_err, phi_err, fit_options);
     return std::vector<double>{fits.tau1.tau.value, fits.tau2.tau.value, fits.peak.time};
   };
-  RelaxationBootstrap out;
-  std::vector<BootstrapEstimate> e;
-  if (delta_mu.times != t.size() || phi_c.times != t.size()) {
-    e.resize(3);
-    for (auto& x : e)
-      detail::fail(x.quality, FitStatus::kInvalidInput, "matrix columns differ from the times");
-  } else {
-    e = bootstrap_cycles({delta_mu, phi_c}, 3, estimator, options);
-  }
-  out.tau1 = e[0];
-  out.tau2 = e[1];
-  out.peak_time = e[2];
-  return out;
+  return relaxation_bootstrap(t, {delta_mu, phi_c}, estimator, options);
+}
+
+RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
+                                               const CentralCycles& central, const MuOfI& law,
+                                               double density, double phi_steady,
+                                               const RelaxationOptions& fit_options,
+                                               const BootstrapOptions& options) {
+  const CycleEstimator estimator = [&](const std::vector<std::vector<MeanSem>>& m) {
+    std::vector<double> phi, dm;
+    for (std::size_t j = 0; j < t.size(); ++j) {
+      const double p = m[1][j].mean;
+      const double mu = p != 0.0 ? m[2][j].mean / p : kNaN;
+      phi.push_back(m[0][j].mean);
+      dm.push_back(delta_mu(law, inertial_number(m[3][j].mean, p, density), mu));
+    }
+    const RelaxationFits fits = fit_relaxation(t, dm, phi, phi_steady, {}, {}, fit_options);
+    return std::vector<double>{fits.tau1.tau.value, fits.tau2.tau.value, fits.peak.time};
+  };
+  return relaxation_bootstrap(
+      t, {central.phi_c, central.pressure, central.shear_stress, central.shear_rate}, estimator,
+      options);
 }
 
 }  // namespace granflow::analysis

@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "granflow/analysis/derived.hpp"
 #include "granflow/analysis/fit_result.hpp"
 #include "granflow/analysis/relaxation.hpp"
 #include "granflow/engine/statistics.hpp"
@@ -72,5 +73,23 @@ RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
                                                const RelaxationOptions& fit_options = {},
                                                const BootstrapOptions& options = {},
                                                bool weighted = false);
+
+/// Per-half-period series in the central band, as the aggregate task tabulates them.
+struct CentralCycles {
+  CycleMatrix phi_c;         ///< packing fraction
+  CycleMatrix pressure;      ///< P_c = sigma_yy, in m_p gamma_w^2
+  CycleMatrix shear_stress;  ///< tau_c along the drive, in m_p gamma_w^2
+  CycleMatrix shear_rate;    ///< gamma_c along the drive, in gamma_w
+};
+
+/// The same bootstrap from the raw central series: each replicate averages them over its
+/// cycles, forms mu_c = <tau_c> / <P_c>, I_c = <gamma_c> d / sqrt(<P_c> / rho) and
+/// Delta mu = (mu(I_c) - mu_c) / mu(I_c) with the steady \a law (ratios of means, as for
+/// the cycle-mean fit), then fits (unweighted). \a density rho in m_p / d^2.
+RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
+                                               const CentralCycles& central, const MuOfI& law,
+                                               double density, double phi_steady,
+                                               const RelaxationOptions& fit_options = {},
+                                               const BootstrapOptions& options = {});
 
 }  // namespace granflow::analysis
