@@ -124,7 +124,8 @@ TEST_CASE("docs/manifest.md holds the schema table", "[workflow][docs]") {
 TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   const json base = smoke();
   const TaskGraph g = build_graph(study_of(base));
-  CHECK(g.tasks.size() == 3 * (1 + 1 + 2 + 1));  // prepare, steady, two chunks, aggregate
+  CHECK(g.tasks.size() ==
+        3 * (1 + 1 + 2 + 1) + 1);  // prepare, steady, two chunks, aggregate; a fit
   CHECK(changed(base, base).empty());
   json j = base;
   j["title"] = "another title";  // does not affect any task
@@ -136,9 +137,10 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   j = base;
   j["protocol"]["half_period"] = 5.0;  // only the reversal chunks and what reads them
   const auto hp = changed(base, j);
-  CHECK(hp.size() == 6 + 3);
+  CHECK(hp.size() == 6 + 3 + 1);
   for (const auto& label : hp)
-    CHECK((label.rfind("reversal ", 0) == 0 || label.rfind("aggregate ", 0) == 0));
+    CHECK((label.rfind("reversal ", 0) == 0 || label.rfind("aggregate ", 0) == 0 ||
+           label == "fit S"));
   j = base;
   j["protocol"]["cycles"] = 6;  // one more chunk per state point, the others reused
   const auto more = changed(base, j);
@@ -147,14 +149,14 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
                                       "aggregate S/P_e=60", "aggregate S/P_e=180"});
   j = base;
   j["state_points"]["P_e"] = {20, 60, 180, 500};  // a new state point adds its own tasks only
-  CHECK(changed(base, j).size() == 5);
+  CHECK(changed(base, j).size() == 5 + 1);
   j = base;
   j["protocol"]["replicas"] = 2;  // a second replica: its chunks, and the aggregates
-  CHECK(changed(base, j).size() == 6 + 3);
+  CHECK(changed(base, j).size() == 6 + 3 + 1);
   j = base;
   j["cells"].push_back(
       {{"name", "T"}, {"N", 200}, {"L", 15}});  // adding a cell keeps the seeds of S
-  CHECK(changed(base, j).size() == 15);
+  CHECK(changed(base, j).size() == 16);
 }
 
 namespace {

@@ -1,6 +1,8 @@
 add_library(granflow_workflow
   src/aggregate.cpp
+  src/csv.cpp
   src/execute.cpp
+  src/fit_task.cpp
   src/graph.cpp
   src/manifest.cpp
   src/manifest_schema.cpp
@@ -12,4 +14,4 @@ add_library(granflow_workflow
 )
 add_library(granflow::workflow ALIAS granflow_workflow)
 target_include_directories(granflow_workflow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(granflow_workflow PUBLIC granflow::engine nlohmann_json::nlohmann_json)
+target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::analysis nlohmann_json::nlohmann_json)

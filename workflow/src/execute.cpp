@@ -14,6 +14,7 @@
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/workflow/aggregate.hpp"
+#include "granflow/workflow/fit_task.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 namespace granflow::workflow {
@@ -234,6 +235,7 @@ std::vector<std::string> task_outputs(const std::string& kind) {
   if (kind == "steady") return {"state.gfc", "shear.json"};
   if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
   if (kind == "aggregate") return {"central.csv", "halves.csv", "profiles.csv", "steady.json"};
+  if (kind == "fit") return {"fits.json", "series.csv"};
   throw InputError("unknown task kind '" + kind + "'");
 }
 
@@ -250,6 +252,8 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
     run_reversal_task(task, partial_dir, fs);
   else if (kind == "aggregate")
     run_aggregate_task(task, partial_dir, fs);
+  else if (kind == "fit")
+    run_fit_task(task, partial_dir, fs);
   else
     throw InputError(partial_dir + "/task.json: unknown task kind '" + kind + "'");
   const double seconds =

@@ -71,6 +71,7 @@ TaskGraph build_graph(const Study& study) {
   const ProtocolSpec& pr = study.protocol;
   const std::vector<double> times = study.sampling.times(pr.half_period);
   for (const CellSpec& cell : study.cells) {
+    std::vector<std::size_t> aggregates;
     const json cell_json = {{"N", cell.flowing},
                             {"L", cell.length},
                             {"W", cell.wall_thickness},
@@ -129,8 +130,19 @@ TaskGraph build_graph(const Study& study) {
       Task agg{"aggregate", point, {{"fold", "u and tau along the drive"}, {"band", "|y| <= H/6"}},
                {is},        "",    0.0};
       agg.inputs.insert(agg.inputs.end(), chunks.begin(), chunks.end());
-      add(agg);
+      aggregates.push_back(add(agg));
     }
+    // The paper's fits over the cell's state points.
+    Task fit{"fit",
+             cell.name,
+             {{"cell", cell.name},
+              {"bootstrap", study.analysis["bootstrap"]},
+              {"kappa_band", study.analysis["kappa_band"]},
+              {"seed", derived_seed(study.seed, "bootstrap/" + cell.name)}},
+             aggregates,
+             "",
+             0.0};
+    add(fit);
   }
   return g;
 }
