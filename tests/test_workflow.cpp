@@ -146,7 +146,7 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   const auto more = changed(base, j);
   CHECK(more == std::set<std::string>{"reversal S/P_e=20/r0/c2", "reversal S/P_e=60/r0/c2",
                                       "reversal S/P_e=180/r0/c2", "aggregate S/P_e=20",
-                                      "aggregate S/P_e=60", "aggregate S/P_e=180"});
+                                      "aggregate S/P_e=60", "aggregate S/P_e=180", "fit S"});
   j = base;
   j["state_points"]["P_e"] = {20, 60, 180, 500};  // a new state point adds its own tasks only
   CHECK(changed(base, j).size() == 5 + 1);
