@@ -98,6 +98,24 @@ void fit_linear_regime(const CollapsePoints& pts, double limit, NonlocalCollapse
   out.linear_slope = {c, err[0]};
 }
 
+/// rms of Delta mu - chi(kappa) per state point (NaN for ids without points; empty when
+/// the points carry no state-point ids).
+std::vector<double> scatter_by_state_point(const CollapsePoints& pts,
+                                           const std::vector<double>& model) {
+  if (pts.state_point.size() != model.size()) return {};
+  std::size_t ids = 0;
+  for (std::size_t id : pts.state_point) ids = std::max(ids, id + 1);
+  std::vector<double> sum(ids, 0.0), count(ids, 0.0), rms(ids, kNaN);
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    const double r = pts.delta_mu[i] - model[i];
+    sum[pts.state_point[i]] += r * r;
+    count[pts.state_point[i]] += 1.0;
+  }
+  for (std::size_t id = 0; id < ids; ++id)
+    if (count[id] > 0.0) rms[id] = std::sqrt(sum[id] / count[id]);
+  return rms;
+}
+
 }  // namespace
 
 NonlocalCollapse fit_nonlocal_collapse(const CollapsePoints& points,
@@ -138,17 +156,7 @@ NonlocalCollapse fit_nonlocal_collapse(const CollapsePoints& points,
   out.a = {sol.params[0], err[0]};
   out.b = {b, err[1]};
   out.scatter = out.quality.rms_residual;
-  std::size_t ids = 0;
-  for (std::size_t id : points.state_point) ids = std::max(ids, id + 1);
-  std::vector<double> sum(ids, 0.0), count(ids, 0.0);
-  for (std::size_t i = 0; i < model.size(); ++i) {
-    const double r = points.delta_mu[i] - model[i];
-    sum[points.state_point[i]] += r * r;
-    count[points.state_point[i]] += 1.0;
-  }
-  out.scatter_by_state_point.assign(ids, kNaN);
-  for (std::size_t id = 0; id < ids; ++id)
-    if (count[id] > 0.0) out.scatter_by_state_point[id] = std::sqrt(sum[id] / count[id]);
+  out.scatter_by_state_point = scatter_by_state_point(points, model);
   return out;
 }
 
