@@ -24,9 +24,15 @@ bool CellScheduler::build(const Cell& cell, const DiskStreams& disks, double rea
   }
   if (nx_ < 3 || (periodic_y_ && ny_ < 3)) return false;
   const std::size_t n = disks.size();
-  head_.assign(static_cast<std::size_t>(nx_) * ny_, kEnd);
-  next_.assign(n, kEnd);
-  prev_.assign(n, kEnd);
+  // Room for the most disks a cell can hold without overlaps (centres at least 2 r_min
+  // apart, 10 % overlap allowed); grow_capacity() doubles it if that is ever exceeded.
+  double r_min = reach;
+  for (std::size_t i = 0; i < n; ++i) r_min = std::min(r_min, disks.radius(i));
+  const double per_side = std::max(side_x_, side_y_) / (1.8 * r_min) + 1.0;
+  capacity_ = static_cast<std::uint32_t>(std::ceil(per_side * per_side));
+  count_.assign(static_cast<std::size_t>(nx_) * ny_, 0);
+  slots_.assign(count_.size() * capacity_, 0);
+  slot_.assign(n, 0);
   ux_.resize(n);
   uy_.resize(n);
   cx_.resize(n);
@@ -38,33 +44,40 @@ bool CellScheduler::build(const Cell& cell, const DiskStreams& disks, double rea
     cx_[i] = ux_[i];
     cy_[i] = uy_[i];
   }
-  // Insert in reverse so that each bin lists its disks in increasing index order.
-  for (std::size_t k = n; k-- > 0;) insert(static_cast<std::uint32_t>(k));
+  for (std::size_t k = 0; k < n; ++k) insert(static_cast<std::uint32_t>(k));
   return true;
 }
 
 std::vector<std::uint32_t> CellScheduler::bin_order() const {
   std::vector<std::uint32_t> order;
-  order.reserve(next_.size());
-  for (std::uint32_t head : head_)
-    for (std::uint32_t j = head; j != kEnd; j = next_[j]) order.push_back(j);
+  order.reserve(slot_.size());
+  for (std::size_t b = 0; b < count_.size(); ++b)
+    for (std::uint32_t k = 0; k < count_[b]; ++k) order.push_back(slots_[b * capacity_ + k]);
   return order;
 }
 
 void CellScheduler::insert(std::uint32_t i) {
-  const std::uint32_t b = bin(cx_[i], cy_[i]);
-  prev_[i] = kEnd;
-  next_[i] = head_[b];
-  if (head_[b] != kEnd) prev_[head_[b]] = i;
-  head_[b] = i;
+  std::uint32_t b = bin(cx_[i], cy_[i]);
+  if (count_[b] == capacity_) grow_capacity();
+  slot_[i] = count_[b]++;
+  slots_[static_cast<std::size_t>(b) * capacity_ + slot_[i]] = i;
 }
 
 void CellScheduler::remove(std::uint32_t i) {
-  if (prev_[i] != kEnd)
-    next_[prev_[i]] = next_[i];
-  else
-    head_[bin(cx_[i], cy_[i])] = next_[i];
-  if (next_[i] != kEnd) prev_[next_[i]] = prev_[i];
+  const std::uint32_t b = bin(cx_[i], cy_[i]);
+  std::uint32_t* slots = slots_.data() + static_cast<std::size_t>(b) * capacity_;
+  const std::uint32_t last = slots[--count_[b]];
+  slots[slot_[i]] = last;  // the last disk of the bin takes i's place
+  slot_[last] = slot_[i];
+}
+
+void CellScheduler::grow_capacity() {
+  const std::uint32_t old = capacity_;
+  capacity_ *= 2;
+  std::vector<std::uint32_t> slots(count_.size() * capacity_, 0);
+  for (std::size_t b = 0; b < count_.size(); ++b)
+    for (std::uint32_t k = 0; k < count_[b]; ++k) slots[b * capacity_ + k] = slots_[b * old + k];
+  slots_.swap(slots);
 }
 
 Event CellScheduler::next_crossing(std::uint32_t i, const DiskStreams& disks) const {

@@ -29,24 +29,26 @@ struct Event {
   EventKind kind = EventKind::kNone;
 };
 
-/// Indexed binary min-heap over one time per disk; ties go to the lower disk index.
-/// update() is O(log N).
+/// Indexed d-ary min-heap (d = kArity) over one time per disk; ties go to the lower disk
+/// index. update() is O(log N). Siblings start on a cache line; d = 4 (a shallower tree) was
+/// measured no faster than d = 2 up to N = 65536.
 class HeapSorter {
  public:
   void reset(std::size_t n);
   void update(std::uint32_t disk, double time) {
     const std::uint32_t at = where_[disk];
-    const double old = heap_[at].time;
-    heap_[at].time = time;
+    Node* heap = storage_.data() + offset_;
+    const double old = heap[at].time;
+    heap[at].time = time;
     if (time < old)
       sift_up(at);
     else
       sift_down(at);
   }
-  std::uint32_t top() const { return heap_[0].disk; }
+  std::uint32_t top() const { return storage_[offset_].disk; }
 
  private:
-  struct Node {
+  struct alignas(16) Node {
     double time;
     std::uint32_t disk;
   };
@@ -55,7 +57,11 @@ class HeapSorter {
   }
   void sift_up(std::uint32_t at);
   void sift_down(std::uint32_t at);
-  std::vector<Node> heap_;
+  static constexpr std::uint32_t kArity = 2;
+  // Node k's children are d k + 1 .. d k + d; node 1 sits on a 64-byte boundary.
+  std::vector<Node> storage_;
+  std::size_t offset_ = 0;  // of node 0 in storage_ (an offset, so copies stay valid)
+  std::uint32_t size_ = 0;
   std::vector<std::uint32_t> where_;
 };
 

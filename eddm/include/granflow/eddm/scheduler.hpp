@@ -58,15 +58,20 @@ class CellScheduler {
   }
   template <class F>
   void visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const;
+  template <class F>
+  void visit_bin(std::uint32_t i, std::uint32_t b, std::int32_t ux, std::int32_t uy, F& f) const;
   void insert(std::uint32_t i);
   void remove(std::uint32_t i);
 
-  static constexpr std::uint32_t kEnd = 0xffffffffu;
+  void grow_capacity();
+
   int nx_ = 0, ny_ = 0;
   bool periodic_y_ = false;
   double length_ = 0.0, height_ = 0.0;  // periods, in d
   double side_x_ = 1.0, side_y_ = 1.0, y0_ = 0.0;
-  std::vector<std::uint32_t> head_, next_, prev_;
+  // Bin b holds count_[b] disks in slots_[b * capacity_ ...]; slot_[i] is disk i's place.
+  std::uint32_t capacity_ = 0;
+  std::vector<std::uint32_t> slots_, count_, slot_;
   std::vector<std::int32_t> ux_, uy_, cx_, cy_;  // unwrapped and binned coordinates
 };
 
@@ -103,16 +108,11 @@ class AllPairsScheduler {
 };
 
 template <class F>
-void CellScheduler::visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const {
-  std::int32_t row = cy_[i] + oy;
-  if (periodic_y_)
-    row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
-  else if (row < 0 || row >= ny_)
-    return;
-  std::int32_t col = cx_[i] + ox;
-  col = col < 0 ? col + nx_ : (col >= nx_ ? col - nx_ : col);
-  const std::int32_t ux = ux_[i] + ox, uy = uy_[i] + oy;
-  for (std::uint32_t j = head_[bin(col, row)]; j != kEnd; j = next_[j]) {
+void CellScheduler::visit_bin(std::uint32_t i, std::uint32_t b, std::int32_t ux, std::int32_t uy,
+                              F& f) const {
+  const std::uint32_t* slots = slots_.data() + static_cast<std::size_t>(b) * capacity_;
+  for (std::uint32_t k = 0, n = count_[b]; k < n; ++k) {
+    const std::uint32_t j = slots[k];
     if (j == i) continue;
     // The image of j next to i: ux_j + k nx = ux exactly, k an integer, and k is -1, 0 or 1
     // since wraps keep every unwrapped coordinate within one cell of the grid.
@@ -123,9 +123,32 @@ void CellScheduler::visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy
 }
 
 template <class F>
+void CellScheduler::visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const {
+  std::int32_t row = cy_[i] + oy;
+  if (periodic_y_)
+    row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
+  else if (row < 0 || row >= ny_)
+    return;
+  std::int32_t col = cx_[i] + ox;
+  col = col < 0 ? col + nx_ : (col >= nx_ ? col - nx_ : col);
+  visit_bin(i, bin(col, row), ux_[i] + ox, uy_[i] + oy, f);
+}
+
+template <class F>
 void CellScheduler::for_each_neighbour(std::uint32_t i, F&& f) const {
-  for (std::int32_t oy = -1; oy <= 1; ++oy)
-    for (std::int32_t ox = -1; ox <= 1; ++ox) visit_cell(i, ox, oy, f);
+  // The three columns once (wrapped), then each row of the block.
+  const std::int32_t cx = cx_[i], ux = ux_[i], uy = uy_[i];
+  const std::int32_t cols[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx == nx_ - 1 ? 0 : cx + 1};
+  for (std::int32_t oy = -1; oy <= 1; ++oy) {
+    std::int32_t row = cy_[i] + oy;
+    if (periodic_y_)
+      row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
+    else if (row < 0 || row >= ny_)
+      continue;
+    const std::uint32_t base = static_cast<std::uint32_t>(row * nx_);
+    for (std::int32_t ox = 0; ox < 3; ++ox)
+      visit_bin(i, base + static_cast<std::uint32_t>(cols[ox]), ux + ox - 1, uy + oy, f);
+  }
 }
 
 template <class F>
