@@ -17,6 +17,11 @@ option(GRANFLOW_BUILD_TESTS "Build the Catch2 tests" ON)
 option(GRANFLOW_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 at -O3 warns falsely (-Wrestrict) inside std::string concatenation (GCC bugs
+# 105329, 105651, fixed in 13); that one diagnostic is off there, everything else stays on.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 # No -ffast-math: results must be bit-identical across runs and restarts, and
 # the reference paths compare against the fast ones exactly.
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

@@ -49,5 +49,6 @@ int cmd_status(const std::vector<std::string>& args);
 int cmd_clean(const std::vector<std::string>& args);
 int cmd_validate(const std::vector<std::string>& args);
 int cmd_task(const std::vector<std::string>& args);
+int cmd_report(const std::vector<std::string>& args);
 
 }  // namespace granflow::cli

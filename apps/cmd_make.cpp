@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <map>
+#include <optional>
 
 #include "cli.hpp"
 #include "granflow/geometry/error.hpp"
@@ -9,6 +11,7 @@
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
 #include "granflow/workflow/runner.hpp"
+#include "granflow/workflow/slurm.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 namespace granflow::cli {
@@ -52,6 +55,8 @@ Loaded load(const po::variables_map& vm) {
   l.study = wf::load_manifest(vm["manifest"].as<std::string>());
   l.graph = wf::build_graph(l.study);
   l.work.root = vm.count("work") ? vm["work"].as<std::string>() : "work/" + l.study.name;
+  l.work.reports =
+      vm.count("reports") ? vm["reports"].as<std::string>() : "reports/" + l.study.name;
   return l;
 }
 
@@ -65,18 +70,22 @@ int cmd_make(const std::vector<std::string>& args) {
     ("dry-run,n", po::bool_switch(), "list the tasks that would run, with the reason and the estimated cost")
     ("explain", po::bool_switch(), "say for every task why it is or is not up to date")
     ("keep-going", po::bool_switch(), "after a failure, run every task that does not depend on it")
-    ("executor", po::value<std::string>()->default_value("local"), "local | slurm")
+    ("executor", po::value<std::string>()->default_value("local"), "local | slurm (submit every task as an sbatch job and exit; docs/slurm.md)")
+    ("profile", po::value<std::string>(), "Slurm cluster profile (JSON: partition, account, time, mem, sbatch_args, granflow; docs/slurm.md)")
     ("target", po::value<std::vector<std::string>>(), "kinds, labels or label prefixes (default: all)");
   // clang-format on
   po::variables_map vm;
   if (!parse_study_command(
           args, o, vm,
           "Usage: granflow make MANIFEST [-j N] [-n|--dry-run] [--explain] [--keep-going]\n"
-          "       [--executor local|slurm] [--work DIR] [TARGET...]\n\n"
+          "       [--executor local|slurm] [--profile FILE] [--work DIR] [TARGET...]\n\n"
           "Runs the study's tasks that are not up to date (prepare -> steady -> reversal\n"
           "chunks), independent ones in parallel, each as its own `granflow task` process.\n"
           "A second make while one runs is refused; a killed run's lock is taken over and\n"
-          "its interrupted tasks resume from their checkpoints."))
+          "its interrupted tasks resume from their checkpoints.\n"
+          "--executor slurm submits every task as an sbatch job depending on its inputs'\n"
+          "jobs and exits; `granflow status` follows the jobs; a later make resubmits only\n"
+          "tasks whose job failed or is gone."))
     return 0;
   Loaded l = load(vm);
   wf::MakeOptions opt;
@@ -86,12 +95,29 @@ int cmd_make(const std::vector<std::string>& args) {
   opt.explain = vm["explain"].as<bool>();
   opt.keep_going = vm["keep-going"].as<bool>();
   if (vm.count("target")) opt.targets = vm["target"].as<std::vector<std::string>>();
-  const std::string executor = vm["executor"].as<std::string>();
-  if (executor != "local")
-    throw InputError("--executor: '" + executor + "' is not available yet; allowed: local");
+  opt.executor = vm["executor"].as<std::string>();
+  if (opt.executor != "local" && opt.executor != "slurm")
+    throw InputError("--executor: '" + opt.executor +
+                     "' is not an executor; allowed: local, slurm");
+  if (vm.count("profile") && opt.executor != "slurm")
+    throw InputError("--profile: a cluster profile needs --executor slurm");
   opt.terminal = ::isatty(STDOUT_FILENO) != 0;
   wf::RealFileSystem fs;
   wf::select_tasks(l.graph, opt.targets);  // reject unknown targets before touching anything
+  if (opt.executor == "slurm") {
+    // Validate the profile before touching anything; then submit under the lock and exit.
+    const wf::SlurmProfile profile = vm.count("profile")
+                                         ? wf::load_profile(fs, vm["profile"].as<std::string>())
+                                         : wf::SlurmProfile{};
+    wf::SlurmScheduler slurm;
+    if (opt.dry_run) {
+      opt.particle_steps_per_s = wf::engine_speed(l.graph, l.work, fs);
+      return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
+    }
+    fs.make_dirs(l.work.root);
+    wf::WorkLock lock(l.work.lock());
+    return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
+  }
   wf::PosixProcessRunner runner;
   if (opt.dry_run) {  // touches nothing: no work directory is created
     opt.particle_steps_per_s = wf::engine_speed(l.graph, l.work, fs);
@@ -107,36 +133,110 @@ int cmd_status(const std::vector<std::string>& args) {
   po::options_description o("granflow status");
   o.add_options()("json", po::bool_switch(), "print JSON");
   po::variables_map vm;
-  if (!parse_study_command(args, o, vm, "Usage: granflow status MANIFEST [--json] [--work DIR]"))
+  if (!parse_study_command(args, o, vm,
+                           "Usage: granflow status MANIFEST [--json] [--work DIR]\n\n"
+                           "Tasks submitted by make --executor slurm show their job's state "
+                           "(queued,\nrunning, failed with the log) from squeue."))
     return 0;
   Loaded l = load(vm);
   wf::RealFileSystem fs;
+  // Slurm jobs first (only if a task records one), then the files: see task_jobs.
+  wf::SlurmScheduler slurm;
+  std::vector<std::optional<wf::TaskJob>> jobs(l.graph.tasks.size());
+  std::string slurm_error;
+  try {
+    jobs = wf::task_jobs(l.graph, l.work, fs, {}, slurm);
+  } catch (const RunError& e) {
+    slurm_error = e.what();
+  }
   const auto status = wf::scan(l.graph, l.work, fs);
   std::size_t done = 0;
+  std::map<std::string, std::size_t> counts;  // job states of tasks not done
   nlohmann::json doc = {
       {"study", l.study.name}, {"work", l.work.root}, {"tasks", nlohmann::json::array()}};
   for (std::size_t i = 0; i < l.graph.tasks.size(); ++i) {
     const wf::Task& t = l.graph.tasks[i];
     done += status[i].up_to_date();
-    doc["tasks"].push_back({{"kind", t.kind},
-                            {"label", t.label},
-                            {"id", t.id},
-                            {"dir", t.dir()},
-                            {"state", wf::to_string(status[i].state)},
-                            {"reason", status[i].reason}});
+    nlohmann::json task = {{"kind", t.kind},
+                           {"label", t.label},
+                           {"id", t.id},
+                           {"dir", t.dir()},
+                           {"state", wf::to_string(status[i].state)},
+                           {"reason", status[i].reason}};
+    if (jobs[i] && !status[i].up_to_date()) {
+      const wf::JobInfo& j = jobs[i]->info;
+      // A job that ended without finishing its task (or that Slurm forgot) has failed.
+      const std::string state = !slurm_error.empty() ? "unknown"
+                                : j.live()           ? wf::to_string(j.state)
+                                                     : "failed";
+      ++counts[state];
+      task["slurm"] = {{"job", jobs[i]->id},
+                       {"state", state},
+                       {"slurm_state", j.state == wf::JobState::kGone ? "gone" : j.slurm_state},
+                       {"reason", j.reason},
+                       {"exit_code", j.exit_code},
+                       {"log", jobs[i]->log}};
+    }
+    doc["tasks"].push_back(task);
   }
   doc["up_to_date"] = done;
   doc["total"] = l.graph.tasks.size();
+  if (!counts.empty() || !slurm_error.empty()) {
+    doc["slurm"] = {
+        {"queued", counts["queued"]}, {"running", counts["running"]}, {"failed", counts["failed"]}};
+    if (!slurm_error.empty()) doc["slurm"]["error"] = slurm_error;
+  }
   if (vm["json"].as<bool>()) {
     std::cout << doc.dump(2) << "\n";
-  } else {
-    for (const auto& t : doc["tasks"])
-      std::cout << (t["state"] == "up to date" ? "  done  " : "  todo  ")
-                << t["kind"].get<std::string>() << " " << t["label"].get<std::string>() << ": "
-                << t["reason"].get<std::string>() << "\n";
-    std::cout << l.study.name << ": " << done << " of " << l.graph.tasks.size()
-              << " tasks up to date\n";
+    return 0;
   }
+  for (const auto& t : doc["tasks"]) {
+    const std::string name = t["kind"].get<std::string>() + " " + t["label"].get<std::string>();
+    if (!t.contains("slurm")) {
+      std::cout << (t["state"] == "up to date" ? "  done  " : "  todo  ") << name << ": "
+                << t["reason"].get<std::string>() << "\n";
+      continue;
+    }
+    const auto& s = t["slurm"];
+    const std::string state = s["state"], job = "job " + s["job"].get<std::string>();
+    const std::string reason = s["reason"].get<std::string>();
+    const std::string why = reason.empty() || reason == "None" ? "" : " (" + reason + ")";
+    if (state == "queued") {
+      std::cout << "  queued  " << name << ": " << job << " " << s["slurm_state"].get<std::string>()
+                << why << "\n";
+    } else if (state == "running") {
+      std::string progress;
+      try {
+        progress = ", " +
+                   std::to_string(static_cast<int>(
+                       100.0 * std::stod(fs.read(l.work.root + "/partial/" +
+                                                 t["dir"].get<std::string>() + "/progress")))) +
+                   "% done";
+      } catch (const std::exception&) {
+      }
+      std::cout << "  running " << name << ": " << job << " " << s["slurm_state"].get<std::string>()
+                << progress << "\n";
+    } else if (state == "failed") {
+      std::cout << "  FAILED  " << name << ": " << job;
+      if (s["slurm_state"] == "gone")
+        std::cout << " is no longer known to Slurm and the task is "
+                  << t["reason"].get<std::string>();
+      else
+        std::cout << " " << s["slurm_state"].get<std::string>() << why << ", exit "
+                  << s["exit_code"].get<int>();
+      std::cout << "; log: " << s["log"].get<std::string>() << "\n";
+    } else {
+      std::cout << "  todo    " << name << ": " << t["reason"].get<std::string>() << "; " << job
+                << " (Slurm not reachable)\n";
+    }
+  }
+  std::cout << l.study.name << ": " << done << " of " << l.graph.tasks.size()
+            << " tasks up to date";
+  if (doc.contains("slurm"))
+    std::cout << "; Slurm jobs: " << counts["queued"] << " queued, " << counts["running"]
+              << " running, " << counts["failed"] << " failed";
+  std::cout << "\n";
+  if (!slurm_error.empty()) std::cout << "granflow status: " << slurm_error << "\n";
   return 0;
 }
 
@@ -187,6 +287,39 @@ int cmd_validate(const std::vector<std::string>& args) {
             << l.study.pressures.size() << " state point(s); " << l.graph.tasks.size() << " tasks ("
             << counts[0] << " prepare, " << counts[1] << " steady, " << counts[2]
             << " reversal chunks)\n";
+  return 0;
+}
+
+int cmd_report(const std::vector<std::string>& args) {
+  po::options_description o("granflow report");
+  po::variables_map vm;
+  if (!parse_study_command(
+          args, o, vm,
+          "Usage: granflow report MANIFEST [--work DIR] [--reports DIR]\n\n"
+          "Regenerates reports/<study>/ from the finished tasks, without running any\n"
+          "simulation (it is also the last task of granflow make)."))
+    return 0;
+  Loaded l = load(vm);
+  wf::RealFileSystem fs;
+  const std::size_t r = l.graph.find(l.study.name);
+  if (r == l.graph.tasks.size() || l.graph.tasks[r].kind != "report")
+    throw InputError("the study has no report task");
+  const auto status = wf::scan(l.graph, l.work, fs);
+  std::string missing;
+  for (std::size_t i : wf::select_tasks(l.graph, {"report"}))
+    if (i != r && !status[i].up_to_date())
+      missing += "\n  " + l.graph.tasks[i].kind + " " + l.graph.tasks[i].label;
+  if (!missing.empty())
+    throw InputError("these tasks are not finished (run granflow make " +
+                     vm["manifest"].as<std::string>() + "):" + missing);
+  wf::WorkLock lock(l.work.lock());
+  const wf::Task& t = l.graph.tasks[r];
+  fs.remove_all(l.work.done_dir(t));
+  const std::string dir = l.work.partial_dir(t);
+  fs.make_dirs(dir);
+  fs.write_atomic(dir + "/task.json", wf::task_json(l.graph, r, l.work).dump(2) + "\n");
+  wf::run_task(dir, fs);
+  std::cout << "granflow report: " << l.work.reports << "/report.md\n";
   return 0;
 }
 

@@ -29,6 +29,7 @@ Commands:
   validate  check a manifest (exit 2 naming the key on error)
   clean     remove a study's work directory
   task      run one task of a study (what make's executors launch)
+  report    regenerate a study's report from its finished tasks (no simulation)
 
 Units: lengths in the mean diameter d, masses in the mean grain mass m_p, times in
 1/gamma_w (the imposed wall shear rate); see docs/units.md.
@@ -60,8 +61,10 @@ int main(int argc, char** argv) {
     if (command == "clean") return granflow::cli::cmd_clean(args);
     if (command == "validate") return granflow::cli::cmd_validate(args);
     if (command == "task") return granflow::cli::cmd_task(args);
+    if (command == "report") return granflow::cli::cmd_report(args);
     std::cerr << "granflow: unknown command '" << command
-              << "'; allowed: prepare, shear, convert, bench, make, status, validate, clean, task (granflow --help)\n";
+              << "'; allowed: prepare, shear, convert, bench, make, status, validate, clean, task, "
+                 "report (granflow --help)\n";
     return 2;
   } catch (const granflow::InputError& e) {
     std::cerr << "granflow " << command << ": error: " << e.what() << "\n";
@@ -69,5 +72,8 @@ int main(int argc, char** argv) {
   } catch (const granflow::RunError& e) {
     std::cerr << "granflow " << command << ": run stopped: " << e.what() << "\n";
     return 3;
+  } catch (const std::exception& e) {  // a bug, or a file that passed validation but is damaged
+    std::cerr << "granflow " << command << ": internal error: " << e.what() << "\n";
+    return 1;
   }
 }

@@ -125,38 +125,39 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   const json base = smoke();
   const TaskGraph g = build_graph(study_of(base));
   CHECK(g.tasks.size() ==
-        3 * (1 + 1 + 2 + 1) + 1);  // prepare, steady, two chunks, aggregate; a fit
+        3 * (1 + 1 + 2 + 1) + 2);  // prepare, steady, two chunks, aggregate; fit, report
   CHECK(changed(base, base).empty());
   json j = base;
-  j["title"] = "another title";  // does not affect any task
+  j["title"] = "another title";  // affects no simulation and no fit: only the report
   j["report"] = {{"figures", false}};
-  CHECK(changed(base, j).empty());
+  CHECK(changed(base, j) == std::set<std::string>{"report t"});
   j = base;
   j["material"]["restitution"] = 0.6;  // everything downstream of preparation
   CHECK(changed(base, j).size() == g.tasks.size());
   j = base;
   j["protocol"]["half_period"] = 5.0;  // only the reversal chunks and what reads them
   const auto hp = changed(base, j);
-  CHECK(hp.size() == 6 + 3 + 1);
+  CHECK(hp.size() == 6 + 3 + 2);
   for (const auto& label : hp)
     CHECK((label.rfind("reversal ", 0) == 0 || label.rfind("aggregate ", 0) == 0 ||
-           label == "fit S"));
+           label == "fit S" || label == "report t"));
   j = base;
   j["protocol"]["cycles"] = 6;  // one more chunk per state point, the others reused
   const auto more = changed(base, j);
   CHECK(more == std::set<std::string>{"reversal S/P_e=20/r0/c2", "reversal S/P_e=60/r0/c2",
                                       "reversal S/P_e=180/r0/c2", "aggregate S/P_e=20",
-                                      "aggregate S/P_e=60", "aggregate S/P_e=180", "fit S"});
+                                      "aggregate S/P_e=60", "aggregate S/P_e=180", "fit S",
+                                      "report t"});
   j = base;
   j["state_points"]["P_e"] = {20, 60, 180, 500};  // a new state point adds its own tasks only
-  CHECK(changed(base, j).size() == 5 + 1);
+  CHECK(changed(base, j).size() == 5 + 2);
   j = base;
   j["protocol"]["replicas"] = 2;  // a second replica: its chunks, and the aggregates
-  CHECK(changed(base, j).size() == 6 + 3 + 1);
+  CHECK(changed(base, j).size() == 6 + 3 + 2);
   j = base;
   j["cells"].push_back(
       {{"name", "T"}, {"N", 200}, {"L", 15}});  // adding a cell keeps the seeds of S
-  CHECK(changed(base, j).size() == 16);
+  CHECK(changed(base, j).size() == 17);
 }
 
 namespace {

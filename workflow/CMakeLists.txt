@@ -6,6 +6,7 @@ add_library(granflow_workflow
   src/graph.cpp
   src/manifest.cpp
   src/manifest_schema.cpp
+  src/report.cpp
   src/runner.cpp
   src/sha256.cpp
   src/slurm.cpp

@@ -15,6 +15,7 @@
 #include "granflow/geometry/rng.hpp"
 #include "granflow/workflow/aggregate.hpp"
 #include "granflow/workflow/fit_task.hpp"
+#include "granflow/workflow/report.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 namespace granflow::workflow {
@@ -236,6 +237,7 @@ std::vector<std::string> task_outputs(const std::string& kind) {
   if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
   if (kind == "aggregate") return {"central.csv", "halves.csv", "profiles.csv", "steady.json"};
   if (kind == "fit") return {"fits.json", "series.csv"};
+  if (kind == "report") return {"report/report.md", "report/report.html"};
   throw InputError("unknown task kind '" + kind + "'");
 }
 
@@ -254,6 +256,8 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
     run_aggregate_task(task, partial_dir, fs);
   else if (kind == "fit")
     run_fit_task(task, partial_dir, fs);
+  else if (kind == "report")
+    run_report_task(task, partial_dir, fs);
   else
     throw InputError(partial_dir + "/task.json: unknown task kind '" + kind + "'");
   const double seconds =

@@ -63,6 +63,7 @@ std::size_t TaskGraph::find(const std::string& name) const {
 
 TaskGraph build_graph(const Study& study) {
   TaskGraph g;
+  std::vector<std::size_t> report_inputs;
   auto add = [&](Task t) {
     t.id = sha256_hex(t.identity(g.tasks).dump());
     g.tasks.push_back(std::move(t));
@@ -142,8 +143,21 @@ TaskGraph build_graph(const Study& study) {
              aggregates,
              "",
              0.0};
-    add(fit);
+    report_inputs.push_back(add(fit));
   }
+  // The report of the whole study; it depends on the manifest only through its fits,
+  // except for the report options and the provenance it prints.
+  Task report{"report",
+              study.name,
+              {{"study", study.name},
+               {"title", study.title},
+               {"report", study.report},
+               {"manifest", study.canonical},
+               {"manifest_sha256", sha256_hex(study.canonical.dump())}},
+              report_inputs,
+              "",
+              0.0};
+  add(report);
   return g;
 }
 

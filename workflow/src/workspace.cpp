@@ -155,11 +155,17 @@ json task_json(const TaskGraph& g, std::size_t index, const Workspace& w) {
   json inputs = json::array();
   for (std::size_t i : t.inputs)
     inputs.push_back({{"id", g.tasks[i].id}, {"kind", g.tasks[i].kind}, {"dir", g.tasks[i].dir()}});
-  return {{"format", 1},      {"id", t.id},
-          {"kind", t.kind},   {"label", t.label},
-          {"dir", t.dir()},   {"params", t.params},
-          {"inputs", inputs}, {"identity", t.identity(g.tasks)},
-          {"work", w.root},   {"particle_steps", t.particle_steps}};
+  return {{"format", 1},
+          {"id", t.id},
+          {"kind", t.kind},
+          {"label", t.label},
+          {"dir", t.dir()},
+          {"params", t.params},
+          {"inputs", inputs},
+          {"identity", t.identity(g.tasks)},
+          {"work", w.root},
+          {"reports", w.reports},
+          {"particle_steps", t.particle_steps}};
 }
 
 json make_record(const json& task, const std::vector<std::string>& outputs, const std::string& dir,

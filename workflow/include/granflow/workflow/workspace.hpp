@@ -8,6 +8,7 @@
 ///   work/<study>/lock             the running `granflow make` (pid, host, start).
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granflow/workflow/graph.hpp"
@@ -16,7 +17,10 @@
 namespace granflow::workflow {
 
 struct Workspace {
-  std::string root;  ///< work/<study>
+  explicit Workspace(std::string root_dir = "", std::string report_dir = "")
+      : root(std::move(root_dir)), reports(std::move(report_dir)) {}
+  std::string root;     ///< work/<study>
+  std::string reports;  ///< reports/<study>: where the report task publishes
   std::string tasks() const { return root + "/tasks"; }
   std::string partial() const { return root + "/partial"; }
   std::string done_dir(const Task& t) const { return tasks() + "/" + t.dir(); }

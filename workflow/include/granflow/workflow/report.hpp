@@ -1,0 +1,20 @@
+#pragma once
+/// \file report.hpp
+/// The report task of a study (inputs: every cell's fit, aggregates and steady states):
+/// report.md and report.html with the manifest summary and provenance, tables (also as CSV
+/// and LaTeX booktabs files), and figures like the paper's (gnuplot, SVG and PNG; the report
+/// says so when gnuplot is missing). Written in the task directory, then published to
+/// reports/<study>/ in one rename.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "granflow/workflow/system.hpp"
+
+namespace granflow::workflow {
+
+void run_report_task(const nlohmann::json& task, const std::string& dir, FileSystem& fs);
+
+/// The paper's values, for the tables (H1 or H2): mu1, mu2, I0, phi_star, m, phi_star_G.
+nlohmann::json paper_values(const std::string& cell);
+
+}  // namespace granflow::workflow
