@@ -103,14 +103,15 @@ TEST_CASE("a run restarted from a checkpoint continues bit-identically", "[eddm]
   m.restitution = 0.95;
   m.friction = 0.2;
   m.tangential_restitution = 0.3;
-  m.tc = 0.01;
+  m.tc = 0.1;
   Simulation a(small_gas(200, 0.45, "uniform:0.5:1.5", 5), m);
   a.run_collisions(5000);
-  a.advance_to(a.time() + 0.05);
-  a.synchronize();  // the checkpoint
+  a.schedule({a.time() + 0.05, SystemKind::kCheckpoint});
+  REQUIRE(a.next_system_event().kind == SystemKind::kCheckpoint);
   const std::string saved = format_configuration(a.configuration());
-  Simulation b(parse_configuration(saved, "checkpoint"),
-               stored_collision_model(parse_configuration(saved, "checkpoint"), {}));
+  const Configuration loaded = parse_configuration(saved, "checkpoint");
+  Simulation b(loaded, stored_collision_model(loaded, {}));
+  CHECK(loaded.property("eddm.tc_recent") != "");  // the TC memory travels
   std::vector<EventRecord> la, lb;
   a.set_event_log(&la);
   b.set_event_log(&lb);
@@ -121,4 +122,39 @@ TEST_CASE("a run restarted from a checkpoint continues bit-identically", "[eddm]
   a.synchronize();
   b.synchronize();
   CHECK(format_configuration(a.configuration()) == format_configuration(b.configuration()));
+}
+
+TEST_CASE("sheared walls: checkpoint, restart and a later shear reversal stay identical",
+          "[eddm][restart]") {
+  WallCellSpec spec;
+  spec.flowing = 150;
+  spec.length = 12.0;
+  spec.packing_fraction = 0.5;
+  spec.seed = 6;
+  Configuration c = make_wall_cell(spec);
+  c.walls.top_vx = 1.0;
+  c.walls.bottom_vx = -1.0;
+  CollisionModel m;
+  m.restitution = 0.9;
+  m.tc = 1e-3;
+  Simulation a(c, m);
+  a.schedule({2.0, SystemKind::kShearReversal});
+  a.schedule({3.0, SystemKind::kCheckpoint});
+  a.schedule({4.0, SystemKind::kShearReversal});
+  CHECK(a.next_system_event().kind == SystemKind::kShearReversal);
+  CHECK(a.walls().top_vx == -1.0);
+  CHECK(a.next_system_event().kind == SystemKind::kCheckpoint);
+  const Configuration saved = parse_configuration(format_configuration(a.configuration()), "ck");
+  Simulation b(saved, stored_collision_model(saved, {}));
+  b.schedule({4.0, SystemKind::kShearReversal});
+  std::vector<EventRecord> la, lb;
+  a.set_event_log(&la);
+  b.set_event_log(&lb);
+  a.next_system_event();
+  b.next_system_event();
+  CHECK(b.walls().top_vx == 1.0);
+  a.advance_to(10.0);
+  b.advance_to(10.0);
+  REQUIRE(la.size() > 500);
+  CHECK(la == lb);
 }

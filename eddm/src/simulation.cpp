@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "granflow/geometry/error.hpp"
@@ -185,6 +186,22 @@ void Simulation::advance_to(double t) {
 }
 
 void Simulation::run_collisions(std::uint64_t n) { run(kNever, n); }
+
+void Simulation::schedule(const SystemEvent& e) {
+  const auto at = std::upper_bound(system_.begin(), system_.end(), e.time,
+                                   [](double t, const SystemEvent& s) { return t < s.time; });
+  system_.insert(at, e);
+}
+
+SystemEvent Simulation::next_system_event() {
+  if (system_.empty()) throw std::logic_error("eddm: no system event scheduled");
+  const SystemEvent e = system_.front();
+  system_.erase(system_.begin());
+  advance_to(e.time);
+  if (e.kind == SystemKind::kShearReversal) set_wall_speed(-walls_.top_vx);
+  if (e.kind == SystemKind::kCheckpoint) synchronize();
+  return e;
+}
 
 CollisionTotals Simulation::totals() const {
   CollisionTotals t = totals_;

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granflow/eddm/collision_rule.hpp"
@@ -54,6 +55,18 @@ struct CollisionTotals {
   double top_x = 0.0, top_y = 0.0, bottom_x = 0.0, bottom_y = 0.0;
 };
 
+/// A scheduled system event: a time at which the event loop stops for the whole system.
+enum class SystemKind {
+  kSample,         ///< measurements (nothing changes)
+  kOutput,         ///< a snapshot or trace line (nothing changes)
+  kShearReversal,  ///< the walls' velocities change sign (applied by the simulation)
+  kCheckpoint,     ///< every disk synchronized and the event list rebuilt (by the simulation)
+};
+struct SystemEvent {
+  double time = 0.0;  ///< absolute, in 1/gamma_w
+  SystemKind kind = SystemKind::kSample;
+};
+
 /// One processed collision, for traces and the fast-vs-reference comparison.
 struct EventRecord {
   double time = 0.0;        ///< absolute, in 1/gamma_w
@@ -73,6 +86,15 @@ class Simulation {
   void advance_to(double t);
   /// Processes events until \a n more collisions have happened (clock at the last one).
   void run_collisions(std::uint64_t n);
+
+  /// Adds a system event to the schedule (events at equal times keep their order).
+  void schedule(const SystemEvent& e);
+  /// Processes disk events up to the earliest scheduled system event, moves the clock to its
+  /// time, applies it if it is a shear reversal or a checkpoint, and returns it (removed from
+  /// the schedule). Throws std::logic_error if nothing is scheduled. A checkpoint always
+  /// synchronizes, so the state saved at it restarts bit-identically.
+  SystemEvent next_system_event();
+  std::size_t scheduled() const { return system_.size(); }
 
   /// A checkpoint: every disk brought to the clock and wrapped into the cell, local time
   /// restarted, the event list rebuilt from scratch. A run continued after synchronize() and
@@ -193,6 +215,7 @@ class Simulation {
   double kinetic_time_ = 0.0;  // local time of the last kinetic integration
   double sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0, spx_ = 0.0, spy_ = 0.0;  // sum m v v, m v
   std::vector<EventRecord>* log_ = nullptr;
+  std::vector<SystemEvent> system_;  // sorted by time, stable
 };
 
 /// The collision model stored in a configuration by Simulation::configuration() (keys
