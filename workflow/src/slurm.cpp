@@ -421,7 +421,7 @@ SlurmProfile load_profile(const FileSystem& fs, const std::string& path) {
   try {
     text = fs.read(path);
   } catch (const std::exception& e) {
-    throw InputError("--profile: cannot read '" + path + "': " + e.what());
+    throw InputError(std::string("--profile: ") + e.what());
   }
   return parse_profile(text, path);
 }
@@ -533,10 +533,12 @@ int make_slurm(const TaskGraph& g, const Workspace& w, FileSystem& fs, Scheduler
 
   std::vector<std::string> submitted;  // job ids of this make (arrays once)
   std::vector<std::string> records;    // slurm.json files written by this make
+  std::vector<std::string> created;    // partial directories created by this make
   auto prepare_dir = [&](std::size_t i) {
     const Task& t = g.tasks[i];
     if (status[i].state == TaskState::kCorrupt) fs.remove_all(w.done_dir(t));
     const std::string dir = w.partial_dir(t);
+    if (!fs.exists(dir)) created.push_back(dir);
     fs.make_dirs(dir);
     fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump(2) + "\n");
     return dir;
@@ -621,6 +623,7 @@ int make_slurm(const TaskGraph& g, const Workspace& w, FileSystem& fs, Scheduler
     } catch (const std::exception&) {
     }
     for (const std::string& r : records) fs.remove_all(r);
+    for (const std::string& d : created) fs.remove_all(d);
     throw RunError(std::string(e.what()) + " (the " + std::to_string(submitted.size()) +
                    " jobs submitted by this make were cancelled)");
   }
