@@ -18,6 +18,7 @@ add_executable(granflow_tests
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp
+  test_report.cpp
   test_slurm.cpp
   test_workflow.cpp
 )

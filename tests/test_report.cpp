@@ -1,0 +1,77 @@
+// The report task on a fixed dataset (tests/data/report) against its versioned reference:
+// tables and report text byte for byte; figures exist and are SVG / PNG when gnuplot is there.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+
+#include "granflow/geometry/atomic_file.hpp"
+#include "granflow/workflow/report.hpp"
+
+using namespace granflow;
+using namespace granflow::workflow;
+namespace fs = std::filesystem;
+
+TEST_CASE("the report of a fixed dataset equals its versioned reference", "[report]") {
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-report-test-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "task");
+  nlohmann::json task = {
+      {"id", "fixture"},
+      {"kind", "report"},
+      {"label", "smoke"},
+      {"dir", "report-smoke-fixture"},
+      {"work", data + "/work"},
+      {"reports", (tmp / "reports" / "smoke").string()},
+      {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
+      {"identity", {{"engine", "granflow 0.1.0"}}},
+      {"params",
+       {{"study", "smoke"},
+        {"title", "Smoke study: a small cell through every task"},
+        {"report", {{"figures", true}, {"paper_reference", "H1"}}},
+        {"manifest", {{"study", "smoke"}, {"schema", 1}}},
+        {"manifest_sha256", "fixture"}}}};
+  RealFileSystem files;
+  run_report_task(task, (tmp / "task").string(), files);
+  const fs::path out = tmp / "reports" / "smoke";
+  const bool regenerate = std::getenv("GRANFLOW_REGENERATE_REFERENCE") != nullptr;
+  const std::vector<std::string> compared = {"report.md",
+                                             "report.html",
+                                             "tables/steady_S.csv",
+                                             "tables/steady_S.tex",
+                                             "tables/fits_S.csv",
+                                             "tables/fits_S.tex",
+                                             "tables/relaxation_S.csv",
+                                             "tables/relaxation_S.tex",
+                                             "tables/laws_S.csv",
+                                             "tables/laws_S.tex"};
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  for (const std::string& name : compared) {
+    INFO(name);
+    REQUIRE(fs::exists(out / name));
+    std::string got = read_file((out / name).string());
+    const fs::path expected = fs::path(data) / "expected" / name;
+    if (regenerate) {
+      fs::create_directories(expected.parent_path());
+      write_file_atomic(expected.string(), got);
+    }
+    if (!gnuplot && (name == "report.md" || name == "report.html"))
+      continue;  // figure links differ
+    CHECK(got == read_file(expected.string()));
+  }
+  if (gnuplot) {
+    for (const char* f : {"mu_I_S", "phi_c_S", "delta_mu_S", "collapse_S"}) {
+      const std::string svg = read_file((out / "figures" / (std::string(f) + ".svg")).string());
+      const std::string png = read_file((out / "figures" / (std::string(f) + ".png")).string());
+      CHECK(svg.find("<svg") != std::string::npos);
+      CHECK(png.substr(1, 3) == "PNG");
+    }
+  } else {
+    CHECK(read_file((out / "report.md").string()).find("gnuplot is not installed") !=
+          std::string::npos);
+  }
+  fs::remove_all(tmp);
+}
