@@ -3,6 +3,7 @@ add_executable(granflow
   cli.cpp
   cmd_bench.cpp
   cmd_convert.cpp
+  cmd_crosscheck.cpp
   cmd_hard_gas.cpp
   cmd_make.cpp
   cmd_prepare.cpp

@@ -42,6 +42,7 @@ int cmd_shear(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
 int cmd_convert(const std::vector<std::string>& args);
 int cmd_hard_gas(const std::vector<std::string>& args);
+int cmd_crosscheck(const std::vector<std::string>& args);
 /// `granflow bench eddm` (bench_eddm.cpp): \a seconds of timed collisions per size.
 int bench_eddm(bool json, double seconds);
 int cmd_make(const std::vector<std::string>& args);

@@ -24,6 +24,7 @@ Commands:
             snapshots for OVITO / ParaView (LAMMPS dump, legacy VTK)
   bench     benchmarks: `granflow bench engine` (particle-steps per second), `bench eddm`
   hard-gas  event-driven hard disks in a periodic box: Z, collision rate, cooling trace
+  crosscheck  the soft engine in the stiff limit against event-driven hard disks (gas)
   make      run a study's manifest: the tasks that are not up to date, in parallel (-j)
   status    which tasks of a study are up to date, and why not
   validate  check a manifest (exit 2 naming the key on error)
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
     if (command == "convert") return granflow::cli::cmd_convert(args);
     if (command == "bench") return granflow::cli::cmd_bench(args);
     if (command == "hard-gas") return granflow::cli::cmd_hard_gas(args);
+    if (command == "crosscheck") return granflow::cli::cmd_crosscheck(args);
     if (command == "make") return granflow::cli::cmd_make(args);
     if (command == "status") return granflow::cli::cmd_status(args);
     if (command == "clean") return granflow::cli::cmd_clean(args);

@@ -1,5 +1,6 @@
 add_library(granflow_eddm
   src/collision_rule.cpp
+  src/crosscheck.cpp
   src/eos.cpp
   src/gas.cpp
   src/event_loop.cpp

@@ -11,6 +11,7 @@ add_executable(granflow_tests
   test_config_io.cpp
   test_damping.cpp
   test_eddm_core.cpp
+  test_eddm_crosscheck.cpp
   test_eddm_dissipation.cpp
   test_eddm_eos.cpp
   test_eddm_reference.cpp
