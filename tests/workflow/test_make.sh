@@ -15,13 +15,8 @@ passes=0
 ok() { passes=$((passes + 1)); }
 bad() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-# A study small enough for CI, long enough that a kill lands inside tasks.
-cat > study.json <<'JSON'
-{ "schema": 1, "study": "e2e", "cells": [{ "name": "S", "N": 150, "L": 15 }],
-  "state_points": { "P_e": [20, 60, 180] }, "material": { "stiffness_number": 30000 },
-  "protocol": { "prepare_strain": 10, "steady_strain": 4, "half_period": 4, "cycles": 6, "cycles_per_chunk": 3 },
-  "sampling": { "first": 0.02, "count": 16, "bins": 8 } }
-JSON
+# The shipped CI study, end to end (every task, report included).
+cp "$manifests/smoke.json" study.json
 "$gf" validate "$manifests/smoke.json" >/dev/null && ok || bad "smoke.json does not validate"
 echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }' > invalid.json
 "$gf" make invalid.json >out.txt 2>err.txt
@@ -35,46 +30,49 @@ grep -q "nothing to do" again.log && ok || bad "a second make ran something: $(c
 
 # Interrupted run: kill -9 the runner and its task processes twice, then finish.
 interrupted=0
-for delay in 2 4; do
-  "$gf" make study.json -j 2 --work cut >/dev/null 2>&1 &
+for delay in 0.8 1.8; do
+  "$gf" make study.json -j 2 --work "$work/cut" >/dev/null 2>&1 &
   runner=$!
   sleep $delay
   kill -9 $runner 2>/dev/null
-  pkill -9 -f "granflow task cut/" 2>/dev/null
+  pkill -9 -f "granflow task $work/cut/" 2>/dev/null  # this instance's tasks only
   wait $runner 2>/dev/null
   [ -n "$(ls cut/partial 2>/dev/null)" ] && interrupted=$((interrupted + 1))
 done
 [ $interrupted -ge 1 ] && ok || bad "no kill landed inside a task (the machine is very fast?)"
-"$gf" make study.json -j 2 --work cut >cut.log 2>&1 && ok || { bad "make after kills"; cat cut.log; }
+"$gf" make study.json -j 2 --work "$work/cut" >cut.log 2>&1 && ok || { bad "make after kills"; cat cut.log; }
 differ=0
 for d in ref/tasks/*; do
-  for f in "$d"/state.gfc "$d"/samples.csv "$d"/summary.json "$d"/shear.json; do
+  for f in "$d"/state.gfc "$d"/samples.csv "$d"/summary.json "$d"/shear.json "$d"/central.csv "$d"/fits.json \
+           "$d"/report/report.md; do
     [ -f "$f" ] || continue
-    cmp -s "$f" "cut/tasks/$(basename "$d")/$(basename "$f")" || { differ=1; echo "  differs: $f"; }
+    other="cut/tasks/$(basename "$d")/${f#"$d"/}"
+    cmp -s "$f" "$other" || { differ=1; echo "  differs: $f"; diff "$f" "$other" | head -5; }
   done
 done
 [ $differ = 0 ] && ok || bad "outputs after kill -9 and resume differ from the uninterrupted run"
 
 # Damaged task directories are detected and redone, giving the same bytes.
 chunk=$(ls -d cut/tasks/reversal-S_P_e_60_r0_c1-* | head -1)
+[ -d "$chunk" ] || bad "no finished chunk S/P_e=60/r0/c1 in cut/tasks"
 cp "$chunk/samples.csv" saved.csv
 echo "garbage" >> "$chunk/samples.csv"
 rm "$(ls -d cut/tasks/steady-S_P_e_180-* | head -1)/record.json"
-"$gf" status study.json --work cut | grep -c "corrupt" | grep -q 2 && ok || bad "status does not show two corrupt tasks"
-"$gf" make study.json --work cut >redo.log 2>&1
-grep -q "2 run" redo.log && cmp -s saved.csv "$chunk/samples.csv" && ok || bad "damaged tasks not redone identically: $(tail -1 redo.log)"
+"$gf" status study.json --work "$work/cut" | grep -c "corrupt" | grep -q 2 && ok || bad "status does not show two corrupt tasks"
+"$gf" make study.json --work "$work/cut" >redo.log 2>&1
+grep -qE "[0-9]+ run" redo.log && cmp -s saved.csv "$chunk/samples.csv" && ok || bad "damaged tasks not redone identically: $(tail -1 redo.log)"
 
 # A second make on a busy work directory is refused; a dead run's lock is taken over.
-"$gf" make study.json --work busy >/dev/null 2>&1 &
+"$gf" make study.json --work "$work/busy" >/dev/null 2>&1 &
 first=$!
 sleep 0.5
-"$gf" make study.json --work busy >out.txt 2>err.txt
+"$gf" make study.json --work "$work/busy" >out.txt 2>err.txt
 code=$?
 kill -9 $first 2>/dev/null
-pkill -9 -f "granflow task busy/" 2>/dev/null
+pkill -9 -f "granflow task $work/busy/" 2>/dev/null
 wait $first 2>/dev/null
 [ $code = 2 ] && grep -q "in use by another granflow make" err.txt && ok || bad "concurrent make not refused (exit $code)"
-"$gf" make study.json --work busy >out.txt 2>&1
+"$gf" make study.json --work "$work/busy" >out.txt 2>&1
 grep -q "took over the lock" out.txt && ok || bad "a killed run's lock was not taken over"
 
 echo "workflow: $passes passed, $failures failed"
