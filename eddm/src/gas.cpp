@@ -47,6 +47,78 @@ void thermalize(Configuration& c, double temperature) {
 
 nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
 
+/// The cooling trace: collisions and time since the measured run began, and T, one CSV row
+/// per call; written atomically on commit().
+class Trace {
+ public:
+  Trace(const std::string& path, const Simulation& sim)
+      : sim_(sim), c0_(sim.collisions()), t0_(sim.time()) {
+    if (path.empty()) return;
+    file_ = std::make_unique<AtomicFileWriter>(path);
+    file_->append("collisions,time,T\n");
+    row();
+  }
+  bool on() const { return file_ != nullptr; }
+  void row() {
+    char line[96];
+    std::snprintf(line, sizeof line, "%llu,%.17g,%.17g\n",
+                  static_cast<unsigned long long>(sim_.collisions() - c0_), sim_.time() - t0_,
+                  temperature(sim_));
+    file_->append(line);
+  }
+  void commit() {
+    if (file_) file_->commit();
+  }
+
+ private:
+  const Simulation& sim_;
+  std::uint64_t c0_;
+  double t0_;
+  std::unique_ptr<AtomicFileWriter> file_;
+};
+
+/// The series of the measured run, one value per sample interval.
+struct Series {
+  std::vector<double> z, rate, tc_share;
+  double seconds = 0.0;  // wall clock inside the event loop
+};
+
+/// Runs spec.samples intervals of equal collision count; a trace row every trace_every.
+Series measure(Simulation& sim, const HardGasSpec& spec, std::uint64_t total, Trace& trace) {
+  const std::uint64_t n = spec.count, per_sample = std::max<std::uint64_t>(1, total / spec.samples);
+  const std::uint64_t trace_every =
+      spec.trace_every ? spec.trace_every : std::max<std::uint64_t>(1, n / 10);
+  Series s;
+  for (std::size_t k = 0; k < spec.samples; ++k) {
+    const CollisionTotals a = sim.totals();
+    for (std::uint64_t done = 0; done < per_sample;) {
+      const std::uint64_t step = trace.on() ? std::min(trace_every, per_sample - done) : per_sample;
+      const auto clock0 = std::chrono::steady_clock::now();
+      sim.run_collisions(step);
+      s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
+      done += step;
+      if (trace.on()) trace.row();
+    }
+    const IntervalAverages avg = interval_averages(sim, a, sim.totals());
+    s.z.push_back(avg.compressibility(sim.cell().flow_area(), sim.flowing_count()));
+    s.rate.push_back(avg.collision_rate);
+    s.tc_share.push_back(avg.tc_elastic_fraction);
+    if (spec.progress) spec.progress(static_cast<double>(k + 1) / spec.samples);
+  }
+  return s;
+}
+
+/// The mixture law with the moments of the diameters actually drawn (N of them).
+nlohmann::json equation_of_state(const Simulation& sim, double phi) {
+  const double n = static_cast<double>(sim.flowing_count());
+  double m1 = 0.0, m2 = 0.0;
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    m1 += 2.0 * sim.radius(i) / n;
+    m2 += 4.0 * sim.radius(i) * sim.radius(i) / n;
+  }
+  return {{"Z_eos", mixture_z(phi, m1, m2)}, {"diameter_moments", {m1, m2}}};
+}
+
 }  // namespace
 
 Configuration make_hard_gas(const HardGasSpec& spec) {
@@ -83,77 +155,35 @@ nlohmann::json run_hard_gas(const HardGasSpec& spec) {
   if (spec.samples < 2 || spec.blocks < 2 || spec.blocks > spec.samples)
     throw InputError("hard-gas: need 2 <= blocks <= samples");
   const std::uint64_t n = spec.count;
-  const std::uint64_t total = spec.collisions ? spec.collisions : 100 * n;
-  const std::uint64_t per_sample = std::max<std::uint64_t>(1, total / spec.samples);
-  const std::uint64_t trace_every =
-      spec.trace_every ? spec.trace_every : std::max<std::uint64_t>(1, n / 10);
   Simulation sim(make_hard_gas(spec), CollisionModel{});
   sim.run_collisions(static_cast<std::uint64_t>(std::llround(spec.equilibrate * n)));
   sim.set_model(spec.model);
-
-  std::unique_ptr<AtomicFileWriter> trace;
-  if (!spec.trace.empty()) {
-    trace = std::make_unique<AtomicFileWriter>(spec.trace);
-    trace->append("collisions,time,T\n");
-  }
   const double e0 = sim.kinetic_energy(), t0 = temperature(sim), time0 = sim.time();
-  auto trace_row = [&](std::uint64_t done) {
-    char line[96];
-    std::snprintf(line, sizeof line, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(done),
-                  sim.time() - time0, temperature(sim));
-    trace->append(line);
-  };
-  const std::uint64_t c_start = sim.collisions(), events0 = sim.events();
-  std::vector<double> z, rate, tc_share;
-  double seconds = 0.0;
-  if (trace) trace_row(0);
-  for (std::size_t s = 0; s < spec.samples; ++s) {
-    const CollisionTotals a = sim.totals();
-    for (std::uint64_t done = 0; done < per_sample;) {
-      const std::uint64_t step = trace ? std::min(trace_every, per_sample - done) : per_sample;
-      const auto clock0 = std::chrono::steady_clock::now();
-      sim.run_collisions(step);
-      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
-      done += step;
-      if (trace) trace_row(sim.collisions() - c_start);
-    }
-    const IntervalAverages avg = interval_averages(sim, a, sim.totals());
-    z.push_back(avg.compressibility(sim.cell().flow_area(), sim.flowing_count()));
-    rate.push_back(avg.collision_rate);
-    tc_share.push_back(avg.tc_elastic_fraction);
-    if (spec.progress) spec.progress(static_cast<double>(s + 1) / spec.samples);
-  }
-  if (trace) trace->commit();
-  const std::uint64_t measured = sim.collisions() - c_start;
-  const double phi = spec.packing_fraction;
-  nlohmann::json out;
+  const std::uint64_t c0 = sim.collisions(), events0 = sim.events();
+  Trace trace(spec.trace, sim);
+  const Series s = measure(sim, spec, spec.collisions ? spec.collisions : 100 * n, trace);
+  trace.commit();
+  const std::uint64_t measured = sim.collisions() - c0;
+  nlohmann::json out = equation_of_state(sim, spec.packing_fraction);
   out["N"] = n;
-  out["phi"] = phi;
+  out["phi"] = spec.packing_fraction;
   out["L"] = sim.cell().length;
   out["diameters"] = spec.diameters.to_string();
   out["restitution"] = spec.model.restitution;
   out["seed"] = spec.seed;
-  out["Z"] = to_json(block_average(z, spec.blocks));
-  // The mixture law with the moments of the diameters actually drawn (N of them).
-  double m1 = 0.0, m2 = 0.0;
-  for (std::size_t i = 0; i < sim.size(); ++i) {
-    m1 += 2.0 * sim.radius(i) / static_cast<double>(n);
-    m2 += 4.0 * sim.radius(i) * sim.radius(i) / static_cast<double>(n);
-  }
-  out["Z_eos"] = mixture_z(phi, m1, m2);
-  out["diameter_moments"] = {m1, m2};
+  out["Z"] = to_json(block_average(s.z, spec.blocks));
   out["collisions"] = measured;
-  out["collisions_per_s"] = seconds > 0.0 ? static_cast<double>(measured) / seconds : 0.0;
+  out["collisions_per_s"] = s.seconds > 0.0 ? static_cast<double>(measured) / s.seconds : 0.0;
   out["events_per_collision"] = static_cast<double>(sim.events() - events0) /
                                 static_cast<double>(std::max<std::uint64_t>(measured, 1));
-  out["collision_rate"] = to_json(block_average(rate, spec.blocks));
+  out["collision_rate"] = to_json(block_average(s.rate, spec.blocks));
   out["time"] = sim.time() - time0;
   out["T_initial"] = t0;
   out["T_final"] = temperature(sim);
   out["energy_drift"] = (sim.kinetic_energy() - e0) / e0;
   out["momentum"] = std::hypot(sim.momentum_x(), sim.momentum_y());
   out["max_overlap"] = sim.max_overlap();
-  out["tc_elastic_fraction"] = to_json(block_average(tc_share, spec.blocks));
+  out["tc_elastic_fraction"] = to_json(block_average(s.tc_share, spec.blocks));
   return out;
 }
 

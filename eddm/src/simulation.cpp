@@ -29,6 +29,30 @@ double parse_number(const std::string& text, const std::string& what) {
 
 constexpr double kLongAgo = -std::numeric_limits<double>::infinity();
 
+/// The TC memory of a configuration (property eddm.tc_recent: "id:t,id:t,...", t the local
+/// time of the disk's last collision, <= 0), as one time per disk in index order.
+std::vector<double> parse_tc_memory(const std::string& text, const Particles& p) {
+  std::vector<double> last(p.size(), kLongAgo);
+  if (text.empty()) return last;
+  std::unordered_map<std::uint32_t, std::size_t> index;
+  for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = i;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string entry = text.substr(at, comma - at);
+    const std::size_t colon = entry.find(':');
+    if (colon == std::string::npos)
+      throw InputError("configuration property eddm.tc_recent: bad entry '" + entry + "'");
+    const double id = parse_number(entry.substr(0, colon), "eddm.tc_recent");
+    const auto found = index.find(static_cast<std::uint32_t>(id));
+    if (found == index.end())
+      throw InputError("configuration property eddm.tc_recent: no disk id '" + entry + "'");
+    last[found->second] = parse_number(entry.substr(colon + 1), "eddm.tc_recent");
+    at = comma + 1;
+  }
+  return last;
+}
+
 }  // namespace
 
 Simulation::Simulation(Configuration config, const CollisionModel& model, const Options& options)
@@ -71,23 +95,7 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
         "eddm: the cell must be longer (and a periodic box higher) than two "
         "largest contact distances, " +
         number(2.0 * reach_) + " d");
-  last_collision_.assign(p.size(), kLongAgo);
-  if (!tc_recent.empty()) {
-    std::unordered_map<std::uint32_t, std::size_t> index;
-    for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = i;
-    std::size_t at = 0;
-    while (at < tc_recent.size()) {
-      const std::size_t colon = tc_recent.find(':', at), comma = tc_recent.find(',', at);
-      const std::string id = tc_recent.substr(at, colon - at);
-      const std::string t = tc_recent.substr(
-          colon + 1, comma == std::string::npos ? std::string::npos : comma - colon - 1);
-      const auto found = index.find(static_cast<std::uint32_t>(parse_number(id, "eddm.tc_recent")));
-      if (colon == std::string::npos || found == index.end())
-        throw InputError("configuration property eddm.tc_recent: bad entry '" + id + "'");
-      last_collision_[found->second] = parse_number(t, "eddm.tc_recent");
-      at = comma == std::string::npos ? tc_recent.size() : comma + 1;
-    }
-  }
+  last_collision_ = parse_tc_memory(tc_recent, p);
   rebuild(std::move(p));
 }
 
