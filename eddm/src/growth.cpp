@@ -56,7 +56,7 @@ Configuration grow_packing(const Configuration& start, const GrowthSpec& spec) {
   sim.scale_velocities(std::sqrt(spec.temperature / t_now));
   const double rate = spec.speed * std::sqrt(spec.temperature) / mean_d;  // dr/dt / r0
   const double t_end = sim.time() + (lambda - 1.0) / rate;
-  const std::uint64_t limit = 20000 * static_cast<std::uint64_t>(n);
+  const std::uint64_t limit = 2000 * static_cast<std::uint64_t>(n);  // 0.80 takes ~100 per disk
   double chunk = 0.1 * mean_d / std::sqrt(spec.temperature);
   sim.set_growth_rate(rate);
   while (sim.time() < t_end) {
