@@ -10,8 +10,9 @@
 #
 # Environment:
 #   GRANFLOW_SLURM_DIR      base directory: config, state, logs, pid files [/tmp/granflow-slurm]
-#   GRANFLOW_SLURM_PORT     slurmctld port; slurmd uses PORT + 1 [16850] (off Slurm's default
-#                           6817/6818, so that a system Slurm is never disturbed)
+#   GRANFLOW_SLURM_PORT     slurmctld port; slurmd uses PORT + 1 [the first free pair from
+#                           16850 on: off Slurm's default 6817/6818, so that a system Slurm or
+#                           another test cluster is never disturbed]
 #   GRANFLOW_SLURM_INSTALL  0: never apt-get install, fail instead [1]
 #   GRANFLOW_SLURM_TIMEOUT  seconds to wait for the controller and for an idle node [60]
 #
@@ -23,7 +24,7 @@
 set -euo pipefail
 
 base=${GRANFLOW_SLURM_DIR:-/tmp/granflow-slurm}
-port=${GRANFLOW_SLURM_PORT:-16850}
+port=${GRANFLOW_SLURM_PORT:-}
 install=${GRANFLOW_SLURM_INSTALL:-1}
 timeout=${GRANFLOW_SLURM_TIMEOUT:-60}
 t0=$(date +%s.%N)
@@ -79,6 +80,30 @@ for d in munged slurmctld slurmd; do
     die "$d is already running (pid $(cat "$base/run/$d.pid")); run stop.sh first"
   fi
 done
+
+# munged refuses a socket below a directory that others cannot traverse (o+x).
+d=$(dirname "$base")
+while [ "$d" != / ]; do
+  [ "$(( $(stat -c %a "$d") % 2 ))" = 1 ] ||
+    die "munged needs o+x on every directory above its socket; $d is not (choose another GRANFLOW_SLURM_DIR)"
+  d=$(dirname "$d")
+done
+
+# From here on, a failed start stops whatever it had launched.
+started=0
+trap '[ $started = 1 ] || GRANFLOW_SLURM_DIR=$base bash "$(dirname "$0")/stop.sh"' EXIT
+
+# --- ports: the first pair nobody listens on ---------------------------------------------
+listening() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
+if [ -z "$port" ]; then
+  for p in $(seq 16850 2 16948); do
+    if ! listening "$p" && ! listening $((p + 1)); then
+      port=$p
+      break
+    fi
+  done
+  [ -n "$port" ] || die "no free port pair in 16850-16949; set GRANFLOW_SLURM_PORT"
+fi
 
 # --- a clean base directory -------------------------------------------------------------
 mkdir -p "$base"
@@ -179,4 +204,5 @@ if [ "$state" != idle ]; then
   tail -n 20 "$base/log/slurmd.log" >&2 || true
   die "node localhost is '$state', not idle"
 fi
-say "cluster up in $(since "$t0") s (node localhost idle, partition debug); source $base/env.sh"
+started=1
+say "cluster up in $(since "$t0") s (port $port, node localhost idle, partition debug); source $base/env.sh"

@@ -4,7 +4,8 @@
 # while the jobs are queued submits nothing; a failing array element is shown by status with
 # its log, its dependants are cancelled by Slurm, and a later make resubmits exactly those.
 # Runs only with GRANFLOW_TEST_SLURM=1 (else exit 77: skipped). Uses the cluster of
-# SLURM_CONF if it answers; otherwise starts scripts/slurm-local/start.sh and stops it at exit.
+# SLURM_CONF if it answers; otherwise starts one of its own (scripts/slurm-local/start.sh in
+# a temporary directory) and stops it at exit.
 # Usage: GRANFLOW_TEST_SLURM=1 test_slurm.sh path/to/granflow path/to/manifests
 set -uo pipefail
 if [ "${GRANFLOW_TEST_SLURM:-0}" != 1 ]; then
@@ -20,14 +21,17 @@ cleanup() {
   # Cancel whatever this test submitted, then stop a cluster started here.
   ids=$(cat "$work"/*/partial/*/slurm.json 2>/dev/null | sed -n 's/.*"job": "\([0-9_]*\)".*/\1/p')
   [ -n "$ids" ] && scancel $ids 2>/dev/null
-  [ $started = 1 ] && bash "$here/../../scripts/slurm-local/stop.sh"
+  [ $started = 1 ] && GRANFLOW_SLURM_DIR=$cluster GRANFLOW_SLURM_PURGE=1 \
+    bash "$here/../../scripts/slurm-local/stop.sh"
   rm -rf "$work"
 }
 trap cleanup EXIT
 if ! { [ -n "${SLURM_CONF:-}" ] && scontrol ping >/dev/null 2>&1; }; then
-  bash "$here/../../scripts/slurm-local/start.sh" || { echo "FAIL: cannot start Slurm"; exit 1; }
+  cluster=$(mktemp -d /tmp/granflow-slurm-test.XXXXXX)
   started=1
-  source "${GRANFLOW_SLURM_DIR:-/tmp/granflow-slurm}/env.sh"
+  GRANFLOW_SLURM_DIR=$cluster bash "$here/../../scripts/slurm-local/start.sh" ||
+    { echo "FAIL: cannot start Slurm"; exit 1; }
+  source "$cluster/env.sh"
 fi
 cd "$work"
 failures=0
@@ -49,18 +53,21 @@ settle() {
   done
   return 1
 }
-# same_outputs A B: every result file of every task directory of A is equal in B.
+# same_outputs A B: every result file (recursively) of every task directory of A is equal in
+# B: state.gfc, samples.csv, summary.json, shear.json, ... (not the bookkeeping: record,
+# timing, log, task.json, slurm.*).
 same_outputs() {
-  local differ=0 n=0 d f
+  local differ=0 n=0 d f rel
   for d in "$1"/tasks/*; do
     [ -d "$2/tasks/$(basename "$d")" ] || { echo "  missing in $2: $(basename "$d")"; differ=1; continue; }
-    for f in "$d"/*; do
+    while IFS= read -r f; do
+      rel=${f#"$1"/tasks/}
       case "$(basename "$f")" in
         record.json | timing.json | log.txt | progress | task.json | slurm.json | slurm.sh) continue ;;
       esac
       n=$((n + 1))
-      cmp -s "$f" "$2/tasks/$(basename "$d")/$(basename "$f")" || { echo "  differs: $f"; differ=1; }
-    done
+      cmp -s "$f" "$2/tasks/$rel" || { echo "  differs: $rel"; differ=1; }
+    done < <(find "$d" -type f)
   done
   echo "  compared $n files"
   [ $differ = 0 ] && [ $n -gt 0 ]
