@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "fake_file_system.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
@@ -36,63 +37,10 @@ TaskGraph graph(std::size_t replicas = 1) {
   return build_graph(parse_manifest(j.dump(), "test.json"));
 }
 
-/// An in-memory file system (as in test_workflow.cpp).
-class MemoryFileSystem : public FileSystem {
- public:
-  std::map<std::string, std::string> files;
-  std::set<std::string> dirs;
-  std::int64_t clock = 1;
-  std::map<std::string, std::int64_t> mtimes;
-
-  bool exists(const std::string& p) const override { return files.count(p) || dirs.count(p); }
-  std::optional<FileStat> stat(const std::string& p) const override {
-    if (!files.count(p)) return std::nullopt;
-    return FileStat{files.at(p).size(), mtimes.at(p)};
-  }
-  std::string read(const std::string& p) const override {
-    if (!files.count(p)) throw InputError("no file " + p);
-    return files.at(p);
-  }
-  void write_atomic(const std::string& p, const std::string& c) override {
-    files[p] = c;
-    mtimes[p] = ++clock;
-  }
-  void make_dirs(const std::string& p) override { dirs.insert(p); }
-  void rename(const std::string& from, const std::string& to) override {
-    std::map<std::string, std::string> moved;
-    for (auto it = files.begin(); it != files.end();) {
-      if (it->first.rfind(from + "/", 0) == 0) {
-        const std::string n = to + it->first.substr(from.size());
-        moved[n] = it->second;
-        mtimes[n] = mtimes[it->first];
-        it = files.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    files.insert(moved.begin(), moved.end());
-    dirs.erase(from);
-    dirs.insert(to);
-  }
-  void remove_all(const std::string& p) override {
-    for (auto it = files.begin(); it != files.end();)
-      it = it->first.rfind(p, 0) == 0 ? files.erase(it) : ++it;
-    dirs.erase(p);
-  }
-  std::vector<std::string> list(const std::string& dir) const override {
-    std::set<std::string> names;
-    for (const std::string& d : dirs)
-      if (d.rfind(dir + "/", 0) == 0 && d.find('/', dir.size() + 1) == std::string::npos)
-        names.insert(d.substr(dir.size() + 1));
-    return {names.begin(), names.end()};
-  }
-  std::string hash(const std::string& p) const override { return sha256_hex(read(p)); }
-};
-
 /// Records submissions; jobs stay as the test sets them.
 class FakeScheduler : public Scheduler {
  public:
-  explicit FakeScheduler(MemoryFileSystem& fs) : fs_(fs) {}
+  explicit FakeScheduler(granflow::test::FakeFileSystem& fs) : fs_(fs) {}
   std::map<std::string, Submission> submissions;  ///< by job id
   std::map<std::string, std::string> scripts;     ///< by job id: the script as submitted
   std::map<std::string, JobInfo> known;           ///< what query() answers (array elements)
@@ -133,7 +81,7 @@ class FakeScheduler : public Scheduler {
   }
 
  private:
-  MemoryFileSystem& fs_;
+  granflow::test::FakeFileSystem& fs_;
   int next_ = 100;
 };
 
@@ -149,15 +97,15 @@ class NoProcesses : public ProcessRunner {
 
 const Workspace kWork{"work/t"};
 
-json slurm_json(const MemoryFileSystem& fs, const Task& t) {
+json slurm_json(const granflow::test::FakeFileSystem& fs, const Task& t) {
   return json::parse(fs.read(kWork.partial_dir(t) + "/slurm.json"));
 }
-std::string job_of(const MemoryFileSystem& fs, const Task& t) {
+std::string job_of(const granflow::test::FakeFileSystem& fs, const Task& t) {
   return slurm_json(fs, t)["job"].get<std::string>();
 }
 
 /// What `granflow task` does at the end: outputs, record, rename.
-void finish(MemoryFileSystem& fs, const Task& t) {
+void finish(granflow::test::FakeFileSystem& fs, const Task& t) {
   const std::string dir = kWork.partial_dir(t);
   const json task = json::parse(fs.read(dir + "/task.json"));
   fs.write_atomic(dir + "/out.txt", t.id);
@@ -175,7 +123,7 @@ std::set<std::string> submitted_since(const FakeScheduler& s, std::size_t from) 
   return {s.order.begin() + static_cast<std::ptrdiff_t>(from), s.order.end()};
 }
 
-int run(const TaskGraph& g, MemoryFileSystem& fs, FakeScheduler& s, std::ostream& out,
+int run(const TaskGraph& g, granflow::test::FakeFileSystem& fs, FakeScheduler& s, std::ostream& out,
         const SlurmProfile& p = {}) {
   MakeOptions o;
   o.executor = "slurm";
@@ -188,7 +136,7 @@ int run(const TaskGraph& g, MemoryFileSystem& fs, FakeScheduler& s, std::ostream
 TEST_CASE("slurm: one held job per task, after exactly its inputs' jobs, then released",
           "[workflow][slurm]") {
   const TaskGraph g = graph();
-  MemoryFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeScheduler s(fs);
   std::ostringstream out;
   REQUIRE(run(g, fs, s, out) == 0);
@@ -226,7 +174,7 @@ TEST_CASE("slurm: one held job per task, after exactly its inputs' jobs, then re
 TEST_CASE("slurm: nothing queued or running is resubmitted; failed and vanished jobs are",
           "[workflow][slurm]") {
   const TaskGraph g = graph();
-  MemoryFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeScheduler s(fs);
   std::ostringstream out;
   REQUIRE(run(g, fs, s, out) == 0);
@@ -292,12 +240,12 @@ TEST_CASE("slurm: nothing queued or running is resubmitted; failed and vanished 
   const std::size_t before = s.order.size();
   std::ostringstream later;
   CHECK(run(g, fs, s, later) == 0);
-  std::set<std::string> again_want;  // it and its dependants (which waited for the lost job)
-  for (std::size_t i = 0; i < g.tasks.size(); ++i)
-    if (g.tasks[i].label.rfind("S/P_e=60/", 0) == 0 ||
-        (g.tasks[i].kind != "prepare" && g.tasks[i].kind != "steady" &&
-         g.tasks[i].label == "S/P_e=60"))
-      again_want.insert(job_of(fs, g.tasks[i]));
+  std::set<std::string> again_want;  // it and everything downstream (which waited for the lost job)
+  std::set<std::size_t> lost = {g.find("S/P_e=60/r0/c0")};
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)  // graph order: inputs come first
+    for (std::size_t in : g.tasks[i].inputs)
+      if (lost.count(in)) lost.insert(i);
+  for (std::size_t i : lost) again_want.insert(job_of(fs, g.tasks[i]));
   CHECK(submitted_since(s, before) == again_want);
   const Task& steady_60 = g.tasks[c0_60.inputs[0]];
   CHECK(s.submissions.at(job_of(fs, c0_60)).after_ok ==
@@ -307,7 +255,7 @@ TEST_CASE("slurm: nothing queued or running is resubmitted; failed and vanished 
 TEST_CASE("slurm: the replicas' first chunks of a state point are one job array",
           "[workflow][slurm]") {
   const TaskGraph g = graph(3);
-  MemoryFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeScheduler s(fs);
   std::ostringstream out;
   REQUIRE(run(g, fs, s, out) == 0);
@@ -352,7 +300,7 @@ TEST_CASE("slurm: the replicas' first chunks of a state point are one job array"
 
 TEST_CASE("slurm: a refused submission cancels every job of that make", "[workflow][slurm]") {
   const TaskGraph g = graph();
-  MemoryFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeScheduler s(fs);
   s.fail_at = 5;
   std::ostringstream out;
@@ -373,7 +321,7 @@ TEST_CASE("slurm: a refused submission cancels every job of that make", "[workfl
 TEST_CASE("slurm: dry run and status touch nothing; local make refuses slurm options",
           "[workflow][slurm]") {
   const TaskGraph g = graph();
-  MemoryFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeScheduler s(fs);
   MakeOptions o;
   o.executor = "slurm";
@@ -410,7 +358,7 @@ TEST_CASE("slurm profiles: keys into #SBATCH lines, errors that name the key",
   CHECK(p.partition == "debug");
   CHECK(p.time.at("reversal") == "1-00:00:00");
   const TaskGraph g = graph();
-  MemoryFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeScheduler s(fs);
   std::ostringstream out;
   REQUIRE(run(g, fs, s, out, p) == 0);
@@ -451,7 +399,7 @@ TEST_CASE("slurm profiles: keys into #SBATCH lines, errors that name the key",
   fails(R"({ "granflow": "granflow" })", "/granflow: 'granflow' is not an absolute path");
   fails(R"({ "partition": )", "cluster.json: not valid JSON");
   fails(R"([1])", "a profile is a JSON object");
-  MemoryFileSystem none;
+  granflow::test::FakeFileSystem none;
   CHECK_THROWS_WITH(load_profile(none, "missing.json"),
                     Catch::Contains("--profile: ") && Catch::Contains("missing.json"));
 }

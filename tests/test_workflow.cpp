@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "fake_file_system.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
@@ -162,64 +163,11 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
 
 namespace {
 
-/// An in-memory file system.
-class FakeFileSystem : public FileSystem {
- public:
-  std::map<std::string, std::string> files;
-  std::set<std::string> dirs;
-  std::int64_t clock = 1;
-  std::map<std::string, std::int64_t> mtimes;
-
-  bool exists(const std::string& p) const override { return files.count(p) || dirs.count(p); }
-  std::optional<FileStat> stat(const std::string& p) const override {
-    if (!files.count(p)) return std::nullopt;
-    return FileStat{files.at(p).size(), mtimes.at(p)};
-  }
-  std::string read(const std::string& p) const override {
-    if (!files.count(p)) throw InputError("no file " + p);
-    return files.at(p);
-  }
-  void write_atomic(const std::string& p, const std::string& c) override {
-    files[p] = c;
-    mtimes[p] = ++clock;
-  }
-  void make_dirs(const std::string& p) override { dirs.insert(p); }
-  void rename(const std::string& from, const std::string& to) override {
-    std::map<std::string, std::string> moved;
-    for (auto it = files.begin(); it != files.end();) {
-      if (it->first.rfind(from + "/", 0) == 0) {
-        const std::string n = to + it->first.substr(from.size());
-        moved[n] = it->second;
-        mtimes[n] = mtimes[it->first];
-        it = files.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    files.insert(moved.begin(), moved.end());
-    dirs.erase(from);
-    dirs.insert(to);
-  }
-  void remove_all(const std::string& p) override {
-    for (auto it = files.begin(); it != files.end();)
-      it = it->first.rfind(p, 0) == 0 ? files.erase(it) : ++it;
-    dirs.erase(p);
-  }
-  std::vector<std::string> list(const std::string& dir) const override {
-    std::set<std::string> names;
-    for (const std::string& d : dirs)
-      if (d.rfind(dir + "/", 0) == 0 && d.find('/', dir.size() + 1) == std::string::npos)
-        names.insert(d.substr(dir.size() + 1));
-    return {names.begin(), names.end()};
-  }
-  std::string hash(const std::string& p) const override { return sha256_hex(read(p)); }
-};
-
 /// "Runs" a task by writing its outputs and record and renaming its directory, as
 /// `granflow task` does; fails the labels in `failing`.
 class FakeRunner : public ProcessRunner {
  public:
-  explicit FakeRunner(FakeFileSystem& fs) : fs_(fs) {}
+  explicit FakeRunner(granflow::test::FakeFileSystem& fs) : fs_(fs) {}
   std::set<std::string> failing;
   std::vector<std::string> order;
   int most_at_once = 0;
@@ -253,7 +201,7 @@ class FakeRunner : public ProcessRunner {
   }
 
  private:
-  FakeFileSystem& fs_;
+  granflow::test::FakeFileSystem& fs_;
   std::vector<std::pair<int, std::string>> pending_;
   int handle_ = 0;
 };
@@ -262,7 +210,7 @@ class FakeRunner : public ProcessRunner {
 
 TEST_CASE("make runs what is out of date, in dependency order, and says why",
           "[workflow][runner]") {
-  FakeFileSystem fs;
+  granflow::test::FakeFileSystem fs;
   FakeRunner runner(fs);
   const TaskGraph g = build_graph(study_of(smoke()));
   const Workspace w{"work/t"};
@@ -309,7 +257,7 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
   o.granflow = "granflow";
   std::ostringstream out;
   {
-    FakeFileSystem fs;
+    granflow::test::FakeFileSystem fs;
     FakeRunner runner(fs);
     runner.failing = {"prepare S/P_e=20"};
     CHECK(make(g, w, fs, runner, o, out) == 1);
@@ -317,7 +265,7 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
           std::vector<std::string>{"prepare S/P_e=20"});  // stopped at the first failure
   }
   {
-    FakeFileSystem fs;
+    granflow::test::FakeFileSystem fs;
     FakeRunner runner(fs);
     runner.failing = {"prepare S/P_e=20"};
     o.keep_going = true;

@@ -20,7 +20,9 @@ namespace {
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string format_hours(double core_hours) {
+}  // namespace
+
+std::string format_core_hours(double core_hours) {
   char buf[64];
   if (core_hours < 1.0 / 60.0)
     std::snprintf(buf, sizeof buf, "%.0f core-s", core_hours * 3600.0);
@@ -30,6 +32,8 @@ std::string format_hours(double core_hours) {
     std::snprintf(buf, sizeof buf, "%.2f core-h", core_hours);
   return buf;
 }
+
+namespace {
 
 std::string tail_of(const FileSystem& fs, const std::string& path, std::size_t lines) {
   std::string text;
@@ -142,10 +146,10 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
       const double hours = g.tasks[i].particle_steps / o.particle_steps_per_s / 3600.0;
       total += hours;
       out << "would run " << g.tasks[i].kind << " " << g.tasks[i].label << ": " << status[i].reason
-          << " (~" << format_hours(hours) << ")\n";
+          << " (~" << format_core_hours(hours) << ")\n";
     }
     out << todo.size() << " of " << selected.size() << " tasks would run, estimated "
-        << format_hours(total) << " at " << o.particle_steps_per_s
+        << format_core_hours(total) << " at " << o.particle_steps_per_s
         << " particle-steps/s per core\n";
     return 0;
   }

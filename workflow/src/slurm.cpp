@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/runner.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -225,17 +226,6 @@ std::optional<json> read_json(const FileSystem& fs, const std::string& path) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
-}
-
-std::string format_hours(double core_hours) {
-  char buf[64];
-  if (core_hours < 1.0 / 60.0)
-    std::snprintf(buf, sizeof buf, "%.0f core-s", core_hours * 3600.0);
-  else if (core_hours < 1.0)
-    std::snprintf(buf, sizeof buf, "%.1f core-min", core_hours * 60.0);
-  else
-    std::snprintf(buf, sizeof buf, "%.2f core-h", core_hours);
-  return buf;
 }
 
 std::string describe(const JobInfo& j) {
@@ -497,10 +487,10 @@ int make_slurm(const TaskGraph& g, const Workspace& w, FileSystem& fs, Scheduler
       const double hours = g.tasks[i].particle_steps / o.particle_steps_per_s / 3600.0;
       total += hours;
       out << "would submit " << g.tasks[i].kind << " " << g.tasks[i].label << ": "
-          << status[i].reason << " (~" << format_hours(hours) << ")\n";
+          << status[i].reason << " (~" << format_core_hours(hours) << ")\n";
     }
     out << submit.size() << " of " << selected.size() << " tasks would be submitted to Slurm ("
-        << live << " queued or running already), estimated " << format_hours(total) << "\n";
+        << live << " queued or running already), estimated " << format_core_hours(total) << "\n";
     return 0;
   }
   if (submit.empty()) {

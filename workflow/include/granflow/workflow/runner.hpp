@@ -29,6 +29,9 @@ struct MakeOptions {
 /// a target that matches nothing.
 std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std::string>& targets);
 
+/// A cost in core-hours as text, in core-s, core-min or core-h as fits.
+std::string format_core_hours(double core_hours);
+
 /// Runs make; returns 0 when every selected task is up to date at the end, 1 otherwise.
 int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& runner,
          const MakeOptions& options, std::ostream& out);
