@@ -171,7 +171,7 @@ TEST_CASE("slurm: one held job per task, after exactly its inputs' jobs, then re
   CHECK_THAT(out.str(), Catch::Contains("submitted steady S/P_e=60 as job "));
 }
 
-TEST_CASE("slurm: nothing queued or running is resubmitted; failed and vanished jobs are",
+TEST_CASE("slurm: nothing queued or running is resubmitted, failed and vanished jobs are",
           "[workflow][slurm]") {
   const TaskGraph g = graph();
   granflow::test::FakeFileSystem fs;
@@ -318,7 +318,7 @@ TEST_CASE("slurm: a refused submission cancels every job of that make", "[workfl
   CHECK(fs.list(kWork.partial()).empty());  // the directories it had created are gone too
 }
 
-TEST_CASE("slurm: dry run and status touch nothing; local make refuses slurm options",
+TEST_CASE("slurm: dry run and status touch nothing, local make refuses slurm options",
           "[workflow][slurm]") {
   const TaskGraph g = graph();
   granflow::test::FakeFileSystem fs;
