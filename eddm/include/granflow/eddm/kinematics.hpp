@@ -27,6 +27,7 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 inline double time_to_contact(double dx, double dy, double dvx, double dvy, double sigma,
                               double sigma_rate) {
   const double b = dx * dvx + dy * dvy - sigma * sigma_rate;
+  if (b >= 0.0 && sigma_rate == 0.0) return kNever;  // separating (most pairs): nothing more
   const double c = dx * dx + dy * dy - sigma * sigma;
   if (c <= 0.0) return b < 0.0 ? 0.0 : kNever;
   const double a = dvx * dvx + dvy * dvy - sigma_rate * sigma_rate;
