@@ -117,7 +117,7 @@ TEST_CASE("mu(I) fits recover the paper's law, with honest error bars", "[analys
   }
 }
 
-TEST_CASE("mu(I) with 3 points is exactly determined; fewer are refused", "[analysis]") {
+TEST_CASE("mu(I) with 3 points is exactly determined, fewer are refused", "[analysis]") {
   const std::vector<double> i = {0.02, 0.1, 0.5};
   const std::vector<double> mu = mu_points(i, kPaperMuOfI);
   const MuOfIFit no_errors = fit_mu_of_i(i, mu);

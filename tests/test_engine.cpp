@@ -166,7 +166,7 @@ Configuration dense_sheared(std::size_t n, double length) {
 
 }  // namespace
 
-TEST_CASE("fast path and reference path agree; history survives list rebuilds",
+TEST_CASE("fast path and reference path agree, and history survives list rebuilds",
           "[engine][neighbours]") {
   Configuration start = dense_sheared(120, 12.0);
   REQUIRE(start.history.size() > 50);  // enduring contacts with loaded springs
