@@ -163,6 +163,46 @@ TEST_CASE("two-phase relaxation: tau_1, tau_2 and the maximum are recovered", "[
   CHECK(std::abs(noisy.tau2.tau.value - s.tau2) < 3.0 * noisy.tau2.tau.error);
 }
 
+TEST_CASE("the first phase starts once the centre has turned to the new direction", "[analysis]") {
+  // Folded series right after a reversal: the centre still flows the old way (I_c < 0,
+  // mu_c < 0) until t_turn. There mu(I_c) is on the other branch of the odd law, so Delta mu
+  // is not the decaying departure (here: a constant 1.6, like the ~2 mu1 / mu jump). After
+  // t_turn Delta mu = A exp(-t / tau1) exactly; the fit must start at the turn to find tau1.
+  const TwoPhase s;
+  const double t_turn = 0.1;
+  const auto t = log_times(0.01, 30.0, 80);
+  std::vector<double> dm, phi, i_c, mu_c;
+  for (double v : t) {
+    const bool turned = v > t_turn;
+    dm.push_back(turned ? s.delta_mu(v) : 1.6);
+    phi.push_back(s.phi(v));
+    i_c.push_back(0.05 * (v - t_turn));
+    mu_c.push_back(turned ? 0.3 : -0.2);
+  }
+  const PeakEstimate peak = find_maximum(t, phi);
+  const std::size_t start = shear_turned_index(i_c, mu_c, peak.index);
+  REQUIRE(start < t.size());
+  CHECK(t[start] > t_turn);
+  CHECK(t[start - 1] <= t_turn);
+  RelaxationOptions o;
+  o.first_phase_start = start;
+  const RelaxationFits turned = fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, o);
+  REQUIRE(turned.tau1.quality.status == FitStatus::kOk);
+  CHECK(turned.tau1.tau.value == Approx(s.tau1).epsilon(1e-8));
+  const RelaxationFits from_zero = fit_relaxation(t, dm, phi, s.phi_ss);
+  CHECK_FALSE((from_zero.tau1.quality.usable() &&
+               std::abs(from_zero.tau1.tau.value - s.tau1) < 0.01 * s.tau1));
+  // mu_c changing sign later than I_c also delays the start; a centre that never turns before
+  // the maximum leaves no first phase.
+  mu_c[start] = -0.1;
+  CHECK(shear_turned_index(i_c, mu_c, peak.index) == start + 1);
+  const std::vector<double> never(t.size(), -1.0);
+  CHECK(shear_turned_index(never, mu_c, peak.index) == peak.index + 1);
+  o.first_phase_start = peak.index + 1;
+  CHECK(fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, o).tau1.quality.status ==
+        FitStatus::kTooFewPoints);
+}
+
 TEST_CASE("time-scale laws across state points", "[analysis]") {
   // tau1 = 0.1 + 20 (phi*_G - phi_G), tau2 = 1 + 3000 (phi*_G - phi_G)^(3/2), phi*_G = 0.805.
   const std::vector<double> phi_g = {0.767, 0.776, 0.785, 0.797, 0.803};

@@ -2,6 +2,7 @@
 // tables and report text byte for byte; figures exist and are SVG / PNG when gnuplot is there.
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -63,12 +64,18 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     CHECK(got == read_file(expected.string()));
   }
   if (gnuplot) {
-    for (const char* f : {"mu_I_S", "phi_c_S", "delta_mu_S", "collapse_S"}) {
+    for (const char* f : {"cell_S", "profiles_S", "mu_I_S", "phi_I_S", "phi_c_S", "delta_mu_S",
+                          "kappa_S", "collapse_S", "tau_S"}) {
       const std::string svg = read_file((out / "figures" / (std::string(f) + ".svg")).string());
       const std::string png = read_file((out / "figures" / (std::string(f) + ".png")).string());
       CHECK(svg.find("<svg") != std::string::npos);
       CHECK(png.substr(1, 3) == "PNG");
     }
+    // Every figure came out: the report does not say that gnuplot failed.
+    CHECK(read_file((out / "report.md").string()).find("gnuplot failed") == std::string::npos);
+    // Fig. 1a draws every disk of the fixture's configuration.
+    const std::string cell = read_file((out / "figures" / "cell_S.dat").string());
+    CHECK(std::count(cell.begin(), cell.end(), '\n') == 1 + 210);
   } else {
     CHECK(read_file((out / "report.md").string()).find("gnuplot is not installed") !=
           std::string::npos);

@@ -163,9 +163,17 @@ bool sizes_match(const std::vector<double>& t, const std::vector<double>& y,
 
 }  // namespace
 
+std::size_t shear_turned_index(const std::vector<double>& i_c, const std::vector<double>& mu_c,
+                               std::size_t until) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= until && i < i_c.size() && i < mu_c.size(); ++i)
+    if (!(i_c[i] > 0.0) || !(mu_c[i] > 0.0)) start = i + 1;
+  return start;
+}
+
 ExponentialFit fit_first_phase(const std::vector<double>& t, const std::vector<double>& delta_mu,
                                const std::vector<double>& delta_mu_error, const PeakEstimate& peak,
-                               const ExponentialOptions& options) {
+                               const ExponentialOptions& options, std::size_t start) {
   ExponentialFit out;
   if (!peak.quality.usable()) {
     out.quality = peak.quality;
@@ -177,8 +185,13 @@ ExponentialFit fit_first_phase(const std::vector<double>& t, const std::vector<d
                  "Delta mu, its errors and the times differ in size");
     return out;
   }
-  std::size_t first = 0;
+  std::size_t first = start;
   while (first < t.size() && !(t[first] > 0.0)) ++first;
+  if (first > peak.index) {
+    detail::fail(out.quality, FitStatus::kTooFewPoints,
+                 "the flow in the centre turns only at or after the maximum of phi_c");
+    return out;
+  }
   std::vector<double> ts, ys, es;
   take(t, delta_mu, delta_mu_error, first, peak.index, ts, ys, es);
   ExponentialOptions o = options;
@@ -218,7 +231,8 @@ RelaxationFits fit_relaxation(const std::vector<double>& t, const std::vector<do
                               const RelaxationOptions& options) {
   RelaxationFits out;
   out.peak = find_maximum(t, phi_c);
-  out.tau1 = fit_first_phase(t, delta_mu, delta_mu_error, out.peak, options.first_phase);
+  out.tau1 = fit_first_phase(t, delta_mu, delta_mu_error, out.peak, options.first_phase,
+                             options.first_phase_start);
   out.tau2 =
       fit_tail(t, phi_c, phi_c_error, phi_steady, out.peak, options.tail, options.tail_delay);
   return out;

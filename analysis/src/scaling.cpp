@@ -36,13 +36,14 @@ LineFit fit_tau2_law(const std::vector<double>& phi_g, const std::vector<double>
 
 void add_first_phase(CollapsePoints& points, std::size_t state_point, const std::vector<double>& t,
                      const std::vector<double>& kappa, const std::vector<double>& delta_mu,
-                     const std::vector<double>& delta_mu_error, const PeakEstimate& peak) {
+                     const std::vector<double>& delta_mu_error, const PeakEstimate& peak,
+                     std::size_t start) {
   if (!peak.quality.usable()) return;
   const bool with_errors =
       !delta_mu_error.empty() && (points.kappa.empty() || !points.delta_mu_error.empty());
   if (!with_errors) points.delta_mu_error.clear();
   const std::size_t n = std::min({t.size(), kappa.size(), delta_mu.size()});
-  for (std::size_t i = 0; i < n && i <= peak.index; ++i) {
+  for (std::size_t i = start; i < n && i <= peak.index; ++i) {
     if (!(t[i] > 0.0)) continue;
     if (!std::isfinite(kappa[i]) || !std::isfinite(delta_mu[i])) {
       ++points.skipped;

@@ -193,30 +193,37 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       dmue.push_back(d.error);
     }
     const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
-    const an::RelaxationFits rel = an::fit_relaxation(t, dmu, pc, p.phi_c.value, dmue, pce);
-    json sp = {{"label", p.label},
-               {"phi_G", est(p.phi_g)},
-               {"I_G", est(p.i_g)},
-               {"phi_c", est(p.phi_c)},
-               {"mu_c", est(p.mu_c)},
-               {"I_c", est(p.i_c)},
-               {"maximum",
-                {{"time", rel.peak.time},
-                 {"value", rel.peak.value},
-                 {"quality", quality(rel.peak.quality)}}},
-               {"tau1",
-                {{"tau", est(rel.tau1.tau)},
-                 {"amplitude", est(rel.tau1.amplitude)},
-                 {"quality", quality(rel.tau1.quality)}}},
-               {"tau2",
-                {{"tau", est(rel.tau2.tau)},
-                 {"amplitude", est(rel.tau2.amplitude)},
-                 {"quality", quality(rel.tau2.quality)}}}};
+    // The first phase starts once the centre flows the new way (shear_turned_index: before,
+    // mu(I_c) is on the other branch of the odd law and Delta mu jumps by ~2 mu1 / mu).
+    an::RelaxationOptions ropt;
+    ropt.first_phase_start = an::shear_turned_index(icc, mc, an::find_maximum(t, pc).index);
+    const an::RelaxationFits rel = an::fit_relaxation(t, dmu, pc, p.phi_c.value, dmue, pce, ropt);
+    json sp = {
+        {"label", p.label},
+        {"phi_G", est(p.phi_g)},
+        {"I_G", est(p.i_g)},
+        {"phi_c", est(p.phi_c)},
+        {"mu_c", est(p.mu_c)},
+        {"I_c", est(p.i_c)},
+        {"first_phase_start",
+         ropt.first_phase_start < t.size() ? json(t[ropt.first_phase_start]) : json(nullptr)},
+        {"maximum",
+         {{"time", rel.peak.time},
+          {"value", rel.peak.value},
+          {"quality", quality(rel.peak.quality)}}},
+        {"tau1",
+         {{"tau", est(rel.tau1.tau)},
+          {"amplitude", est(rel.tau1.amplitude)},
+          {"quality", quality(rel.tau1.quality)}}},
+        {"tau2",
+         {{"tau", est(rel.tau2.tau)},
+          {"amplitude", est(rel.tau2.amplitude)},
+          {"quality", quality(rel.tau2.quality)}}}};
     if (bopt.resamples > 0 && rel.peak.quality.usable()) {
       an::CycleMatrix dm, ph;
       half_matrices(p, law, dm, ph);
       const an::RelaxationBootstrap b =
-          an::bootstrap_relaxation_times(t, dm, ph, p.phi_c.value, {}, bopt);
+          an::bootstrap_relaxation_times(t, dm, ph, p.phi_c.value, ropt, bopt);
       sp["bootstrap"] = {
           {"tau1", boot(b.tau1)}, {"tau2", boot(b.tau2)}, {"peak_time", boot(b.peak_time)}};
     }
@@ -231,7 +238,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       t2e.push_back(rel.tau2.tau.error);
     }
     if (rel.peak.quality.usable() && kappa.size() == t.size())
-      an::add_first_phase(collapse, k, t, kappa, dmu, dmue, rel.peak);
+      an::add_first_phase(collapse, k, t, kappa, dmu, dmue, rel.peak, ropt.first_phase_start);
     for (std::size_t i = 0; i < t.size(); ++i) {
       series += std::to_string(k) + "," + p.label;
       for (double v : {t[i], pc[i], pce[i], mc[i], mce[i], icc[i], ice[i], dmu[i], dmue[i],

@@ -35,6 +35,15 @@ double steps_for(const Material& m, double strain) { return strain / ContactMode
 
 std::string engine_version() { return std::string("granflow ") + kVersion; }
 
+int task_revision(const std::string& kind) {
+  // Raise a kind's number whenever a change of the code alters what its tasks write, so a
+  // study made with the older code reruns exactly those tasks (and what depends on them).
+  // fit 2: the first phase starts where the centre has turned (shear_turned_index).
+  // report 2: figures 1a, 2, 3b, 4b and 5.
+  if (kind == "fit" || kind == "report") return 2;
+  return 1;
+}
+
 std::uint64_t derived_seed(std::uint64_t master, const std::string& purpose) {
   const std::string h = sha256_hex(std::to_string(master) + "/" + purpose);
   return std::stoull(h.substr(0, 15), nullptr, 16);
@@ -50,7 +59,11 @@ std::string Task::dir() const {
 json Task::identity(const std::vector<Task>& all) const {
   json in = json::array();
   for (std::size_t i : inputs) in.push_back(all[i].id);
-  return {{"kind", kind}, {"params", params}, {"inputs", in}, {"engine", engine_version()}};
+  return {{"kind", kind},
+          {"params", params},
+          {"inputs", in},
+          {"engine", engine_version()},
+          {"revision", task_revision(kind)}};
 }
 
 std::size_t TaskGraph::find(const std::string& name) const {
@@ -139,6 +152,7 @@ TaskGraph build_graph(const Study& study) {
              {{"cell", cell.name},
               {"bootstrap", study.analysis["bootstrap"]},
               {"kappa_band", study.analysis["kappa_band"]},
+              {"tail_delay", study.analysis["tail_delay"]},
               {"seed", derived_seed(study.seed, "bootstrap/" + cell.name)}},
              aggregates,
              "",

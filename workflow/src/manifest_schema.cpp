@@ -51,6 +51,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/sampling/bins", "integer", "", "0", 0, 10000, false, "", "", "y-bins of the profiles over H (0: about one per d)"},
     {"/analysis", "object", "", "{}", -kBig, kBig, false, "", "", "analysis options"},
     {"/analysis/bootstrap", "integer", "", "200", 0, 100000, false, "", "", "bootstrap resamples over cycles for tau_1 and tau_2 (0: none)"},
+    {"/analysis/tail_delay", "number", "tau_1", "3", 0, 100, false, "", "", "start of the tau_2 fit after the maximum of phi_c, in that state point's tau_1 (the fast term must have died out; 0: at the maximum)"},
     {"/analysis/kappa_band", "number", "d", "12", 2, 1e6, false, "", "", "height of the central band of the even 4th-degree fit of I(y) for kappa"},
     {"/report", "object", "", "{}", -kBig, kBig, false, "", "", "report options (do not affect any simulation)"},
     {"/report/figures", "boolean", "", "true", -kBig, kBig, false, "", "", "draw figures with gnuplot (the report says so if gnuplot is missing)"},

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -95,14 +96,19 @@ struct ReportTable {
 
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
-/// Runs a gnuplot script once for SVG and once for PNG; false if gnuplot failed.
-bool plot(const std::string& dir, const std::string& name, const std::string& body,
-          FileSystem& fs) {
+/// Runs a gnuplot script once for SVG and once for PNG; false if gnuplot failed. \a width
+/// and \a height: the SVG's size in pixels (the PNG is 1.25 times larger).
+bool plot(const std::string& dir, const std::string& name, const std::string& body, FileSystem& fs,
+          int width = 720, int height = 480) {
   bool ok = true;
   for (const char* kind : {"svg", "png"}) {
-    const std::string term = std::string(kind) == "svg"
-                                 ? "set terminal svg size 720,480 dynamic enhanced font 'sans,12'"
-                                 : "set terminal pngcairo size 900,600 enhanced font 'sans,11'";
+    const bool svg = std::string(kind) == "svg";
+    const std::string size =
+        svg ? std::to_string(width) + "," + std::to_string(height)
+            : std::to_string(width * 5 / 4) + "," + std::to_string(height * 5 / 4);
+    const std::string term =
+        svg ? "set terminal svg size " + size + " dynamic enhanced font 'sans,12'"
+            : "set terminal pngcairo size " + size + " enhanced font 'sans,11'";
     const std::string script = dir + "/figures/" + name + "." + kind + ".gp";
     fs.write_atomic(script, term + "\nset output '" + name + "." + kind + "'\n" + body);
     ok = ok && std::system(("cd '" + dir + "/figures' && gnuplot '" + name + "." + kind +
@@ -112,6 +118,283 @@ bool plot(const std::string& dir, const std::string& name, const std::string& bo
   return ok;
 }
 
+std::string num(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+/// A value of a fits.json estimate, NaN when missing.
+double value_of(const json& e) {
+  return e.contains("value") && e["value"].is_number() ? e["value"].get<double>() : std::nan("");
+}
+
+/// The task directory of the first input of \a kind of the task in \a dir.
+std::string input_dir(const std::string& work, const std::string& dir, const std::string& kind,
+                      FileSystem& fs, bool last = false) {
+  const json t = json::parse(fs.read(dir + "/task.json"));
+  std::string found;
+  for (const json& in : t["inputs"])
+    if (in["kind"] == kind) {
+      found = work + "/tasks/" + in["dir"].get<std::string>();
+      if (!last) break;
+    }
+  if (found.empty()) throw RunError(dir + ": the task has no " + kind + " input");
+  return found;
+}
+
+/// The figures of one cell, like the paper's figs 1a, 2, 3, 4 and 5; returns their Markdown.
+/// Data files beside the scripts make every figure redrawable by hand.
+std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,
+                         const json& fits, const json& paper, FileSystem& fs) {
+  const std::string cell = fits["cell"].get<std::string>();
+  const json& sps = fits["state_points"];
+  const std::string last_k = std::to_string(sps.size() - 1);
+  const std::string fig = out + "/figures/";
+  fs.write_atomic(fig + "series_" + cell + ".csv", fs.read(fdir + "/series.csv"));
+  const std::string s = "series_" + cell + ".csv";
+  const std::string common = "set datafile separator ','\nset key outside right\nset grid\n";
+  const std::string each = "plot for [k=0:" + last_k + "] '" + s + "' using ";
+  const std::string title = " title sprintf('%s', word(labels, k+1))";
+  std::string labels = "labels = \"";
+  for (const json& sp : sps) {
+    std::string l = sp["label"].get<std::string>();
+    for (auto& ch : l)
+      if (ch == ' ') ch = '_';
+    labels += l + " ";
+  }
+  labels += "\"\n";
+  // Steady points of the state points, and tau_1, tau_2 against the distance to phi*_G.
+  const json& st = fits["steady"];
+  const double phi_star_g = value_of(st["phi_G_of_I_G"]["phi_star_G"]);
+  std::string steady = "I_c,mu_c,phi_c,phi_G,distance,tau1,tau1_error,tau2,tau2_error\n";
+  for (const json& sp : sps) {
+    const double d = phi_star_g - value_of(sp["phi_G"]);
+    auto tau = [&](const char* k, const char* field) {
+      return sp[k]["quality"]["usable"].get<bool>() && sp[k]["tau"][field].is_number()
+                 ? num(sp[k]["tau"][field].get<double>())
+                 : std::string("NaN");
+    };
+    steady += num(value_of(sp["I_c"])) + "," + num(value_of(sp["mu_c"])) + "," +
+              num(value_of(sp["phi_c"])) + "," + num(value_of(sp["phi_G"])) + "," + num(d) + "," +
+              tau("tau1", "value") + "," + tau("tau1", "error") + "," + tau("tau2", "value") + "," +
+              tau("tau2", "error") + "\n";
+  }
+  fs.write_atomic(fig + "steady_" + cell + ".csv", steady);
+  const std::string sp_file = "'steady_" + cell + ".csv'";
+  std::string md = "\n### Figures, cell " + cell + "\n\n";
+  bool ok = true;
+  auto add = [&](const std::string& name, const std::string& caption) {
+    md += "![" + caption + "](figures/" + name + "_" + cell + ".svg)\n\n*" + caption + "*\n\n";
+  };
+  // Fig. 1a: the cell of the densest state point after its steady shear, disks drawn.
+  {
+    const std::string agg = input_dir(work, fdir, "aggregate", fs, true);
+    const std::string steady_dir = input_dir(work, agg, "steady", fs);
+    const Configuration c =
+        parse_configuration(fs.read(steady_dir + "/state.gfc"), steady_dir + "/state.gfc");
+    std::string disks = "# x y radius rgb (flowing disks blue, wall disks grey)\n";
+    for (std::size_t i = 0; i < c.particles.size(); ++i) {
+      const bool wall = c.particles.body[i] != Body::kFlowing;
+      disks += num(c.particles.x[i]) + " " + num(c.particles.y[i]) + " " +
+               num(c.particles.radius[i]) + " " + (wall ? "7368816" : "4620980") + "\n";
+    }
+    fs.write_atomic(fig + "cell_" + cell + ".dat", disks);
+    const double L = c.cell.length, y0 = c.cell.wall_bottom - c.cell.wall_thickness,
+                 y1 = c.cell.wall_top + c.cell.wall_thickness;
+    const int height = std::max(200, static_cast<int>(900.0 * (y1 - y0 + 2.0) / (L + 2.0)));
+    ok = plot(out, "cell_" + cell,
+              "set size ratio -1\nunset key\nset xlabel 'x / d'\nset ylabel 'y / d'\nset xrange "
+              "[-1:" +
+                  num(L + 1.0) + "]\nset yrange [" + num(y0 - 1.0) + ":" + num(y1 + 1.0) +
+                  "]\nset arrow from 0," + num(y0) + " to 0," + num(y1) +
+                  " nohead dt 2 lc 'black'\nset arrow from " + num(L) + "," + num(y0) + " to " +
+                  num(L) + "," + num(y1) + " nohead dt 2 lc 'black'\nplot 'cell_" + cell +
+                  ".dat' using 1:2:3:4 with circles lc rgb variable fs solid 0.7 border\n",
+              fs, 900, height) &&
+         ok;
+    add("cell", "Fig. 1a: the cell at " + sps[sps.size() - 1]["label"].get<std::string>() +
+                    " after the constant-volume shear (wall disks grey; x periodic, dashed)");
+  }
+  // Fig. 2: phi(y) in the two phases and u(y), densest state point.
+  {
+    const json& sp = sps[sps.size() - 1];
+    const std::string agg = input_dir(work, fdir, "aggregate", fs, true);
+    const Table prof = parse_csv(fs.read(agg + "/profiles.csv"), agg + "/profiles.csv");
+    const auto ti = prof.numbers("time_index"), tt = prof.numbers("time"), y = prof.numbers("y"),
+               phi = prof.numbers("phi"), u = prof.numbers("u");
+    std::size_t times = 0;
+    for (double v : ti) times = std::max(times, static_cast<std::size_t>(v) + 1);
+    std::size_t peak = times - 1;
+    if (sp["maximum"]["quality"]["usable"].get<bool>()) {
+      const double tp = sp["maximum"]["time"].get<double>();
+      double best = 1e300;
+      for (std::size_t r = 0; r < ti.size(); ++r)
+        if (std::abs(tt[r] - tp) < best) {
+          best = std::abs(tt[r] - tp);
+          peak = static_cast<std::size_t>(ti[r]);
+        }
+    }
+    // Up to six times in each phase, evenly spaced in sample index (log-spaced in time).
+    auto pick = [](std::size_t a, std::size_t b) {
+      std::vector<std::size_t> v;
+      const std::size_t n = std::min<std::size_t>(6, b - a + 1);
+      for (std::size_t k = 0; k < n; ++k) v.push_back(a + (n > 1 ? k * (b - a) / (n - 1) : 0));
+      return v;
+    };
+    const auto first = pick(0, peak), second = pick(peak, times - 1);
+    std::string blocks, plot1, plot2, plot3;
+    std::size_t block = 0;
+    auto write_block = [&](std::size_t index) {
+      for (std::size_t r = 0; r < ti.size(); ++r)
+        if (static_cast<std::size_t>(ti[r]) == index)
+          blocks += num(tt[r]) + " " + num(y[r]) + " " + num(phi[r]) + " " + num(u[r]) + "\n";
+      blocks += "\n\n";
+      return block++;
+    };
+    auto curve = [&](std::size_t b, std::size_t index, const std::string& style, int column) {
+      char t[64];
+      double time = 0.0;
+      for (std::size_t r = 0; r < ti.size(); ++r)
+        if (static_cast<std::size_t>(ti[r]) == index) time = tt[r];
+      std::snprintf(t, sizeof t, "t = %.3g", time);
+      return "'profiles_" + cell + ".dat' index " + std::to_string(b) + " using " +
+             std::to_string(column) + ":2 " + style + " title '" + t + "', ";
+    };
+    for (std::size_t idx : first) {
+      const std::size_t b = write_block(idx);
+      plot1 += curve(b, idx, idx == peak ? "with lines dt 2 lw 3 lc 'black'" : "with lines", 3);
+      plot3 += curve(b, idx, "with lines", 4);
+    }
+    for (std::size_t idx : second) {
+      const std::size_t b = write_block(idx);
+      plot2 += curve(b, idx,
+                     idx == peak ? "with lines dt 2 lw 3 lc 'black'"
+                                 : (idx == times - 1 ? "with lines lw 3 lc 'black'" : "with lines"),
+                     3);
+      if (idx != peak) plot3 += curve(b, idx, "with lines dt 3", 4);
+    }
+    fs.write_atomic(fig + "profiles_" + cell + ".dat",
+                    "# blocks: time y phi u, one per sample time (see the plot script)\n" + blocks);
+    auto strip = [](std::string p) { return p.substr(0, p.size() - 2) + "\n"; };
+    ok = plot(out, "profiles_" + cell,
+              "set multiplot layout 1,3 title 'State point " + sp["label"].get<std::string>() +
+                  "'\nset grid\nset key bottom left font ',8'\nset ylabel 'y / d'\nset xlabel "
+                  "'{/Symbol f}'\nset title '(a) first phase'\nplot " +
+                  strip(plot1) +
+                  "set title '(b) second phase (thick: end of the half period)'\nplot " +
+                  strip(plot2) + "set title '(c) u(y), d {/Symbol g}_w'\nset xlabel 'u'\nplot " +
+                  strip(plot3) + "unset multiplot\n",
+              fs, 1200, 480) &&
+         ok;
+    add("profiles",
+        "Fig. 2: phi(y) in the first phase up to the maximum of phi_c (dashed) and "
+        "after it, and u(y), at " +
+            sp["label"].get<std::string>());
+  }
+  // Fig. 3: mu-I and phi-I trajectories over the steady laws (open circles: steady values).
+  const json& mi = st["mu_of_I"];
+  const bool own_mu = mi["quality"]["usable"].get<bool>();
+  ok = plot(out, "mu_I_" + cell,
+            common + labels + "set xlabel 'I_c'\nset ylabel '{/Symbol m}_c'\nmu1=" +
+                num(paper["mu1"].get<double>()) + "; mu2=" + num(paper["mu2"].get<double>()) +
+                "; I0=" + num(paper["I0"].get<double>()) + "\ng1=" + num(value_of(mi["mu1"])) +
+                "; g2=" + num(value_of(mi["mu2"])) + "; gI0=" + num(value_of(mi["I0"])) +
+                "\nset xrange [0:*]\nset yrange [0:*]\n" + each +
+                "(column(1)==k && $8>0 ? $8 : NaN):6 with linespoints pt 7 ps 0.5" + title + ", " +
+                sp_file +
+                " using 1:2 with points pt 6 ps 2 lc 'black' title 'steady', mu1 + "
+                "(mu2-mu1)/(1+I0/x) "
+                "with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'" +
+                (own_mu ? ", g1 + (g2-g1)/(1+gI0/x) with lines lw 2 dt 2 lc 'red' title 'granflow "
+                          "fit'"
+                        : "") +
+                "\n",
+            fs) &&
+       ok;
+  add("mu_I", "Fig. 3a: mu_c(t) against I_c(t) after the reversal over the steady mu(I)");
+  const json& pi = st["phi_of_I"];
+  const bool own_phi = pi["quality"]["usable"].get<bool>();
+  ok = plot(out, "phi_I_" + cell,
+            common + labels + "set xlabel 'I_c'\nset ylabel '{/Symbol f}_c'\nps=" +
+                num(paper["phi_star"].get<double>()) + "; pm=" + num(paper["m"].get<double>()) +
+                "\ngs=" + num(value_of(pi["phi_star"])) + "; gm=" + num(value_of(pi["m"])) +
+                "\nset xrange [0:*]\n" + each +
+                "(column(1)==k && $8>0 ? $8 : NaN):4 with linespoints pt 7 ps 0.5" + title + ", " +
+                sp_file +
+                " using 1:3 with points pt 6 ps 2 lc 'black' title 'steady', ps - pm*x with lines "
+                "lw 2 lc 'black' title 'paper {/Symbol f}(I)'" +
+                (own_phi ? ", gs - gm*x with lines lw 2 dt 2 lc 'red' title 'granflow fit'" : "") +
+                "\n",
+            fs) &&
+       ok;
+  add("phi_I", "Fig. 3b: phi_c(t) against I_c(t) after the reversal over the steady phi(I)");
+  // Fig. 4: Delta mu(t), kappa(t), and Delta mu against kappa.
+  ok = plot(out, "delta_mu_" + cell,
+            common + labels +
+                "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol D}{/Symbol m}'\nset "
+                "logscale x\n" +
+                each + "(column(1)==k ? $3 : NaN):10 with linespoints pt 7 ps 0.5" + title + "\n",
+            fs) &&
+       ok;
+  add("delta_mu", "Fig. 4a: Delta mu(t) in the centre");
+  ok = plot(out, "kappa_" + cell,
+            common + labels +
+                "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol k}'\nset logscale "
+                "x\n" +
+                each + "(column(1)==k ? $3 : NaN):12 with linespoints pt 7 ps 0.5" + title + "\n",
+            fs) &&
+       ok;
+  add("kappa", "Fig. 4b: kappa(t) = d^2 I''/I in the centre");
+  ok = plot(out, "collapse_" + cell,
+            common + labels + "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\n" +
+                each + "(column(1)==k ? $12 : NaN):10 with points pt 7 ps 0.6" + title + "\n",
+            fs) &&
+       ok;
+  add("collapse", "Fig. 4c: Delta mu against kappa over all state points");
+  ok = plot(out, "phi_c_" + cell,
+            common + labels +
+                "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol f}_c'\nset "
+                "logscale x\n" +
+                each + "(column(1)==k ? $3 : NaN):4 with linespoints pt 7 ps 0.5" + title + "\n",
+            fs) &&
+       ok;
+  add("phi_c", "phi_c(t) in the centre: the first phase ends at its maximum");
+  // Fig. 5: tau_1 and tau_2 against the distance to phi*_G, with the linear laws.
+  if (std::isfinite(phi_star_g)) {
+    auto law = [&](const char* k, const std::string& var) {
+      const json& l = fits["laws"][k];
+      return l["quality"]["usable"].get<bool>()
+                 ? ", " + num(value_of(l["intercept"])) + " + " + num(value_of(l["slope"])) + "*" +
+                       var + " with lines lc 'red' title 'linear fit'"
+                 : std::string();
+    };
+    ok = plot(out, "tau_" + cell,
+              common +
+                  "set multiplot layout 1,2\nset key top left\nset xlabel '{/Symbol f}*_G - "
+                  "{/Symbol f}_G'\nset ylabel '{/Symbol t}_1 {/Symbol g}_w'\nset xrange "
+                  "[0:*]\nset yrange [0:*]\nplot " +
+                  sp_file + " using 5:6:7 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_1'" +
+                  law("tau1_vs_distance", "x") +
+                  "\nset xlabel '({/Symbol f}*_G - {/Symbol f}_G)^{3/2}'\nset ylabel '{/Symbol "
+                  "t}_2 {/Symbol g}_w'\nplot " +
+                  sp_file +
+                  " using ($5**1.5):8:9 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_2'" +
+                  law("tau2_vs_distance_3_2", "x") + "\nunset multiplot\n",
+              fs, 960, 420) &&
+         ok;
+    add("tau",
+        "Fig. 5: tau_1 against phi*_G - phi_G and tau_2 against (phi*_G - phi_G)^(3/2), "
+        "phi*_G = " +
+            num(phi_star_g) + " from this study's phi_G(I_G) fit");
+  } else {
+    md += "*No fig. 5: phi*_G could not be fitted.*\n\n";
+  }
+  if (!ok)
+    md = "\n*gnuplot failed on some figures of cell " + cell + "; the tables are complete.*\n" + md;
+  return md;
+}
 }  // namespace
 
 json paper_values(const std::string& cell) {
@@ -218,55 +501,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
         {"chi = a kappa / (1 + b abs(kappa)): a, b", pm(c["a"]), pm(c["b"]),
          c["quality"]["usable"].get<bool>() ? "ok" : c["quality"]["reason"].get<std::string>()});
     for (auto* t : {&steady, &params, &relax, &laws}) tables.push_back(*t);
-    // Figures: data from the fit's series.csv.
-    if (figures) {
-      fs.write_atomic(out + "/figures/series_" + cell + ".csv", fs.read(fdir + "/series.csv"));
-      const std::string s = "series_" + cell + ".csv";
-      const std::string common = "set datafile separator ','\nset key outside right\nset grid\n";
-      bool ok = plot(
-          out, "mu_I_" + cell,
-          common + "set xlabel 'I_c'\nset ylabel '{/Symbol m}_c'\nmu1=" +
-              std::to_string(paper["mu1"].get<double>()) +
-              "; mu2=" + std::to_string(paper["mu2"].get<double>()) + "; I0=" +
-              std::to_string(paper["I0"].get<double>()) + "\nset xrange [0:*]\nplot for [k=0:" +
-              std::to_string(fits["state_points"].size() - 1) + "] '" + s +
-              "' using (column(1)==k && $8>0 ? $8 : NaN):6 with linespoints title sprintf('state "
-              "point %d', k+1), "
-              "mu1 + (mu2-mu1)/(1+I0/x) with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'\n",
-          fs);
-      ok = ok && plot(out, "delta_mu_" + cell,
-                      common +
-                          "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol D}{/Symbol m}'\nset "
-                          "logscale x\nplot for [k=0:" +
-                          std::to_string(fits["state_points"].size() - 1) + "] '" + s +
-                          "' using (column(1)==k ? $3 : NaN):10 with linespoints title "
-                          "sprintf('state point %d', k+1)\n",
-                      fs);
-      ok = ok && plot(out, "phi_c_" + cell,
-                      common +
-                          "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol f}_c'\nset logscale "
-                          "x\nplot for [k=0:" +
-                          std::to_string(fits["state_points"].size() - 1) + "] '" + s +
-                          "' using (column(1)==k ? $3 : NaN):4 with linespoints title "
-                          "sprintf('state point %d', k+1)\n",
-                      fs);
-      ok =
-          ok &&
-          plot(out, "collapse_" + cell,
-               common +
-                   "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\nplot for [k=0:" +
-                   std::to_string(fits["state_points"].size() - 1) + "] '" + s +
-                   "' using (column(1)==k ? $12 : NaN):10 with points title sprintf('state point "
-                   "%d', k+1)\n",
-               fs);
-      if (!ok)
-        figure_md +=
-            "\n*gnuplot failed on the figures of cell " + cell + "; the tables are complete.*\n";
-      figure_md += "\n### Figures, cell " + cell + "\n\n";
-      for (const char* f : {"mu_I", "phi_c", "delta_mu", "collapse"})
-        figure_md +=
-            std::string("![") + f + " " + cell + "](figures/" + f + "_" + cell + ".svg)\n\n";
-    }
+    if (figures) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
   }
   md += "\n## Tables\n";
   for (const ReportTable& t : tables) {

@@ -56,13 +56,26 @@ struct RelaxationOptions {
   ExponentialOptions first_phase;  ///< tau_1 fit (its time_origin is set to 0)
   ExponentialOptions tail;         ///< tau_2 fit (its time_origin is set to the maximum)
   double tail_delay = 0.0;         ///< strain after the maximum before the tail fit starts
+  /// First sample of the tau_1 fit (index into t), e.g. shear_turned_index(); samples with
+  /// t <= 0 are skipped in any case.
+  std::size_t first_phase_start = 0;
 };
 
-/// tau_1: fits Delta mu(t) over the samples with t > 0 up to and including the maximum of
-/// phi_c (peak.index). Fails with the peak's status when the peak is not usable.
+/// The first sample at which the flow in the centre has turned to the new direction for
+/// good before the maximum: the sample after the last one up to \a until (the peak index)
+/// with I_c <= 0 or mu_c <= 0 (folded series: the new drive is positive). Before it mu(I_c)
+/// lies on the other branch of the odd law mu(-I) = -mu(I), which jumps by 2 mu1 at I = 0, so
+/// Delta mu(t) there is not a relaxation towards the law but an artefact of the sign change.
+/// Returns \a until + 1 when the centre has not turned by then.
+std::size_t shear_turned_index(const std::vector<double>& i_c, const std::vector<double>& mu_c,
+                               std::size_t until);
+
+/// tau_1: fits Delta mu(t) over the samples with t > 0 from \a start up to and including the
+/// maximum of phi_c (peak.index). Fails with the peak's status when the peak is not usable,
+/// and with kTooFewPoints when fewer than three samples remain.
 ExponentialFit fit_first_phase(const std::vector<double>& t, const std::vector<double>& delta_mu,
                                const std::vector<double>& delta_mu_error, const PeakEstimate& peak,
-                               const ExponentialOptions& options = {});
+                               const ExponentialOptions& options = {}, std::size_t start = 0);
 
 /// tau_2: fits phi_c(t) - phi_steady over the samples from the maximum (plus tail_delay) on.
 ExponentialFit fit_tail(const std::vector<double>& t, const std::vector<double>& phi_c,

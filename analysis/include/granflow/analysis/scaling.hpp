@@ -35,12 +35,14 @@ struct CollapsePoints {
   std::size_t skipped = 0;  ///< first-phase samples dropped for a non-finite kappa or Delta mu
 };
 
-/// Adds the first-phase samples (t > 0 up to the maximum of phi_c, peak.index) of one state
-/// point. kappa is NaN where its fit failed (I(0) ~ 0): such samples are skipped and
-/// counted. Does nothing when the peak is not usable. Errors may be empty.
+/// Adds the first-phase samples (t > 0 from \a start, e.g. shear_turned_index(), up to the
+/// maximum of phi_c, peak.index) of one state point. kappa is NaN where its fit failed
+/// (I(0) ~ 0): such samples are skipped and counted. Does nothing when the peak is not usable.
+/// Errors may be empty.
 void add_first_phase(CollapsePoints& points, std::size_t state_point, const std::vector<double>& t,
                      const std::vector<double>& kappa, const std::vector<double>& delta_mu,
-                     const std::vector<double>& delta_mu_error, const PeakEstimate& peak);
+                     const std::vector<double>& delta_mu_error, const PeakEstimate& peak,
+                     std::size_t start = 0);
 
 struct CollapseOptions {
   /// Largest |kappa| of the linear fit; 0: the median |kappa| (the smaller half of points).

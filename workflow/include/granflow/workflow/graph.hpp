@@ -36,6 +36,10 @@ struct TaskGraph {
 /// The engine version that enters every identity; bump when results change.
 std::string engine_version();
 
+/// The revision of the code of one task kind; part of every task identity beside the engine
+/// version, so a code change that alters one kind's outputs reruns just those tasks.
+int task_revision(const std::string& kind);
+
 /// Builds the graph of a study and computes the identities.
 TaskGraph build_graph(const Study& study);
 
