@@ -46,6 +46,11 @@ find_package(GSL REQUIRED)
 
 # The engine version enters every task identity (workflow) and every output header.
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
+# The quick study is built in: `granflow make` with no manifest runs it.
+file(READ ${CMAKE_SOURCE_DIR}/manifests/quick.json GRANFLOW_QUICK_MANIFEST)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS manifests/quick.json)
+configure_file(cmake/default_manifest.hpp.in
+               ${CMAKE_BINARY_DIR}/generated/granflow/default_manifest.hpp @ONLY)
 
 add_subdirectory(geometry)
 add_subdirectory(engine)

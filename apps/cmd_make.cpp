@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "granflow/default_manifest.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/execute.hpp"
 #include "granflow/workflow/graph.hpp"
@@ -31,7 +32,7 @@ bool parse_study_command(const std::vector<std::string>& args, po::options_descr
   // clang-format off
   o.add_options()
     ("help,h", "this help")
-    ("manifest", po::value<std::string>()->required(), "the study manifest (JSON, comments allowed)")
+    ("manifest", po::value<std::string>(), "the study manifest (JSON, comments allowed) [the built-in quick study, manifests/quick.json]")
     ("work", po::value<std::string>(), "work directory of the study [work/<study>]")
     ("reports", po::value<std::string>(), "report directory of the study [reports/<study>]");
   // clang-format on
@@ -52,7 +53,8 @@ bool parse_study_command(const std::vector<std::string>& args, po::options_descr
 
 Loaded load(const po::variables_map& vm) {
   Loaded l;
-  l.study = wf::load_manifest(vm["manifest"].as<std::string>());
+  l.study = vm.count("manifest") ? wf::load_manifest(vm["manifest"].as<std::string>())
+                                 : wf::parse_manifest(kDefaultManifest, kDefaultManifestName);
   l.graph = wf::build_graph(l.study);
   l.work.root = vm.count("work") ? vm["work"].as<std::string>() : "work/" + l.study.name;
   l.work.reports =
@@ -77,7 +79,7 @@ int cmd_make(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse_study_command(
           args, o, vm,
-          "Usage: granflow make MANIFEST [-j N] [-n|--dry-run] [--explain] [--keep-going]\n"
+          "Usage: granflow make [MANIFEST] [-j N] [-n|--dry-run] [--explain] [--keep-going]\n"
           "       [--executor local|slurm] [--profile FILE] [--work DIR] [TARGET...]\n\n"
           "Runs the study's tasks that are not up to date (prepare -> steady -> reversal\n"
           "chunks), independent ones in parallel, each as its own `granflow task` process.\n"
@@ -134,7 +136,7 @@ int cmd_status(const std::vector<std::string>& args) {
   o.add_options()("json", po::bool_switch(), "print JSON");
   po::variables_map vm;
   if (!parse_study_command(args, o, vm,
-                           "Usage: granflow status MANIFEST [--json] [--work DIR]\n\n"
+                           "Usage: granflow status [MANIFEST] [--json] [--work DIR]\n\n"
                            "Tasks submitted by make --executor slurm show their job's state "
                            "(queued,\nrunning, failed with the log) from squeue."))
     return 0;
@@ -246,7 +248,7 @@ int cmd_clean(const std::vector<std::string>& args) {
                   "remove only interrupted tasks' partial directories");
   po::variables_map vm;
   if (!parse_study_command(args, o, vm,
-                           "Usage: granflow clean MANIFEST [--partial-only] [--work DIR]\n\n"
+                           "Usage: granflow clean [MANIFEST] [--partial-only] [--work DIR]\n\n"
                            "Removes the study's work directory (finished tasks, partial tasks)."))
     return 0;
   Loaded l = load(vm);
@@ -279,14 +281,15 @@ int cmd_validate(const std::vector<std::string>& args) {
                            "prints\nthe reference table of docs/manifest.md."))
     return 0;
   Loaded l = load(vm);
-  std::size_t counts[3] = {0, 0, 0};
+  std::size_t counts[4] = {0, 0, 0, 0};
   for (const wf::Task& t : l.graph.tasks)
-    counts[t.kind == "prepare" ? 0 : t.kind == "steady" ? 1 : 2]++;
-  std::cout << vm["manifest"].as<std::string>() << ": valid (schema " << wf::kManifestSchema
-            << "), study '" << l.study.name << "': " << l.study.cells.size() << " cell(s) x "
-            << l.study.pressures.size() << " state point(s); " << l.graph.tasks.size() << " tasks ("
-            << counts[0] << " prepare, " << counts[1] << " steady, " << counts[2]
-            << " reversal chunks)\n";
+    counts[t.kind == "prepare" ? 0 : t.kind == "steady" ? 1 : t.kind == "reversal" ? 2 : 3]++;
+  std::cout << (vm.count("manifest") ? vm["manifest"].as<std::string>() : kDefaultManifestName)
+            << ": valid (schema " << wf::kManifestSchema << "), study '" << l.study.name
+            << "': " << l.study.cells.size() << " cell(s) x " << l.study.pressures.size()
+            << " state point(s); " << l.graph.tasks.size() << " tasks (" << counts[0]
+            << " prepare, " << counts[1] << " steady, " << counts[2] << " reversal chunks, "
+            << counts[3] << " analysis)\n";
   return 0;
 }
 
@@ -295,7 +298,7 @@ int cmd_report(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse_study_command(
           args, o, vm,
-          "Usage: granflow report MANIFEST [--work DIR] [--reports DIR]\n\n"
+          "Usage: granflow report [MANIFEST] [--work DIR] [--reports DIR]\n\n"
           "Regenerates reports/<study>/ from the finished tasks, without running any\n"
           "simulation (it is also the last task of granflow make)."))
     return 0;
@@ -311,7 +314,8 @@ int cmd_report(const std::vector<std::string>& args) {
       missing += "\n  " + l.graph.tasks[i].kind + " " + l.graph.tasks[i].label;
   if (!missing.empty())
     throw InputError("these tasks are not finished (run granflow make " +
-                     vm["manifest"].as<std::string>() + "):" + missing);
+                     (vm.count("manifest") ? vm["manifest"].as<std::string>() : "") +
+                     "):" + missing);
   wf::WorkLock lock(l.work.lock());
   const wf::Task& t = l.graph.tasks[r];
   fs.remove_all(l.work.done_dir(t));
