@@ -18,6 +18,14 @@ bad() { echo "FAIL: $*"; failures=$((failures + 1)); }
 # The shipped CI study, end to end (every task, report included).
 cp "$manifests/smoke.json" study.json
 "$gf" validate "$manifests/smoke.json" >/dev/null && ok || bad "smoke.json does not validate"
+# Every shipped manifest is valid and has a dry-run cost; the built-in default is quick.json.
+for m in "$manifests"/*.json; do
+  "$gf" validate "$m" >/dev/null 2>&1 && ok || bad "$(basename "$m") does not validate"
+  "$gf" make "$m" -n --work "$work/dry" 2>&1 | grep -q "estimated" && ok ||
+    bad "$(basename "$m"): no dry-run cost"
+done
+[ ! -e "$work/dry" ] && ok || bad "a dry run created a work directory"
+"$gf" validate 2>&1 | grep -q "study 'quick'" && ok || bad "the built-in manifest is not quick.json"
 echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }' > invalid.json
 "$gf" make invalid.json >out.txt 2>err.txt
 [ $? = 2 ] && grep -q "/cells" err.txt && ok || bad "an invalid manifest: want exit 2 naming /cells"
