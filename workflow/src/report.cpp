@@ -330,37 +330,30 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
             fs) &&
        ok;
   add("phi_I", "Fig. 3b: phi_c(t) against I_c(t) after the reversal over the steady phi(I)");
-  // Fig. 4: Delta mu(t), kappa(t), and Delta mu against kappa.
-  ok = plot(out, "delta_mu_" + cell,
-            common + labels +
-                "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol D}{/Symbol m}'\nset "
-                "logscale x\n" +
-                each + "(column(1)==k ? $3 : NaN):10 with linespoints pt 7 ps 0.5" + title + "\n",
-            fs) &&
-       ok;
-  add("delta_mu", "Fig. 4a: Delta mu(t) in the centre");
-  ok = plot(out, "kappa_" + cell,
-            common + labels +
-                "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol k}'\nset logscale "
-                "x\n" +
-                each + "(column(1)==k ? $3 : NaN):12 with linespoints pt 7 ps 0.5" + title + "\n",
-            fs) &&
-       ok;
-  add("kappa", "Fig. 4b: kappa(t) = d^2 I''/I in the centre");
-  ok = plot(out, "collapse_" + cell,
-            common + labels + "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\n" +
-                each + "(column(1)==k ? $12 : NaN):10 with points pt 7 ps 0.6" + title + "\n",
-            fs) &&
-       ok;
-  add("collapse", "Fig. 4c: Delta mu against kappa over all state points");
-  ok = plot(out, "phi_c_" + cell,
-            common + labels +
-                "set xlabel '{/Symbol g}_w t'\nset ylabel '{/Symbol f}_c'\nset "
-                "logscale x\n" +
-                each + "(column(1)==k ? $3 : NaN):4 with linespoints pt 7 ps 0.5" + title + "\n",
-            fs) &&
-       ok;
-  add("phi_c", "phi_c(t) in the centre: the first phase ends at its maximum");
+  // Fig. 4: Delta mu(t), kappa(t), and Delta mu against kappa; phi_c(t). One curve per state
+  // point from series.csv: column x against column y (3 time, 4 phi_c, 10 Delta mu, 12 kappa).
+  auto series_plot = [&](const std::string& name, const std::string& xlabel,
+                         const std::string& ylabel, int x, int y, bool against_time,
+                         const std::string& caption) {
+    ok = plot(out, name + "_" + cell,
+              common + labels + "set xlabel '" + xlabel + "'\nset ylabel '" + ylabel + "'\n" +
+                  (against_time ? "set logscale x\n" : "") + each + "(column(1)==k ? $" +
+                  std::to_string(x) + " : NaN):" + std::to_string(y) +
+                  (against_time ? " with linespoints pt 7 ps 0.5" : " with points pt 7 ps 0.6") +
+                  title + "\n",
+              fs) &&
+         ok;
+    add(name, caption);
+  };
+  const std::string time_label = "{/Symbol g}_w t";
+  series_plot("delta_mu", time_label, "{/Symbol D}{/Symbol m}", 3, 10, true,
+              "Fig. 4a: Delta mu(t) in the centre");
+  series_plot("kappa", time_label, "{/Symbol k}", 3, 12, true,
+              "Fig. 4b: kappa(t) = d^2 I''/I in the centre");
+  series_plot("collapse", "{/Symbol k}", "{/Symbol D}{/Symbol m}", 12, 10, false,
+              "Fig. 4c: Delta mu against kappa over all state points");
+  series_plot("phi_c", time_label, "{/Symbol f}_c", 3, 4, true,
+              "phi_c(t) in the centre: the first phase ends at its maximum");
   // Fig. 5: tau_1 and tau_2 against the distance to phi*_G, with the linear laws.
   if (std::isfinite(phi_star_g)) {
     auto law = [&](const char* k, const std::string& var) {
