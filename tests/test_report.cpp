@@ -32,7 +32,10 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
       {"params",
        {{"study", "smoke"},
         {"title", "Smoke study: a small cell through every task"},
-        {"report", {{"figures", true}, {"paper_reference", "H1"}}},
+        {"report",
+         {{"figures", true},
+          {"paper_reference", "H1"},
+          {"discussion_text", "The *fixture* is too small for fits.\n"}}},
         {"manifest", {{"study", "smoke"}, {"schema", 1}}},
         {"manifest_sha256", "fixture"}}}};
   RealFileSystem files;

@@ -1,6 +1,9 @@
 // The workflow: manifest validation, task identities (which changes rerun what), the scan
 // and the runner, with the file system and the process runner faked behind their interfaces.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -106,6 +109,30 @@ TEST_CASE("manifests: defaults, and errors that name the key", "[workflow][manif
   fails(j, "/state_points/P_e/1: repeats a state point");
   CHECK_THROWS_WITH(parse_manifest("{ \"schema\": 1, ", "bad.json"),
                     Catch::Contains("bad.json: not valid JSON"));
+}
+
+TEST_CASE("a manifest's discussion file travels with the report options", "[workflow][manifest]") {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("granflow-discussion-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  nlohmann::json j = smoke();
+  j["report"] = {{"discussion", "notes.md"}};
+  std::ofstream(dir / "study.json") << j.dump();
+  // Absent file: an input error naming the key, before any task exists.
+  CHECK_THROWS_WITH(load_manifest((dir / "study.json").string()),
+                    Catch::Contains("/report/discussion") && Catch::Contains("notes.md"));
+  std::ofstream(dir / "notes.md") << "The fits agree.\n";
+  const Study a = load_manifest((dir / "study.json").string());
+  CHECK(a.report["discussion_text"] == "The fits agree.\n");
+  // Editing the discussion reruns the report task only.
+  const TaskGraph ga = build_graph(a);
+  std::ofstream(dir / "notes.md") << "The fits disagree.\n";
+  const TaskGraph gb = build_graph(load_manifest((dir / "study.json").string()));
+  REQUIRE(ga.tasks.size() == gb.tasks.size());
+  for (std::size_t i = 0; i < ga.tasks.size(); ++i)
+    CHECK((ga.tasks[i].id == gb.tasks[i].id) == (ga.tasks[i].kind != "report"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("docs/manifest.md holds the schema table", "[workflow][docs]") {

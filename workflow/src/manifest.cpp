@@ -1,6 +1,7 @@
 #include "granflow/workflow/manifest.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -305,6 +306,19 @@ Study parse_manifest(const std::string& text, const std::string& source) {
   return s;
 }
 
-Study load_manifest(const std::string& path) { return parse_manifest(read_file(path), path); }
+Study load_manifest(const std::string& path) {
+  Study s = parse_manifest(read_file(path), path);
+  // /report/discussion: the file's text travels in the report options, so editing it reruns
+  // the report task (and nothing else).
+  const std::string name = s.report["discussion"].get<std::string>();
+  if (!name.empty()) {
+    const std::filesystem::path file = std::filesystem::path(path).parent_path() / name;
+    if (!std::filesystem::is_regular_file(file))
+      throw InputError(path + ": /report/discussion: no such file " + file.string() +
+                       " (a Markdown file, relative to the manifest)");
+    s.report["discussion_text"] = read_file(file.string());
+  }
+  return s;
+}
 
 }  // namespace granflow::workflow

@@ -55,6 +55,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/analysis/kappa_band", "number", "d", "12", 2, 1e6, false, "", "", "height of the central band of the even 4th-degree fit of I(y) for kappa"},
     {"/report", "object", "", "{}", -kBig, kBig, false, "", "", "report options (do not affect any simulation)"},
     {"/report/figures", "boolean", "", "true", -kBig, kBig, false, "", "", "draw figures with gnuplot (the report says so if gnuplot is missing)"},
+    {"/report/discussion", "string", "", "\"\"", 0, kBig, false, "", "", "Markdown file (relative to the manifest) whose text closes the report: a discussion of the results; enters only the report task"},
     {"/report/paper_reference", "string", "", "\"H1\"", 0, kBig, false, "H1|H2|none", "", "which of the paper's values to print beside the fits"},
   };
   // clang-format on

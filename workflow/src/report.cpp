@@ -507,6 +507,8 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
                 : (p["report"]["figures"].get<bool>()
                        ? "\n*gnuplot is not installed: no figures (apt-get install gnuplot-nox).*\n"
                        : "\n*Figures are switched off in the manifest.*\n");
+  if (p["report"].contains("discussion_text"))
+    md += "\n## Discussion\n\n" + p["report"]["discussion_text"].get<std::string>();
   fs.write_atomic(out + "/report.md", md);
   // HTML: the same content; tables and headings converted, the rest preformatted.
   std::string html =
