@@ -227,12 +227,24 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       sp["bootstrap"] = {
           {"tau1", boot(b.tau1)}, {"tau2", boot(b.tau2)}, {"peak_time", boot(b.peak_time)}};
     }
-    if (rel.tau1.quality.usable()) {
+    // The paper's rule: a half period longer than 10 tau_2, so each relaxation is complete
+    // before the next reversal. A state point that breaks it keeps its own fits but enters
+    // neither law (its next reversal starts from an unrelaxed state).
+    const double half = params["half_period"].get<double>();
+    const bool complete = !rel.tau2.quality.usable() || 10.0 * rel.tau2.tau.value <= half;
+    sp["in_laws"] = complete;
+    if (!complete) {
+      char why[128];
+      std::snprintf(why, sizeof why, "half period %g < 10 tau_2 = %.3g: relaxation incomplete",
+                    half, 10.0 * rel.tau2.tau.value);
+      sp["not_in_laws"] = why;
+    }
+    if (complete && rel.tau1.quality.usable()) {
       t1_phig.push_back(p.phi_g.value);
       t1.push_back(rel.tau1.tau.value);
       t1e.push_back(rel.tau1.tau.error);
     }
-    if (rel.tau2.quality.usable()) {
+    if (complete && rel.tau2.quality.usable()) {
       t2_phig.push_back(p.phi_g.value);
       t2.push_back(rel.tau2.tau.value);
       t2e.push_back(rel.tau2.tau.error);

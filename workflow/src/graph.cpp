@@ -38,7 +38,8 @@ std::string engine_version() { return std::string("granflow ") + kVersion; }
 int task_revision(const std::string& kind) {
   // Raise a kind's number whenever a change of the code alters what its tasks write, so a
   // study made with the older code reruns exactly those tasks (and what depends on them).
-  // fit 2: the first phase starts where the centre has turned (shear_turned_index).
+  // fit 2: the first phase starts where the centre has turned (shear_turned_index); the
+  // tail from tail_delay tau_1 after the maximum; laws only over complete relaxations.
   // report 2: figures 1a, 2, 3b, 4b and 5.
   if (kind == "fit" || kind == "report") return 2;
   return 1;
@@ -153,6 +154,7 @@ TaskGraph build_graph(const Study& study) {
               {"bootstrap", study.analysis["bootstrap"]},
               {"kappa_band", study.analysis["kappa_band"]},
               {"tail_delay", study.analysis["tail_delay"]},
+              {"half_period", study.protocol.half_period},
               {"seed", derived_seed(study.seed, "bootstrap/" + cell.name)}},
              aggregates,
              "",

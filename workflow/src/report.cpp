@@ -169,13 +169,17 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   const json& st = fits["steady"];
   const double phi_star_g = value_of(st["phi_G_of_I_G"]["phi_star_G"]);
   std::string steady = "I_c,mu_c,phi_c,phi_G,distance,tau1,tau1_error,tau2,tau2_error\n";
+  bool usable1 = false, usable2 = false;  // a tau_1, a tau_2 that enters the laws
   for (const json& sp : sps) {
     const double d = phi_star_g - value_of(sp["phi_G"]);
+    const bool in_laws = !sp.contains("in_laws") || sp["in_laws"].get<bool>();
     auto tau = [&](const char* k, const char* field) {
-      return sp[k]["quality"]["usable"].get<bool>() && sp[k]["tau"][field].is_number()
+      return in_laws && sp[k]["quality"]["usable"].get<bool>() && sp[k]["tau"][field].is_number()
                  ? num(sp[k]["tau"][field].get<double>())
                  : std::string("NaN");
     };
+    usable1 = usable1 || tau("tau1", "value") != "NaN";
+    usable2 = usable2 || tau("tau2", "value") != "NaN";
     steady += num(value_of(sp["I_c"])) + "," + num(value_of(sp["mu_c"])) + "," +
               num(value_of(sp["phi_c"])) + "," + num(value_of(sp["phi_G"])) + "," + num(d) + "," +
               tau("tau1", "value") + "," + tau("tau1", "error") + "," + tau("tau2", "value") + "," +
@@ -363,18 +367,24 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
                        var + " with lines lc 'red' title 'linear fit'"
                  : std::string();
     };
+    // gnuplot stops on a plot without a single defined point: such a panel says so instead.
+    auto panel = [&](bool any, const std::string& columns, const std::string& name,
+                     const std::string& fit) {
+      return any ? "set xrange [0:*]\nset yrange [0:*]\nplot " + sp_file + " using " + columns +
+                       " with yerrorbars pt 7 lc 'black' title '" + name + "'" + fit + "\n"
+                 : "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no usable " + name +
+                       "' at graph 0.5,0.5 center\nplot -1 notitle\nunset label 1\n";
+    };
     ok = plot(out, "tau_" + cell,
               common +
                   "set multiplot layout 1,2\nset key top left\nset xlabel '{/Symbol f}*_G - "
-                  "{/Symbol f}_G'\nset ylabel '{/Symbol t}_1 {/Symbol g}_w'\nset xrange "
-                  "[0:*]\nset yrange [0:*]\nplot " +
-                  sp_file + " using 5:6:7 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_1'" +
-                  law("tau1_vs_distance", "x") +
-                  "\nset xlabel '({/Symbol f}*_G - {/Symbol f}_G)^{3/2}'\nset ylabel '{/Symbol "
-                  "t}_2 {/Symbol g}_w'\nplot " +
-                  sp_file +
-                  " using ($5**1.5):8:9 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_2'" +
-                  law("tau2_vs_distance_3_2", "x") + "\nunset multiplot\n",
+                  "{/Symbol f}_G'\nset ylabel '{/Symbol t}_1 {/Symbol g}_w'\n" +
+                  panel(usable1, "5:6:7", "{/Symbol t}_1", law("tau1_vs_distance", "x")) +
+                  "set xlabel '({/Symbol f}*_G - {/Symbol f}_G)^{3/2}'\nset ylabel '{/Symbol "
+                  "t}_2 {/Symbol g}_w'\n" +
+                  panel(usable2, "($5**1.5):8:9", "{/Symbol t}_2",
+                        law("tau2_vs_distance_3_2", "x")) +
+                  "unset multiplot\n",
               fs, 960, 420) &&
          ok;
     add("tau",
@@ -435,7 +445,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     ReportTable relax{"relaxation_" + cell,
                       "Relaxation after reversal, cell " + cell,
                       {"state point", "phi_G", "time of max phi_c", "tau_1", "tau_1 (bootstrap)",
-                       "tau_2", "tau_2 (bootstrap)"},
+                       "tau_2", "tau_2 (bootstrap)", "in the tau laws"},
                       {}};
     for (const json& sp : fits["state_points"]) {
       steady.rows.push_back({sp["label"], pm(sp["phi_G"], 4), pm(sp["I_G"]), pm(sp["phi_c"], 4),
@@ -451,8 +461,11 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
       const std::string peak = sp["maximum"]["quality"]["usable"].get<bool>()
                                    ? pm({{"value", sp["maximum"]["time"]}, {"error", nullptr}})
                                    : "no maximum";
+      const std::string in_laws = !sp.contains("in_laws") || sp["in_laws"].get<bool>()
+                                      ? "yes"
+                                      : "no: " + sp["not_in_laws"].get<std::string>();
       relax.rows.push_back({sp["label"], pm(sp["phi_G"], 4), peak, tau("tau1"), bs("tau1"),
-                            tau("tau2"), bs("tau2")});
+                            tau("tau2"), bs("tau2"), in_laws});
     }
     const json& st = fits["steady"];
     ReportTable params{"fits_" + cell,
