@@ -41,7 +41,9 @@ int task_revision(const std::string& kind) {
   // fit 2: the first phase starts where the centre has turned (shear_turned_index); the
   // tail from tail_delay tau_1 after the maximum; laws only over complete relaxations.
   // report 2: figures 1a, 2, 3b, 4b and 5.
-  if (kind == "fit" || kind == "report") return 2;
+  // report 3: fig. 5 panels without a usable point.
+  if (kind == "report") return 3;
+  if (kind == "fit") return 2;
   return 1;
 }
 
