@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "granflow/eddm/simulation.hpp"
+#include "granflow/geometry/strip.hpp"
 
 namespace granflow::eddm {
 
@@ -166,6 +167,7 @@ void Simulation::run_loop(Sched& sched, List& list, double stop, std::uint64_t m
     disks_.set_now(e.time);
     ++events_;
     handle(sched, list, i, e);
+    if (totals_.collisions >= guard_next_) check_collapse();
   }
 }
 
@@ -234,6 +236,25 @@ void Simulation::record_collision(std::uint32_t i, std::uint32_t j, double jx, d
   t.virial_xy += jx * ly;
   t.virial_yx += jy * lx;
   t.virial_yy += jy * ly;
+  if (!strip_edges_.empty()) {
+    // Along the branch vector from j (at y_i - l_y) to i, as engine's measure_strips.
+    const double yi = cell_.wrap_y(disks_.y(i)), yj = yi - ly;
+    const double lo = std::min(yi, yj), hi = std::max(yi, yj);
+    const auto first = std::upper_bound(strip_edges_.begin(), strip_edges_.end(), lo);
+    const auto last = std::lower_bound(strip_edges_.begin(), strip_edges_.end(), hi);
+    const std::size_t ns = strip_edges_.size() - 1;
+    const std::size_t a = first == strip_edges_.begin()
+                              ? 0
+                              : static_cast<std::size_t>(first - strip_edges_.begin() - 1);
+    const std::size_t b = std::min(ns, static_cast<std::size_t>(last - strip_edges_.begin()));
+    for (std::size_t k = a; k < b; ++k) {
+      const double share = segment_strip_fraction(yj, yi, strip_edges_[k], strip_edges_[k + 1]);
+      t.strip_xx[k] += share * jx * lx;
+      t.strip_xy[k] += share * jx * ly;
+      t.strip_yx[k] += share * jy * lx;
+      t.strip_yy[k] += share * jy * ly;
+    }
+  }
   // Impulse of the grain on a wall disk: -J if j is the wall, +J if i is.
   for (const auto& [w, sign] : {std::pair{j, -1.0}, std::pair{i, 1.0}}) {
     const Body b = disks_.body(w);

@@ -95,8 +95,36 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
         "eddm: the cell must be longer (and a periodic box higher) than two "
         "largest contact distances, " +
         number(2.0 * reach_) + " d");
+  if (!(options_.max_collision_rate >= 0.0))
+    throw InputError("eddm: max_collision_rate must be >= 0 (0: off)");
   last_collision_ = parse_tc_memory(tc_recent, p);
   rebuild(std::move(p));
+  guard_time_ = time();
+  guard_next_ = totals_.collisions + std::max<std::uint64_t>(1000, 10 * flowing_);
+}
+
+void Simulation::check_collapse() {
+  const std::uint64_t window = std::max<std::uint64_t>(1000, 10 * flowing_);
+  const double elapsed = time() - guard_time_;
+  const double rate = static_cast<double>(window) /
+                      (static_cast<double>(std::max<std::size_t>(flowing_, 1)) * elapsed);
+  if (!(elapsed > 0.0) ||
+      (options_.max_collision_rate > 0.0 && rate > options_.max_collision_rate))
+    fail("inelastic collapse: " + std::to_string(window) + " collisions in " + number(elapsed) +
+         " (" + number(rate) + " per disk per unit time, limit " +
+         number(options_.max_collision_rate) + ") despite the TC model (t_c = " +
+         number(model_.tc) + "); raise e_n or t_c, or lower the density");
+  guard_time_ = time();
+  guard_next_ = totals_.collisions + window;
+}
+
+void Simulation::set_stress_strips(std::vector<double> edges) {
+  for (std::size_t k = 1; k < edges.size(); ++k)
+    if (!(edges[k] > edges[k - 1])) throw InputError("eddm: stress strip edges must increase");
+  strip_edges_ = std::move(edges);
+  const std::size_t n = strip_edges_.empty() ? 0 : strip_edges_.size() - 1;
+  for (auto* v : {&totals_.strip_xx, &totals_.strip_xy, &totals_.strip_yx, &totals_.strip_yy})
+    v->assign(n, 0.0);
 }
 
 Particles Simulation::bring_to_clock() {

@@ -33,6 +33,11 @@ struct Options {
   /// Cells are at least this multiple of the largest contact distance (>= 1; growth needs
   /// room for the final radii), dimensionless.
   double reach_factor = 1.0;
+  /// Inelastic-collapse guard: a run whose collision rate exceeds this many collisions per
+  /// flowing disk per unit time (in gamma_w), measured over windows of max(1000, 10 N)
+  /// collisions, stops with a RunError naming the rate instead of running (nearly) forever.
+  /// 0: off. Even when off, a window of collisions in zero time stops the run.
+  double max_collision_rate = 0.0;
 };
 
 /// Running totals since the simulation was made, for time-averaged measurements: the
@@ -53,6 +58,10 @@ struct CollisionTotals {
   double momentum_x = 0.0, momentum_y = 0.0;
   /// Impulse of the grains on each wall, in m_p d gamma_w.
   double top_x = 0.0, top_y = 0.0, bottom_x = 0.0, bottom_y = 0.0;
+  /// Per strip of Simulation::set_stress_strips (empty if none): the collisional virial
+  /// J_a l_b resolved along each branch vector (the share of its y-extent in the strip, as
+  /// the soft engine's measure_strips does for f_a l_b), in m_p d^2 gamma_w.
+  std::vector<double> strip_xx, strip_xy, strip_yx, strip_yy;
 };
 
 /// A scheduled system event: a time at which the event loop stops for the whole system.
@@ -113,6 +122,10 @@ class Simulation {
   void scale_velocities(double factor);
   /// A new collision model from the next collision on (predictions do not depend on it).
   void set_model(const CollisionModel& model);
+  /// Resolves the collisional virial on horizontal strips from now on (edges increasing, in
+  /// d; empty: off); the per-strip sums restart at zero (CollisionTotals::strip_*).
+  void set_stress_strips(std::vector<double> edges);
+  const std::vector<double>& stress_strips() const { return strip_edges_; }
 
   double time() const { return epoch_ + disks_.now(); }  ///< absolute, in 1/gamma_w
   std::uint64_t collisions() const { return totals_.collisions; }
@@ -185,6 +198,8 @@ class Simulation {
   void rebuild(Particles p);
   void recompute_kinetic();
   [[noreturn]] void fail(const std::string& cause) const;
+  /// The inelastic-collapse guard (Options::max_collision_rate), once per window.
+  void check_collapse();
 
   Cell cell_;
   DiameterDistribution diameters_;
@@ -216,6 +231,9 @@ class Simulation {
   double sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0, spx_ = 0.0, spy_ = 0.0;  // sum m v v, m v
   std::vector<EventRecord>* log_ = nullptr;
   std::vector<SystemEvent> system_;  // sorted by time, stable
+  std::vector<double> strip_edges_;  // of the resolved collisional stress (empty: off)
+  std::uint64_t guard_next_ = 0;     // collision count of the next collapse check
+  double guard_time_ = 0.0;          // absolute time of the last check
 };
 
 /// The collision model stored in a configuration by Simulation::configuration() (keys
