@@ -1,6 +1,7 @@
 add_library(granflow_eddm
   src/collision_rule.cpp
   src/crosscheck.cpp
+  src/crosscheck_cell.cpp
   src/eos.cpp
   src/gas.cpp
   src/event_loop.cpp
@@ -8,6 +9,7 @@ add_library(granflow_eddm
   src/growth.cpp
   src/measure.cpp
   src/scheduler.cpp
+  src/sheared_cell.cpp
   src/simulation.cpp
   src/streaming.cpp
 )

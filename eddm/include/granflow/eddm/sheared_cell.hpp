@@ -1,0 +1,45 @@
+#pragma once
+/// \file sheared_cell.hpp
+/// Steady shear of hard disks between the paper's rough walls at constant volume, measured
+/// like the soft engine's run_shear (engine/protocols.hpp) so the two can be compared key by
+/// key: wall stresses from the impulses on the walls, the stress tensor (kinetic from the
+/// sampled velocities, collisional from the impulses resolved along the branch vectors) on
+/// y-bins and in the central band, area fraction, velocity and temperature profiles, the
+/// collision rate, the mean free time and the TC and sliding fractions.
+#include <cstddef>
+#include <nlohmann/json.hpp>
+
+#include "granflow/eddm/simulation.hpp"
+#include "granflow/engine/protocols.hpp"
+
+namespace granflow::eddm {
+
+/// Bins of the sheared-cell comparison: a multiple of 3 close to one per d (at least 6), so
+/// the central band |y - y_c| <= H/6 is exactly the middle third of the bins.
+std::size_t comparison_bins(const Cell& cell);
+
+struct HardShearSpec {
+  double strain = 20.0;        ///< measured strain gamma_w t (after nothing discarded)
+  double sample_every = 0.05;  ///< strain between samples
+  std::size_t bins = 0;        ///< y-bins over H (0: comparison_bins); a multiple of 3
+  std::size_t blocks = 10;     ///< blocks for the standard errors
+  ProgressFn progress;
+};
+
+/// Shears \a sim at its walls' current speed (walls of infinite mass at +-U_w, fixed in y)
+/// for spec.strain from now on and returns JSON with the keys of run_shear where they exist
+/// (each {mean, sem} over blocks of the samples; stresses in m_p gamma_w^2, T in
+/// m_p d^2 gamma_w^2, times in 1/gamma_w):
+///   walls.{P, tau, mu, tau_top, tau_bottom} (tau_top/bottom: each wall's own drag, equal in
+///   steady state by momentum balance), central.{P, tau, mu, phi},
+///   global.{phi_G, T, sigma_xy_bulk (the strip-resolved -s sigma_xy averaged over the bins)},
+///   profiles.{y, phi, u, T, tau, P} ({mean, sem} arrays; y relative to y_c),
+///   collision_rate (collisions of any kind per flowing disk per unit time, each counted
+///   once), mean_free_time (time between two collisions of one flowing disk), tc_fraction
+///   (share of collisions made elastic by the TC model), sliding_fraction (Walton's sliding
+///   branch), collisions, strain, samples, bins, max_overlap, wall_speed, cell.{N, L, H, W}.
+/// Throws InputError on a bad spec (naming the option), RunError from the engine's guards
+/// (the inelastic-collapse guard included).
+nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec);
+
+}  // namespace granflow::eddm
