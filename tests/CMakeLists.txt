@@ -15,6 +15,7 @@ add_executable(granflow_tests
   test_eddm_dissipation.cpp
   test_eddm_eos.cpp
   test_eddm_reference.cpp
+  test_eddm_stiff_limit.cpp
   test_eddm_walls.cpp
   test_engine.cpp
   test_geometry.cpp

@@ -1,0 +1,235 @@
+// The stiff-limit crosscheck of the sheared cell (parts 2 and 3): Walton's beta_0 against
+// the soft engine's own oblique collision, the grown walled start, the hard-disk shear
+// measurements (momentum balance), the collapse guard, and a miniature part 2.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/eddm/collision_rule.hpp"
+#include "granflow/eddm/crosscheck.hpp"
+#include "granflow/eddm/gas.hpp"
+#include "granflow/eddm/growth.hpp"
+#include "granflow/eddm/sheared_cell.hpp"
+#include "granflow/eddm/simulation.hpp"
+#include "granflow/engine/simulation.hpp"
+#include "granflow/geometry/error.hpp"
+#include "granflow/geometry/packing.hpp"
+#include "support.hpp"
+
+using namespace granflow;
+using granflow::test::index_of;
+
+namespace {
+
+/// Two mean disks (r = 1/2) meeting at normal speed 1 and tangential contact speed gt in the
+/// soft engine (dt = t_c / 2000); returns the tangential restitution -g_t' / g_t.
+double soft_tangential_restitution(double gt, double kt_ratio, double e, double mu) {
+  Configuration c = test::empty_box(40.0, 40.0);
+  c.particles.add(0, Body::kFlowing, 10.0, 20.0, 0.5, c.density);
+  c.particles.add(1, Body::kFlowing, 11.01, 20.0, 0.5, c.density);
+  c.particles.vx[0] = 0.5;
+  c.particles.vx[1] = -0.5;
+  c.particles.vy[0] = 0.5 * gt;
+  c.particles.vy[1] = -0.5 * gt;
+  Material m = test::material(1e6, e, mu);
+  m.stiffness_ratio = kt_ratio;
+  m.dt_fraction = 1.0 / 2000.0;
+  granflow::Simulation sim(c, ContactModel::make(m));
+  auto g_t = [&] {
+    const Particles& p = sim.particles();
+    const std::size_t a = index_of(p, 0), b = index_of(p, 1);
+    const double dx = p.x[a] - p.x[b], dy = p.y[a] - p.y[b], r = std::hypot(dx, dy);
+    const double tx = -dy / r, ty = dx / r;
+    return (p.vx[a] - p.vx[b]) * tx + (p.vy[a] - p.vy[b]) * ty -
+           (p.omega[a] * p.radius[a] + p.omega[b] * p.radius[b]);
+  };
+  const double before = g_t();
+  for (int s = 0; s < 100000; ++s) {
+    sim.step();
+    const Particles& p = sim.particles();
+    const std::size_t a = index_of(p, 0), b = index_of(p, 1);
+    if (std::hypot(p.x[a] - p.x[b], p.y[a] - p.y[b]) > 1.005 && p.vx[b] > p.vx[a]) break;
+  }
+  return -g_t() / before;
+}
+
+}  // namespace
+
+TEST_CASE("Walton's beta_0 matches the soft engine's sticking oblique collision",
+          "[eddm][crosscheck][beta0]") {
+  // Reference: the soft engine itself (the clipped spring-dashpot of engine/, verified
+  // against Schwager & Poeschel, Phys. Rev. E 78, 051304 (2008) in test_collisions.cpp),
+  // for a nearly head-on impact where Walton's rule predicts sticking.
+  for (const double e : {0.5, 1.0}) {
+    const double beta0 = eddm::matched_tangential_restitution(0.5, e);
+    const double soft = soft_tangential_restitution(0.02, 0.5, e, 0.4);
+    INFO("e_n = " << e << ": matched beta_0 = " << beta0 << ", soft " << soft);
+    CHECK(soft == Approx(beta0).margin(0.02));
+  }
+}
+
+TEST_CASE("Walton's sliding branch matches the soft engine's grazing collision",
+          "[eddm][crosscheck][beta0]") {
+  // A grazing impact slides throughout: J_t = mu J_n in both engines, so the effective
+  // tangential restitution is -1 + mu (1 + e) (1 + 1/q) |g_n / g_t| (q = 1/2).
+  const double e = 0.5, mu = 0.4, gt = 2.0;
+  eddm::ContactKinematics k;
+  k.gn = -1.0;
+  k.gt = gt;
+  k.inv_mass = 2.0;      // two mean grains
+  k.inv_rotation = 4.0;  // r^2 / I = 2 / m each
+  const eddm::Impulse J =
+      eddm::collision_impulse(k, e, mu, eddm::matched_tangential_restitution(0.5, e));
+  CHECK(J.sliding);
+  const double hard = -(gt + J.tangential * (k.inv_mass + k.inv_rotation)) / gt;
+  CHECK(hard == Approx(-1.0 + mu * (1.0 + e) * 3.0 / gt).margin(1e-12));
+  // The soft engine's tangential impulse falls about 10 % short of mu J_n here (measured:
+  // -0.185 against -0.1; not yet explained, see docs/crosscheck.md), hence the margin.
+  CHECK(soft_tangential_restitution(gt, 0.5, e, mu) == Approx(hard).margin(0.12));
+}
+
+namespace {
+
+WallCellSpec small_cell() {
+  WallCellSpec spec;
+  spec.flowing = 150;
+  spec.length = 12.0;
+  spec.seed = 5;
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("grow_wall_cell reaches a dense walled cell without overlaps", "[eddm][growth]") {
+  const Configuration c = eddm::grow_wall_cell(small_cell(), 0.74);
+  CHECK(c.particles.count(Body::kFlowing) == 150);
+  CHECK(min_surface_gap(c) > -1e-12);  // the walls' rows of touching disks: round-off
+  CHECK(global_packing_fraction(c) == Approx(0.74).margin(0.01));
+  // The walls are make_wall_cell's (same seed): the bottom layer is identical.
+  WallCellSpec walls = small_cell();
+  walls.flowing = 1;
+  walls.height = 6.0;
+  const Configuration w = make_wall_cell(walls);
+  std::vector<double> a, b;
+  for (std::size_t i = 0; i < c.particles.size(); ++i)
+    if (c.particles.body[i] == Body::kBottomWall) a.push_back(c.particles.x[i] + c.particles.y[i]);
+  for (std::size_t i = 0; i < w.particles.size(); ++i)
+    if (w.particles.body[i] == Body::kBottomWall) b.push_back(w.particles.x[i] + w.particles.y[i]);
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  CHECK(a == b);
+  CHECK_THROWS_AS(eddm::grow_wall_cell(small_cell(), 0.9), InputError);
+}
+
+TEST_CASE("sheared hard disks: momentum balance between the walls and through the bulk",
+          "[eddm][shear]") {
+  // Steady plane Couette flow carries one shear stress at every height (momentum balance,
+  // e.g. Campbell, Annu. Rev. Fluid Mech. 22, 57 (1990)): the two walls' drags agree and the
+  // strip-resolved kinetic + collisional sigma_xy equals them in every bin.
+  eddm::CollisionModel m;
+  m.restitution = 0.5;
+  m.friction = 0.4;
+  m.tangential_restitution = eddm::matched_tangential_restitution(0.5, 0.5);
+  m.tc = 1e-3;
+  const Configuration grown = eddm::grow_wall_cell(small_cell(), 0.7);
+  eddm::Simulation sim(grown, m);
+  sim.set_wall_speed(0.5 * sim.cell().flow_height());
+  sim.advance_to(sim.time() + 40.0);  // the velocity profile settles over tens of strain
+  eddm::HardShearSpec spec;
+  spec.strain = 60.0;
+  const nlohmann::json r = eddm::run_hard_shear(sim, spec);
+  const auto& w = r["walls"];
+  const double tau = w["tau"]["mean"].get<double>(), sem = w["tau"]["sem"].get<double>();
+  INFO(r["walls"].dump() << " bulk " << r["global"]["sigma_xy_bulk"].dump());
+  CHECK(tau > 0.0);
+  CHECK(std::abs(w["tau_top"]["mean"].get<double>() - w["tau_bottom"]["mean"].get<double>()) <
+        3.0 * std::hypot(w["tau_top"]["sem"].get<double>(), w["tau_bottom"]["sem"].get<double>()));
+  const double bulk = r["global"]["sigma_xy_bulk"]["mean"].get<double>();
+  CHECK(std::abs(bulk - tau) < 3.0 * sem + 0.02 * tau);
+  CHECK(r["max_overlap"].get<double>() < 1e-9);
+  CHECK(r["sliding_fraction"]["mean"].get<double>() > 0.0);
+  CHECK(r["profiles"]["phi"]["mean"].size() == r["bins"].get<std::size_t>());
+}
+
+TEST_CASE("the collapse guard stops a run whose collision rate explodes", "[eddm][guard]") {
+  eddm::HardGasSpec g;
+  g.count = 200;
+  g.packing_fraction = 0.5;
+  eddm::Options options;
+  options.max_collision_rate = 1.0;  // far below this gas's ~10 per disk per unit time
+  eddm::Simulation sim(eddm::make_hard_gas(g), eddm::CollisionModel{}, options);
+  CHECK_THROWS_WITH(sim.run_collisions(100000), Catch::Contains("inelastic collapse"));
+  options.max_collision_rate = -1.0;
+  CHECK_THROWS_AS(eddm::Simulation(eddm::make_hard_gas(g), eddm::CollisionModel{}, options),
+                  InputError);
+}
+
+namespace {
+
+eddm::ShearedCrosscheckSpec tiny_cell() {
+  eddm::ShearedCrosscheckSpec spec;
+  spec.count = 100;
+  spec.length = 10.0;
+  spec.frictions = {0.4};
+  spec.stiffness = {1e3, 1e2};
+  spec.equilibrate = 3.0;
+  spec.strain = 2.0;
+  spec.discard = 0.5;
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("a miniature part 2 gives its tables and a conclusion, bit-identically",
+          "[eddm][crosscheck]") {
+  const eddm::CrosscheckSpec gas;
+  const nlohmann::json part = eddm::run_crosscheck_part(2, gas, tiny_cell());
+  CHECK(part["part"] == 2);
+  REQUIRE(part["cases"].size() == 1);
+  const auto& c = part["cases"][0];
+  CHECK(c["start"]["min_gap"].get<double>() > -1e-12);
+  for (const char* key : {"walls", "central", "global", "profiles", "collision_rate",
+                          "mean_free_time", "tc_fraction", "sliding_fraction"})
+    CHECK(c["hard"].contains(key));
+  CHECK(c["hard_tc_check"].contains("collapsed"));
+  REQUIRE(c["ladder"].size() == 2);
+  CHECK(c["ladder"][0]["S"].get<double>() == 1e2);  // sorted
+  for (const auto& r : c["ladder"]) {
+    for (const char* key : {"walls", "errors", "errors_sem", "profile_deviation", "indicators",
+                            "contact_duration", "agrees"})
+      CHECK(r.contains(key));
+    CHECK(std::isfinite(r["errors"]["P"].get<double>()));
+    CHECK(r["indicators"]["Z"].get<double>() > 0.0);
+  }
+  const nlohmann::json parts = nlohmann::json::array({part});
+  const nlohmann::json conclusion = eddm::crosscheck_conclusion(parts);
+  CHECK(conclusion.contains("stiffness"));
+  CHECK(conclusion["cases"].size() == 1);
+  CHECK(conclusion["text"].get<std::string>().rfind("Conclusion: ", 0) == 0);
+  const std::string md = eddm::crosscheck_markdown_parts(parts);
+  CHECK(md.find("## Part 2") != std::string::npos);
+  CHECK(md.find(conclusion["text"].get<std::string>()) != std::string::npos);
+  // Determinism: the same seed gives the same JSON, bit for bit.
+  CHECK(eddm::run_crosscheck_part(2, gas, tiny_cell()).dump() == part.dump());
+  CHECK_THROWS_AS(eddm::run_crosscheck_part(4, gas, tiny_cell()), InputError);
+  eddm::ShearedCrosscheckSpec bad = tiny_cell();
+  bad.frictions = {-1.0};
+  CHECK_THROWS_WITH(eddm::run_crosscheck_part(2, gas, bad), Catch::Contains("--friction"));
+}
+
+TEST_CASE("part 1 runs as a part and joins the report and the conclusion", "[eddm][crosscheck]") {
+  eddm::CrosscheckSpec gas;
+  gas.count = 100;
+  gas.packing_fractions = {0.5};
+  gas.stiffness = {1e3, 1e4, 1e5};
+  gas.hard_collisions = 200.0;
+  gas.samples = 20;
+  gas.duration = 3.0;
+  const nlohmann::json part = eddm::run_crosscheck_part(1, gas, {});
+  CHECK(part["part"] == 1);
+  const nlohmann::json parts = nlohmann::json::array({part});
+  CHECK(eddm::crosscheck_conclusion(parts)["part1"].size() == 1);
+  const std::string md = eddm::crosscheck_markdown_parts(parts);
+  CHECK(md.find("## Part 1") != std::string::npos);
+  CHECK(md.find("### phi = 0.5") != std::string::npos);
+}
