@@ -104,6 +104,7 @@ TEST_CASE("periodic boxes at the requested packing fraction", "[geometry][packin
     const Configuration c = make_periodic_box(spec);
     CHECK(global_packing_fraction(c) == Approx(phi).epsilon(1e-12));
     CHECK(min_surface_gap(c) >= 0.0);
+    CHECK(c.cell.box_height / c.cell.length == Approx(1.0).margin(0.1));  // near square
   }
 }
 

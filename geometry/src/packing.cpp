@@ -238,8 +238,10 @@ Configuration make_periodic_box(const BoxSpec& spec) {
         "periodic box of N = " + std::to_string(spec.count));
   } else {
     // Triangular lattice: rows of `cols` sites spaced a, rows spaced a sqrt(3)/2, an even
-    // number of rows so the lattice is periodic in y; N of the sites filled at random.
-    int rows = 2 * std::max(1, static_cast<int>(std::round(std::sqrt(spec.count * 0.5774) / 2.0)));
+    // number of rows so the lattice is periodic in y; N of the sites filled at random. A
+    // square box needs cols a = rows a sqrt(3)/2, so rows = sqrt(N / (sqrt(3)/2)).
+    int rows = 2 * std::max(1, static_cast<int>(std::round(
+                                   std::sqrt(spec.count / (0.5 * std::sqrt(3.0))) / 2.0)));
     int cols = static_cast<int>(std::ceil(static_cast<double>(spec.count) / rows));
     const double a = std::sqrt(area / (phi * cols * rows * std::sqrt(3.0) / 2.0));
     if (a < d_max)
