@@ -1,8 +1,8 @@
 // The stiff-limit crosscheck of the sheared cell (parts 2 and 3): Walton's beta_0 against
 // the soft engine's own oblique collision, the grown walled start, the hard-disk shear
 // measurements (momentum balance), the collapse guard, and a miniature part 2.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "granflow/eddm/collision_rule.hpp"

@@ -217,9 +217,10 @@ nlohmann::json profile_deviation(const nlohmann::json& soft, const nlohmann::jso
   double dphi = 0.0, du = 0.0, dt2 = 0.0;
   const std::size_t n = hp["phi"]["mean"].size();
   for (std::size_t k = 0; k < n; ++k) {
-    dphi = std::max(dphi, std::abs(sp["phi"]["mean"][k].get<double>() -
-                                   hp["phi"]["mean"][k].get<double>()));
-    du = std::max(du, std::abs(sp["u"]["mean"][k].get<double>() - hp["u"]["mean"][k].get<double>()));
+    dphi = std::max(
+        dphi, std::abs(sp["phi"]["mean"][k].get<double>() - hp["phi"]["mean"][k].get<double>()));
+    du =
+        std::max(du, std::abs(sp["u"]["mean"][k].get<double>() - hp["u"]["mean"][k].get<double>()));
     const double th = hp["T"]["mean"][k].get<double>();
     const double rel = th > 0.0 ? sp["T"]["mean"][k].get<double>() / th - 1.0 : 0.0;
     dt2 += rel * rel / static_cast<double>(n);
@@ -265,7 +266,8 @@ nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration&
 
 /// The strain-averaged wall pressure of eddm over the next \a strain.
 double hard_pressure(Simulation& sim, double strain) {
-  const double rate = std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
+  const double rate =
+      std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
   const CollisionTotals a = sim.totals();
   sim.advance_to(sim.time() + strain / rate);
   return interval_averages(sim, a, sim.totals()).walls.pressure;
@@ -318,8 +320,8 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   c["tc_stiffness"] = S_tc;
   c["hard"] = run_hard_shear(hard_sim, hs);
   // How much the hard reference depends on the TC duration: the same start with t_c / 10
-  // over a tenth of the strain (at least 2). Where the collision rate and P still grow as t_c shrinks,
-  // the disks cluster towards inelastic collapse and the hard limit is not binary.
+  // over a tenth of the strain (at least 2). Where the collision rate and P still grow as t_c
+  // shrinks, the disks cluster towards inelastic collapse and the hard limit is not binary.
   {
     Options guarded = options;
     const double rate_now = mean_of(c["hard"]["collision_rate"]);
@@ -349,7 +351,8 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   for (double S : spec.stiffness) {
     c["ladder"].push_back(soft_rung(spec, start, friction, S, c["hard"]));
     if (progress)
-      progress(0.3 + 0.7 * static_cast<double>(++done) / static_cast<double>(spec.stiffness.size()));
+      progress(0.3 +
+               0.7 * static_cast<double>(++done) / static_cast<double>(spec.stiffness.size()));
   }
   return c;
 }
@@ -360,8 +363,8 @@ nlohmann::json run_cell_part(int part, const ShearedCrosscheckSpec& spec) {
   validate(spec, phis);
   nlohmann::json out;
   out["part"] = part;
-  out["title"] = part == 2 ? "The sheared cell where collisions are binary"
-                           : "Towards the paper's densities";
+  out["title"] =
+      part == 2 ? "The sheared cell where collisions are binary" : "Towards the paper's densities";
   std::vector<double> ladder = spec.stiffness;
   std::sort(ladder.begin(), ladder.end());
   out["spec"] = {{"N", spec.count},
@@ -446,16 +449,17 @@ std::string cell_markdown(const nlohmann::json& part) {
         mean_of(h["sliding_fraction"]));
     const auto& hc = c["hard_tc_check"];
     if (hc["collapsed"].get<bool>())
-      md += format("With t_c / 10 (%.3g): collapse, the collision rate exceeded 20 times the "
-                   "one above (%s).\n\n",
-                   hc["tc"].get<double>(), hc["message"].get<std::string>().c_str());
+      md += format(
+          "With t_c / 10 (%.3g): collapse, the collision rate exceeded 20 times the "
+          "one above (%s).\n\n",
+          hc["tc"].get<double>(), hc["message"].get<std::string>().c_str());
     else
       md += format(
-        "With t_c / 10 (%.3g, %g strain): P = %.4g +- %.2g, mu = %.4f +- %.4f, collision rate "
-        "%.4g, TC fraction %.2e.\n\n",
-        hc["tc"].get<double>(), hc["strain"].get<double>(), mean_of(hc["walls"]["P"]),
-        sem_of(hc["walls"]["P"]), mean_of(hc["walls"]["mu"]), sem_of(hc["walls"]["mu"]),
-        mean_of(hc["collision_rate"]), mean_of(hc["tc_fraction"]));
+          "With t_c / 10 (%.3g, %g strain): P = %.4g +- %.2g, mu = %.4f +- %.4f, collision rate "
+          "%.4g, TC fraction %.2e.\n\n",
+          hc["tc"].get<double>(), hc["strain"].get<double>(), mean_of(hc["walls"]["P"]),
+          sem_of(hc["walls"]["P"]), mean_of(hc["walls"]["mu"]), sem_of(hc["walls"]["mu"]),
+          mean_of(hc["collision_rate"]), mean_of(hc["tc_fraction"]));
     md +=
         "| S | k_n | P | err P | mu | err mu | T err | mu_c err | phi / u / T profiles | Z | "
         "t_contact / t_f | within 1 % |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -476,9 +480,9 @@ std::string cell_markdown(const nlohmann::json& part) {
           r["agrees"].get<bool>() ? "yes" : "no");
     }
     const nlohmann::json s = smallest_agreeing(c["ladder"]);
-    md += s.is_null() ? "\nNo stiffness of the ladder agrees within 1 % (wall P and mu).\n\n"
-                      : format("\nWall P and mu agree within 1 %% from S = %.0e on.\n\n",
-                               s.get<double>());
+    md += s.is_null()
+              ? "\nNo stiffness of the ladder agrees within 1 % (wall P and mu).\n\n"
+              : format("\nWall P and mu agree within 1 %% from S = %.0e on.\n\n", s.get<double>());
   }
   return md;
 }
@@ -553,16 +557,19 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
   out["stiffness"] = overall;
   std::string text;
   if (!any)
-    text = "Conclusion: no sheared-cell part was run, so no stiffness for the rheology is "
-           "established.";
+    text =
+        "Conclusion: no sheared-cell part was run, so no stiffness for the rheology is "
+        "established.";
   else if (overall.is_null())
-    text = "Conclusion: no stiffness number of the ladder gives wall P and mu within 1 % of the "
-           "hard limit in every " +
-           std::string(have2 ? "part-2" : "part-3") + " case" + detail + ".";
+    text =
+        "Conclusion: no stiffness number of the ladder gives wall P and mu within 1 % of the "
+        "hard limit in every " +
+        std::string(have2 ? "part-2" : "part-3") + " case" + detail + ".";
   else
-    text = format("Conclusion: the soft engine's rheology (wall P and mu) agrees with the hard "
-                  "limit within 1 %% from S = k_n / (P d) = %.0e on, in every %s case",
-                  overall.get<double>(), have2 ? "part-2" : "part-3") +
+    text = format(
+               "Conclusion: the soft engine's rheology (wall P and mu) agrees with the hard "
+               "limit within 1 %% from S = k_n / (P d) = %.0e on, in every %s case",
+               overall.get<double>(), have2 ? "part-2" : "part-3") +
            detail + ".";
   out["text"] = text;
   return out;

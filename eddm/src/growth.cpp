@@ -152,8 +152,8 @@ std::vector<std::array<double, 2>> place_between(const Cell& cell, double y_lo, 
     for (int tries = 0;; ++tries) {
       if (tries == 200000)
         throw InputError("grow_wall_cell: random placement found no room for a disk");
-      const Placed d{cell.length * uniform01(rng), y_lo + r + (y_hi - y_lo - 2.0 * r) * uniform01(rng),
-                     r};
+      const Placed d{cell.length * uniform01(rng),
+                     y_lo + r + (y_hi - y_lo - 2.0 * r) * uniform01(rng), r};
       if (!free(d)) continue;
       add(d);
       out[k] = {d.x, d.y};
@@ -218,8 +218,8 @@ Configuration grow_wall_cell(const WallCellSpec& cell_spec, double packing_fract
     all.radius.back() = small[k];
   }
   for (std::size_t i = 0; i < shrunk.size(); ++i) {
-    all.add(shrunk.id[i], shrunk.body[i], c.cell.wrap_x(shrunk.x[i]), shrunk.y[i],
-            walls.radius[i], c.density);
+    all.add(shrunk.id[i], shrunk.body[i], c.cell.wrap_x(shrunk.x[i]), shrunk.y[i], walls.radius[i],
+            c.density);
     all.radius.back() = shrunk.radius[i];
   }
   for (std::size_t i = 0; i < radii.size(); ++i) {

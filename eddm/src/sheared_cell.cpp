@@ -23,7 +23,8 @@ struct Series {
 }  // namespace
 
 std::size_t comparison_bins(const Cell& cell) {
-  return 3 * std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(cell.flow_height() / 3.0)));
+  return 3 *
+         std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(cell.flow_height() / 3.0)));
 }
 
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
@@ -119,8 +120,8 @@ nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
   for (std::size_t j = 0; j < bins; ++j) y[j] = 0.5 * (edges[j] + edges[j + 1]) - cell.centre_y();
   prof["y"] = y;
   const std::pair<const char*, std::vector<std::vector<double>>*> named[] = {
-      {"phi", &f.phi}, {"u", &f.u}, {"T", &f.temp}, {"tau", &f.tau}, {"P", &f.p},
-      {"tau_kinetic", &f.tau_kin}};
+      {"phi", &f.phi}, {"u", &f.u}, {"T", &f.temp},
+      {"tau", &f.tau}, {"P", &f.p}, {"tau_kinetic", &f.tau_kin}};
   for (const auto& [name, data] : named) {
     std::vector<double> mean(bins), sem(bins);
     for (std::size_t j = 0; j < bins; ++j) {

@@ -108,8 +108,7 @@ void Simulation::check_collapse() {
   const double elapsed = time() - guard_time_;
   const double rate = static_cast<double>(window) /
                       (static_cast<double>(std::max<std::size_t>(flowing_, 1)) * elapsed);
-  if (!(elapsed > 0.0) ||
-      (options_.max_collision_rate > 0.0 && rate > options_.max_collision_rate))
+  if (!(elapsed > 0.0) || (options_.max_collision_rate > 0.0 && rate > options_.max_collision_rate))
     fail("inelastic collapse: " + std::to_string(window) + " collisions in " + number(elapsed) +
          " (" + number(rate) + " per disk per unit time, limit " +
          number(options_.max_collision_rate) + ") despite the TC model (t_c = " +

@@ -73,21 +73,23 @@ std::string crosscheck_markdown(const nlohmann::json& result);
 /// -> 0), so g_t' = g_t0 cos(omega_t t_c) = -beta_0 g_t0. The ratio omega_t / omega_n is the
 /// same for every pair (both the reduced mass and the rotational term scale with 1/m), and
 /// with the `restitution` damping convention so is t_c omega_n: one beta_0 for all pairs and
-/// the walls. For k_t / k_n = 0.5 and e_n = 0.5: about 0.86 (0.76 for e_n = 1).
+/// the walls. For k_t / k_n = 0.5 and e_n = 0.5: 0.983 (0.761 for e_n = 1); the soft
+/// engine's own nearly head-on collision gives 0.996 (0.776), its Coulomb cap freezing g_t
+/// near its extreme as F_n -> 0 at the end of the contact (tests/test_eddm_stiff_limit.cpp).
 double matched_tangential_restitution(double kt_ratio, double restitution);
 
 /// Parts 2 and 3: the sheared cell.
 struct ShearedCrosscheckSpec {
-  std::size_t count = 400;      ///< N, flowing disks (the paper's H1 cell: 800 with L = 45)
-  double length = 22.5;         ///< L, in d (H follows from N, L and phi_G: ~21 d at 0.72)
-  double wall_thickness = 1.5;  ///< W, in d
+  std::size_t count = 400;         ///< N, flowing disks (the paper's H1 cell: 800 with L = 45)
+  double length = 22.5;            ///< L, in d (H follows from N, L and phi_G: ~21 d at 0.72)
+  double wall_thickness = 1.5;     ///< W, in d
   DiameterDistribution diameters;  ///< flowing and wall disks (uniform in [0.5 d, 1.5 d])
   /// Target global area fractions phi_G, one case each with every friction (empty: the
   /// part's default, part 2 {0.72}, part 3 {0.78, 0.79}; growth stalls at 0.8).
   std::vector<double> packing_fractions;
-  double restitution = 0.5;               ///< e_n of both engines (the paper's material)
+  double restitution = 0.5;                 ///< e_n of both engines (the paper's material)
   std::vector<double> frictions{0.0, 0.4};  ///< mu_p of both engines, one case each
-  double kt_ratio = 0.5;                  ///< soft k_t / k_n
+  double kt_ratio = 0.5;                    ///< soft k_t / k_n
   /// Walton's beta_0 when mu_p > 0 (NaN: matched_tangential_restitution(kt_ratio, e_n)).
   double tangential_restitution = std::numeric_limits<double>::quiet_NaN();
   /// The ladder of S = k_n / (P d), P the hard-disk wall pressure of the case.
