@@ -27,6 +27,7 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
     ("part", po::value<std::vector<int>>()->multitoken(), "parts to run: 1 (gas), 2 (sheared cell, binary collisions), 3 (towards the paper's densities) [1 2 3]")
     ("markdown", po::value<std::string>(), "write the report (all parts run, the conclusion line) as Markdown to this file")
     ("json", po::value<std::string>(), "also write the JSON result ({parts: [...], conclusion}) to this file")
+    ("from", po::value<std::vector<std::string>>()->multitoken(), "run nothing: join the parts of these earlier --json results (e.g. parts run separately) into one report and conclusion")
     // part 1
     ("n", po::value<std::size_t>()->default_value(400, "400"), "part 1: N, disks per box")
     ("phi", po::value<std::vector<double>>()->multitoken(), "part 1: area fractions, one table each [0.5 0.65]")
@@ -113,6 +114,20 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
 
   nlohmann::json result;
   result["parts"] = nlohmann::json::array();
+  if (vm.count("from")) {
+    for (const std::string& path : vm["from"].as<std::vector<std::string>>()) {
+      nlohmann::json doc;
+      try {
+        doc = nlohmann::json::parse(read_file(path));
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError("--from " + path + ": not JSON (" + e.what() + ")");
+      }
+      if (!doc.contains("parts") || !doc["parts"].is_array())
+        throw InputError("--from " + path + ": no 'parts' array (not a crosscheck --json result)");
+      for (const auto& part : doc["parts"]) result["parts"].push_back(part);
+    }
+    parts.clear();
+  }
   for (int p : parts) {
     const std::string label = "crosscheck part " + std::to_string(p);
     gas.progress = terminal_progress(label);

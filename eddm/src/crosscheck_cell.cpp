@@ -537,14 +537,25 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
     }
     for (const auto& c : p["cases"]) {
       const nlohmann::json s = smallest_agreeing(c["ladder"]);
+      // How far the hard reference itself moves when its TC duration is divided by 10.
+      const auto& hc = c["hard_tc_check"];
+      const nlohmann::json shift =
+          hc["collapsed"].get<bool>()
+              ? nlohmann::json(nullptr)
+              : nlohmann::json(mean_of(hc["walls"]["P"]) / mean_of(c["hard"]["walls"]["P"]) - 1.0);
       out["cases"].push_back({{"part", n},
                               {"phi_target", c["phi_target"]},
                               {"phi_G", c["hard"]["global"]["phi_G"]["mean"]},
                               {"friction", c["friction"]},
-                              {"stiffness", s}});
-      detail += format("; part %d, phi_G %.3f, mu_p %g: %s", n,
-                       mean_of(c["hard"]["global"]["phi_G"]), c["friction"].get<double>(),
-                       s.is_null() ? "none" : format("S = %.0e", s.get<double>()).c_str());
+                              {"stiffness", s},
+                              {"tc_fraction", c["hard"]["tc_fraction"]["mean"]},
+                              {"hard_P_shift_tc_over_10", shift}});
+      detail +=
+          format("; part %d, phi_G %.3f, mu_p %g: %s (TC fraction %.2f, hard P %s with t_c/10)", n,
+                 mean_of(c["hard"]["global"]["phi_G"]), c["friction"].get<double>(),
+                 s.is_null() ? "none" : format("S = %.0e", s.get<double>()).c_str(),
+                 mean_of(c["hard"]["tc_fraction"]),
+                 shift.is_null() ? "collapses" : percent(shift.get<double>()).c_str());
       if (have2 && n != 2) continue;
       any = true;
       if (s.is_null())
