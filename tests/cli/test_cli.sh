@@ -53,6 +53,13 @@ check "shear a LAMMPS file" 0 '"walls"' -- "$gf" shear --config cell.data --form
 check "VTK" 0 "-> vtk" -- "$gf" convert sheared.gfc cell.vtk
 grep -q "POINTS" cell.vtk || { echo "FAIL: VTK has no POINTS"; failures=$((failures + 1)); }
 check "bad LAMMPS file" 2 "bad.data" -- bash -c "echo garbage > bad.data; '$gf' convert bad.data x.gfc"
+check "crosscheck: bad part" 2 "--part: 4 is not a part" -- "$gf" crosscheck --part 4
+check "crosscheck: bad friction" 2 "--friction" -- "$gf" crosscheck --part 2 --friction -1
+check "crosscheck: a tiny part 2" 0 '"conclusion"' -- "$gf" crosscheck --part 2 --cell-n 100 \
+  --cell-length 10 --friction 0.4 --cell-stiffness 1e2 1e3 --equilibrate-strain 2 --cell-strain 2 \
+  --discard 0.5 --json cc.json --markdown cc.md
+grep -q "## Part 2" cc.md || { echo "FAIL: crosscheck Markdown lacks part 2"; failures=$((failures + 1)); }
+check "crosscheck: --from joins results" 0 '"text"' -- "$gf" crosscheck --from cc.json cc.json
 
 echo "cli: $passes passed, $failures failed"
 [ "$failures" = 0 ]
