@@ -111,6 +111,44 @@ TEST_CASE("manifests: defaults, and errors that name the key", "[workflow][manif
                     Catch::Contains("bad.json: not valid JSON"));
 }
 
+TEST_CASE("a cross-check study: one task per part, no cells needed", "[workflow][manifest]") {
+  const json hard = {{"schema", 1}, {"study", "h"}, {"crosscheck", {{"parts", {2, 1}}}}};
+  const Study s = study_of(hard);
+  CHECK(s.cells.empty());
+  CHECK(s.crosscheck["gas"]["phi"] == json({0.5, 0.65}));  // defaults filled in
+  CHECK(s.crosscheck["cell"]["stiffness"].size() == 5);
+  const TaskGraph g = build_graph(s);
+  REQUIRE(g.tasks.size() == 3);
+  CHECK(g.tasks[0].label == "crosscheck/part2");
+  CHECK(g.tasks[0].params["cell"].contains("phi_binary"));
+  CHECK_FALSE(g.tasks[0].params["cell"].contains("phi_dense"));  // part 3's cases only
+  CHECK(g.tasks[0].params.contains("gas") == false);
+  CHECK(g.tasks[1].params.contains("gas"));
+  CHECK(g.tasks[0].particle_steps > 0.0);
+  CHECK(g.tasks[2].kind == "report");
+  CHECK(g.tasks[2].inputs == std::vector<std::size_t>{0, 1});
+  // A part's parameters change only that part (and the report).
+  json other = hard;
+  other["crosscheck"]["cell"] = {{"phi_dense", {0.77}}};
+  CHECK(changed(hard, other) == std::set<std::string>{"report h"});
+  other["crosscheck"]["cell"]["phi_binary"] = {0.7};
+  CHECK(changed(hard, other) == std::set<std::string>{"crosscheck crosscheck/part2", "report h"});
+  // Neither cells nor a cross-check; cells without state points; a bad part; a short ladder.
+  auto fails = [](json j, const std::string& what) {
+    CHECK_THROWS_WITH(study_of(j), Catch::Contains(what));
+  };
+  fails({{"schema", 1}, {"study", "x"}}, "/cells: required key missing");
+  json j = smoke();
+  j.erase("state_points");
+  fails(j, "/state_points: required key missing");
+  j = hard;
+  j["crosscheck"]["parts"] = {4};
+  fails(j, "/crosscheck/parts/0: 4 is out of range");
+  j = hard;
+  j["crosscheck"]["gas"] = {{"stiffness", {1e3, 1e4}}};
+  fails(j, "/crosscheck/gas/stiffness: 2 elements");
+}
+
 TEST_CASE("a manifest's discussion file travels with the report options", "[workflow][manifest]") {
   namespace fs = std::filesystem;
   const fs::path dir =

@@ -1,5 +1,6 @@
 add_library(granflow_workflow
   src/aggregate.cpp
+  src/crosscheck_task.cpp
   src/csv.cpp
   src/execute.cpp
   src/fit_task.cpp
@@ -15,4 +16,4 @@ add_library(granflow_workflow
 )
 add_library(granflow::workflow ALIAS granflow_workflow)
 target_include_directories(granflow_workflow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::analysis nlohmann_json::nlohmann_json)
+target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json)

@@ -83,5 +83,19 @@ wait $first 2>/dev/null
 "$gf" make study.json --work "$work/busy" >out.txt 2>&1
 grep -q "took over the lock" out.txt && ok || bad "a killed run's lock was not taken over"
 
+# A cross-check study (a miniature hard-limit.json): its parts as tasks, then the report
+# section with the tables and the conclusion line.
+cat > hard.json <<'EOF2'
+{ "schema": 1, "study": "hard",
+  "crosscheck": { "parts": [1, 2],
+    "gas": { "N": 64, "phi": [0.5], "stiffness": [1e3, 3e3, 1e4], "duration": 5, "collisions": 50 },
+    "cell": { "N": 60, "L": 10, "phi_binary": [0.7], "friction": [0], "stiffness": [1e3, 1e4],
+              "equilibrate": 2, "strain": 2 } } }
+EOF2
+"$gf" make hard.json -j 2 >hard.log 2>&1 && ok || { bad "cross-check make"; cat hard.log; }
+grep -q "^## Stiff-limit" reports/hard/report.md && grep -q "^### Part 2" reports/hard/report.md &&
+  grep -q "^Conclusion:" reports/hard/report.md && [ -s reports/hard/tables/crosscheck.json ] && ok ||
+  bad "the cross-check report lacks its section, part 2 or the conclusion"
+
 echo "workflow: $passes passed, $failures failed"
 [ $failures = 0 ]

@@ -14,6 +14,7 @@
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/workflow/aggregate.hpp"
+#include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/fit_task.hpp"
 #include "granflow/workflow/report.hpp"
 #include "granflow/workflow/workspace.hpp"
@@ -237,6 +238,7 @@ std::vector<std::string> task_outputs(const std::string& kind) {
   if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
   if (kind == "aggregate") return {"central.csv", "halves.csv", "profiles.csv", "steady.json"};
   if (kind == "fit") return {"fits.json", "series.csv"};
+  if (kind == "crosscheck") return {"part.json", "part.md"};
   if (kind == "report") return {"report/report.md", "report/report.html"};
   throw InputError("unknown task kind '" + kind + "'");
 }
@@ -256,6 +258,8 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
     run_aggregate_task(task, partial_dir, fs);
   else if (kind == "fit")
     run_fit_task(task, partial_dir, fs);
+  else if (kind == "crosscheck")
+    run_crosscheck_task(task, partial_dir, fs);
   else if (kind == "report")
     run_report_task(task, partial_dir, fs);
   else

@@ -5,6 +5,7 @@
 
 #include "granflow/engine/material.hpp"
 #include "granflow/version.hpp"
+#include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/sha256.hpp"
 
 namespace granflow::workflow {
@@ -163,6 +164,20 @@ TaskGraph build_graph(const Study& study) {
              0.0};
     report_inputs.push_back(add(fit));
   }
+  // The stiff-limit cross-check: one task per part, independent of the cells.
+  if (!study.crosscheck.is_null())
+    for (const json& part : study.crosscheck["parts"]) {
+      const int n = part.get<int>();
+      Task t{"crosscheck",
+             "crosscheck/part" + std::to_string(n),
+             crosscheck_params(n, study.crosscheck,
+                               derived_seed(study.seed, "crosscheck/" + std::to_string(n))),
+             {},
+             "",
+             0.0};
+      t.particle_steps = crosscheck_cost(t.params);
+      report_inputs.push_back(add(t));
+    }
   // The report of the whole study; it depends on the manifest only through its fits,
   // except for the report options and the provenance it prints.
   Task report{"report",

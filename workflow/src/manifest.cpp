@@ -212,6 +212,13 @@ Study parse_manifest(const std::string& text, const std::string& source) {
   if (has_kn && doc["material"].contains("reference_pressure"))
     v.fail("/material/reference_pressure",
            "goes with /material/stiffness_number, not with /material/kn");
+  if (!doc.contains("cells") && !doc.contains("crosscheck"))
+    v.fail("/cells",
+           "required key missing: a study needs cells (with /state_points) or a "
+           "/crosscheck");
+  if (doc.contains("cells") != doc.contains("state_points"))
+    v.fail(doc.contains("cells") ? "/state_points" : "/cells",
+           "required key missing: /cells and /state_points go together");
   fill_defaults(doc);
   if (has_kn) doc["material"].erase("stiffness_number");
 
@@ -221,7 +228,8 @@ Study parse_manifest(const std::string& text, const std::string& source) {
   s.title = doc["title"].get<std::string>();
   s.seed = doc["seed"].get<std::uint64_t>();
   std::set<std::string> names;
-  for (std::size_t i = 0; i < doc["cells"].size(); ++i) {
+  const std::size_t cell_count = doc.contains("cells") ? doc["cells"].size() : 0;
+  for (std::size_t i = 0; i < cell_count; ++i) {
     const json& c = doc["cells"][i];
     CellSpec cell;
     cell.name = c["name"].get<std::string>();
@@ -248,7 +256,8 @@ Study parse_manifest(const std::string& text, const std::string& source) {
              "walls thinner than half the largest diameter let grains through");
     s.cells.push_back(cell);
   }
-  for (const json& p : doc["state_points"]["P_e"]) s.pressures.push_back(p.get<double>());
+  if (doc.contains("state_points"))
+    for (const json& p : doc["state_points"]["P_e"]) s.pressures.push_back(p.get<double>());
   for (std::size_t i = 1; i < s.pressures.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (s.pressures[i] == s.pressures[j])
@@ -303,6 +312,7 @@ Study parse_manifest(const std::string& text, const std::string& source) {
     v.fail("/sampling/first", "must come before the last sample time " + number_text(last));
   s.analysis = doc["analysis"];
   s.report = doc["report"];
+  if (doc.contains("crosscheck")) s.crosscheck = doc["crosscheck"];
   return s;
 }
 

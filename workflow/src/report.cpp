@@ -12,6 +12,7 @@
 
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
 
 namespace granflow::workflow {
@@ -432,8 +433,10 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   md += "\n## Manifest summary\n\n```json\n" + p["manifest"].dump(2) + "\n```\n";
   std::vector<ReportTable> tables;
   std::string figure_md;
+  std::size_t fit_count = 0;
   for (const json& in : task["inputs"]) {
     if (in["kind"] != "fit") continue;
+    ++fit_count;
     const std::string fdir = work + "/tasks/" + in["dir"].get<std::string>();
     const json fits = json::parse(fs.read(fdir + "/fits.json"));
     const std::string cell = fits["cell"].get<std::string>();
@@ -510,17 +513,31 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     for (auto* t : {&steady, &params, &relax, &laws}) tables.push_back(*t);
     if (figures) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
   }
-  md += "\n## Tables\n";
+  if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
     md += "\n### " + t.caption + "\n\n" + t.markdown();
     fs.write_atomic(out + "/tables/" + t.name + ".csv", t.csv());
     fs.write_atomic(out + "/tables/" + t.name + ".tex", t.latex());
   }
-  md += "\n## Figures\n";
-  md += figures ? figure_md
-                : (p["report"]["figures"].get<bool>()
-                       ? "\n*gnuplot is not installed: no figures (apt-get install gnuplot-nox).*\n"
-                       : "\n*Figures are switched off in the manifest.*\n");
+  // The stiff-limit cross-check, when the study has one.
+  json parts = json::array();
+  for (const json& in : task["inputs"])
+    if (in["kind"] == "crosscheck")
+      parts.push_back(
+          json::parse(fs.read(work + "/tasks/" + in["dir"].get<std::string>() + "/part.json")));
+  if (!parts.empty()) {
+    md += "\n" + crosscheck_report_section(parts);
+    fs.write_atomic(out + "/tables/crosscheck.json", parts.dump(2) + "\n");
+  }
+  if (fit_count > 0) md += "\n## Figures\n";
+  if (fit_count == 0) {
+  } else if (figures) {
+    md += figure_md;
+  } else {
+    md += p["report"]["figures"].get<bool>()
+              ? "\n*gnuplot is not installed: no figures (apt-get install gnuplot-nox).*\n"
+              : "\n*Figures are switched off in the manifest.*\n";
+  }
   if (p["report"].contains("discussion_text"))
     md += "\n## Discussion\n\n" + p["report"]["discussion_text"].get<std::string>();
   fs.write_atomic(out + "/report.md", md);
@@ -538,6 +555,8 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
       pre = !pre;
     } else if (pre) {
       html += line + "\n";
+    } else if (line.rfind("#### ", 0) == 0) {
+      html += "<h4>" + line.substr(5) + "</h4>\n";
     } else if (line.rfind("### ", 0) == 0) {
       html += "<h3>" + line.substr(4) + "</h3>\n";
     } else if (line.rfind("## ", 0) == 0) {

@@ -76,9 +76,10 @@ struct Study {
   double reference_pressure = 0.0;  ///< P of the stiffness number (0: each state point's P_e)
   ProtocolSpec protocol;
   SamplingSpec sampling;
-  nlohmann::json analysis;   ///< analysis options (validated, with defaults)
-  nlohmann::json report;     ///< report options (validated, with defaults)
-  nlohmann::json canonical;  ///< the whole manifest with defaults filled in
+  nlohmann::json analysis;    ///< analysis options (validated, with defaults)
+  nlohmann::json report;      ///< report options (validated, with defaults)
+  nlohmann::json crosscheck;  ///< the stiff-limit cross-check (with defaults); null if none
+  nlohmann::json canonical;   ///< the whole manifest with defaults filled in
 
   /// k_n for a state point of imposed stress \a pressure, in m_p gamma_w^2.
   double stiffness_for(double pressure) const;

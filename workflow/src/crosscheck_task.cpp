@@ -1,0 +1,90 @@
+// The crosscheck task (crosscheck_task.hpp).
+#include "granflow/workflow/crosscheck_task.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "granflow/eddm/crosscheck.hpp"
+
+namespace granflow::workflow {
+namespace {
+
+using json = nlohmann::json;
+
+std::vector<double> numbers(const json& a) {
+  std::vector<double> v;
+  for (const json& x : a) v.push_back(x.get<double>());
+  return v;
+}
+
+}  // namespace
+
+json crosscheck_params(int part, const json& section, std::uint64_t seed) {
+  json p = {{"part", part}, {"seed", seed}};
+  if (part == 1) {
+    p["gas"] = section["gas"];
+  } else {
+    p["cell"] = section["cell"];
+    p["cell"].erase(part == 2 ? "phi_dense" : "phi_binary");
+  }
+  return p;
+}
+
+double crosscheck_cost(const json& params) {
+  // t_c of two mean grains (reduced mass m_p / 2) without damping: pi sqrt(m / (2 k_n)).
+  auto steps_per_time = [](double kn) { return 25.0 * std::sqrt(2.0 * kn) / M_PI; };
+  double cost = 0.0;
+  if (params["part"] == 1) {
+    const json& g = params["gas"];
+    for (double s : numbers(g["stiffness"]))  // k_n = S k T / d^2 with k T = 1
+      cost +=
+          g["phi"].size() * g["N"].get<double>() * g["duration"].get<double>() * steps_per_time(s);
+  } else {
+    const json& c = params["cell"];
+    const json& phis = c[params["part"] == 2 ? "phi_binary" : "phi_dense"];
+    for (double s : numbers(c["stiffness"]))
+      cost += phis.size() * c["friction"].size() * c["N"].get<double>() *
+              c["strain"].get<double>() * steps_per_time(s * 30.0);
+  }
+  return cost;
+}
+
+void run_crosscheck_task(const json& task, const std::string& dir, FileSystem& fs) {
+  const json& p = task["params"];
+  const int part = p["part"].get<int>();
+  eddm::CrosscheckSpec gas;
+  eddm::ShearedCrosscheckSpec cell;
+  if (part == 1) {
+    const json& g = p["gas"];
+    gas.count = g["N"].get<std::size_t>();
+    gas.packing_fractions = numbers(g["phi"]);
+    gas.stiffness = numbers(g["stiffness"]);
+    gas.duration = g["duration"].get<double>();
+    gas.hard_collisions = g["collisions"].get<double>();
+    gas.seed = p["seed"].get<std::uint64_t>();
+  } else {
+    const json& c = p["cell"];
+    cell.count = c["N"].get<std::size_t>();
+    cell.length = c["L"].get<double>();
+    cell.packing_fractions = numbers(c[part == 2 ? "phi_binary" : "phi_dense"]);
+    cell.frictions = numbers(c["friction"]);
+    cell.restitution = c["restitution"].get<double>();
+    cell.stiffness = numbers(c["stiffness"]);
+    cell.equilibrate = c["equilibrate"].get<double>();
+    cell.strain = c["strain"].get<double>();
+    cell.seed = p["seed"].get<std::uint64_t>();
+  }
+  const json result = eddm::run_crosscheck_part(part, gas, cell);
+  fs.write_atomic(dir + "/part.json", result.dump(2) + "\n");
+  fs.write_atomic(dir + "/part.md", eddm::crosscheck_markdown_parts(json::array({result})));
+}
+
+std::string crosscheck_report_section(const json& parts) {
+  // One heading level down: the document's title becomes the report's section.
+  std::string out, line;
+  std::istringstream in(eddm::crosscheck_markdown_parts(parts));
+  while (std::getline(in, line)) out += (line.rfind('#', 0) == 0 ? "#" : "") + line + "\n";
+  return out;
+}
+
+}  // namespace granflow::workflow
