@@ -161,3 +161,65 @@ TEST_CASE("the TC model makes collisions within t_c elastic and reports their sh
     previous = share;
   }
 }
+
+TEST_CASE("a TC-elastic oblique collision keeps Walton's tangential impulse", "[eddm][tc]") {
+  // Luding & McNamara, Granular Matter 1, 113 (1998): within t_c the normal restitution is 1.
+  // The tangential part keeps Walton's rule with the same mu_p and beta_0 (collision_rule.hpp,
+  // docs/crosscheck.md), so the collision loses energy only through its tangential part:
+  // dE = J_t (g_t + g_t') / 2 = (g_t'^2 - g_t^2) m_t / 2, m_t = 1 / (1/m_eff)(1 + 1/q) = 1/6.
+  // Disk 0 remembers a collision at t = 0 (eddm.tc_recent), so its next one is within t_c.
+  for (const double mu : {1e6, 0.05, 0.0}) {
+    INFO("mu = " << mu);
+    Configuration c = test::empty_box(40.0, 40.0);
+    c.particles.add(0, Body::kFlowing, 10.0, 20.0, 0.5, c.density);
+    c.particles.add(1, Body::kFlowing, 12.0, 20.4, 0.5, c.density);
+    c.particles.vx[0] = 1.0;
+    c.particles.omega[0] = 3.0;
+    c.set_property("eddm.tc_recent", "0:0");
+    CollisionModel m;
+    m.restitution = 0.5;
+    m.friction = mu;
+    m.tangential_restitution = 0.4;
+    m.tc = 10.0;
+    eddm::Simulation sim(c, m);
+    const std::size_t a = sim.id(0) == 0 ? 0 : 1, b = 1 - a;
+    auto contact = [&](double& gn, double& gt) {
+      const double dx = sim.x(a) - sim.x(b), dy = sim.y(a) - sim.y(b), d = std::hypot(dx, dy);
+      const double nx = dx / d, ny = dy / d;
+      const double wx = sim.vx(a) - sim.vx(b), wy = sim.vy(a) - sim.vy(b);
+      gn = wx * nx + wy * ny;
+      gt = -wx * ny + wy * nx - 0.5 * (sim.omega(a) + sim.omega(b));
+    };
+    // The contact geometry of the collision instant from the pre-collision velocities: the
+    // disks fly freely until then, so the positions at the clock after the run serve both.
+    const std::array<double, 6> v0{sim.vx(a), sim.vy(a), sim.omega(a),
+                                   sim.vx(b), sim.vy(b), sim.omega(b)};
+    const double e0 = sim.kinetic_energy();  // spins included
+    sim.run_collisions(1);
+    REQUIRE(sim.totals().collisions == 1);
+    CHECK(sim.totals().tc_elastic == 1);
+    double gn1 = 0.0, gt1 = 0.0;
+    contact(gn1, gt1);
+    {
+      // g before, at the collision positions.
+      const double dx = sim.x(a) - sim.x(b), dy = sim.y(a) - sim.y(b), d = std::hypot(dx, dy);
+      const double nx = dx / d, ny = dy / d, wx = v0[0] - v0[3], wy = v0[1] - v0[4];
+      const double gn0 = wx * nx + wy * ny, gt0 = -wx * ny + wy * nx - 0.5 * (v0[2] + v0[5]);
+      CHECK(gn1 == Approx(-gn0).epsilon(1e-9));  // e_n = 1
+      if (mu > 1.0) {
+        CHECK(sim.totals().sliding == 0);
+        CHECK(gt1 == Approx(-0.4 * gt0).epsilon(1e-9));  // sticking, beta_0 kept
+      } else if (mu > 0.0) {
+        // Coulomb-limited: |J_t| = mu J_n with J_n = m_eff (1 + 1) |g_n| (e_n = 1).
+        CHECK(sim.totals().sliding == 1);
+        const double jn = 0.5 * 2.0 * std::abs(gn0);
+        CHECK(std::abs(gt1 - gt0) == Approx(6.0 * mu * jn).epsilon(1e-9));
+      } else {
+        CHECK(gt1 == Approx(gt0).epsilon(1e-12));  // smooth: no tangential impulse
+      }
+      const double e1 = sim.kinetic_energy();
+      CHECK(e1 - e0 == Approx((gt1 * gt1 - gt0 * gt0) / 12.0).margin(1e-12));
+      if (mu > 0.0) CHECK(e1 < e0 - 1e-3);
+    }
+  }
+}

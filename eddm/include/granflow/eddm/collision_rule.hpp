@@ -15,8 +15,21 @@ struct CollisionModel {
   /// rough, the tangential contact velocity reversed).
   double tangential_restitution = -1.0;
   /// t_c of the TC model (Luding & McNamara, Granular Matter 1, 113 (1998)), in 1/gamma_w: a
-  /// collision of a flowing disk within t_c of its previous collision is elastic and smooth.
-  /// 0: off. Match the soft engine's contact duration with ContactModel::collision_time.
+  /// collision of a flowing disk within t_c of its previous collision is elastic in the
+  /// normal direction (e_n -> 1). 0: off. Match the soft engine's contact duration with
+  /// ContactModel::collision_time.
+  ///
+  /// The tangential part keeps Walton's rule with the same mu_p and beta_0. Luding & McNamara
+  /// set the (normal) restitution to 1 for smooth particles; their argument is the soft
+  /// contact: a disk that collides again within the contact duration is in overlapping
+  /// contacts whose normal dissipation does not add up per collision. Nothing in that
+  /// argument removes the tangential spring and the Coulomb cap of the soft contact, which a
+  /// soft disk in an enduring contact still feels (k_t and mu_p F_n). So the soft engine's
+  /// limit asks to keep the tangential impulse: sticking J_t for g_t' = -beta_0 g_t, or the
+  /// Coulomb-limited mu_p J_n, J_n now from e_n = 1. A TC collision then dissipates energy
+  /// only through its tangential part (none when mu_p = 0 or |beta_0| = 1). An earlier eddm
+  /// made TC collisions smooth as well, which removed friction from every TC collision
+  /// (29-50 % of the sheared cell's collisions at mu_p = 0.4; docs/crosscheck.md).
   double tc = 0.0;
 
   /// Throws InputError naming \a prefix + the option of a value out of range.
