@@ -50,6 +50,8 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
     ("tangential-restitution", po::value<double>(), "parts 2-3: Walton's beta_0 in [-1, 1] [matched to k_t/k_n and e_n, docs/crosscheck.md]")
     ("cell-stiffness", po::value<std::vector<double>>()->multitoken(), "parts 2-3: the ladder of S = k_n / (P d), P the hard wall pressure [1e2 1e3 1e4 1e5 1e6]")
     ("tc-stiffness", po::value<double>()->default_value(0.0, "0"), "parts 2-3: eddm's TC t_c = soft t_c at this S (0: the largest S)")
+    ("match-tc-per-rung", po::value<bool>()->default_value(true, "true"), "parts 2-3: also run eddm per rung with t_c = that rung's soft t_c and compare each rung with it (false: every rung against the single reference)")
+    ("tc-friction", po::value<bool>()->default_value(true, "true"), "parts 2-3: eddm's TC collisions keep Walton's friction (false: smooth, the earlier rule)")
     ("equilibrate-strain", po::value<double>()->default_value(50.0, "50"), "parts 2-3: eddm strain under shear before the common start")
     ("cell-strain", po::value<double>()->default_value(80.0, "80"), "parts 2-3: measured strain, both engines")
     ("discard", po::value<double>()->default_value(2.0, "2"), "parts 2-3: soft strain from the common start before measuring")
@@ -104,6 +106,8 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
     cell.tangential_restitution = vm["tangential-restitution"].as<double>();
   if (vm.count("cell-stiffness")) cell.stiffness = vm["cell-stiffness"].as<std::vector<double>>();
   cell.tc_stiffness = vm["tc-stiffness"].as<double>();
+  cell.match_tc_per_rung = vm["match-tc-per-rung"].as<bool>();
+  cell.tc_friction = vm["tc-friction"].as<bool>();
   cell.equilibrate = vm["equilibrate-strain"].as<double>();
   cell.strain = vm["cell-strain"].as<double>();
   cell.discard = vm["discard"].as<double>();

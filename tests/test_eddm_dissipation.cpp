@@ -223,3 +223,28 @@ TEST_CASE("a TC-elastic oblique collision keeps Walton's tangential impulse", "[
     }
   }
 }
+
+TEST_CASE("tc_friction off makes a TC collision smooth and elastic (the earlier rule)",
+          "[eddm][tc]") {
+  Configuration c = test::empty_box(40.0, 40.0);
+  c.particles.add(0, Body::kFlowing, 10.0, 20.0, 0.5, c.density);
+  c.particles.add(1, Body::kFlowing, 12.0, 20.4, 0.5, c.density);
+  c.particles.vx[0] = 1.0;
+  c.particles.omega[0] = 3.0;
+  c.set_property("eddm.tc_recent", "0:0");
+  CollisionModel m;
+  m.restitution = 0.5;
+  m.friction = 0.05;
+  m.tangential_restitution = 0.4;
+  m.tc = 10.0;
+  m.tc_friction = false;
+  eddm::Simulation sim(c, m);
+  const double e0 = sim.kinetic_energy(), w0 = sim.omega(sim.id(0) == 0 ? 0 : 1);
+  sim.run_collisions(1);
+  CHECK(sim.totals().tc_elastic == 1);
+  CHECK(sim.totals().sliding == 0);
+  CHECK(sim.kinetic_energy() == Approx(e0).epsilon(1e-12));
+  CHECK(sim.omega(sim.id(0) == 0 ? 0 : 1) == w0);  // no tangential impulse, no torque
+  // The choice travels with the configuration.
+  CHECK_FALSE(stored_collision_model(sim.configuration(), CollisionModel{}).tc_friction);
+}

@@ -201,13 +201,42 @@ TEST_CASE("a miniature part 2 gives its tables and a conclusion, bit-identically
     CHECK(std::isfinite(r["errors"]["P"].get<double>()));
     CHECK(r["indicators"]["Z"].get<double>() > 0.0);
   }
+  // Each rung against eddm at its own t_c (the rung's soft collision time at k_n = S P),
+  // the single reference at the largest rung's t_c kept beside it.
+  CHECK(c["match_tc_per_rung"].get<bool>());
+  for (const auto& r : c["ladder"]) {
+    REQUIRE(r.contains("hard_rung"));
+    const auto& own = r["hard_rung"];
+    CHECK(own["tc_stiffness"].get<double>() == r["S"].get<double>());
+    CHECK(own["tc"].get<double>() == Approx(r["collision_time"].get<double>()).epsilon(1e-12));
+    for (const char* key : {"errors_single", "errors_sem_single", "agrees_single", "agrees_2sem"})
+      CHECK(r.contains(key));
+    if (!own["collapsed"].get<bool>()) {
+      CHECK(r["reference"] == "own_tc");
+      const double p_own = own["walls"]["P"]["mean"].get<double>();
+      CHECK(r["errors"]["P"].get<double>() ==
+            Approx(r["walls"]["P"]["mean"].get<double>() / p_own - 1.0).epsilon(1e-12));
+    }
+    const double p_single = c["hard"]["walls"]["P"]["mean"].get<double>();
+    CHECK(r["errors_single"]["P"].get<double>() ==
+          Approx(r["walls"]["P"]["mean"].get<double>() / p_single - 1.0).epsilon(1e-12));
+  }
+  // t_c grows as S falls: t_c ~ 1 / sqrt(k_n).
+  CHECK(c["ladder"][0]["hard_rung"]["tc"].get<double>() ==
+        Approx(std::sqrt(10.0) * c["ladder"][1]["hard_rung"]["tc"].get<double>()).epsilon(1e-9));
   const nlohmann::json parts = nlohmann::json::array({part});
   const nlohmann::json conclusion = eddm::crosscheck_conclusion(parts);
   CHECK(conclusion.contains("stiffness"));
+  CHECK(conclusion.contains("stiffness_2sem"));
+  CHECK(conclusion.contains("stiffness_single"));
+  CHECK(conclusion["cases"][0]["reference"] == "own_tc");
+  CHECK(conclusion["text"].get<std::string>().find("own t_c") != std::string::npos);
+  CHECK(conclusion["text"].get<std::string>().find("2 sem") != std::string::npos);
   CHECK(conclusion["cases"].size() == 1);
   CHECK(conclusion["text"].get<std::string>().rfind("Conclusion: ", 0) == 0);
   const std::string md = eddm::crosscheck_markdown_parts(parts);
   CHECK(md.find("## Part 2") != std::string::npos);
+  CHECK(md.find("| own t_c = ") != std::string::npos);  // each row names its reference
   CHECK(md.find(conclusion["text"].get<std::string>()) != std::string::npos);
   // Determinism: the same seed gives the same JSON, bit for bit.
   CHECK(eddm::run_crosscheck_part(2, gas, tiny_cell()).dump() == part.dump());
@@ -215,6 +244,44 @@ TEST_CASE("a miniature part 2 gives its tables and a conclusion, bit-identically
   eddm::ShearedCrosscheckSpec bad = tiny_cell();
   bad.frictions = {-1.0};
   CHECK_THROWS_WITH(eddm::run_crosscheck_part(2, gas, bad), Catch::Contains("--friction"));
+}
+
+TEST_CASE("match_tc_per_rung off compares every rung with the single reference",
+          "[eddm][crosscheck]") {
+  const eddm::CrosscheckSpec gas;
+  eddm::ShearedCrosscheckSpec spec = tiny_cell();
+  spec.frictions = {0.0};
+  spec.stiffness = {1e3};
+  spec.match_tc_per_rung = false;
+  const nlohmann::json part = eddm::run_crosscheck_part(2, gas, spec);
+  const auto& r = part["cases"][0]["ladder"][0];
+  CHECK_FALSE(r.contains("hard_rung"));
+  CHECK(r["reference"] == "single");
+  CHECK(r["errors"] == r["errors_single"]);
+  CHECK(r["agrees"] == r["agrees_single"]);
+  const nlohmann::json parts = nlohmann::json::array({part});
+  CHECK(eddm::crosscheck_conclusion(parts)["cases"][0]["reference"] == "single");
+  CHECK(eddm::crosscheck_markdown_parts(parts).find("| single |") != std::string::npos);
+}
+
+TEST_CASE("a hard reference that collapses is recorded, and the case never agrees",
+          "[eddm][crosscheck]") {
+  // The collapse guard at 1 collision per disk per unit time trips during equilibration.
+  const eddm::CrosscheckSpec gas;
+  eddm::ShearedCrosscheckSpec spec = tiny_cell();
+  spec.max_collision_rate = 1.0;
+  const nlohmann::json part = eddm::run_crosscheck_part(2, gas, spec);
+  const auto& c = part["cases"][0];
+  CHECK(c["hard"]["collapsed"].get<bool>());
+  CHECK(c["hard"]["message"].get<std::string>().find("collapse") != std::string::npos);
+  CHECK(c["ladder"].empty());
+  const nlohmann::json parts = nlohmann::json::array({part});
+  const nlohmann::json conclusion = eddm::crosscheck_conclusion(parts);
+  CHECK(conclusion["stiffness"].is_null());
+  CHECK(conclusion["cases"][0]["reference"] == "collapsed");
+  CHECK(conclusion["text"].get<std::string>().find("collapses") != std::string::npos);
+  CHECK(eddm::crosscheck_markdown_parts(parts).find("the reference collapsed") !=
+        std::string::npos);
 }
 
 TEST_CASE("part 1 runs as a part and joins the report and the conclusion", "[eddm][crosscheck]") {

@@ -83,6 +83,7 @@ CollisionModel hard_model(const ShearedCrosscheckSpec& spec, double friction, do
   m.friction = friction;
   m.tangential_restitution = friction > 0.0 ? beta0_of(spec) : -1.0;
   m.tc = tc;
+  m.tc_friction = spec.tc_friction;
   return m;
 }
 
@@ -228,9 +229,31 @@ nlohmann::json profile_deviation(const nlohmann::json& soft, const nlohmann::jso
   return {{"phi", dphi}, {"u", du / std::abs(wall_speed)}, {"T", std::sqrt(dt2)}};
 }
 
-/// One rung: the soft engine at S from the common start.
+/// Relative errors of the soft rung \a soft against the hard run \a hard: errors, errors_sem
+/// and the agreement flags (point estimates; 1 % not excluded at two standard errors).
+struct Comparison {
+  nlohmann::json errors, errors_sem;
+  bool agrees = false, agrees_2sem = false;
+};
+Comparison compare(const nlohmann::json& soft, const nlohmann::json& hard) {
+  const auto [eP, sP] = relative(soft["walls"]["P"], hard["walls"]["P"]);
+  const auto [eM, sM] = relative(soft["walls"]["mu"], hard["walls"]["mu"]);
+  const auto [eT, sT] = relative(soft["global"]["T"], hard["global"]["T"]);
+  const auto [eC, sC] = relative(soft["central"]["mu"], hard["central"]["mu"]);
+  Comparison c;
+  c.errors = {{"P", eP}, {"mu", eM}, {"T", eT}, {"mu_c", eC}};
+  c.errors_sem = {{"P", sP}, {"mu", sM}, {"T", sT}, {"mu_c", sC}};
+  c.agrees = std::abs(eP) <= kTolerance && std::abs(eM) <= kTolerance;
+  c.agrees_2sem = std::abs(eP) <= kTolerance + 2.0 * sP && std::abs(eM) <= kTolerance + 2.0 * sM;
+  return c;
+}
+
+/// One rung: the soft engine at S from the common start, k_n = S P with P the wall pressure
+/// of the single reference \a hard; compared with \a own (the eddm run at the rung's own
+/// t_c, hard_rung) when that did not collapse, else with \a hard.
 nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration& start,
-                         double friction, double S, const nlohmann::json& hard) {
+                         double friction, double S, const nlohmann::json& hard,
+                         const nlohmann::json* own) {
   const double P = mean_of(hard["walls"]["P"]);
   const Material m = soft_material(spec, friction, S * P);
   SimulationOptions options;
@@ -249,19 +272,53 @@ nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration&
   r["profiles"] = soft["profiles"];
   r["contact_duration"] = soft["contact_duration"];
   r["overlap"] = soft["overlap"];
-  const auto [eP, sP] = relative(soft["walls"]["P"], hard["walls"]["P"]);
-  const auto [eM, sM] = relative(soft["walls"]["mu"], hard["walls"]["mu"]);
-  const auto [eT, sT] = relative(soft["global"]["T"], hard["global"]["T"]);
-  const auto [eC, sC] = relative(soft["central"]["mu"], hard["central"]["mu"]);
-  r["errors"] = {{"P", eP}, {"mu", eM}, {"T", eT}, {"mu_c", eC}};
-  r["errors_sem"] = {{"P", sP}, {"mu", sM}, {"T", sT}, {"mu_c", sC}};
-  r["profile_deviation"] = profile_deviation(soft, hard, hard["wall_speed"].get<double>());
-  const double free_time = mean_of(hard["mean_free_time"]);
+  const bool matched = own != nullptr && !(*own)["collapsed"].get<bool>();
+  const nlohmann::json& ref = matched ? *own : hard;
+  r["reference"] = own == nullptr ? "single" : matched ? "own_tc" : "single (own collapsed)";
+  const Comparison mine = compare(soft, ref), single = compare(soft, hard);
+  r["errors"] = mine.errors;
+  r["errors_sem"] = mine.errors_sem;
+  r["profile_deviation"] = profile_deviation(soft, ref, ref["wall_speed"].get<double>());
+  const double free_time = mean_of(ref["mean_free_time"]);
   r["indicators"] = {{"Z", mean_of(soft["global"]["Z"])},
                      {"contact_over_free_time", soft["contact_duration"].get<double>() / free_time},
                      {"collision_time_over_free_time", sim.model().collision_time / free_time}};
-  r["agrees"] = std::abs(eP) <= kTolerance && std::abs(eM) <= kTolerance;
+  // A rung whose own reference collapsed has no hard limit to agree with.
+  const bool comparable = own == nullptr || matched;
+  r["agrees"] = comparable && mine.agrees;
+  r["agrees_2sem"] = comparable && mine.agrees_2sem;
+  r["errors_single"] = single.errors;
+  r["errors_sem_single"] = single.errors_sem;
+  r["agrees_single"] = single.agrees;
+  if (own != nullptr) r["hard_rung"] = *own;
   return r;
+}
+
+/// The rung's own hard reference: eddm from the common start with t_c = \a tc (the rung's
+/// soft collision time), run for spec.discard strain (the soft engine's, as the start was
+/// equilibrated at another t_c), then measured like the single reference. A collision rate
+/// beyond \a max_rate (20 times the single reference's) counts as collapse.
+nlohmann::json hard_rung(const ShearedCrosscheckSpec& spec, const Configuration& start,
+                         double friction, double S, double tc, const Options& options,
+                         const HardShearSpec& hs, double max_rate) {
+  nlohmann::json out = {{"tc", tc}, {"tc_stiffness", S}, {"discard", spec.discard}};
+  Options guarded = options;
+  guarded.max_collision_rate =
+      options.max_collision_rate > 0.0 ? std::min(max_rate, options.max_collision_rate) : max_rate;
+  try {
+    Simulation sim(start, hard_model(spec, friction, tc), guarded);
+    const double rate =
+        std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
+    if (spec.discard > 0.0) sim.advance_to(sim.time() + spec.discard / rate);
+    nlohmann::json h = run_hard_shear(sim, hs);
+    for (auto it = out.begin(); it != out.end(); ++it) h[it.key()] = it.value();
+    h["collapsed"] = false;
+    return h;
+  } catch (const RunError& e) {
+    out["collapsed"] = true;
+    out["message"] = e.what();
+    return out;
+  }
 }
 
 /// The strain-averaged wall pressure of eddm over the next \a strain.
@@ -293,32 +350,57 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   // free time makes most collisions elastic and the sheared cell heats up without bound),
   // the second half with the t_c of its measured P.
   double tc = std::min(soft_collision_time(spec, S_tc, 1.0), 1e-3);
-  Simulation eq(grown, hard_model(spec, friction, tc), options);
-  eq.set_wall_speed(0.5 * H);
-  const double p_first = hard_pressure(eq, 0.5 * spec.equilibrate);
-  tc = soft_collision_time(spec, S_tc, std::max(p_first, 1e-6));
-  eq.set_model(hard_model(spec, friction, tc));
-  hard_pressure(eq, 0.5 * spec.equilibrate);
-  eq.synchronize();
-  const Configuration start = eq.configuration();
+  nlohmann::json c;
+  c["phi_target"] = phi;
+  c["friction"] = friction;
+  c["tc_stiffness"] = S_tc;
+  c["match_tc_per_rung"] = spec.match_tc_per_rung;
+  c["ladder"] = nlohmann::json::array();
+  // A hard reference that collapses (the guard's RunError) leaves the case without a ladder:
+  // there is no hard limit to compare with.
+  auto collapsed = [&](const RunError& e, const Configuration& at) {
+    c["start"] = {{"phi_G", global_packing_fraction(at)},
+                  {"H", H},
+                  {"N", spec.count},
+                  {"L", spec.length},
+                  {"min_gap", min_surface_gap(at)}};
+    c["tc"] = tc;
+    c["hard"] = {{"collapsed", true}, {"message", e.what()}};
+    if (progress) progress(1.0);
+    return c;
+  };
+  Configuration start;
+  try {
+    Simulation eq(grown, hard_model(spec, friction, tc), options);
+    eq.set_wall_speed(0.5 * H);
+    const double p_first = hard_pressure(eq, 0.5 * spec.equilibrate);
+    tc = soft_collision_time(spec, S_tc, std::max(p_first, 1e-6));
+    eq.set_model(hard_model(spec, friction, tc));
+    hard_pressure(eq, 0.5 * spec.equilibrate);
+    eq.synchronize();
+    start = eq.configuration();
+  } catch (const RunError& e) {
+    return collapsed(e, grown);
+  }
   if (progress) progress(0.1);
 
-  Simulation hard_sim(start, hard_model(spec, friction, tc), options);
   HardShearSpec hs;
   hs.strain = spec.strain;
   hs.sample_every = spec.sample_every;
   hs.blocks = spec.blocks;
-  nlohmann::json c;
-  c["phi_target"] = phi;
-  c["friction"] = friction;
   c["start"] = {{"phi_G", global_packing_fraction(start)},
                 {"H", H},
                 {"N", spec.count},
                 {"L", spec.length},
                 {"min_gap", min_surface_gap(start)}};
   c["tc"] = tc;
-  c["tc_stiffness"] = S_tc;
-  c["hard"] = run_hard_shear(hard_sim, hs);
+  try {
+    Simulation hard_sim(start, hard_model(spec, friction, tc), options);
+    c["hard"] = run_hard_shear(hard_sim, hs);
+    c["hard"]["collapsed"] = false;
+  } catch (const RunError& e) {
+    return collapsed(e, start);
+  }
   // How much the hard reference depends on the TC duration: the same start with t_c / 10
   // over a tenth of the strain (at least 2). Where the collision rate and P still grow as t_c
   // shrinks, the disks cluster towards inelastic collapse and the hard limit is not binary.
@@ -346,10 +428,16 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
     c["hard_tc_check"] = check;
   }
   if (progress) progress(0.3);
-  c["ladder"] = nlohmann::json::array();
   std::size_t done = 0;
+  const double p_single = mean_of(c["hard"]["walls"]["P"]);
+  const double max_rate = 20.0 * mean_of(c["hard"]["collision_rate"]);
   for (double S : spec.stiffness) {
-    c["ladder"].push_back(soft_rung(spec, start, friction, S, c["hard"]));
+    nlohmann::json own;
+    if (spec.match_tc_per_rung)
+      own = hard_rung(spec, start, friction, S, soft_collision_time(spec, S, p_single), options, hs,
+                      max_rate);
+    c["ladder"].push_back(
+        soft_rung(spec, start, friction, S, c["hard"], spec.match_tc_per_rung ? &own : nullptr));
     if (progress)
       progress(0.3 +
                0.7 * static_cast<double>(++done) / static_cast<double>(spec.stiffness.size()));
@@ -377,6 +465,8 @@ nlohmann::json run_cell_part(int part, const ShearedCrosscheckSpec& spec) {
                  {"kt_ratio", spec.kt_ratio},
                  {"tangential_restitution", beta0_of(spec)},
                  {"stiffness", ladder},
+                 {"match_tc_per_rung", spec.match_tc_per_rung},
+                 {"tc_friction", spec.tc_friction},
                  {"equilibrate", spec.equilibrate},
                  {"strain", spec.strain},
                  {"discard", spec.discard},
@@ -407,11 +497,11 @@ std::string format(const char* fmt, auto... args) {
 
 std::string percent(double v) { return format("%+.2f %%", 100.0 * v); }
 
-/// Smallest S from which on every rung agrees (null if none).
-nlohmann::json smallest_agreeing(const nlohmann::json& ladder) {
+/// Smallest S from which on every rung agrees (null if none), by the flag \a key.
+nlohmann::json smallest_agreeing(const nlohmann::json& ladder, const char* key = "agrees") {
   nlohmann::json best = nullptr;
   for (auto it = ladder.rbegin(); it != ladder.rend(); ++it) {
-    if (!(*it)["agrees"].get<bool>()) break;
+    if (!it->contains(key) || !(*it)[key].get<bool>()) break;
     best = (*it)["S"];
   }
   return best;
@@ -423,7 +513,8 @@ std::string cell_markdown(const nlohmann::json& part) {
                           part["title"].get<std::string>().c_str());
   md += format(
       "Walled cell N = %zu, L = %g, W = %g, diameters %s, e_n = %g, k_t/k_n = %g, Walton "
-      "beta_0 = %.4f (matched: docs/crosscheck.md); constant volume, |gamma_w| = 2 U_w / H = 1; "
+      "beta_0 = %.4f (matched: docs/crosscheck.md), eddm's TC collisions %s; constant volume, "
+      "|gamma_w| = 2 U_w / H = 1; "
       "eddm equilibrated %g strain from the grown cell, then both engines from that start, the "
       "soft one discarding %g strain, both measuring %g strain. S = k_n / (P d), P the hard wall "
       "pressure. Errors are (soft - hard) / hard with their standard errors; the profile columns "
@@ -431,9 +522,20 @@ std::string cell_markdown(const nlohmann::json& part) {
       sp["N"].get<std::size_t>(), sp["L"].get<double>(), sp["W"].get<double>(),
       sp["diameters"].get<std::string>().c_str(), sp["restitution"].get<double>(),
       sp["kt_ratio"].get<double>(), sp["tangential_restitution"].get<double>(),
+      sp.value("tc_friction", false) ? "keep Walton's friction" : "smooth",
       sp["equilibrate"].get<double>(), sp["discard"].get<double>(), sp["strain"].get<double>());
   for (const auto& c : part["cases"]) {
     const auto& h = c["hard"];
+    if (h.value("collapsed", false)) {
+      md += format(
+          "### phi_G = %.4f (target %g), mu_p = %g\n\nH = %.3f d. Hard disks (eddm, TC t_c = "
+          "%.3g, TC collisions %s): the reference collapsed (%s); no hard limit, no ladder.\n\n",
+          c["start"]["phi_G"].get<double>(), c["phi_target"].get<double>(),
+          c["friction"].get<double>(), c["start"]["H"].get<double>(), c["tc"].get<double>(),
+          sp.value("tc_friction", false) ? "with friction" : "smooth",
+          h["message"].get<std::string>().c_str());
+      continue;
+    }
     md += format(
         "### phi_G = %.4f (target %g), mu_p = %g\n\nH = %.3f d. Hard disks (eddm, TC t_c = %.3g "
         "= soft t_c at S = %g): P = %.4g +- %.2g, mu = %.4f +- %.4f, T = %.4g +- %.2g, mu_c = "
@@ -460,29 +562,64 @@ std::string cell_markdown(const nlohmann::json& part) {
           hc["tc"].get<double>(), hc["strain"].get<double>(), mean_of(hc["walls"]["P"]),
           sem_of(hc["walls"]["P"]), mean_of(hc["walls"]["mu"]), sem_of(hc["walls"]["mu"]),
           mean_of(hc["collision_rate"]), mean_of(hc["tc_fraction"]));
-    md +=
-        "| S | k_n | P | err P | mu | err mu | T err | mu_c err | phi / u / T profiles | Z | "
-        "t_contact / t_f | within 1 % |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const bool per_rung = c.value("match_tc_per_rung", false);
+    if (per_rung)
+      md +=
+          "Each row is compared with its own reference (column `reference`): eddm from the "
+          "same start with t_c = that rung's soft collision time (k_n = S P, P the hard P "
+          "above), run " +
+          format("%g strain before measuring %g strain; its P, mu and TC fraction are shown. ",
+                 sp["discard"].get<double>(), sp["strain"].get<double>()) +
+          "`vs single` gives the errors against the single reference above. `within 1 %`: "
+          "|err P| and |err mu| <= 1 % (point estimates) / <= 1 % + 2 sem.\n\n";
+    md += per_rung
+              ? "| S | k_n | reference: t_c, P, mu, TC frac. | P | err P | mu | err mu | T err "
+                "| mu_c err | phi / u / T profiles | Z | t_contact / t_f | vs single: err P "
+                "/ err mu | within 1 % |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+                "---|---|\n"
+              : "| S | k_n | reference | P | err P | mu | err mu | T err | mu_c err | phi / "
+                "u / T profiles | Z | t_contact / t_f | within 1 % |\n|---|---|---|---|---|"
+                "---|---|---|---|---|---|---|---|\n";
     for (const auto& r : c["ladder"]) {
       const auto& e = r["errors"];
       const auto& es = r["errors_sem"];
       const auto& pd = r["profile_deviation"];
+      std::string ref = "single";
+      if (r.contains("hard_rung")) {
+        const auto& o = r["hard_rung"];
+        ref = o["collapsed"].get<bool>()
+                  ? format("own t_c = %.3g: collapsed, vs single", o["tc"].get<double>())
+                  : format("own t_c = %.3g: %.4g, %.4f, %.2f", o["tc"].get<double>(),
+                           mean_of(o["walls"]["P"]), mean_of(o["walls"]["mu"]),
+                           mean_of(o["tc_fraction"]));
+      }
+      const std::string agree =
+          std::string(r["agrees"].get<bool>() ? "yes" : "no") + " / " +
+          (r.contains("agrees_2sem") ? (r["agrees_2sem"].get<bool>() ? "yes" : "no") : "-");
+      std::string vs_single;
+      if (per_rung)
+        vs_single = " " + percent(r["errors_single"]["P"].get<double>()) + " / " +
+                    percent(r["errors_single"]["mu"].get<double>()) + " |";
       md += format(
-          "| %.0e | %.3g | %.4g | %s +- %.2f | %.4f | %s +- %.2f | %s | %s | %.3f / %.3f / "
-          "%.3f | %.3f | %.3g | %s |\n",
-          r["S"].get<double>(), r["kn"].get<double>(), mean_of(r["walls"]["P"]),
+          "| %.0e | %.3g | %s | %.4g | %s +- %.2f | %.4f | %s +- %.2f | %s | %s | %.3f / %.3f / "
+          "%.3f | %.3f | %.3g |%s %s |\n",
+          r["S"].get<double>(), r["kn"].get<double>(), ref.c_str(), mean_of(r["walls"]["P"]),
           percent(e["P"].get<double>()).c_str(), 100.0 * es["P"].get<double>(),
           mean_of(r["walls"]["mu"]), percent(e["mu"].get<double>()).c_str(),
           100.0 * es["mu"].get<double>(), percent(e["T"].get<double>()).c_str(),
           percent(e["mu_c"].get<double>()).c_str(), pd["phi"].get<double>(), pd["u"].get<double>(),
           pd["T"].get<double>(), r["indicators"]["Z"].get<double>(),
-          r["indicators"]["contact_over_free_time"].get<double>(),
-          r["agrees"].get<bool>() ? "yes" : "no");
+          r["indicators"]["contact_over_free_time"].get<double>(), vs_single.c_str(),
+          agree.c_str());
     }
     const nlohmann::json s = smallest_agreeing(c["ladder"]);
+    const nlohmann::json s2 = smallest_agreeing(c["ladder"], "agrees_2sem");
     md += s.is_null()
-              ? "\nNo stiffness of the ladder agrees within 1 % (wall P and mu).\n\n"
-              : format("\nWall P and mu agree within 1 %% from S = %.0e on.\n\n", s.get<double>());
+              ? "\nNo stiffness of the ladder agrees within 1 % (wall P and mu, point estimates)"
+              : format("\nWall P and mu agree within 1 %% from S = %.0e on (point estimates)",
+                       s.get<double>());
+    md += s2.is_null() ? "; none within 1 % + 2 sem.\n\n"
+                       : format("; within 1 %% + 2 sem from S = %.0e on.\n\n", s2.get<double>());
   }
   return md;
 }
@@ -517,8 +654,8 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
   out["part1"] = nlohmann::json::array();
   bool have2 = false;
   for (const auto& p : parts) have2 |= p["part"].get<int>() == 2;
-  nlohmann::json overall = nullptr;
-  bool none = false, any = false;
+  nlohmann::json overall = nullptr, overall2 = nullptr, overall_single = nullptr;
+  bool none = false, none2 = false, none_single = false, any = false, per_rung = false;
   std::string detail;
   for (const auto& p : parts) {
     const int n = p["part"].get<int>();
@@ -537,6 +674,26 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
     }
     for (const auto& c : p["cases"]) {
       const nlohmann::json s = smallest_agreeing(c["ladder"]);
+      const nlohmann::json s2 = smallest_agreeing(c["ladder"], "agrees_2sem");
+      const nlohmann::json s1 = smallest_agreeing(c["ladder"], "agrees_single");
+      const bool own = c.value("match_tc_per_rung", false);
+      if (c["hard"].value("collapsed", false)) {
+        out["cases"].push_back({{"part", n},
+                                {"phi_target", c["phi_target"]},
+                                {"phi_G", c["start"]["phi_G"]},
+                                {"friction", c["friction"]},
+                                {"stiffness", nullptr},
+                                {"stiffness_2sem", nullptr},
+                                {"stiffness_single", nullptr},
+                                {"reference", "collapsed"}});
+        detail += format("; part %d, phi_G %.3f, mu_p %g: none (the hard reference collapses)", n,
+                         c["start"]["phi_G"].get<double>(), c["friction"].get<double>());
+        if (have2 && n != 2) continue;
+        any = true;
+        per_rung |= own;
+        none = none2 = none_single = true;
+        continue;
+      }
       // How far the hard reference itself moves when its TC duration is divided by 10.
       const auto& hc = c["hard_tc_check"];
       const nlohmann::json shift =
@@ -548,24 +705,63 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
                               {"phi_G", c["hard"]["global"]["phi_G"]["mean"]},
                               {"friction", c["friction"]},
                               {"stiffness", s},
+                              {"stiffness_2sem", s2},
+                              {"stiffness_single", s1},
+                              {"reference", own ? "own_tc" : "single"},
                               {"tc_fraction", c["hard"]["tc_fraction"]["mean"]},
                               {"hard_P_shift_tc_over_10", shift}});
-      detail +=
-          format("; part %d, phi_G %.3f, mu_p %g: %s (TC fraction %.2f, hard P %s with t_c/10)", n,
-                 mean_of(c["hard"]["global"]["phi_G"]), c["friction"].get<double>(),
-                 s.is_null() ? "none" : format("S = %.0e", s.get<double>()).c_str(),
-                 mean_of(c["hard"]["tc_fraction"]),
-                 shift.is_null() ? "collapses" : percent(shift.get<double>()).c_str());
+      auto at = [](const nlohmann::json& v) {
+        return v.is_null() ? std::string("none") : format("S = %.0e", v.get<double>());
+      };
+      std::string why;
+      if (s.is_null() && !c["ladder"].empty()) {
+        // What prevents agreement: the stiffest rung's errors against its reference.
+        const auto& r = c["ladder"].back();
+        why = format(" (at S = %.0e: P %s +- %.2f %%, mu %s +- %.2f %%", r["S"].get<double>(),
+                     percent(r["errors"]["P"].get<double>()).c_str(),
+                     100.0 * r["errors_sem"]["P"].get<double>(),
+                     percent(r["errors"]["mu"].get<double>()).c_str(),
+                     100.0 * r["errors_sem"]["mu"].get<double>());
+        if (r.contains("hard_rung") && r["hard_rung"]["collapsed"].get<bool>())
+          why += ", its own reference collapsed";
+        why += ")";
+      }
+      detail += format(
+          "; part %d, phi_G %.3f, mu_p %g: %s%s, within 2 sem %s, vs the single reference %s (TC "
+          "fraction %.2f, single hard P %s with t_c/10)",
+          n, mean_of(c["hard"]["global"]["phi_G"]), c["friction"].get<double>(), at(s).c_str(),
+          why.c_str(), at(s2).c_str(), at(s1).c_str(), mean_of(c["hard"]["tc_fraction"]),
+          shift.is_null() ? "collapses" : percent(shift.get<double>()).c_str());
       if (have2 && n != 2) continue;
       any = true;
-      if (s.is_null())
-        none = true;
-      else if (overall.is_null() || s.get<double>() > overall.get<double>())
-        overall = s;
+      per_rung |= own;
+      auto fold = [](const nlohmann::json& v, nlohmann::json& worst, bool& missing) {
+        if (v.is_null())
+          missing = true;
+        else if (worst.is_null() || v.get<double>() > worst.get<double>())
+          worst = v;
+      };
+      fold(s, overall, none);
+      fold(s2, overall2, none2);
+      fold(s1, overall_single, none_single);
     }
   }
   if (none) overall = nullptr;
+  if (none2) overall2 = nullptr;
+  if (none_single) overall_single = nullptr;
   out["stiffness"] = overall;
+  out["stiffness_2sem"] = overall2;
+  out["stiffness_single"] = overall_single;
+  const std::string cases = have2 ? "part-2" : "part-3";
+  // How errors are treated, said in the line itself.
+  const std::string rule =
+      std::string(per_rung ? " (each rung against eddm at its own t_c" : " (against one eddm run") +
+      "; agreement: |err P| and |err mu| <= 1 % as point estimates; with the standard errors: "
+      "<= 1 % + 2 sem, i.e. 1 % not excluded at two sem";
+  const std::string with_sem =
+      overall2.is_null()
+          ? "; with the standard errors: none in every " + cases + " case"
+          : format("; with the standard errors from S = %.0e on", overall2.get<double>());
   std::string text;
   if (!any)
     text =
@@ -575,13 +771,13 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
     text =
         "Conclusion: no stiffness number of the ladder gives wall P and mu within 1 % of the "
         "hard limit in every " +
-        std::string(have2 ? "part-2" : "part-3") + " case" + detail + ".";
+        cases + " case" + with_sem + rule + ")" + detail + ".";
   else
     text = format(
                "Conclusion: the soft engine's rheology (wall P and mu) agrees with the hard "
                "limit within 1 %% from S = k_n / (P d) = %.0e on, in every %s case",
-               overall.get<double>(), have2 ? "part-2" : "part-3") +
-           detail + ".";
+               overall.get<double>(), cases.c_str()) +
+           with_sem + rule + ")" + detail + ".";
   out["text"] = text;
   return out;
 }

@@ -208,10 +208,12 @@ bool Simulation::collide(std::uint32_t i, std::uint32_t j) {
   k.gt = dvx * tx + dvy * ty - (ri * wi + rj * wj);
   k.inv_mass = inv_mass_[i] + inv_mass_[j];
   k.inv_rotation = ri * ri * inv_inertia_[i] + rj * rj * inv_inertia_[j];
-  // TC (Luding & McNamara 1998): only the normal restitution becomes 1; Walton's tangential
-  // rule keeps mu_p and beta_0 (collision_rule.hpp, docs/crosscheck.md).
-  const Impulse J = collision_impulse(k, tc_elastic ? 1.0 : model_.restitution, model_.friction,
-                                      model_.tangential_restitution);
+  // TC (Luding & McNamara 1998): the normal restitution becomes 1; Walton's tangential rule
+  // keeps mu_p and beta_0 unless tc_friction is off (collision_rule.hpp, docs/crosscheck.md).
+  const bool smooth = tc_elastic && !model_.tc_friction;
+  const Impulse J =
+      collision_impulse(k, tc_elastic ? 1.0 : model_.restitution, smooth ? 0.0 : model_.friction,
+                        smooth ? -1.0 : model_.tangential_restitution);
   const double jx = J.normal * nx + J.tangential * tx, jy = J.normal * ny + J.tangential * ty;
   kinetic_add(i, -1.0);
   kinetic_add(j, -1.0);

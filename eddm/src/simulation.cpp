@@ -305,6 +305,7 @@ Configuration Simulation::configuration() const {
   c.set_property("eddm.friction", number(model_.friction));
   c.set_property("eddm.tangential_restitution", number(model_.tangential_restitution));
   c.set_property("eddm.tc", number(model_.tc));
+  c.set_property("eddm.tc_friction", model_.tc_friction ? "1" : "0");
   if (growth_ != 0.0) c.set_property("eddm.growth_rate", number(growth_));
   std::string recent;
   Particles& q = c.particles;
@@ -347,6 +348,8 @@ CollisionModel stored_collision_model(const Configuration& config, const Collisi
     const std::string text = config.property(key);
     if (!text.empty()) *value = parse_number(text, key);
   }
+  const std::string tc_friction = config.property("eddm.tc_friction");
+  if (!tc_friction.empty()) m.tc_friction = parse_number(tc_friction, "eddm.tc_friction") != 0.0;
   return m;
 }
 

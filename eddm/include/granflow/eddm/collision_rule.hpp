@@ -31,6 +31,11 @@ struct CollisionModel {
   /// made TC collisions smooth as well, which removed friction from every TC collision
   /// (29-50 % of the sheared cell's collisions at mu_p = 0.4; docs/crosscheck.md).
   double tc = 0.0;
+  /// Whether a TC collision keeps Walton's tangential impulse (above; the default) or is
+  /// smooth as well (false: the earlier rule, energy-conserving). A TC collision that keeps
+  /// its friction still dissipates, so TC no longer bounds the dissipation rate: the sheared
+  /// cell at phi_G = 0.72, mu_p = 0.4, e_n = 0.5 collapses with it (docs/crosscheck.md).
+  bool tc_friction = true;
 
   /// Throws InputError naming \a prefix + the option of a value out of range.
   void validate(const std::string& prefix) const;

@@ -97,6 +97,14 @@ struct ShearedCrosscheckSpec {
   /// eddm's TC duration is the soft mean-pair collision time at this S (0: the largest S of
   /// the ladder), so eddm is the limit the ladder approaches.
   double tc_stiffness = 0.0;
+  /// Besides that single reference, run eddm once per rung with t_c = that rung's soft
+  /// mean-pair collision time (k_n = S P, P the single reference's wall P) and compare each
+  /// rung with the run at its own t_c (Luding's matching): the hard "limit" of this material
+  /// moves with t_c, so each rung has its own. Off: every rung against the single reference.
+  bool match_tc_per_rung = true;
+  /// eddm's TC collisions keep Walton's friction (CollisionModel::tc_friction; false: they
+  /// are smooth, the earlier rule). A hard reference that collapses is recorded as such.
+  bool tc_friction = true;
   /// eddm strain under shear from the grown cell to the start (the velocity profile needs
   /// tens of strain to settle; shorter leaves a sigma_xy(y) that is not flat)
   double equilibrate = 50.0;
@@ -113,11 +121,18 @@ struct ShearedCrosscheckSpec {
 /// Runs one part: 1 (the gas of \a gas; the JSON of run_crosscheck under "gas"), 2 or 3
 /// (the sheared cell of \a cell). JSON: {part, title, ...}; parts 2 and 3 have spec (the
 /// parameters, beta_0 and t_c used) and cases[] of {phi_target, friction, start {phi_G, H,
-/// N, L}, tc, hard (run_hard_shear's JSON, sheared_cell.hpp), ladder[] of {S, kn, dt,
-/// collision_time, steps, walls {P, tau, mu}, central {P, tau, mu, phi}, global {phi_G, T,
-/// Z}, contact_duration, overlap {mean, max}, errors {P, mu, T, mu_c} (relative to hard),
-/// errors_sem {same}, profile_deviation {phi (max |dphi|), u (max |du| / U_w), T (rms
-/// relative)}, indicators {Z, contact_over_free_time, collision_time_over_free_time}, agrees}}.
+/// N, L}, tc, hard (run_hard_shear's JSON, sheared_cell.hpp: the single reference at the
+/// largest rung's t_c), ladder[] of {S, kn, dt, collision_time, steps, walls {P, tau, mu},
+/// central {P, tau, mu, phi}, global {phi_G, T, Z}, contact_duration, overlap {mean, max},
+/// reference ("own_tc": against the rung's own eddm run, "single": against `hard`), errors {P,
+/// mu, T, mu_c} (relative to the reference), errors_sem {same}, profile_deviation {phi (max
+/// |dphi|), u (max |du| / U_w), T (rms relative)}, indicators {Z, contact_over_free_time,
+/// collision_time_over_free_time}, agrees (|err P|, |err mu| <= 1 %), agrees_2sem (each
+/// |err| <= 1 % + 2 sem), errors_single, errors_sem_single, agrees_single (against `hard`)}
+/// and, with match_tc_per_rung, hard_rung {tc, tc_stiffness, discard, collapsed, message or
+/// run_hard_shear's JSON} (eddm from the common start at the rung's t_c, discarding the soft
+/// engine's `discard` strain, then measuring `strain`; a reference that collapses leaves the
+/// rung compared with `hard` and never agreeing).
 /// Throws InputError naming the option of a bad value (part outside 1..3 included).
 nlohmann::json run_crosscheck_part(int part, const CrosscheckSpec& gas,
                                    const ShearedCrosscheckSpec& cell);
@@ -128,10 +143,16 @@ std::string crosscheck_markdown_parts(const nlohmann::json& parts);
 
 /// The conclusion of any set of part results: per case of parts 2 and 3 the smallest S of
 /// the ladder from which on (that rung and every stiffer one) both the wall pressure and the
-/// wall mu agree with the hard limit within 1 % (null when none does); "stiffness" the
-/// largest of these over the part-2 cases (the binary-collision regime where the hard limit
-/// is the reference; part-3 cases only if no part 2 was run), null if any of them never
-/// agrees. JSON {stiffness, tolerance, cases[] {part, phi_target, friction, stiffness},
+/// wall mu agree with the rung's reference (its own t_c where run) within 1 % (null when none
+/// does): `stiffness` by the point estimates (|err| <= 1 %), `stiffness_2sem` with the
+/// standard errors (|err| <= 1 % + 2 sem: 1 % not excluded at two standard errors),
+/// `stiffness_single` by the point estimates against the single reference; the top-level
+/// ones the largest of these over the part-2 cases (the binary-collision regime where the
+/// hard limit is the reference; part-3 cases only if no part 2 was run), null if any of them
+/// never agrees. A case that never agrees names what prevents it (the stiffest rung's errors,
+/// the TC fraction, a collapsed reference). JSON {stiffness, stiffness_2sem,
+/// stiffness_single, tolerance, cases[] {part, phi_target, phi_G, friction, stiffness,
+/// stiffness_2sem, stiffness_single, tc_fraction, hard_P_shift_tc_over_10, reference},
 /// part1[] {phi, stiffness (Z within 1 %)}, text}; text is the one conclusion line.
 nlohmann::json crosscheck_conclusion(const nlohmann::json& parts);
 
