@@ -588,7 +588,7 @@ std::string cell_markdown(const nlohmann::json& part) {
       if (r.contains("hard_rung")) {
         const auto& o = r["hard_rung"];
         ref = o["collapsed"].get<bool>()
-                  ? format("own t_c = %.3g: collapsed, vs single", o["tc"].get<double>())
+                  ? format("own t_c = %.3g: guard (rate > 20x), vs single", o["tc"].get<double>())
                   : format("own t_c = %.3g: %.4g, %.4f, %.2f", o["tc"].get<double>(),
                            mean_of(o["walls"]["P"]), mean_of(o["walls"]["mu"]),
                            mean_of(o["tc_fraction"]));
@@ -723,7 +723,7 @@ nlohmann::json crosscheck_conclusion(const nlohmann::json& parts) {
                      percent(r["errors"]["mu"].get<double>()).c_str(),
                      100.0 * r["errors_sem"]["mu"].get<double>());
         if (r.contains("hard_rung") && r["hard_rung"]["collapsed"].get<bool>())
-          why += ", its own reference collapsed";
+          why += ", its own reference tripped the guard (rate > 20x: heating or collapse)";
         why += ")";
       }
       detail += format(

@@ -131,8 +131,10 @@ struct ShearedCrosscheckSpec {
 /// |err| <= 1 % + 2 sem), errors_single, errors_sem_single, agrees_single (against `hard`)}
 /// and, with match_tc_per_rung, hard_rung {tc, tc_stiffness, discard, collapsed, message or
 /// run_hard_shear's JSON} (eddm from the common start at the rung's t_c, discarding the soft
-/// engine's `discard` strain, then measuring `strain`; a reference that collapses leaves the
-/// rung compared with `hard` and never agreeing).
+/// engine's `discard` strain, then measuring `strain`; a reference that trips the rate guard
+/// at 20 times `hard`'s collision rate, heating without bound or collapsing, is `collapsed`
+/// and leaves the rung compared with `hard` and never agreeing). A case whose single
+/// reference collapses has hard {collapsed, message} and an empty ladder.
 /// Throws InputError naming the option of a bad value (part outside 1..3 included).
 nlohmann::json run_crosscheck_part(int part, const CrosscheckSpec& gas,
                                    const ShearedCrosscheckSpec& cell);
