@@ -66,6 +66,8 @@ void run_crosscheck_task(const json& task, const std::string& dir, FileSystem& f
     const json& c = p["cell"];
     cell.count = c["N"].get<std::size_t>();
     cell.length = c["L"].get<double>();
+    cell.diameters = DiameterDistribution::parse(c["diameters"].get<std::string>(),
+                                                 "/crosscheck/cell/diameters");
     cell.packing_fractions = numbers(c[part == 2 ? "phi_binary" : "phi_dense"]);
     cell.frictions = numbers(c["friction"]);
     cell.restitution = c["restitution"].get<double>();

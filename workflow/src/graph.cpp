@@ -170,8 +170,9 @@ TaskGraph build_graph(const Study& study) {
       const int n = part.get<int>();
       Task t{"crosscheck",
              "crosscheck/part" + std::to_string(n),
-             crosscheck_params(n, study.crosscheck,
-                               derived_seed(study.seed, "crosscheck/" + std::to_string(n))),
+             // The study's seed itself: hard-limit.json with seed 1 is `granflow crosscheck`'s
+             // default run, part for part.
+             crosscheck_params(n, study.crosscheck, study.seed),
              {},
              "",
              0.0};

@@ -67,6 +67,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/crosscheck/cell", "object", "", "{}", -kBig, kBig, false, "", "", "parts 2 and 3: the paper's walled cell sheared at constant volume, both engines from one hard start"},
     {"/crosscheck/cell/N", "integer", "", "400", 20, 100000, false, "", "", "flowing disks"},
     {"/crosscheck/cell/L", "number", "d", "22.5", 5, 100000, false, "", "", "cell length (the height follows from N, L and phi_G)"},
+    {"/crosscheck/cell/diameters", "string", "d", "\"uniform:0.5:1.5\"", 0, kBig, false, "", "diameters", "diameter law of flowing and wall disks (the paper's by default)"},
     {"/crosscheck/cell/phi_binary", "array", "", "[0.72]", 1, 8, false, "", "", "part 2: global area fractions where collisions are binary"},
     {"/crosscheck/cell/phi_binary/*", "number", "", "", 0.3, 0.8, false, "", "", "one phi_G"},
     {"/crosscheck/cell/phi_dense", "array", "", "[0.78, 0.79]", 1, 8, false, "", "", "part 3: global area fractions towards the paper's"},
