@@ -172,9 +172,8 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   std::string steady = "I_c,mu_c,phi_c,phi_G,distance,tau1,tau1_error,tau2,tau2_error\n";
   bool usable1 = false, usable2 = false;  // a tau_1, a tau_2 that enters the laws
   for (const json& sp : sps) {
-    const bool in = !sp.contains("in_laws") || sp["in_laws"].get<bool>();
-    const double d = in ? phi_star_g - value_of(sp["phi_G"]) : std::nan("");  // fig. 5 only
     const bool in_laws = !sp.contains("in_laws") || sp["in_laws"].get<bool>();
+    const double d = in_laws ? phi_star_g - value_of(sp["phi_G"]) : std::nan("");  // fig. 5
     auto tau = [&](const char* k, const char* field) {
       return in_laws && sp[k]["quality"]["usable"].get<bool>() && sp[k]["tau"][field].is_number()
                  ? num(sp[k]["tau"][field].get<double>())
