@@ -162,6 +162,32 @@ TEST_CASE("the TC model makes collisions within t_c elastic and reports their sh
   }
 }
 
+namespace {
+
+/// Two spinning disks about to collide obliquely; disk 0 remembers a collision at t = 0
+/// (eddm.tc_recent), so their collision falls within t_c of the model below.
+Configuration tc_pair() {
+  Configuration c = test::empty_box(40.0, 40.0);
+  c.particles.add(0, Body::kFlowing, 10.0, 20.0, 0.5, c.density);
+  c.particles.add(1, Body::kFlowing, 12.0, 20.4, 0.5, c.density);
+  c.particles.vx[0] = 1.0;
+  c.particles.omega[0] = 3.0;
+  c.set_property("eddm.tc_recent", "0:0");
+  return c;
+}
+
+/// e_n = 0.5, Walton's rule with friction \a mu and beta_0 = 0.4, TC duration 10.
+CollisionModel tc_pair_model(double mu) {
+  CollisionModel m;
+  m.restitution = 0.5;
+  m.friction = mu;
+  m.tangential_restitution = 0.4;
+  m.tc = 10.0;
+  return m;
+}
+
+}  // namespace
+
 TEST_CASE("a TC-elastic oblique collision keeps Walton's tangential impulse", "[eddm][tc]") {
   // Luding & McNamara, Granular Matter 1, 113 (1998): within t_c the normal restitution is 1.
   // The tangential part keeps Walton's rule with the same mu_p and beta_0 (collision_rule.hpp,
@@ -170,18 +196,7 @@ TEST_CASE("a TC-elastic oblique collision keeps Walton's tangential impulse", "[
   // Disk 0 remembers a collision at t = 0 (eddm.tc_recent), so its next one is within t_c.
   for (const double mu : {1e6, 0.05, 0.0}) {
     INFO("mu = " << mu);
-    Configuration c = test::empty_box(40.0, 40.0);
-    c.particles.add(0, Body::kFlowing, 10.0, 20.0, 0.5, c.density);
-    c.particles.add(1, Body::kFlowing, 12.0, 20.4, 0.5, c.density);
-    c.particles.vx[0] = 1.0;
-    c.particles.omega[0] = 3.0;
-    c.set_property("eddm.tc_recent", "0:0");
-    CollisionModel m;
-    m.restitution = 0.5;
-    m.friction = mu;
-    m.tangential_restitution = 0.4;
-    m.tc = 10.0;
-    eddm::Simulation sim(c, m);
+    eddm::Simulation sim(tc_pair(), tc_pair_model(mu));
     const std::size_t a = sim.id(0) == 0 ? 0 : 1, b = 1 - a;
     auto contact = [&](double& gn, double& gt) {
       const double dx = sim.x(a) - sim.x(b), dy = sim.y(a) - sim.y(b), d = std::hypot(dx, dy);
@@ -226,19 +241,9 @@ TEST_CASE("a TC-elastic oblique collision keeps Walton's tangential impulse", "[
 
 TEST_CASE("tc_friction off makes a TC collision smooth and elastic (the earlier rule)",
           "[eddm][tc]") {
-  Configuration c = test::empty_box(40.0, 40.0);
-  c.particles.add(0, Body::kFlowing, 10.0, 20.0, 0.5, c.density);
-  c.particles.add(1, Body::kFlowing, 12.0, 20.4, 0.5, c.density);
-  c.particles.vx[0] = 1.0;
-  c.particles.omega[0] = 3.0;
-  c.set_property("eddm.tc_recent", "0:0");
-  CollisionModel m;
-  m.restitution = 0.5;
-  m.friction = 0.05;
-  m.tangential_restitution = 0.4;
-  m.tc = 10.0;
+  CollisionModel m = tc_pair_model(0.05);
   m.tc_friction = false;
-  eddm::Simulation sim(c, m);
+  eddm::Simulation sim(tc_pair(), m);
   const double e0 = sim.kinetic_energy(), w0 = sim.omega(sim.id(0) == 0 ? 0 : 1);
   sim.run_collisions(1);
   CHECK(sim.totals().tc_elastic == 1);

@@ -182,22 +182,8 @@ nlohmann::json soft_shear(granflow::Simulation& sim, const ShearedCrosscheckSpec
   out["global"] = {{"phi_G", js(block_average(phi_g, nb))},
                    {"T", js(block_average(temp, nb))},
                    {"Z", js(block_average(z, nb))}};
-  nlohmann::json prof;
-  std::vector<double> y(bins);
-  for (std::size_t j = 0; j < bins; ++j) y[j] = 0.5 * (edges[j] + edges[j + 1]) - cell.centre_y();
-  prof["y"] = y;
-  const std::pair<const char*, std::vector<std::vector<double>>*> named[] = {
-      {"phi", &phi}, {"u", &u}, {"T", &T}, {"tau", &tau}, {"P", &P}};
-  for (const auto& [name, data] : named) {
-    std::vector<double> mean(bins), sem(bins);
-    for (std::size_t j = 0; j < bins; ++j) {
-      const MeanSem m = block_average((*data)[j], nb);
-      mean[j] = m.mean;
-      sem[j] = m.sem;
-    }
-    prof[name] = {{"mean", mean}, {"sem", sem}};
-  }
-  out["profiles"] = prof;
+  out["profiles"] = profile_json(
+      cell, edges, {{"phi", &phi}, {"u", &u}, {"T", &T}, {"tau", &tau}, {"P", &P}}, nb);
   out["steps"] = sim.steps() - start;
   out["contact_duration"] = fresh > 0.0 ? contacts * sim.dt() / fresh : 0.0;
   out["overlap"] = {{"mean", contacts > 0.0 ? overlap / contacts : 0.0}, {"max", overlap_max}};

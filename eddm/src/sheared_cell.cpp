@@ -27,6 +27,25 @@ std::size_t comparison_bins(const Cell& cell) {
          std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(cell.flow_height() / 3.0)));
 }
 
+nlohmann::json profile_json(const Cell& cell, const std::vector<double>& edges,
+                            const std::vector<NamedProfile>& profiles, std::size_t blocks) {
+  const std::size_t bins = edges.size() - 1;
+  nlohmann::json prof;
+  std::vector<double> y(bins);
+  for (std::size_t j = 0; j < bins; ++j) y[j] = 0.5 * (edges[j] + edges[j + 1]) - cell.centre_y();
+  prof["y"] = y;
+  for (const auto& [name, data] : profiles) {
+    std::vector<double> mean(bins), sem(bins);
+    for (std::size_t j = 0; j < bins; ++j) {
+      const MeanSem m = block_average((*data)[j], blocks);
+      mean[j] = m.mean;
+      sem[j] = m.sem;
+    }
+    prof[name] = {{"mean", mean}, {"sem", sem}};
+  }
+  return prof;
+}
+
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
   const Cell& cell = sim.cell();
   if (cell.periodic_y) throw InputError("hard shear: the cell needs walls (not a periodic box)");
@@ -115,23 +134,14 @@ nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
   out["global"]["phi_G"] = to_json(block_average(f.phi_g, nb));
   out["global"]["T"] = to_json(block_average(f.temperature, nb));
   out["global"]["sigma_xy_bulk"] = to_json(block_average(f.bulk_tau, nb));
-  nlohmann::json prof;
-  std::vector<double> y(bins);
-  for (std::size_t j = 0; j < bins; ++j) y[j] = 0.5 * (edges[j] + edges[j + 1]) - cell.centre_y();
-  prof["y"] = y;
-  const std::pair<const char*, std::vector<std::vector<double>>*> named[] = {
-      {"phi", &f.phi}, {"u", &f.u}, {"T", &f.temp},
-      {"tau", &f.tau}, {"P", &f.p}, {"tau_kinetic", &f.tau_kin}};
-  for (const auto& [name, data] : named) {
-    std::vector<double> mean(bins), sem(bins);
-    for (std::size_t j = 0; j < bins; ++j) {
-      const MeanSem m = block_average((*data)[j], nb);
-      mean[j] = m.mean;
-      sem[j] = m.sem;
-    }
-    prof[name] = {{"mean", mean}, {"sem", sem}};
-  }
-  out["profiles"] = prof;
+  out["profiles"] = profile_json(cell, edges,
+                                 {{"phi", &f.phi},
+                                  {"u", &f.u},
+                                  {"T", &f.temp},
+                                  {"tau", &f.tau},
+                                  {"P", &f.p},
+                                  {"tau_kinetic", &f.tau_kin}},
+                                 nb);
   out["collision_rate"] = to_json(block_average(f.rate, nb));
   out["mean_free_time"] = to_json(block_average(f.free_time, nb));
   out["tc_fraction"] = to_json(block_average(f.tc_share, nb));

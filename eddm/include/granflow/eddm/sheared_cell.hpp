@@ -42,4 +42,13 @@ struct HardShearSpec {
 /// (the inelastic-collapse guard included).
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec);
 
+/// One sampled profile: its name and its samples per bin (samples[bin][k]).
+using NamedProfile = std::pair<const char*, const std::vector<std::vector<double>>*>;
+
+/// Profiles as both engines' crosscheck JSON holds them: {"y": bin centres relative to the
+/// cell's centre, in d; name: {"mean": [...], "sem": [...]} per profile}, standard errors from
+/// \a blocks block averages. \a edges: the bin edges in y (bins + 1), in d.
+nlohmann::json profile_json(const Cell& cell, const std::vector<double>& edges,
+                            const std::vector<NamedProfile>& profiles, std::size_t blocks);
+
 }  // namespace granflow::eddm
