@@ -528,15 +528,13 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     md += "\n" + crosscheck_report_section(parts);
     fs.write_atomic(out + "/tables/crosscheck.json", parts.dump(2) + "\n");
   }
-  if (fit_count > 0) md += "\n## Figures\n";
-  if (fit_count == 0) {
-  } else if (figures) {
-    md += figure_md;
-  } else {
-    md += p["report"]["figures"].get<bool>()
-              ? "\n*gnuplot is not installed: no figures (apt-get install gnuplot-nox).*\n"
-              : "\n*Figures are switched off in the manifest.*\n";
-  }
+  if (fit_count > 0)  // figures belong to the cells; a cross-check-only study has none
+    md += "\n## Figures\n" +
+          (figures ? figure_md
+                   : std::string(p["report"]["figures"].get<bool>()
+                                     ? "\n*gnuplot is not installed: no figures (apt-get "
+                                       "install gnuplot-nox).*\n"
+                                     : "\n*Figures are switched off in the manifest.*\n"));
   if (p["report"].contains("discussion_text"))
     md += "\n## Discussion\n\n" + p["report"]["discussion_text"].get<std::string>();
   fs.write_atomic(out + "/report.md", md);
