@@ -122,6 +122,11 @@ TEST_CASE("a cross-check study: one task per part, no cells needed", "[workflow]
   CHECK(g.tasks[0].label == "crosscheck/part2");
   CHECK(g.tasks[0].params["cell"].contains("phi_binary"));
   CHECK_FALSE(g.tasks[0].params["cell"].contains("phi_dense"));  // part 3's cases only
+  // Part 2 runs with its own material: e_n = 0.9, TC off, its own strain (docs/crosscheck.md).
+  CHECK(g.tasks[0].params["cell"]["restitution"] == 0.9);
+  CHECK(g.tasks[0].params["cell"]["tc"] == false);
+  CHECK(g.tasks[0].params["cell"]["strain"] == 300);
+  CHECK_FALSE(g.tasks[0].params["cell"].contains("restitution_binary"));
   CHECK(g.tasks[0].params.contains("gas") == false);
   CHECK(g.tasks[1].params.contains("gas"));
   CHECK(g.tasks[0].particle_steps > 0.0);

@@ -24,8 +24,19 @@ json crosscheck_params(int part, const json& section, std::uint64_t seed) {
   if (part == 1) {
     p["gas"] = section["gas"];
   } else {
-    p["cell"] = section["cell"];
-    p["cell"].erase(part == 2 ? "phi_dense" : "phi_binary");
+    // Each part gets only its own cases and material: part 2 the binary-collision cell with
+    // its restitution, TC choice and strain; part 3 the paper's e_n with TC per rung.
+    json c = section["cell"];
+    if (part == 2) {
+      c["restitution"] = c["restitution_binary"];
+      c["strain"] = c["strain_binary"];
+      c["tc"] = c["tc_binary"];
+      c.erase("phi_dense");
+    } else {
+      c.erase("phi_binary");
+    }
+    for (const char* k : {"restitution_binary", "strain_binary", "tc_binary"}) c.erase(k);
+    p["cell"] = c;
   }
   return p;
 }
@@ -74,6 +85,12 @@ void run_crosscheck_task(const json& task, const std::string& dir, FileSystem& f
     cell.stiffness = numbers(c["stiffness"]);
     cell.equilibrate = c["equilibrate"].get<double>();
     cell.strain = c["strain"].get<double>();
+    if (c.contains("tc") && !c["tc"].get<bool>()) {
+      // TC off: its duration is the soft contact time at S = 1e12, some 1e-6 of the mean free
+      // time, so no collision falls within it (docs/crosscheck.md: the TC model heats eddm).
+      cell.tc_stiffness = 1e12;
+      cell.match_tc_per_rung = false;
+    }
     cell.seed = p["seed"].get<std::uint64_t>();
   }
   const json result = eddm::run_crosscheck_part(part, gas, cell);
