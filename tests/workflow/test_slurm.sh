@@ -130,7 +130,18 @@ grep -q "injected failure" rep/partial/reversal-S_P_e_60_r1_c0-*/log.txt && ok |
 grep -Eq '^  FAILED  reversal S/P_e=60/r1/c1: job [0-9]+ CANCELLED' rep-status.log && ok ||
   { bad "the failed job's dependant was not cancelled"; cat rep-status.log; }
 grep -Eq '^  done  reversal S/P_e=60/r0/c1' rep-status.log && ok || bad "replica 0 did not finish"
-"$gf" status rep.json --work rep --json | grep -q '"slurm_state": "FAILED"' && ok || bad "status --json"
+# The failed job as JSON, to a file and retried: once in CI on a loaded machine this check
+# failed right after the text status had shown the job FAILED. Either cause is excluded here:
+# `status | grep -q` can kill the writer by SIGPIPE (grep stops at the first match) and so
+# fail under pipefail, and a transient squeue error makes status say "unknown". The JSON is
+# printed if it still fails.
+json_ok=0
+for attempt in 1 2 3; do
+  "$gf" status rep.json --work rep --json >rep-status.json 2>&1
+  grep -q '"slurm_state": "FAILED"' rep-status.json && { json_ok=1; break; }
+  sleep 1
+done
+[ $json_ok = 1 ] && ok || { bad "status --json"; cat rep-status.json; }
 # Resubmit with the real granflow: only the failed task and its dependants.
 "$gf" make rep.json --executor slurm --work rep S/P_e=60 >rep2.log 2>&1
 grep -q 'submitted reversal S/P_e=60/r1/c0' rep2.log && grep -q 'submitted reversal S/P_e=60/r1/c1' rep2.log &&

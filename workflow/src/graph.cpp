@@ -170,8 +170,8 @@ TaskGraph build_graph(const Study& study) {
       const int n = part.get<int>();
       Task t{"crosscheck",
              "crosscheck/part" + std::to_string(n),
-             // The study's seed itself: hard-limit.json with seed 1 is `granflow crosscheck`'s
-             // default run, part for part.
+             // The study's seed itself, as `granflow crosscheck --seed` takes it, so a part
+             // can be rerun by hand with the same options (docs/crosscheck.md).
              crosscheck_params(n, study.crosscheck, study.seed),
              {},
              "",
