@@ -193,9 +193,10 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   auto add = [&](const std::string& name, const std::string& caption) {
     md += "![" + caption + "](figures/" + name + "_" + cell + ".svg)\n\n*" + caption + "*\n\n";
   };
+  // Figs. 1a and 2 read the densest (last) state point's aggregate and its steady state.
+  const std::string agg = input_dir(work, fdir, "aggregate", fs, true);
   // Fig. 1a: the cell of the densest state point after its steady shear, disks drawn.
   {
-    const std::string agg = input_dir(work, fdir, "aggregate", fs, true);
     const std::string steady_dir = input_dir(work, agg, "steady", fs);
     const Configuration c =
         parse_configuration(fs.read(steady_dir + "/state.gfc"), steady_dir + "/state.gfc");
@@ -225,7 +226,6 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   // Fig. 2: phi(y) in the two phases and u(y), densest state point.
   {
     const json& sp = sps[sps.size() - 1];
-    const std::string agg = input_dir(work, fdir, "aggregate", fs, true);
     const Table prof = parse_csv(fs.read(agg + "/profiles.csv"), agg + "/profiles.csv");
     const auto ti = prof.numbers("time_index"), tt = prof.numbers("time"), y = prof.numbers("y"),
                phi = prof.numbers("phi"), u = prof.numbers("u");
