@@ -1,10 +1,13 @@
 // granflow bench eddm: collisions per second of the event-driven engine, elastic
-// monodisperse disks at phi = 0.5, and the flat cost per collision from N = 4096 to 65536.
+// monodisperse disks at phi = 0.5, the cost per collision from N = 4096 to 65536, and the
+// baselines in the same run: the binary heap at N = 65536, the reference path at N = 256.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "cli.hpp"
 #include "granflow/eddm/gas.hpp"
@@ -62,25 +65,65 @@ int bench_eddm(bool json, double seconds) {
   out["version"] = kVersion;
   out["phi"] = 0.5;
   out["sizes"] = nlohmann::json::array();
-  double base = 0.0;
-  for (const std::size_t n : {std::size_t{4096}, std::size_t{65536}}) {
-    if (!json) std::cerr << "bench eddm: N = " << n << " ...\n";
-    eddm::Simulation sim = gas(n, {});
-    const Timing rough = time_collisions(sim, 200000);  // calibrate, then about `seconds`
-    const auto count = static_cast<std::uint64_t>(std::max(2e5, seconds * rough.rate()));
-    const Timing t = time_collisions(sim, count);
-    if (base == 0.0) base = t.rate();
-    out["sizes"].push_back({{"N", n},
-                            {"L", sim.cell().length},
-                            {"collisions", t.collisions},
-                            {"seconds", t.seconds},
-                            {"collisions_per_s", t.rate()},
-                            {"cpu_collisions_per_s", t.cpu_rate()},
-                            {"ns_per_collision", 1e9 / t.rate()},
-                            {"events_per_collision", t.events_per_collision},
-                            {"relative_cost", base / t.rate()},
-                            {"max_overlap", sim.max_overlap()}});
+  // The sizes, and the binary heap at N = 65536 (the event calendar's baseline), timed in
+  // interleaved rounds, so that a drift in the machine's speed (other processes, other
+  // tenants of a shared cache) hits every case alike; each figure is the median over rounds,
+  // the relative cost the median of the rounds' ratios.
+  constexpr int kRounds = 5;
+  eddm::Options heap;
+  heap.sorter = eddm::SorterKind::kHeap;
+  struct Case {
+    std::size_t n;
+    eddm::Options options;
+    std::vector<Timing> rounds;
+  };
+  std::vector<Case> cases = {{4096, {}, {}}, {65536, {}, {}}, {65536, heap, {}}};
+  std::vector<eddm::Simulation> sims;
+  std::vector<std::uint64_t> counts;
+  for (const Case& c : cases) {
+    if (!json)
+      std::cerr << "bench eddm: N = " << c.n
+                << (c.options.sorter == eddm::SorterKind::kHeap ? ", binary heap" : "") << " ...\n";
+    sims.push_back(gas(c.n, c.options));
+    const Timing rough = time_collisions(sims.back(), 200000);  // calibrate
+    counts.push_back(static_cast<std::uint64_t>(std::max(1e5, seconds / kRounds * rough.rate())));
   }
+  for (int r = 0; r < kRounds; ++r)
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      cases[k].rounds.push_back(time_collisions(sims[k], counts[k]));
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  auto rates = [&](const Case& c, bool cpu) {
+    std::vector<double> v;
+    for (const Timing& t : c.rounds) v.push_back(cpu ? t.cpu_rate() : t.rate());
+    return v;
+  };
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Case& c = cases[k];
+    std::vector<double> ratio;
+    std::uint64_t collisions = 0;
+    for (int r = 0; r < kRounds; ++r) {
+      ratio.push_back(cases[0].rounds[r].rate() / c.rounds[r].rate());
+      collisions += c.rounds[r].collisions;
+    }
+    const double rate = median(rates(c, false));
+    out["sizes"].push_back({{"N", c.n},
+                            {"L", sims[k].cell().length},
+                            {"collisions", collisions},
+                            {"collisions_per_s", rate},
+                            {"cpu_collisions_per_s", median(rates(c, true))},
+                            {"ns_per_collision", 1e9 / rate},
+                            {"events_per_collision", c.rounds.back().events_per_collision},
+                            {"relative_cost", median(ratio)},
+                            {"relative_cost_range",
+                             {*std::min_element(ratio.begin(), ratio.end()),
+                              *std::max_element(ratio.begin(), ratio.end())}},
+                            {"max_overlap", sims[k].max_overlap()}});
+  }
+  out["rounds"] = kRounds;
+  out["heap_N65536_collisions_per_s"] = median(rates(cases[2], false));
   // Baseline: the reference scheduler and event list (all pairs, linear scan) on N = 256.
   eddm::Options reference;
   reference.scheduler = eddm::SchedulerKind::kAllPairs;
@@ -98,15 +141,22 @@ int bench_eddm(bool json, double seconds) {
   }
   std::printf("granflow %s bench eddm: elastic monodisperse hard disks, phi = 0.5, one core\n",
               kVersion);
-  std::printf("%8s %8s %12s %14s %14s %14s %10s %14s\n", "N", "L", "collisions", "collisions/s",
-              "(CPU time)", "ns/collision", "events/c", "cost vs 4096");
+  std::printf("medians over %d interleaved rounds\n", kRounds);
+  std::printf("%8s %8s %12s %14s %14s %14s %10s %14s %16s\n", "N", "L", "collisions",
+              "collisions/s", "(CPU time)", "ns/collision", "events/c", "cost vs 4096", "(range)");
   for (const auto& row : out["sizes"])
-    std::printf("%8zu %8.1f %12llu %14.4g %14.4g %14.1f %10.2f %14.3f\n",
+    std::printf("%8zu %8.1f %12llu %14.4g %14.4g %14.1f %10.2f %14.3f %7.3f-%.3f\n",
                 row["N"].get<std::size_t>(), row["L"].get<double>(),
                 static_cast<unsigned long long>(row["collisions"].get<std::uint64_t>()),
                 row["collisions_per_s"].get<double>(), row["cpu_collisions_per_s"].get<double>(),
                 row["ns_per_collision"].get<double>(), row["events_per_collision"].get<double>(),
-                row["relative_cost"].get<double>());
+                row["relative_cost"].get<double>(), row["relative_cost_range"][0].get<double>(),
+                row["relative_cost_range"][1].get<double>());
+  const double heap_rate = out["heap_N65536_collisions_per_s"].get<double>();
+  std::printf(
+      "binary heap instead of the event calendar, N = 65536: %.4g collisions/s; calendar "
+      "%.2fx faster\n",
+      heap_rate, out["sizes"][1]["collisions_per_s"].get<double>() / heap_rate);
   std::printf(
       "reference path (all pairs, linear scan; N = 256): %.4g collisions/s; fast path "
       "on N = 256: %.4g (%.0fx)\n",

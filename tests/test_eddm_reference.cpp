@@ -59,9 +59,12 @@ TEST_CASE("fast scheduler and queue give the reference's event sequence bit for 
       const Configuration c = small_gas(80, 0.4, d, 11);
       const auto ref = trace(c, model, SchedulerKind::kAllPairs, SorterKind::kLinear, 4000);
       REQUIRE(ref.size() == 4000);
-      for (auto [s, q] : {std::pair{SchedulerKind::kCells, SorterKind::kHeap},
+      for (auto [s, q] : {std::pair{SchedulerKind::kCells, SorterKind::kCalendar},
+                          std::pair{SchedulerKind::kCells, SorterKind::kHeap},
                           std::pair{SchedulerKind::kCells, SorterKind::kLinear},
+                          std::pair{SchedulerKind::kAllPairs, SorterKind::kCalendar},
                           std::pair{SchedulerKind::kAllPairs, SorterKind::kHeap}}) {
+        INFO("scheduler " << static_cast<int>(s) << ", sorter " << static_cast<int>(q));
         const auto fast = trace(c, model, s, q, 4000);
         std::size_t same = 0;
         while (same < fast.size() && fast[same] == ref[same]) ++same;
@@ -91,11 +94,14 @@ TEST_CASE("with walls too: fast path and reference agree event for event", "[edd
   m.tangential_restitution = 0.3;
   m.tc = 1e-3;
   const auto ref = trace(c, m, SchedulerKind::kAllPairs, SorterKind::kLinear, 3000);
-  const auto fast = trace(c, m, SchedulerKind::kCells, SorterKind::kHeap, 3000);
   REQUIRE(ref.size() == 3000);
-  std::size_t same = 0;
-  while (same < fast.size() && fast[same] == ref[same]) ++same;
-  CHECK(same == ref.size());
+  for (const SorterKind q : {SorterKind::kCalendar, SorterKind::kHeap}) {
+    INFO("sorter " << static_cast<int>(q));
+    const auto fast = trace(c, m, SchedulerKind::kCells, q, 3000);
+    std::size_t same = 0;
+    while (same < fast.size() && fast[same] == ref[same]) ++same;
+    CHECK(same == ref.size());
+  }
 }
 
 TEST_CASE("a run restarted from a checkpoint continues bit-identically", "[eddm][restart]") {
@@ -157,4 +163,52 @@ TEST_CASE("sheared walls: checkpoint, restart and a later shear reversal stay id
   b.advance_to(10.0);
   REQUIRE(la.size() > 500);
   CHECK(la == lb);
+}
+
+TEST_CASE("calendar and heap sorters give the linear scan's minimum under any update pattern",
+          "[eddm][reference][queue]") {
+  // The event loop's pattern: take the earliest (the clock moves to its time), move it later,
+  // move a partner to any time from the clock on; some to kNever and back; exact ties (times
+  // on a grid); the event rate changing by orders of magnitude (new calendar years, a retuned
+  // bucket width); now and then a time before the clock (the sorters must not care).
+  const std::uint32_t n = 300;
+  LinearSorter ref;
+  HeapSorter heap;
+  CalendarSorter calendar;
+  std::vector<double> time(n);
+  Rng rng(17);
+  auto set = [&](std::uint32_t d, double t) {
+    time[d] = t;
+    ref.update(d, t);
+    heap.update(d, t);
+    calendar.update(d, t);
+  };
+  for (int round = 0; round < 2; ++round) {
+    ref.reset(n);
+    heap.reset(n);
+    calendar.reset(n);
+    for (std::uint32_t d = 0; d < n; ++d) set(d, d % 7 == 0 ? kNever : uniform01(rng));
+    std::size_t agree = 0, steps = 0, finite = 0;
+    for (int step = 0; step < 60000; ++step, ++steps) {
+      const std::uint32_t top = ref.top();
+      agree += heap.top() == top && calendar.top() == top;
+      const double now = time[top];
+      finite += now != kNever;
+      if (now == kNever) {  // everything idle: revive all
+        for (std::uint32_t d = 0; d < n; ++d) set(d, uniform01(rng));
+        continue;
+      }
+      // Mean time between events: 1e-3 at first, 1 in the middle third, 1e-5 after.
+      const double scale = (step < 20000 ? 1e-3 : (step < 40000 ? 1.0 : 1e-5)) * n;
+      set(top, step % 97 == 0 ? kNever : now + std::round(uniform01(rng) * 8.0) * scale / 8.0);
+      const auto other = static_cast<std::uint32_t>(uniform01(rng) * n) % n;
+      set(other, step % 89 == 0 ? now * uniform01(rng)
+                                : now + std::round(uniform01(rng) * 4.0) * scale / 4.0);
+      if (step % 1000 == 0)  // revive idle ones
+        for (std::uint32_t d = 0; d < n; d += 5)
+          if (time[d] == kNever) set(d, now + uniform01(rng) * scale);
+    }
+    CHECK(agree == steps);
+    CHECK(finite > steps / 2);
+  }
 }

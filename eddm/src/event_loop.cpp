@@ -12,18 +12,20 @@ namespace granflow::eddm {
 
 template <class F>
 void Simulation::dispatch(F&& f) {
-  const bool heap = options_.sorter == SorterKind::kHeap;
-  if (use_cells_) {
-    if (heap)
-      f(cells_, heap_);
-    else
-      f(cells_, linear_);
-  } else {
-    if (heap)
-      f(all_pairs_, heap_);
-    else
-      f(all_pairs_, linear_);
-  }
+  auto with = [&](auto& sched) {
+    switch (options_.sorter) {
+      case SorterKind::kCalendar:
+        return f(sched, calendar_);
+      case SorterKind::kHeap:
+        return f(sched, heap_);
+      case SorterKind::kLinear:
+        return f(sched, linear_);
+    }
+  };
+  if (use_cells_)
+    with(cells_);
+  else
+    with(all_pairs_);
 }
 
 namespace {
@@ -65,7 +67,7 @@ Event Simulation::next_wrap(std::uint32_t i) const {
 template <class List>
 void Simulation::consider(List& list, const Flight& fi, bool wall_i, std::uint32_t j, double sx,
                           double sy, Event& best) {
-  if (wall_i && inv_mass_[j] == 0.0) return;  // walls are rigid: no wall-wall contacts
+  if (wall_i && response_[j].inv_mass == 0.0) return;  // walls are rigid: no wall-wall contacts
   const double t = contact_time(fi, disks_.flight(j), sx, sy, growth_);
   if (t < best.time) {
     best.time = t;
@@ -88,7 +90,7 @@ template <class Sched, class List>
 void Simulation::predict(Sched& sched, List& list, std::uint32_t i) {
   Event best;
   const Flight fi = disks_.flight(i);
-  const bool wall = inv_mass_[i] == 0.0;
+  const bool wall = response_[i].inv_mass == 0.0;
   sched.for_each_neighbour(
       i, [&](std::uint32_t j, double sx, double sy) { consider(list, fi, wall, j, sx, sy, best); });
   best_collision_[i] = best;
@@ -103,7 +105,7 @@ void Simulation::predict_after_crossing(Sched& sched, List& list, std::uint32_t 
   Event best = best_collision_[i];
   if (list.stale(best)) return predict(sched, list, i);
   const Flight fi = disks_.flight(i);
-  const bool wall = inv_mass_[i] == 0.0;
+  const bool wall = response_[i].inv_mass == 0.0;
   sched.for_each_new_neighbour(i, d, [&](std::uint32_t j, double sx, double sy) {
     consider(list, fi, wall, j, sx, sy, best);
   });
@@ -196,18 +198,20 @@ bool Simulation::collide(std::uint32_t i, std::uint32_t j) {
     disks_.set_velocity(j, vxj, vyj, wj);
     return false;
   }
+  Response& qi = response_[i];
+  Response& qj = response_[j];
   const double dist = std::sqrt(dx * dx + dy * dy);
   const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
   const double grow = 1.0 + growth_ * now;
   const double ri = disks_.radius(i) * grow, rj = disks_.radius(j) * grow;
-  const bool flowing_i = inv_mass_[i] > 0.0, flowing_j = inv_mass_[j] > 0.0;
-  const bool tc_elastic = model_.tc > 0.0 && ((flowing_i && now - last_collision_[i] < model_.tc) ||
-                                              (flowing_j && now - last_collision_[j] < model_.tc));
+  const bool flowing_i = qi.inv_mass > 0.0, flowing_j = qj.inv_mass > 0.0;
+  const bool tc_elastic = model_.tc > 0.0 && ((flowing_i && now - qi.last_collision < model_.tc) ||
+                                              (flowing_j && now - qj.last_collision < model_.tc));
   ContactKinematics k;
   k.gn = b / dist;  // approach rate of the surfaces (growth included)
   k.gt = dvx * tx + dvy * ty - (ri * wi + rj * wj);
-  k.inv_mass = inv_mass_[i] + inv_mass_[j];
-  k.inv_rotation = ri * ri * inv_inertia_[i] + rj * rj * inv_inertia_[j];
+  k.inv_mass = qi.inv_mass + qj.inv_mass;
+  k.inv_rotation = ri * ri * qi.inv_inertia + rj * rj * qj.inv_inertia;
   // TC (Luding & McNamara 1998): the normal restitution becomes 1; Walton's tangential rule
   // keeps mu_p and beta_0 unless tc_friction is off (collision_rule.hpp, docs/crosscheck.md).
   const bool smooth = tc_elastic && !model_.tc_friction;
@@ -217,14 +221,14 @@ bool Simulation::collide(std::uint32_t i, std::uint32_t j) {
   const double jx = J.normal * nx + J.tangential * tx, jy = J.normal * ny + J.tangential * ty;
   kinetic_add(i, -1.0);
   kinetic_add(j, -1.0);
-  disks_.set_velocity(i, vxi + jx * inv_mass_[i], vyi + jy * inv_mass_[i],
-                      wi - ri * J.tangential * inv_inertia_[i]);
-  disks_.set_velocity(j, vxj - jx * inv_mass_[j], vyj - jy * inv_mass_[j],
-                      wj - rj * J.tangential * inv_inertia_[j]);
+  disks_.set_velocity(i, vxi + jx * qi.inv_mass, vyi + jy * qi.inv_mass,
+                      wi - ri * J.tangential * qi.inv_inertia);
+  disks_.set_velocity(j, vxj - jx * qj.inv_mass, vyj - jy * qj.inv_mass,
+                      wj - rj * J.tangential * qj.inv_inertia);
   kinetic_add(i, 1.0);
   kinetic_add(j, 1.0);
-  if (flowing_i) last_collision_[i] = now;
-  if (flowing_j) last_collision_[j] = now;
+  if (flowing_i) qi.last_collision = now;
+  if (flowing_j) qj.last_collision = now;
   record_collision(i, j, jx, jy, dx, dy, tc_elastic, J.sliding);
   return true;
 }
@@ -260,8 +264,8 @@ void Simulation::record_collision(std::uint32_t i, std::uint32_t j, double jx, d
   }
   // Impulse of the grain on a wall disk: -J if j is the wall, +J if i is.
   for (const auto& [w, sign] : {std::pair{j, -1.0}, std::pair{i, 1.0}}) {
+    if (response_[w].inv_mass != 0.0) continue;  // a grain (the body array is read for walls only)
     const Body b = disks_.body(w);
-    if (b == Body::kFlowing) continue;
     ++t.wall_collisions;
     (b == Body::kTopWall ? t.top_x : t.bottom_x) += sign * jx;
     (b == Body::kTopWall ? t.top_y : t.bottom_y) += sign * jy;
@@ -273,8 +277,9 @@ void Simulation::record_collision(std::uint32_t i, std::uint32_t j, double jx, d
 }
 
 void Simulation::kinetic_add(std::uint32_t i, double sign) {
-  if (inv_mass_[i] == 0.0) return;
-  const double m = sign * disks_.mass(i), vx = disks_.vx(i), vy = disks_.vy(i);
+  const double m = sign * response_[i].mass;
+  if (m == 0.0) return;  // a wall
+  const double vx = disks_.vx(i), vy = disks_.vy(i);
   sxx_ += m * vx * vx;
   sxy_ += m * vx * vy;
   syy_ += m * vy * vy;

@@ -52,6 +52,177 @@ void HeapSorter::sift_down(std::uint32_t at) {
   where_[node.disk] = at;
 }
 
+void CalendarSorter::reset(std::size_t n) {
+  node_.assign(n, Node{});
+  head_.assign(std::max<std::size_t>(16, 2 * n), kNil);
+  overflow_ = kNil;
+  tree_.clear();
+  current_ = 0;
+  built_ = false;
+  year_tops_ = 0;
+}
+
+void CalendarSorter::update(std::uint32_t disk, double time) {
+  if (!built_) {
+    node_[disk].time = time;
+    return;
+  }
+  remove(disk);
+  node_[disk].time = time;
+  insert(disk);
+}
+
+std::uint32_t CalendarSorter::top() {
+  if (!built_) build();
+  while (tree_.empty()) {
+    if (current_ + 1 < head_.size()) {
+      std::uint32_t& head = head_[++current_];
+      for (std::uint32_t d = head; d != kNil;) {
+        const std::uint32_t next = node_[d].next;
+        tree_push(d);
+        d = next;
+      }
+      head = kNil;
+    } else if (overflow_ != kNil) {
+      // About two events per bucket at the rate of the year just ended.
+      const double span = year_last_ - year_first_;
+      start_year(year_tops_ > 1 && span > 0.0 ? 2.0 * span / static_cast<double>(year_tops_ - 1)
+                                              : width_);
+    } else {
+      return 0;  // nothing scheduled: every time is kNever
+    }
+  }
+  const std::uint32_t d = tree_[0];
+  year_last_ = node_[d].time;
+  if (year_tops_++ == 0) year_first_ = year_last_;
+  return d;
+}
+
+void CalendarSorter::build() {
+  built_ = true;
+  // The earliest time and the mean lookahead of the scheduled ones: N events over the
+  // lookahead, two per bucket.
+  double earliest = kNever, sum = 0.0;
+  std::size_t count = 0;
+  for (const Node& nd : node_)
+    if (nd.time != kNever) {
+      earliest = std::min(earliest, nd.time);
+      sum += nd.time;
+      ++count;
+    }
+  for (std::uint32_t d = 0; d < node_.size(); ++d)
+    if (node_[d].time != kNever) link(overflow_, d, kOverflow);
+  if (count == 0) return;
+  const double lookahead = sum / static_cast<double>(count) - earliest;
+  start_year(lookahead > 0.0 ? 2.0 * lookahead / static_cast<double>(count) : width_);
+}
+
+void CalendarSorter::start_year(double width) {
+  double earliest = kNever;
+  for (std::uint32_t d = overflow_; d != kNil; d = node_[d].next)
+    earliest = std::min(earliest, node_[d].time);
+  base_ = earliest;
+  width_ = width;
+  current_ = 0;
+  year_tops_ = 0;
+  std::uint32_t d = overflow_;
+  overflow_ = kNil;
+  while (d != kNil) {
+    const std::uint32_t next = node_[d].next;
+    node_[d].where = kIdle;
+    insert(d);
+    d = next;
+  }
+}
+
+void CalendarSorter::insert(std::uint32_t disk) {
+  Node& nd = node_[disk];
+  if (nd.time == kNever) {
+    nd.where = kIdle;
+    return;
+  }
+  const double q = (nd.time - base_) / width_;  // monotone in the time
+  if (q < static_cast<double>(current_) + 1.0)
+    tree_push(disk);
+  else if (q < static_cast<double>(head_.size())) {
+    const auto b = static_cast<std::uint32_t>(q);
+    link(head_[b], disk, b);
+  } else {
+    link(overflow_, disk, kOverflow);
+  }
+}
+
+void CalendarSorter::remove(std::uint32_t disk) {
+  const std::uint32_t w = node_[disk].where;
+  if (w == kTree)
+    tree_remove(disk);
+  else if (w == kOverflow)
+    unlink(overflow_, disk);
+  else if (w != kIdle)
+    unlink(head_[w], disk);
+  node_[disk].where = kIdle;
+}
+
+void CalendarSorter::link(std::uint32_t& head, std::uint32_t disk, std::uint32_t where) {
+  Node& nd = node_[disk];
+  nd.where = where;
+  nd.prev = kNil;
+  nd.next = head;
+  if (head != kNil) node_[head].prev = disk;
+  head = disk;
+}
+
+void CalendarSorter::unlink(std::uint32_t& head, std::uint32_t disk) {
+  const Node& nd = node_[disk];
+  if (nd.prev != kNil)
+    node_[nd.prev].next = nd.next;
+  else
+    head = nd.next;
+  if (nd.next != kNil) node_[nd.next].prev = nd.prev;
+}
+
+void CalendarSorter::tree_push(std::uint32_t disk) {
+  node_[disk].where = kTree;
+  tree_.push_back(disk);
+  node_[disk].pos = static_cast<std::uint32_t>(tree_.size() - 1);
+  sift_up(node_[disk].pos);
+}
+
+void CalendarSorter::tree_remove(std::uint32_t disk) {
+  const std::uint32_t at = node_[disk].pos;
+  const std::uint32_t last = tree_.back();
+  tree_.pop_back();
+  if (last == disk) return;
+  place(at, last);
+  sift_up(at);
+  sift_down(node_[last].pos);
+}
+
+void CalendarSorter::sift_up(std::uint32_t at) {
+  const std::uint32_t d = tree_[at];
+  while (at > 0) {
+    const std::uint32_t parent = (at - 1) / 2;
+    if (!before(d, tree_[parent])) break;
+    place(at, tree_[parent]);
+    at = parent;
+  }
+  place(at, d);
+}
+
+void CalendarSorter::sift_down(std::uint32_t at) {
+  const std::uint32_t d = tree_[at];
+  const auto size = static_cast<std::uint32_t>(tree_.size());
+  for (;;) {
+    std::uint32_t child = 2 * at + 1;
+    if (child >= size) break;
+    if (child + 1 < size && before(tree_[child + 1], tree_[child])) ++child;
+    if (!before(tree_[child], d)) break;
+    place(at, tree_[child]);
+    at = child;
+  }
+  place(at, d);
+}
+
 std::uint32_t LinearSorter::top() const {
   std::uint32_t best = 0;
   for (std::uint32_t k = 1; k < time_.size(); ++k)

@@ -24,68 +24,52 @@ bool CellScheduler::build(const Cell& cell, const DiskStreams& disks, double rea
   }
   if (nx_ < 3 || (periodic_y_ && ny_ < 3)) return false;
   const std::size_t n = disks.size();
-  // Room for the most disks a cell can hold without overlaps (centres at least 2 r_min
-  // apart, 10 % overlap allowed); grow_capacity() doubles it if that is ever exceeded.
-  double r_min = reach;
-  for (std::size_t i = 0; i < n; ++i) r_min = std::min(r_min, disks.radius(i));
-  const double per_side = std::max(side_x_, side_y_) / (1.8 * r_min) + 1.0;
-  capacity_ = static_cast<std::uint32_t>(std::ceil(per_side * per_side));
-  count_.assign(static_cast<std::size_t>(nx_) * ny_, 0);
-  slots_.assign(count_.size() * capacity_, 0);
-  slot_.assign(n, 0);
-  ux_.resize(n);
-  uy_.resize(n);
-  cx_.resize(n);
-  cy_.resize(n);
+  head_.assign(static_cast<std::size_t>(nx_) * ny_, kNil);
+  link_.assign(n, Link{});
   for (std::size_t i = 0; i < n; ++i) {
-    ux_[i] = std::clamp(static_cast<std::int32_t>(std::floor(disks.x(i) / side_x_)), 0, nx_ - 1);
-    uy_[i] =
+    link_[i].ux =
+        std::clamp(static_cast<std::int32_t>(std::floor(disks.x(i) / side_x_)), 0, nx_ - 1);
+    link_[i].uy =
         std::clamp(static_cast<std::int32_t>(std::floor((disks.y(i) - y0_) / side_y_)), 0, ny_ - 1);
-    cx_[i] = ux_[i];
-    cy_[i] = uy_[i];
   }
-  for (std::size_t k = 0; k < n; ++k) insert(static_cast<std::uint32_t>(k));
+  // Pushed to the front, so inserting from the last disk leaves each list increasing.
+  for (std::size_t k = n; k-- > 0;) insert(static_cast<std::uint32_t>(k));
   return true;
 }
 
 std::vector<std::uint32_t> CellScheduler::bin_order() const {
   std::vector<std::uint32_t> order;
-  order.reserve(slot_.size());
-  for (std::size_t b = 0; b < count_.size(); ++b)
-    for (std::uint32_t k = 0; k < count_[b]; ++k) order.push_back(slots_[b * capacity_ + k]);
+  order.reserve(link_.size());
+  for (const std::uint32_t first : head_)
+    for (std::uint32_t j = first; j != kNil; j = link_[j].next) order.push_back(j);
   return order;
 }
 
 void CellScheduler::insert(std::uint32_t i) {
-  std::uint32_t b = bin(cx_[i], cy_[i]);
-  if (count_[b] == capacity_) grow_capacity();
-  slot_[i] = count_[b]++;
-  slots_[static_cast<std::size_t>(b) * capacity_ + slot_[i]] = i;
+  std::uint32_t& head = head_[bin_of(i)];
+  Link& l = link_[i];
+  l.prev = kNil;
+  l.next = head;
+  if (head != kNil) link_[head].prev = i;
+  head = i;
 }
 
 void CellScheduler::remove(std::uint32_t i) {
-  const std::uint32_t b = bin(cx_[i], cy_[i]);
-  std::uint32_t* slots = slots_.data() + static_cast<std::size_t>(b) * capacity_;
-  const std::uint32_t last = slots[--count_[b]];
-  slots[slot_[i]] = last;  // the last disk of the bin takes i's place
-  slot_[last] = slot_[i];
-}
-
-void CellScheduler::grow_capacity() {
-  const std::uint32_t old = capacity_;
-  capacity_ *= 2;
-  std::vector<std::uint32_t> slots(count_.size() * capacity_, 0);
-  for (std::size_t b = 0; b < count_.size(); ++b)
-    for (std::uint32_t k = 0; k < count_[b]; ++k) slots[b * capacity_ + k] = slots_[b * old + k];
-  slots_.swap(slots);
+  const Link& l = link_[i];
+  if (l.prev != kNil)
+    link_[l.prev].next = l.next;
+  else
+    head_[bin_of(i)] = l.next;
+  if (l.next != kNil) link_[l.next].prev = l.prev;
 }
 
 Event CellScheduler::next_crossing(std::uint32_t i, const DiskStreams& disks) const {
   const double t0 = disks.stamp(i);
   const double x = disks.x_at(i, t0), y = disks.y_at(i, t0);
   const double vx = disks.vx(i), vy = disks.vy(i);
-  const double tx = time_to_leave(x, vx, ux_[i] * side_x_, (ux_[i] + 1) * side_x_);
-  const double ty = time_to_leave(y, vy, y0_ + uy_[i] * side_y_, y0_ + (uy_[i] + 1) * side_y_);
+  const std::int32_t ux = link_[i].ux, uy = link_[i].uy;
+  const double tx = time_to_leave(x, vx, ux * side_x_, (ux + 1) * side_x_);
+  const double ty = time_to_leave(y, vy, y0_ + uy * side_y_, y0_ + (uy + 1) * side_y_);
   Event e;
   e.kind = EventKind::kCrossing;
   if (tx <= ty) {
@@ -101,28 +85,24 @@ Event CellScheduler::next_crossing(std::uint32_t i, const DiskStreams& disks) co
 
 bool CellScheduler::cross(std::uint32_t i, Direction d) {
   const std::int32_t step = (d == kPlusX || d == kPlusY) ? 1 : -1;
-  if (d == kPlusX || d == kMinusX) {
-    remove(i);
-    ux_[i] += step;
-    cx_[i] += step;
-    cx_[i] = cx_[i] < 0 ? cx_[i] + nx_ : (cx_[i] >= nx_ ? cx_[i] - nx_ : cx_[i]);
-    insert(i);
-    return true;
+  Link& l = link_[i];
+  if (d == kPlusY || d == kMinusY) {
+    const std::int32_t r = row(l.uy + step);
+    if (r < 0 || r >= ny_) return false;
   }
-  const std::int32_t row = cy_[i] + step;
-  if (!periodic_y_ && (row < 0 || row >= ny_)) return false;
   remove(i);
-  uy_[i] += step;
-  cy_[i] = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
+  (d == kPlusX || d == kMinusX ? l.ux : l.uy) += step;
   insert(i);
   return true;
 }
 
 void CellScheduler::wrap(std::uint32_t i, Direction d) {
-  if (d == kPlusX) ux_[i] -= nx_;
-  if (d == kMinusX) ux_[i] += nx_;
-  if (d == kPlusY) uy_[i] -= ny_;
-  if (d == kMinusY) uy_[i] += ny_;
+  // The bin stays: only the unwrapped coordinate moves by one period.
+  Link& l = link_[i];
+  if (d == kPlusX) l.ux -= nx_;
+  if (d == kMinusX) l.ux += nx_;
+  if (d == kPlusY) l.uy -= ny_;
+  if (d == kMinusY) l.uy += ny_;
 }
 
 }  // namespace granflow::eddm

@@ -97,7 +97,9 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
         number(2.0 * reach_) + " d");
   if (!(options_.max_collision_rate >= 0.0))
     throw InputError("eddm: max_collision_rate must be >= 0 (0: off)");
-  last_collision_ = parse_tc_memory(tc_recent, p);
+  const std::vector<double> last = parse_tc_memory(tc_recent, p);
+  response_.resize(last.size());
+  for (std::size_t i = 0; i < last.size(); ++i) response_[i].last_collision = last[i];
   rebuild(std::move(p));
   guard_time_ = time();
   guard_next_ = totals_.collisions + std::max<std::uint64_t>(1000, 10 * flowing_);
@@ -130,7 +132,7 @@ Particles Simulation::bring_to_clock() {
   integrate_kinetic();
   const double elapsed = disks_.synchronize();
   epoch_ += elapsed;
-  for (double& t : last_collision_) t -= elapsed;
+  for (Response& r : response_) r.last_collision -= elapsed;
   kinetic_time_ = 0.0;
   Particles p = disks_.extract();
   if (growth_ != 0.0) {
@@ -155,21 +157,22 @@ void Simulation::rebuild(Particles p) {
     p = disks_.extract();
     p.permute(order);
     disks_.reset(std::move(p));
-    std::vector<double> last(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) last[k] = last_collision_[order[k]];
-    last_collision_.swap(last);
+    std::vector<Response> permuted(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) permuted[k] = response_[order[k]];
+    response_.swap(permuted);
     cells_.build(cell_, disks_, reach_);
   } else {
     all_pairs_.build(cell_, disks_, reach_);
   }
   flowing_ = 0;
-  inv_mass_.resize(disks_.size());
-  inv_inertia_.resize(disks_.size());
+  response_.resize(disks_.size());
   for (std::size_t i = 0; i < disks_.size(); ++i) {
     const bool flowing = disks_.body(i) == Body::kFlowing;
     flowing_ += flowing;
-    inv_mass_[i] = flowing ? 1.0 / disks_.mass(i) : 0.0;
-    inv_inertia_[i] = flowing ? 1.0 / disks_.inertia(i) : 0.0;
+    Response& r = response_[i];
+    r.inv_mass = flowing ? 1.0 / disks_.mass(i) : 0.0;
+    r.inv_inertia = flowing ? 1.0 / disks_.inertia(i) : 0.0;
+    r.mass = flowing ? disks_.mass(i) : 0.0;
   }
   recompute_kinetic();
   predict_all();
@@ -279,7 +282,7 @@ double Simulation::max_overlap() const {
   auto scan = [&](const auto& sched) {
     for (std::uint32_t i = 0; i < disks_.size(); ++i)
       sched.for_each_neighbour(i, [&](std::uint32_t j, double sx, double sy) {
-        if (inv_mass_[i] == 0.0 && inv_mass_[j] == 0.0) return;
+        if (response_[i].inv_mass == 0.0 && response_[j].inv_mass == 0.0) return;
         const double dx = x(i) - x(j) + sx, dy = y(i) - y(j) + sy;
         worst = std::max(worst, radius(i) + radius(j) - std::sqrt(dx * dx + dy * dy));
       });
@@ -322,10 +325,11 @@ Configuration Simulation::configuration() const {
     q.id.push_back(id(i));
     q.body.push_back(body(i));
     // TC memory: only collisions recent enough to matter from the clock on.
-    if (model_.tc > 0.0 && disks_.now() - last_collision_[i] < model_.tc) {
+    const double last = response_[i].last_collision;
+    if (model_.tc > 0.0 && disks_.now() - last < model_.tc) {
       if (!recent.empty()) recent.push_back(',');
       recent.append(std::to_string(id(i))).push_back(':');
-      recent.append(number(last_collision_[i] - disks_.now()));
+      recent.append(number(last - disks_.now()));
     }
   }
   if (!recent.empty()) c.set_property("eddm.tc_recent", recent);

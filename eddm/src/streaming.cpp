@@ -9,7 +9,8 @@ void DiskStreams::reset(Particles disks) {
   p_ = std::move(disks);
   flight_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i)
-    flight_[i] = {p_.x[i], p_.y[i], p_.vx[i], p_.vy[i], 0.0, p_.radius[i]};
+    flight_[i] = {p_.x[i], p_.y[i],      p_.vx[i],    p_.vy[i],
+                  0.0,     p_.radius[i], p_.angle[i], p_.omega[i]};
   now_ = 0.0;
   in_sync_ = true;
 }
@@ -23,6 +24,8 @@ Particles DiskStreams::extract() {
     p_.vx[i] = f.vx;
     p_.vy[i] = f.vy;
     p_.radius[i] = f.radius;
+    p_.angle[i] = f.angle;
+    p_.omega[i] = f.omega;
   }
   flight_.clear();
   return std::exchange(p_, Particles{});
@@ -33,7 +36,7 @@ void DiskStreams::catch_up(std::size_t i) {
   const double dt = now_ - f.stamp;
   f.x += f.vx * dt;
   f.y += f.vy * dt;
-  p_.angle[i] += p_.omega[i] * dt;
+  f.angle += f.omega * dt;
   f.stamp = now_;
 }
 
@@ -41,7 +44,7 @@ void DiskStreams::set_velocity(std::size_t i, double vx, double vy, double omega
   catch_up(i);
   flight_[i].vx = vx;
   flight_[i].vy = vy;
-  p_.omega[i] = omega;
+  flight_[i].omega = omega;
 }
 
 void DiskStreams::shift(std::size_t i, double dx, double dy) {

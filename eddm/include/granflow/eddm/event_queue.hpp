@@ -65,6 +65,66 @@ class HeapSorter {
   std::vector<std::uint32_t> where_;
 };
 
+/// Calendar queue (Paul 2007, J. Comput. Phys. 221, 615, "A complexity O(1) priority queue
+/// for event driven molecular dynamics simulations"; DynamO's bounded priority queue): the
+/// time axis from `base` is cut into buckets of width w, a "year" of nb buckets; a disk's time
+/// goes into the unsorted list of its bucket, into an overflow list if it lies beyond the
+/// year, or nowhere if it is kNever. Only the current bucket is sorted, in a small indexed
+/// binary heap (the tree). update() and top() are O(1) on average, and touch a bucket head
+/// and the disk's own node instead of log2 N heap levels spread over memory.
+///
+/// Exactness: every time whose bucket index floor((t - base) / w) is at most the current
+/// one is in the tree, every other time is in a later bucket or beyond. t -> (t - base) / w
+/// is monotone in floating point, so a later bucket holds only later times, and top() is the
+/// exact minimum by (time, disk): the same tie rule as HeapSorter, so the event sequence does
+/// not depend on the sorter. w and nb only change speed: w is tuned at each new year to
+/// about two events per bucket from the rate of the last year (at the first top() after
+/// reset(), from the scheduled times), nb = 2 N.
+class CalendarSorter {
+ public:
+  void reset(std::size_t n);
+  void update(std::uint32_t disk, double time);
+  std::uint32_t top();
+
+ private:
+  static constexpr std::uint32_t kNil = 0xffffffffu;
+  // Where a disk's time is: a bucket index < nb, or one of these.
+  static constexpr std::uint32_t kTree = 0xfffffffeu, kOverflow = 0xfffffffdu, kIdle = 0xfffffffcu;
+  struct Node {
+    double time = kNever;
+    std::uint32_t where = kIdle;             // a bucket, kTree, kOverflow or kIdle
+    std::uint32_t next = kNil, prev = kNil;  // in the bucket or overflow list
+    std::uint32_t pos = 0;                   // in the tree
+  };
+  bool before(std::uint32_t a, std::uint32_t b) const {
+    return node_[a].time < node_[b].time || (node_[a].time == node_[b].time && a < b);
+  }
+  void insert(std::uint32_t disk);
+  void remove(std::uint32_t disk);
+  void link(std::uint32_t& head, std::uint32_t disk, std::uint32_t where);
+  void unlink(std::uint32_t& head, std::uint32_t disk);
+  void tree_push(std::uint32_t disk);
+  void tree_remove(std::uint32_t disk);
+  void sift_up(std::uint32_t at);
+  void sift_down(std::uint32_t at);
+  void place(std::uint32_t at, std::uint32_t disk) {
+    tree_[at] = disk;
+    node_[disk].pos = at;
+  }
+  void start_year(double width);  // overflow -> a new year from its earliest time
+  void build();                   // the first top() after reset()
+
+  std::vector<Node> node_;
+  std::vector<std::uint32_t> head_;  // bucket lists
+  std::uint32_t overflow_ = kNil;
+  std::vector<std::uint32_t> tree_;
+  double base_ = 0.0, width_ = 1.0;  // in 1/gamma_w
+  std::uint32_t current_ = 0;        // bucket of the tree
+  bool built_ = false;
+  std::uint64_t year_tops_ = 0;  // top() calls this year, and the times of the first and last
+  double year_first_ = 0.0, year_last_ = 0.0;
+};
+
 /// The reference sorter: times in a plain array, the earliest found by a linear scan
 /// (same tie rule as HeapSorter). O(N) per query; slow and obviously correct.
 class LinearSorter {
@@ -98,7 +158,7 @@ class EventList {
     events_[disk] = e;
     sorter_.update(disk, e.time);
   }
-  std::uint32_t next() const { return sorter_.top(); }
+  std::uint32_t next() { return sorter_.top(); }
   const Event& event(std::uint32_t disk) const { return events_[disk]; }
   void invalidate(std::uint32_t disk) { ++count_[disk]; }
   std::uint32_t count(std::uint32_t disk) const { return count_[disk]; }

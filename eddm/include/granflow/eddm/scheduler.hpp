@@ -46,16 +46,36 @@ class CellScheduler {
   /// and was moved back by one period.
   void wrap(std::uint32_t i, Direction d);
 
-  /// Disk indices bin by bin (row-major), increasing within a bin: a cache-friendly order.
+  /// Disk indices bin by bin (row-major), in list order within a bin: a cache-friendly
+  /// order (right after build(), increasing within a bin).
   std::vector<std::uint32_t> bin_order() const;
 
   int columns() const { return nx_; }
   int rows() const { return ny_; }
 
  private:
+  static constexpr std::uint32_t kNil = 0xffffffffu;
+  /// Disk i's place: its bin's list (doubly linked, through the disks) and its unwrapped
+  /// cell coordinates. One 16-byte record per disk, so a bin scan reads a bin head and then,
+  /// per disk, its link and its flight; with the disks in bin order (Simulation::rebuild) the
+  /// links of a row of the 3 x 3 block share a cache line. (A slot array per bin with room
+  /// for the fullest bin was three times the memory at phi = 0.5, mostly empty, and read
+  /// twice as many lines per scan at N = 65536.)
+  struct Link {
+    std::uint32_t next = kNil, prev = kNil;
+    std::int32_t ux = 0, uy = 0;
+  };
   std::uint32_t bin(std::int32_t cx, std::int32_t cy) const {
     return static_cast<std::uint32_t>(cy * nx_ + cx);
   }
+  /// The binned column and row of an unwrapped coordinate: within one period of the grid.
+  std::int32_t column(std::int32_t ux) const {
+    return ux < 0 ? ux + nx_ : (ux >= nx_ ? ux - nx_ : ux);
+  }
+  std::int32_t row(std::int32_t uy) const {
+    return periodic_y_ ? (uy < 0 ? uy + ny_ : (uy >= ny_ ? uy - ny_ : uy)) : uy;
+  }
+  std::uint32_t bin_of(std::uint32_t i) const { return bin(column(link_[i].ux), row(link_[i].uy)); }
   template <class F>
   void visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const;
   template <class F>
@@ -63,16 +83,12 @@ class CellScheduler {
   void insert(std::uint32_t i);
   void remove(std::uint32_t i);
 
-  void grow_capacity();
-
   int nx_ = 0, ny_ = 0;
   bool periodic_y_ = false;
   double length_ = 0.0, height_ = 0.0;  // periods, in d
   double side_x_ = 1.0, side_y_ = 1.0, y0_ = 0.0;
-  // Bin b holds count_[b] disks in slots_[b * capacity_ ...]; slot_[i] is disk i's place.
-  std::uint32_t capacity_ = 0;
-  std::vector<std::uint32_t> slots_, count_, slot_;
-  std::vector<std::int32_t> ux_, uy_, cx_, cy_;  // unwrapped and binned coordinates
+  std::vector<std::uint32_t> head_;  // first disk of each bin's list, kNil if empty
+  std::vector<Link> link_;
 };
 
 /// The reference scheduler: every other disk, in each of its periodic images next to the
@@ -110,42 +126,36 @@ class AllPairsScheduler {
 template <class F>
 void CellScheduler::visit_bin(std::uint32_t i, std::uint32_t b, std::int32_t ux, std::int32_t uy,
                               F& f) const {
-  const std::uint32_t* slots = slots_.data() + static_cast<std::size_t>(b) * capacity_;
-  for (std::uint32_t k = 0, n = count_[b]; k < n; ++k) {
-    const std::uint32_t j = slots[k];
-    if (j == i) continue;
-    // The image of j next to i: ux_j + k nx = ux exactly, k an integer, and k is -1, 0 or 1
-    // since wraps keep every unwrapped coordinate within one cell of the grid.
-    const std::int32_t dx = ux - ux_[j], dy = uy - uy_[j];
-    f(j, dx == 0 ? 0.0 : (dx > 0 ? -length_ : length_),
-      dy == 0 ? 0.0 : (dy > 0 ? -height_ : height_));
+  for (std::uint32_t j = head_[b]; j != kNil;) {
+    const Link& l = link_[j];
+    if (j != i) {
+      // The image of j next to i: ux_j + k nx = ux exactly, k an integer, and k is -1, 0 or
+      // 1 since wraps keep every unwrapped coordinate within one cell of the grid.
+      const std::int32_t dx = ux - l.ux, dy = uy - l.uy;
+      f(j, dx == 0 ? 0.0 : (dx > 0 ? -length_ : length_),
+        dy == 0 ? 0.0 : (dy > 0 ? -height_ : height_));
+    }
+    j = l.next;
   }
 }
 
 template <class F>
 void CellScheduler::visit_cell(std::uint32_t i, std::int32_t ox, std::int32_t oy, F& f) const {
-  std::int32_t row = cy_[i] + oy;
-  if (periodic_y_)
-    row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
-  else if (row < 0 || row >= ny_)
-    return;
-  std::int32_t col = cx_[i] + ox;
-  col = col < 0 ? col + nx_ : (col >= nx_ ? col - nx_ : col);
-  visit_bin(i, bin(col, row), ux_[i] + ox, uy_[i] + oy, f);
+  const Link& l = link_[i];
+  const std::int32_t r = row(l.uy + oy);
+  if (r < 0 || r >= ny_) return;  // beyond a wall layer (periodic rows are always inside)
+  visit_bin(i, bin(column(l.ux + ox), r), l.ux + ox, l.uy + oy, f);
 }
 
 template <class F>
 void CellScheduler::for_each_neighbour(std::uint32_t i, F&& f) const {
   // The three columns once (wrapped), then each row of the block.
-  const std::int32_t cx = cx_[i], ux = ux_[i], uy = uy_[i];
+  const std::int32_t ux = link_[i].ux, uy = link_[i].uy, cx = column(ux);
   const std::int32_t cols[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx == nx_ - 1 ? 0 : cx + 1};
   for (std::int32_t oy = -1; oy <= 1; ++oy) {
-    std::int32_t row = cy_[i] + oy;
-    if (periodic_y_)
-      row = row < 0 ? row + ny_ : (row >= ny_ ? row - ny_ : row);
-    else if (row < 0 || row >= ny_)
-      continue;
-    const std::uint32_t base = static_cast<std::uint32_t>(row * nx_);
+    const std::int32_t r = row(uy + oy);
+    if (r < 0 || r >= ny_) continue;
+    const std::uint32_t base = static_cast<std::uint32_t>(r * nx_);
     for (std::int32_t ox = 0; ox < 3; ++ox)
       visit_bin(i, base + static_cast<std::uint32_t>(cols[ox]), ux + ox - 1, uy + oy, f);
   }

@@ -23,13 +23,14 @@ enum class SchedulerKind {
   kAllPairs,  ///< the reference: every pair in every nearby image
 };
 enum class SorterKind {
-  kHeap,    ///< binary heap
-  kLinear,  ///< the reference: linear scan
+  kCalendar,  ///< calendar queue (O(1) per event)
+  kHeap,      ///< binary heap (O(log N) per event)
+  kLinear,    ///< the reference: linear scan
 };
 
 struct Options {
   SchedulerKind scheduler = SchedulerKind::kCells;
-  SorterKind sorter = SorterKind::kHeap;
+  SorterKind sorter = SorterKind::kCalendar;
   /// Cells are at least this multiple of the largest contact distance (>= 1; growth needs
   /// room for the final radii), dimensionless.
   double reach_factor = 1.0;
@@ -215,13 +216,21 @@ class Simulation {
   double epoch_ = 0.0;   // absolute time of local time 0
   double growth_ = 0.0;  // radius growth rate, in gamma_w
   double reach_ = 0.0;   // grid cell side lower bound, in d
-  std::vector<double> inv_mass_, inv_inertia_;
-  std::vector<double> last_collision_;  // local time of the last collision (TC model)
-  std::vector<Event> best_collision_;   // earliest collision found at the last prediction
+  // What a collision reads and writes of each disk besides its flight, in one 32-byte block
+  // (one cache line) instead of four arrays; walls have inv_mass = inv_inertia = 0.
+  struct alignas(32) Response {
+    double inv_mass = 0.0;        // in 1/m_p
+    double inv_inertia = 0.0;     // in 1/(m_p d^2)
+    double mass = 0.0;            // in m_p (0 for walls: they carry no kinetic stress)
+    double last_collision = 0.0;  // local time of the disk's last collision (TC model)
+  };
+  std::vector<Response> response_;
+  std::vector<Event> best_collision_;  // earliest collision found at the last prediction
 
   bool use_cells_ = false;
   CellScheduler cells_;
   AllPairsScheduler all_pairs_;
+  EventList<CalendarSorter> calendar_;
   EventList<HeapSorter> heap_;
   EventList<LinearSorter> linear_;
   std::uint64_t events_ = 0;

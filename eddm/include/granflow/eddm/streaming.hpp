@@ -9,14 +9,18 @@
 
 namespace granflow::eddm {
 
-/// What the event loop reads for every candidate pair, kept together (one cache line per
-/// disk instead of one per array).
-struct Flight {
+/// What the event loop reads for every candidate pair and changes at every event of a disk,
+/// kept together: exactly one cache line per disk (aligned), instead of one line per array
+/// at random places (at N = 65536 the per-disk state is far larger than a core's L2).
+struct alignas(64) Flight {
   double x = 0.0, y = 0.0;    ///< centre at the stamp, in d
   double vx = 0.0, vy = 0.0;  ///< in d gamma_w
-  double stamp = 0.0;         ///< local time of the stored centre, in 1/gamma_w
+  double stamp = 0.0;         ///< local time of the stored centre and angle, in 1/gamma_w
   double radius = 0.0;        ///< at local time 0, in d
+  double angle = 0.0;         ///< orientation at the stamp, in rad
+  double omega = 0.0;         ///< spin, in gamma_w
 };
+static_assert(sizeof(Flight) == 64);
 
 /// The disks in free flight. Each disk stores its position at its own time stamp and moves
 /// in a straight line at constant velocity and spin until its next event; a disk is brought
@@ -63,14 +67,15 @@ class DiskStreams {
   const Flight& flight(std::size_t i) const { return flight_[i]; }
   /// Orientation at the clock, in rad.
   double angle(std::size_t i) const {
-    return p_.angle[i] + p_.omega[i] * (now_ - flight_[i].stamp);
+    const Flight& f = flight_[i];
+    return f.angle + f.omega * (now_ - f.stamp);
   }
   /// Local time of disk i's stored position, in 1/gamma_w.
   double stamp(std::size_t i) const { return flight_[i].stamp; }
 
   double vx(std::size_t i) const { return flight_[i].vx; }          ///< in d gamma_w
   double vy(std::size_t i) const { return flight_[i].vy; }          ///< in d gamma_w
-  double omega(std::size_t i) const { return p_.omega[i]; }         ///< in gamma_w
+  double omega(std::size_t i) const { return flight_[i].omega; }    ///< in gamma_w
   double radius(std::size_t i) const { return flight_[i].radius; }  ///< at local time 0, in d
   double mass(std::size_t i) const { return p_.mass[i]; }           ///< in m_p
   double inertia(std::size_t i) const { return p_.inertia[i]; }     ///< in m_p d^2
