@@ -7,7 +7,7 @@
 # collisions per disk after 2 of equilibration) divided by the 4 N collisions between them,
 # so set-up and start-up cancel. Usage: bench/eddm-cache-profile.sh [GRANFLOW] [N ...]
 # (defaults: build/apps/granflow, 4096 65536). Needs valgrind (Debian: apt-get install
-# valgrind). N = 65536 takes about a minute.
+# valgrind). N = 65536 takes about 15 s.
 set -euo pipefail
 if [ "${1:-}" = --help ] || [ "${1:-}" = -h ]; then
   sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
