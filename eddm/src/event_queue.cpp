@@ -59,7 +59,6 @@ void CalendarSorter::reset(std::size_t n) {
   tree_.clear();
   current_ = 0;
   built_ = false;
-  year_tops_ = 0;
 }
 
 void CalendarSorter::update(std::uint32_t disk, double time) {
@@ -84,47 +83,38 @@ std::uint32_t CalendarSorter::top() {
       }
       head = kNil;
     } else if (overflow_ != kNil) {
-      // About two events per bucket at the rate of the year just ended.
-      const double span = year_last_ - year_first_;
-      start_year(year_tops_ > 1 && span > 0.0 ? 2.0 * span / static_cast<double>(year_tops_ - 1)
-                                              : width_);
+      start_year();
     } else {
       return 0;  // nothing scheduled: every time is kNever
     }
   }
-  const std::uint32_t d = tree_[0];
-  year_last_ = node_[d].time;
-  if (year_tops_++ == 0) year_first_ = year_last_;
-  return d;
+  return tree_[0];
 }
 
 void CalendarSorter::build() {
   built_ = true;
-  // The earliest time and the mean lookahead of the scheduled ones: N events over the
-  // lookahead, two per bucket.
-  double earliest = kNever, sum = 0.0;
-  std::size_t count = 0;
-  for (const Node& nd : node_)
-    if (nd.time != kNever) {
-      earliest = std::min(earliest, nd.time);
-      sum += nd.time;
-      ++count;
-    }
   for (std::uint32_t d = 0; d < node_.size(); ++d)
     if (node_[d].time != kNever) link(overflow_, d, kOverflow);
-  if (count == 0) return;
-  const double lookahead = sum / static_cast<double>(count) - earliest;
-  start_year(lookahead > 0.0 ? 2.0 * lookahead / static_cast<double>(count) : width_);
+  if (overflow_ != kNil) start_year();
 }
 
-void CalendarSorter::start_year(double width) {
+void CalendarSorter::start_year() {
+  // Every scheduled time is in the overflow list now (the tree and the buckets are empty).
+  // The year starts at the earliest; the bucket width is set from their lookaheads: half of
+  // them lie within the median lookahead, so w = 4 median / count puts about two in a bucket.
+  // (The median, not the mean: a few times far ahead must not widen the buckets.)
+  lookahead_.clear();
   double earliest = kNever;
-  for (std::uint32_t d = overflow_; d != kNil; d = node_[d].next)
+  for (std::uint32_t d = overflow_; d != kNil; d = node_[d].next) {
     earliest = std::min(earliest, node_[d].time);
+    lookahead_.push_back(node_[d].time);
+  }
+  const auto middle = lookahead_.begin() + static_cast<std::ptrdiff_t>(lookahead_.size() / 2);
+  std::nth_element(lookahead_.begin(), middle, lookahead_.end());
+  const double median = *middle - earliest;
+  if (median > 0.0) width_ = 4.0 * median / static_cast<double>(lookahead_.size());
   base_ = earliest;
-  width_ = width;
   current_ = 0;
-  year_tops_ = 0;
   std::uint32_t d = overflow_;
   overflow_ = kNil;
   while (d != kNil) {

@@ -77,9 +77,10 @@ class HeapSorter {
 /// one is in the tree, every other time is in a later bucket or beyond. t -> (t - base) / w
 /// is monotone in floating point, so a later bucket holds only later times, and top() is the
 /// exact minimum by (time, disk): the same tie rule as HeapSorter, so the event sequence does
-/// not depend on the sorter. w and nb only change speed: w is tuned at each new year to
-/// about two events per bucket from the rate of the last year (at the first top() after
-/// reset(), from the scheduled times), nb = 2 N.
+/// not depend on the sorter. w and nb only change speed: at each new year (and at the first
+/// top() after reset()) w is set to about two events per bucket from the lookaheads of the
+/// scheduled times, so a sudden drop of the event rate costs one year of empty buckets, a
+/// sudden rise a larger tree until the year ends; nb = 2 N.
 class CalendarSorter {
  public:
   void reset(std::size_t n);
@@ -111,8 +112,8 @@ class CalendarSorter {
     tree_[at] = disk;
     node_[disk].pos = at;
   }
-  void start_year(double width);  // overflow -> a new year from its earliest time
-  void build();                   // the first top() after reset()
+  void start_year();  // overflow -> a new year from its earliest time
+  void build();       // the first top() after reset()
 
   std::vector<Node> node_;
   std::vector<std::uint32_t> head_;  // bucket lists
@@ -121,8 +122,7 @@ class CalendarSorter {
   double base_ = 0.0, width_ = 1.0;  // in 1/gamma_w
   std::uint32_t current_ = 0;        // bucket of the tree
   bool built_ = false;
-  std::uint64_t year_tops_ = 0;  // top() calls this year, and the times of the first and last
-  double year_first_ = 0.0, year_last_ = 0.0;
+  std::vector<double> lookahead_;  // scratch of start_year()
 };
 
 /// The reference sorter: times in a plain array, the earliest found by a linear scan
