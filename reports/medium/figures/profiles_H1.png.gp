@@ -1,0 +1,15 @@
+set terminal pngcairo size 1500,600 enhanced font 'sans,11'
+set output 'profiles_H1.png'
+set multiplot layout 1,3 title 'State point H1/P_e=2000'
+set grid
+set key bottom left font ',8'
+set ylabel 'y / d'
+set xlabel '{/Symbol f}'
+set title '(a) first phase'
+plot 'profiles_H1.dat' index 0 using 3:2 with lines title 't = 0.00999', 'profiles_H1.dat' index 1 using 3:2 with lines title 't = 0.019', 'profiles_H1.dat' index 2 using 3:2 with lines title 't = 0.0361', 'profiles_H1.dat' index 3 using 3:2 with lines title 't = 0.0752', 'profiles_H1.dat' index 4 using 3:2 with lines title 't = 0.143', 'profiles_H1.dat' index 5 using 3:2 with lines dt 2 lw 3 lc 'black' title 't = 0.298'
+set title '(b) second phase (thick: end of the half period)'
+plot 'profiles_H1.dat' index 6 using 3:2 with lines dt 2 lw 3 lc 'black' title 't = 0.298', 'profiles_H1.dat' index 7 using 3:2 with lines title 't = 0.62', 'profiles_H1.dat' index 8 using 3:2 with lines title 't = 1.29', 'profiles_H1.dat' index 9 using 3:2 with lines title 't = 2.95', 'profiles_H1.dat' index 10 using 3:2 with lines title 't = 6.13', 'profiles_H1.dat' index 11 using 3:2 with lines lw 3 lc 'black' title 't = 14'
+set title '(c) u(y), d {/Symbol g}_w'
+set xlabel 'u'
+plot 'profiles_H1.dat' index 0 using 4:2 with lines title 't = 0.00999', 'profiles_H1.dat' index 1 using 4:2 with lines title 't = 0.019', 'profiles_H1.dat' index 2 using 4:2 with lines title 't = 0.0361', 'profiles_H1.dat' index 3 using 4:2 with lines title 't = 0.0752', 'profiles_H1.dat' index 4 using 4:2 with lines title 't = 0.143', 'profiles_H1.dat' index 5 using 4:2 with lines title 't = 0.298', 'profiles_H1.dat' index 7 using 4:2 with lines dt 3 title 't = 0.62', 'profiles_H1.dat' index 8 using 4:2 with lines dt 3 title 't = 1.29', 'profiles_H1.dat' index 9 using 4:2 with lines dt 3 title 't = 2.95', 'profiles_H1.dat' index 10 using 4:2 with lines dt 3 title 't = 6.13', 'profiles_H1.dat' index 11 using 4:2 with lines dt 3 title 't = 14'
+unset multiplot
