@@ -34,8 +34,11 @@ counts() {
 
 printf '%8s %16s %16s %22s\n' N instructions/coll "data refs/coll" "1 MB cache misses/coll"
 for n in "${sizes[@]}"; do
-  read -r i0 d0 m0 < <(counts "$n" 2)
-  read -r i1 d1 m1 < <(counts "$n" 6)
+  # A failed run (its exit status comes through valgrind and pipefail) stops the script.
+  c0=$(counts "$n" 2) && c1=$(counts "$n" 6) ||
+    { echo "eddm-cache-profile: $gf hard-gas --n $n failed under valgrind" >&2; exit 2; }
+  read -r i0 d0 m0 <<<"$c0"
+  read -r i1 d1 m1 <<<"$c1"
   awk -v n="$n" -v i0="$i0" -v d0="$d0" -v m0="$m0" -v i1="$i1" -v d1="$d1" -v m1="$m1" \
     'BEGIN {c = 4 * n; printf "%8d %16.0f %16.0f %22.2f\n", n, (i1 - i0) / c, (d1 - d0) / c, (m1 - m0) / c}'
 done

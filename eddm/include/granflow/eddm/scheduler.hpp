@@ -59,8 +59,9 @@ class CellScheduler {
   /// cell coordinates. One 16-byte record per disk, so a bin scan reads a bin head and then,
   /// per disk, its link and its flight; with the disks in bin order (Simulation::rebuild) the
   /// links of a row of the 3 x 3 block share a cache line. (A slot array per bin with room
-  /// for the fullest bin was three times the memory at phi = 0.5, mostly empty, and read
-  /// twice as many lines per scan at N = 65536.)
+  /// for the fullest bin, plus five per-disk arrays, took 2.6 times the memory per disk at
+  /// phi = 0.5, mostly empty slots, and missed the cache 1.8 times as often per scan at
+  /// N = 65536.)
   struct Link {
     std::uint32_t next = kNil, prev = kNil;
     std::int32_t ux = 0, uy = 0;

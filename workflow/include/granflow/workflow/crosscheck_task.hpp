@@ -12,7 +12,7 @@
 namespace granflow::workflow {
 
 /// The task parameters of part \a part from a validated /crosscheck section, in the units of
-/// docs/manifest.md, and the master seed's derived seed.
+/// docs/manifest.md, with \a seed (the study's seed itself, as `granflow crosscheck --seed`).
 nlohmann::json crosscheck_params(int part, const nlohmann::json& section, std::uint64_t seed);
 
 /// Rough cost of a part in particle-steps of the soft engine (for make -n): each rung's
