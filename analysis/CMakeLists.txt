@@ -1,5 +1,6 @@
 add_library(granflow_analysis
   src/bootstrap.cpp
+  src/central_relaxation.cpp
   src/derived.cpp
   src/fit_result.cpp
   src/fit_support.cpp

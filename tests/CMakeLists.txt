@@ -4,6 +4,7 @@ add_executable(granflow_tests
   test_aggregate.cpp
   test_allocation.cpp
   test_analysis_bootstrap.cpp
+  test_analysis_central.cpp
   test_analysis_local.cpp
   test_analysis_relaxation.cpp
   test_analysis_steady.cpp
@@ -17,6 +18,7 @@ add_executable(granflow_tests
   test_eddm_reference.cpp
   test_eddm_stiff_limit.cpp
   test_eddm_walls.cpp
+  test_fit_task.cpp
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp

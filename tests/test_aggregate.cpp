@@ -85,3 +85,27 @@ TEST_CASE("aggregation folds both directions and averages over half periods", "[
   CHECK(column(a.profiles, "P", 2)[0] == Approx(mean(Ps)));
   CHECK_THROWS(parse_samples("header\n1,2,3\n", "bad.csv"));
 }
+
+TEST_CASE("halves.csv lists the half periods in the order they were run, with the walls",
+          "[aggregate]") {
+  // Twelve chunks of one half period each: chunk 10 comes after chunk 9 (a string order of
+  // "chunk#half" would put "10#0" before "2#0" and scramble the blocks of the plateau's
+  // block errors). The walls' P and tau travel with every row.
+  std::vector<std::vector<SampleRow>> chunks(12);
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    SampleRow r = row(0, 1.0, 0, true, 0.0, 0.7, 0.0, 10.0 + c, 4.0);
+    r.wall_P = 100.0 + c;
+    r.wall_tau = 40.0 + c;
+    chunks[c].push_back(row(0, 1.0, 0, false, 0.0, 0.7, 0.0, 10.0, 4.0));
+    chunks[c].push_back(r);
+  }
+  const Aggregate a = aggregate_samples(chunks, 6.0, 1.0);
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    INFO("row " << c);
+    CHECK(column(a.halves, "chunk", c)[0] == static_cast<double>(c));
+    CHECK(column(a.halves, "half", c)[0] == 0.0);
+    CHECK(column(a.halves, "P_c", c)[0] == 10.0 + c);
+    CHECK(column(a.halves, "wall_P", c)[0] == 100.0 + c);
+    CHECK(column(a.halves, "wall_tau", c)[0] == 40.0 + c);
+  }
+}

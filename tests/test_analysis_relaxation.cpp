@@ -124,7 +124,7 @@ TEST_CASE("the maximum: parabola vertex, or no maximum", "[analysis]") {
   const PeakEstimate rising = find_maximum(t, {1, 2, 3, 4, 5});
   CHECK(rising.quality.status == FitStatus::kNoMaximum);
   CHECK(std::isnan(fit_first_phase(t, y, {}, rising).tau.value));
-  CHECK(fit_tail(t, y, {}, 0.0, falling).quality.status == FitStatus::kNoMaximum);
+  CHECK(fit_tail(t, y, {}, falling).quality.status == FitStatus::kNoMaximum);
 }
 
 TEST_CASE("two-phase relaxation: tau_1, tau_2 and the maximum are recovered", "[analysis]") {
@@ -135,20 +135,23 @@ TEST_CASE("two-phase relaxation: tau_1, tau_2 and the maximum are recovered", "[
     dm.push_back(s.delta_mu(v));
     phi.push_back(s.phi(v));
   }
-  const RelaxationFits exact = fit_relaxation(t, dm, phi, s.phi_ss);
+  const RelaxationFits exact = fit_relaxation(t, dm, phi);
   REQUIRE(exact.peak.quality.usable());
   CHECK(exact.peak.time == Approx(s.t_max()).epsilon(0.01));
   REQUIRE(exact.tau1.quality.status == FitStatus::kOk);
   CHECK(exact.tau1.tau.value == Approx(s.tau1).epsilon(1e-8));
   REQUIRE(exact.tau2.quality.status == FitStatus::kOk);
   // Right after the maximum the fast term is still tau1 / tau2 = 10% of the slow one: a
-  // single exponential from t* comes out ~7% long; starting 5 tau1 later it is not biased.
-  CHECK(exact.tau2.tau.value == Approx(s.tau2).epsilon(0.1));
-  CHECK(exact.tau2.tau.value > s.tau2);
+  // single exponential from t* is biased; starting 5 tau1 later it is not.
+  CHECK(exact.tail_start == exact.peak.sample_time);
+  CHECK(std::abs(exact.tau2.tau.value / s.tau2 - 1.0) > 0.01);
   RelaxationOptions later;
-  later.tail_delay = 5.0 * s.tau1;
-  const RelaxationFits delayed = fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, later);
+  later.tail_delay = 5.0;  // in tau_1
+  const RelaxationFits delayed = fit_relaxation(t, dm, phi, {}, {}, later);
+  CHECK(delayed.tail_start == Approx(exact.peak.sample_time + 5.0 * s.tau1));
   CHECK(delayed.tau2.tau.value == Approx(s.tau2).epsilon(0.005));
+  // The asymptote is the relaxation's own: fitted, it is the steady value of the series.
+  CHECK(delayed.tau2.offset.value == Approx(s.phi_ss).epsilon(1e-4));
 
   // With noise on both series the fits stay within a few error bars.
   Rng rng(42);
@@ -156,11 +159,54 @@ TEST_CASE("two-phase relaxation: tau_1, tau_2 and the maximum are recovered", "[
     dm[i] += 0.01 * gaussian(rng);
     phi[i] += 2e-4 * gaussian(rng);
   }
-  const RelaxationFits noisy = fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, later);
+  const RelaxationFits noisy = fit_relaxation(t, dm, phi, {}, {}, later);
   REQUIRE(noisy.tau1.quality.status == FitStatus::kOk);
   REQUIRE(noisy.tau2.quality.status == FitStatus::kOk);
   CHECK(std::abs(noisy.tau1.tau.value - s.tau1) < 3.0 * noisy.tau1.tau.error);
   CHECK(std::abs(noisy.tau2.tau.value - s.tau2) < 3.0 * noisy.tau2.tau.error);
+}
+
+TEST_CASE("tau_2 relaxes to the series' own asymptote, not to a separate steady mean",
+          "[analysis]") {
+  // The tail relaxes to 0.79; a steady value from elsewhere that is off by 5e-4 (a few
+  // standard errors of a short steady run; 2.5 % of the bump) biases a tau_2 fitted towards
+  // it by more than 10 %; with the asymptote free, or given as the plateau with its error, it is
+  // not.
+  const TwoPhase s;
+  const auto t = log_times(0.01, 30.0, 80);
+  std::vector<double> dm, phi;
+  for (double v : t) {
+    dm.push_back(s.delta_mu(v));
+    phi.push_back(s.phi(v));
+  }
+  RelaxationOptions o;
+  o.tail_delay = 5.0;
+  const RelaxationFits free = fit_relaxation(t, dm, phi, {}, {}, o);
+  REQUIRE(free.tau2.quality.usable());
+  CHECK(free.tau2.tau.value == Approx(s.tau2).epsilon(0.005));
+  o.asymptote = TailAsymptote::kGiven;
+  o.given_asymptote = {s.phi_ss + 5e-4, 0.0};
+  const RelaxationFits wrong = fit_relaxation(t, dm, phi, {}, {}, o);
+  REQUIRE(wrong.tau2.quality.usable());
+  CHECK(std::abs(wrong.tau2.tau.value / s.tau2 - 1.0) > 0.1);
+  // Given exactly, with an error: tau_2 is exact and the error of c enters tau's error.
+  o.given_asymptote = {s.phi_ss, 0.0};
+  const RelaxationFits given = fit_relaxation(t, dm, phi, {}, {}, o);
+  o.given_asymptote = {s.phi_ss, 1e-4};
+  const RelaxationFits given_err = fit_relaxation(t, dm, phi, {}, {}, o);
+  REQUIRE(given.tau2.quality.usable());
+  REQUIRE(given_err.tau2.quality.usable());
+  CHECK(given.tau2.tau.value == Approx(s.tau2).epsilon(0.005));
+  CHECK(given_err.tau2.tau.value == given.tau2.tau.value);
+  CHECK(given_err.tau2.tau.error > given.tau2.tau.error + 0.02 * s.tau2);
+  CHECK(given_err.tau2.offset.error == 1e-4);
+  // A positive delay needs tau_1: without a first phase the tail is not fitted.
+  std::vector<double> flat(t.size(), 0.3);
+  o.asymptote = TailAsymptote::kFitted;
+  const RelaxationFits no_tau1 = fit_relaxation(t, flat, phi, {}, {}, o);
+  CHECK_FALSE(no_tau1.tau1.quality.usable());
+  CHECK(no_tau1.tau2.quality.status == FitStatus::kIllPosed);
+  CHECK(no_tau1.tau2.quality.reason.find("tail_delay") != std::string::npos);
 }
 
 TEST_CASE("the first phase starts once the centre has turned to the new direction", "[analysis]") {
@@ -186,10 +232,10 @@ TEST_CASE("the first phase starts once the centre has turned to the new directio
   CHECK(t[start - 1] <= t_turn);
   RelaxationOptions o;
   o.first_phase_start = start;
-  const RelaxationFits turned = fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, o);
+  const RelaxationFits turned = fit_relaxation(t, dm, phi, {}, {}, o);
   REQUIRE(turned.tau1.quality.status == FitStatus::kOk);
   CHECK(turned.tau1.tau.value == Approx(s.tau1).epsilon(1e-8));
-  const RelaxationFits from_zero = fit_relaxation(t, dm, phi, s.phi_ss);
+  const RelaxationFits from_zero = fit_relaxation(t, dm, phi);
   CHECK_FALSE((from_zero.tau1.quality.usable() &&
                std::abs(from_zero.tau1.tau.value - s.tau1) < 0.01 * s.tau1));
   // mu_c changing sign later than I_c also delays the start; a centre that never turns before
@@ -199,8 +245,7 @@ TEST_CASE("the first phase starts once the centre has turned to the new directio
   const std::vector<double> never(t.size(), -1.0);
   CHECK(shear_turned_index(never, mu_c, peak.index) == peak.index + 1);
   o.first_phase_start = peak.index + 1;
-  CHECK(fit_relaxation(t, dm, phi, s.phi_ss, {}, {}, o).tau1.quality.status ==
-        FitStatus::kTooFewPoints);
+  CHECK(fit_relaxation(t, dm, phi, {}, {}, o).tau1.quality.status == FitStatus::kTooFewPoints);
 }
 
 TEST_CASE("time-scale laws across state points", "[analysis]") {

@@ -51,7 +51,8 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
                                              "tables/relaxation_S.csv",
                                              "tables/relaxation_S.tex",
                                              "tables/laws_S.csv",
-                                             "tables/laws_S.tex"};
+                                             "tables/laws_S.tex",
+                                             "data/fits_S.json"};
   const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   for (const std::string& name : compared) {
     INFO(name);
@@ -69,6 +70,7 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
   if (gnuplot) {
     for (const char* f : {"cell_S", "profiles_S", "mu_I_S", "phi_I_S", "phi_c_S", "delta_mu_S",
                           "kappa_S", "collapse_S", "tau_S"}) {
+      INFO(f);
       const std::string svg = read_file((out / "figures" / (std::string(f) + ".svg")).string());
       const std::string png = read_file((out / "figures" / (std::string(f) + ".png")).string());
       CHECK(svg.find("<svg") != std::string::npos);
@@ -76,6 +78,17 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     }
     // Every figure came out: the report does not say that gnuplot failed.
     CHECK(read_file((out / "report.md").string()).find("gnuplot failed") == std::string::npos);
+    // Fig. 4c plots the first phase only (the chi fit's points, collapse.csv), not the whole
+    // series, and draws the fitted chi(kappa) over them.
+    const std::string gp = read_file((out / "figures" / "collapse_S.svg.gp").string());
+    CHECK(gp.find("'collapse_S.csv'") != std::string::npos);
+    CHECK(gp.find("series_S.csv") == std::string::npos);
+    CHECK(gp.find("abs(x))") != std::string::npos);
+    const std::string points = read_file((out / "figures" / "collapse_S.csv").string());
+    const nlohmann::json fits =
+        nlohmann::json::parse(read_file(data + "/work/tasks/fit-S-fixture/fits.json"));
+    CHECK(static_cast<std::size_t>(std::count(points.begin(), points.end(), '\n')) ==
+          1 + fits["collapse"]["points"].get<std::size_t>());
     // Fig. 1a draws every disk of the fixture's configuration.
     const std::string cell = read_file((out / "figures" / "cell_S.dat").string());
     CHECK(std::count(cell.begin(), cell.end(), '\n') == 1 + 210);

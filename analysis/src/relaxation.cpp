@@ -200,9 +200,9 @@ ExponentialFit fit_first_phase(const std::vector<double>& t, const std::vector<d
 }
 
 ExponentialFit fit_tail(const std::vector<double>& t, const std::vector<double>& phi_c,
-                        const std::vector<double>& phi_c_error, double phi_steady,
-                        const PeakEstimate& peak, const ExponentialOptions& options,
-                        double tail_delay) {
+                        const std::vector<double>& phi_c_error, const PeakEstimate& peak,
+                        double delay, TailAsymptote asymptote, const Estimate& given,
+                        const ExponentialOptions& options) {
   ExponentialFit out;
   if (!peak.quality.usable()) {
     out.quality = peak.quality;
@@ -214,18 +214,49 @@ ExponentialFit fit_tail(const std::vector<double>& t, const std::vector<double>&
                  "phi_c, its errors and the times differ in size");
     return out;
   }
+  if (!(delay >= 0.0)) {
+    detail::fail(out.quality, FitStatus::kInvalidInput,
+                 "the tail delay is negative or undefined: " + std::to_string(delay));
+    return out;
+  }
+  const bool fitted = asymptote == TailAsymptote::kFitted;
+  if (!fitted && !std::isfinite(given.value)) {
+    detail::fail(out.quality, FitStatus::kIllPosed, "no relaxed value of phi_c to relax to");
+    return out;
+  }
   std::size_t first = peak.index;
-  while (first < t.size() && t[first] < peak.sample_time + tail_delay) ++first;
+  while (first < t.size() && t[first] < peak.sample_time + delay) ++first;
   std::vector<double> ts, ys, es;
   take(t, phi_c, phi_c_error, first, t.size() - 1, ts, ys, es);
-  for (double& v : ys) v -= phi_steady;
   ExponentialOptions o = options;
   o.time_origin = peak.time;
-  return fit_exponential(ts, ys, es, o);
+  o.offset = fitted;
+  if (fitted) return fit_exponential(ts, ys, es, o);
+  auto relative = [&](double c) {
+    std::vector<double> shifted = ys;
+    for (double& v : shifted) v -= c;
+    return fit_exponential(ts, shifted, es, o);
+  };
+  out = relative(given.value);
+  out.offset = given;
+  const double sc = std::isfinite(given.error) ? given.error : 0.0;
+  if (out.quality.usable() && sc > 0.0) {
+    // First-order propagation of the asymptote's error, by central differences.
+    const ExponentialFit up = relative(given.value + sc), down = relative(given.value - sc);
+    if (up.quality.usable() && down.quality.usable()) {
+      const double dtau = 0.5 * (up.tau.value - down.tau.value);
+      out.tau.error = std::hypot(out.tau.error, dtau);
+      out.rate.error = out.tau.error / (out.tau.value * out.tau.value);
+    } else {
+      detail::fail(out.quality, FitStatus::kIllPosed,
+                   "the tail is not exponential within the error of its asymptote");
+    }
+  }
+  return out;
 }
 
 RelaxationFits fit_relaxation(const std::vector<double>& t, const std::vector<double>& delta_mu,
-                              const std::vector<double>& phi_c, double phi_steady,
+                              const std::vector<double>& phi_c,
                               const std::vector<double>& delta_mu_error,
                               const std::vector<double>& phi_c_error,
                               const RelaxationOptions& options) {
@@ -233,8 +264,21 @@ RelaxationFits fit_relaxation(const std::vector<double>& t, const std::vector<do
   out.peak = find_maximum(t, phi_c);
   out.tau1 = fit_first_phase(t, delta_mu, delta_mu_error, out.peak, options.first_phase,
                              options.first_phase_start);
-  out.tau2 =
-      fit_tail(t, phi_c, phi_c_error, phi_steady, out.peak, options.tail, options.tail_delay);
+  double delay = 0.0;
+  if (options.tail_delay > 0.0) {
+    if (!out.tau1.quality.usable()) {
+      out.tau2.quality = out.tau1.quality;
+      detail::fail(out.tau2.quality, FitStatus::kIllPosed,
+                   "the tail starts tail_delay tau_1 after the maximum, and tau_1 is not "
+                   "fitted: " +
+                       out.tau1.quality.reason);
+      return out;
+    }
+    delay = options.tail_delay * out.tau1.tau.value;
+  }
+  if (out.peak.quality.usable()) out.tail_start = out.peak.sample_time + delay;
+  out.tau2 = fit_tail(t, phi_c, phi_c_error, out.peak, delay, options.asymptote,
+                      options.given_asymptote, options.tail);
   return out;
 }
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/statistics.hpp"
@@ -81,13 +83,11 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
     double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0;
     std::vector<double> y, u;
   };
-  std::map<std::pair<std::string, std::size_t>, Central> central;  // (chunk#half, time_index)
+  // (chunk, half, time_index): half periods in the order they were run.
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t>, Central> central;
   for (std::size_t c = 0; c < chunks.size(); ++c)
     for (const SampleRow& r : chunks[c]) {
-      std::string half = std::to_string(c);  // (appending avoids GCC 12's false -Wrestrict)
-      half += '#';
-      half += std::to_string(r.half);
-      Central& ce = central[{half, r.time_index}];
+      Central& ce = central[{c, r.half, r.time_index}];
       times[r.time_index] = r.time;
       if (r.band) {
         ce.phi = r.phi;
@@ -121,23 +121,28 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   }
   // Central band: per half period the band's values and its shear rate (a straight-line fit
   // of u over the bins in |y| <= H/6), then mean and standard error over half periods.
-  out.halves = "sample,time_index,time,phi_c,P_c,tau_c,gamma_c\n";
+  out.halves = "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau\n";
   std::map<std::size_t, std::array<Series, 6>> per_time;  // phi, P, tau, gamma, wall_P, wall_tau
   std::map<std::size_t, std::array<Series, 2>> ratios;    // mu and I per half
-  std::map<std::string, bool> seen;
+  std::set<std::pair<std::size_t, std::size_t>> seen;
   for (const auto& [key, ce] : central) {
+    const auto [chunk, half, time_index] = key;
     const double gamma = shear_rate_in(ce.y, ce.u, -height / 6.0, height / 6.0);
-    out.halves += key.first;
-    out.halves += ',';
-    out.halves += std::to_string(key.second);
-    for (double v : {times[key.second], ce.phi, ce.P, ce.tau, gamma}) cell(out.halves, v);
+    // "chunk#half" names the half period; chunk and half are also columns of their own.
+    for (const std::string& f :
+         {std::to_string(chunk) + "#" + std::to_string(half),
+          std::string(",") + std::to_string(chunk), std::string(",") + std::to_string(half),
+          std::string(",") + std::to_string(time_index)})
+      out.halves += f;
+    for (double v : {times[time_index], ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau})
+      cell(out.halves, v);
     out.halves += '\n';
-    auto& s = per_time[key.second];
+    auto& s = per_time[time_index];
     const double v[] = {ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau};
     for (int k = 0; k < 6; ++k) s[k].v.push_back(v[k]);
-    ratios[key.second][0].v.push_back(ce.P > 0 ? ce.tau / ce.P : 0.0);
-    ratios[key.second][1].v.push_back(ce.P > 0 ? gamma / std::sqrt(ce.P / density) : 0.0);
-    seen[key.first] = true;
+    ratios[time_index][0].v.push_back(ce.P > 0 ? ce.tau / ce.P : 0.0);
+    ratios[time_index][1].v.push_back(ce.P > 0 ? gamma / std::sqrt(ce.P / density) : 0.0);
+    seen.insert({chunk, half});
   }
   out.half_periods = seen.size();
   out.central =

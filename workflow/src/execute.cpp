@@ -13,6 +13,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/geometry/units.hpp"
 #include "granflow/workflow/aggregate.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/fit_task.hpp"
@@ -216,6 +217,12 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
   }
   const double height = steady["cell"]["H"].get<double>();
   const Aggregate a = aggregate_samples(chunks, height, state.density);
+  // The other convention of phi_G: the flowing disks' area N <a> over L H (the steady
+  // task's phi_G counts all disk area between the wall faces, wall caps included).
+  double flowing_area = 0.0;
+  for (std::size_t i = 0; i < state.particles.size(); ++i)
+    if (state.particles.body[i] == Body::kFlowing)
+      flowing_area += kPi * state.particles.radius[i] * state.particles.radius[i];
   fs.write_atomic(dir + "/profiles.csv", a.profiles);
   fs.write_atomic(dir + "/central.csv", a.central);
   fs.write_atomic(dir + "/halves.csv", a.halves);
@@ -224,6 +231,7 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
       {"H", height},
       {"density", state.density},
       {"half_periods", a.half_periods},
+      {"phi_G_flowing", flowing_area / (state.cell.length * height)},
       {"steady",
        {{"walls", steady["walls"]}, {"central", steady["central"]}, {"global", steady["global"]}}},
       {"profiles", steady["profiles"]}};
@@ -237,7 +245,7 @@ std::vector<std::string> task_outputs(const std::string& kind) {
   if (kind == "steady") return {"state.gfc", "shear.json"};
   if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
   if (kind == "aggregate") return {"central.csv", "halves.csv", "profiles.csv", "steady.json"};
-  if (kind == "fit") return {"fits.json", "series.csv"};
+  if (kind == "fit") return {"collapse.csv", "fits.json", "series.csv"};
   if (kind == "crosscheck") return {"part.json", "part.md"};
   if (kind == "report") return {"report/report.md", "report/report.html"};
   throw InputError("unknown task kind '" + kind + "'");

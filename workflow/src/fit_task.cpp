@@ -1,17 +1,21 @@
 // The fit task of a cell: the paper's fits over the cell's state points (docs/report.md).
 #include "granflow/workflow/fit_task.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "granflow/analysis/bootstrap.hpp"
+#include "granflow/analysis/central_relaxation.hpp"
 #include "granflow/analysis/derived.hpp"
 #include "granflow/analysis/local_fits.hpp"
 #include "granflow/analysis/relaxation.hpp"
 #include "granflow/analysis/scaling.hpp"
 #include "granflow/analysis/steady_fits.hpp"
+#include "granflow/geometry/error.hpp"
 #include "granflow/workflow/csv.hpp"
 
 namespace granflow::workflow {
@@ -20,13 +24,11 @@ namespace {
 using json = nlohmann::json;
 namespace an = granflow::analysis;
 
-json est(const an::Estimate& e) {
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  return {{"value", num(e.value)}, {"error", num(e.error)}};
-}
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json est(const an::Estimate& e) { return {{"value", num(e.value)}, {"error", num(e.error)}}; }
 
 json quality(const an::FitQuality& q) {
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {{"status", an::to_string(q.status)},
           {"usable", q.usable()},
           {"reason", q.reason},
@@ -38,11 +40,17 @@ json quality(const an::FitQuality& q) {
 }
 
 json boot(const an::BootstrapEstimate& b) {
-  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {{"value", num(b.value)},        {"standard_error", num(b.standard_error)},
           {"lower", num(b.lower)},        {"upper", num(b.upper)},
           {"resamples", b.resamples},     {"failed", b.failed},
           {"quality", quality(b.quality)}};
+}
+
+json exponential(const an::ExponentialFit& f) {
+  return {{"tau", est(f.tau)},
+          {"amplitude", est(f.amplitude)},
+          {"asymptote", est(f.offset)},
+          {"quality", quality(f.quality)}};
 }
 
 an::Estimate mean_of(const json& j) { return {j["mean"].get<double>(), j["sem"].get<double>()}; }
@@ -57,9 +65,63 @@ std::string put(double v) {
 struct Point {
   std::string label;
   double density = 0.0;
-  an::Estimate phi_g, i_g, phi_c, mu_c, i_c;
-  Table central, profiles, halves;
+  an::Estimate phi_g;              ///< all disk area between the wall faces (the steady run)
+  double phi_g_flowing = 0.0;      ///< N <a> / (L H) of the flowing disks
+  double normal_ratio = an::kNaN;  ///< sigma_yy / ((sigma_xx + sigma_yy) / 2) in the band
+  an::Estimate run_i_g, run_phi_c, run_mu_c, run_i_c;  ///< the steady run before the reversals
+  Table profiles;
+  std::vector<double> times;  ///< sample times since the reversal
+  an::CentralCycles cycles;   ///< per half period, in the order they were run
 };
+
+/// The half periods of halves.csv as cycle matrices, ordered by (chunk, half).
+void read_halves(const Table& h, Point& p) {
+  const auto chunk = h.numbers("chunk"), half = h.numbers("half"), ti = h.numbers("time_index"),
+             time = h.numbers("time"), phi = h.numbers("phi_c"), P = h.numbers("P_c"),
+             tau = h.numbers("tau_c"), gamma = h.numbers("gamma_c"), wall = h.numbers("wall_P");
+  std::map<std::pair<double, double>, std::size_t> index;
+  std::size_t times = 0;
+  for (std::size_t r = 0; r < ti.size(); ++r) {
+    index.emplace(std::make_pair(chunk[r], half[r]), 0);
+    times = std::max(times, static_cast<std::size_t>(ti[r]) + 1);
+  }
+  std::size_t k = 0;
+  for (auto& [key, i] : index) i = k++;
+  const std::size_t n = index.size();
+  p.times.assign(times, an::kNaN);
+  an::CycleMatrix empty{n, times, std::vector<double>(n * times, an::kNaN)};
+  p.cycles = {empty, empty, empty, empty, empty};
+  for (std::size_t r = 0; r < ti.size(); ++r) {
+    const std::size_t j = static_cast<std::size_t>(ti[r]);
+    const std::size_t at = index[{chunk[r], half[r]}] * times + j;
+    p.times[j] = time[r];
+    p.cycles.phi_c.values[at] = phi[r];
+    p.cycles.pressure.values[at] = P[r];
+    p.cycles.shear_stress.values[at] = tau[r];
+    p.cycles.shear_rate.values[at] = gamma[r];
+    p.cycles.wall_pressure.values[at] = wall[r];
+  }
+  for (double v : p.cycles.phi_c.values)
+    if (std::isnan(v))
+      throw InputError(h.source +
+                       ": a half period lacks a sample time; the aggregate is "
+                       "incomplete (rerun its task)");
+}
+
+/// sigma_yy / P_mean over the bins of the central band |y| <= H/6, P_mean = (xx + yy) / 2,
+/// from the steady run's profiles: what changes I_c when P is the mean normal stress.
+double band_normal_ratio(const json& profiles, double height) {
+  const auto y = profiles["y"].get<std::vector<double>>();
+  const auto xx = profiles["sigma_xx"]["mean"].get<std::vector<double>>();
+  const auto yy = profiles["P"]["mean"].get<std::vector<double>>();
+  double sxx = 0.0, syy = 0.0;
+  for (std::size_t k = 0; k < y.size(); ++k)
+    if (std::abs(y[k]) <= height / 6.0) {
+      sxx += xx[k];
+      syy += yy[k];
+    }
+  return sxx + syy > 0.0 ? syy / (0.5 * (sxx + syy)) : an::kNaN;
+}
 
 /// kappa(t) at every sample time from the mean profiles: shear rate from local quadratic
 /// fits of u(y), I(y) = gamma / sqrt(P / rho), then the even quartic fit over the band.
@@ -87,30 +149,64 @@ std::vector<double> kappa_series(const Point& p, double band) {
   return kappa;
 }
 
-/// Per-half-period Delta mu(t) and phi_c(t) as cycle matrices, for the bootstrap.
-void half_matrices(const Point& p, const an::MuOfI& law, an::CycleMatrix& dmu,
-                   an::CycleMatrix& phi) {
-  const std::size_t cs = p.halves.column("sample");
-  const auto ti = p.halves.numbers("time_index"), ph = p.halves.numbers("phi_c"),
-             P = p.halves.numbers("P_c"), tau = p.halves.numbers("tau_c"),
-             gamma = p.halves.numbers("gamma_c");
-  std::map<std::string, std::map<std::size_t, std::size_t>> by_half;
-  std::size_t times = 0;
-  for (std::size_t r = 0; r < ti.size(); ++r) {
-    by_half[p.halves.rows[r][cs]][static_cast<std::size_t>(ti[r])] = r;
-    times = std::max(times, static_cast<std::size_t>(ti[r]) + 1);
+Point read_point(const std::string& d, FileSystem& fs) {
+  const json s = json::parse(fs.read(d + "/steady.json"));
+  Point p;
+  p.label = s["label"].get<std::string>();
+  p.density = s["density"].get<double>();
+  p.phi_g = mean_of(s["steady"]["global"]["phi_G"]);
+  p.phi_g_flowing = s["phi_G_flowing"].get<double>();
+  p.normal_ratio = band_normal_ratio(s["profiles"], s["H"].get<double>());
+  p.run_i_g = mean_of(s["steady"]["global"]["I_G"]);
+  p.run_phi_c = mean_of(s["steady"]["central"]["phi"]);
+  p.run_mu_c = mean_of(s["steady"]["central"]["mu"]);
+  p.run_i_c = mean_of(s["steady"]["central"]["I"]);
+  p.profiles = parse_csv(fs.read(d + "/profiles.csv"), d + "/profiles.csv");
+  read_halves(parse_csv(fs.read(d + "/halves.csv"), d + "/halves.csv"), p);
+  return p;
+}
+
+/// The steady values of a state point that the fits use, and where they come from.
+struct Steady {
+  an::Estimate phi_c, mu_c, i_c, i_g;
+  std::string source;
+  an::RelaxedPlateau plateau;
+};
+
+Steady steady_values(const Point& p, const json& params) {
+  Steady s;
+  const double from = params["plateau_from"].get<double>() * params["half_period"].get<double>();
+  s.plateau = an::relaxed_plateau(p.times, p.cycles, from, p.density, 1.0);
+  if (params["steady_values"] == "plateau" && s.plateau.usable()) {
+    const an::RelaxedPlateau& q = s.plateau;
+    s.phi_c = {q.phi_c.mean, q.phi_c.sem};
+    s.mu_c = {q.mu_c.mean, q.mu_c.sem};
+    s.i_c = {q.inertial_c.mean, q.inertial_c.sem};
+    s.i_g = {q.inertial_g.mean, q.inertial_g.sem};
+    s.source = "plateau";
+  } else {
+    s.phi_c = p.run_phi_c;
+    s.mu_c = p.run_mu_c;
+    s.i_c = p.run_i_c;
+    s.i_g = p.run_i_g;
+    s.source = "steady_run";
   }
-  dmu = {by_half.size(), times, {}};
-  phi = {by_half.size(), times, {}};
-  for (const auto& [half, rows] : by_half)
-    for (std::size_t t = 0; t < times; ++t) {
-      const auto it = rows.find(t);
-      const std::size_t r = it == rows.end() ? 0 : it->second;
-      const double i = an::inertial_number(gamma[r], P[r], p.density);
-      dmu.values.push_back(
-          it == rows.end() ? an::kNaN : an::delta_mu(law, i, P[r] > 0 ? tau[r] / P[r] : an::kNaN));
-      phi.values.push_back(it == rows.end() ? an::kNaN : ph[r]);
-    }
+  return s;
+}
+
+std::vector<double> values(const std::vector<an::Estimate>& e) {
+  std::vector<double> v;
+  for (const auto& x : e) v.push_back(x.value);
+  return v;
+}
+std::vector<double> errors(const std::vector<an::Estimate>& e) {
+  std::vector<double> v;
+  for (const auto& x : e) v.push_back(x.error);
+  return v;
+}
+
+json packing_law(const an::PackingLawFit& f, const char* star, const char* slope) {
+  return {{star, est(f.phi_max)}, {slope, est(f.slope_m)}, {"quality", quality(f.quality)}};
 }
 
 }  // namespace
@@ -119,37 +215,52 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& params = task["params"];
   const std::string work = task["work"].get<std::string>();
   std::vector<Point> points;
-  for (const json& in : task["inputs"]) {
-    const std::string d = work + "/tasks/" + in["dir"].get<std::string>();
-    const json s = json::parse(fs.read(d + "/steady.json"));
-    Point p;
-    p.label = s["label"].get<std::string>();
-    p.density = s["density"].get<double>();
-    p.phi_g = mean_of(s["steady"]["global"]["phi_G"]);
-    p.i_g = mean_of(s["steady"]["global"]["I_G"]);
-    p.phi_c = mean_of(s["steady"]["central"]["phi"]);
-    p.mu_c = mean_of(s["steady"]["central"]["mu"]);
-    p.i_c = mean_of(s["steady"]["central"]["I"]);
-    p.central = parse_csv(fs.read(d + "/central.csv"), d + "/central.csv");
-    p.profiles = parse_csv(fs.read(d + "/profiles.csv"), d + "/profiles.csv");
-    p.halves = parse_csv(fs.read(d + "/halves.csv"), d + "/halves.csv");
-    points.push_back(std::move(p));
-  }
-  // Steady state over the state points: mu(I), phi_c(I_c), phi_G(I_G).
-  std::vector<double> ic, icv, mu, mue, phic, phice, ig, phig, phige;
+  for (const json& in : task["inputs"])
+    points.push_back(read_point(work + "/tasks/" + in["dir"].get<std::string>(), fs));
+  const double range_lo = params["phi_G_range"][0].get<double>(),
+               range_hi = params["phi_G_range"][1].get<double>();
+  const bool loose_in_mu = params["loose_points_in_mu_fit"].get<bool>();
+  // Steady state over the state points: mu(I), phi_c(I_c), phi_G(I_G), from the points in the
+  // phi_G range (and, if asked, the looser ones in mu(I) only).
+  std::vector<Steady> steady;
+  std::vector<an::Estimate> mu_i, mu_v, phi_i, phi_v, phi_i_mean, g_i, g_v;
   for (const Point& p : points) {
-    ic.push_back(p.i_c.value);
-    mu.push_back(p.mu_c.value);
-    mue.push_back(p.mu_c.error);
-    phic.push_back(p.phi_c.value);
-    phice.push_back(p.phi_c.error);
-    ig.push_back(p.i_g.value);
-    phig.push_back(p.phi_g.value);
-    phige.push_back(p.phi_g.error);
+    steady.push_back(steady_values(p, params));
+    const Steady& s = steady.back();
+    const bool in_range = p.phi_g.value >= range_lo && p.phi_g.value <= range_hi;
+    if (in_range || (loose_in_mu && p.phi_g.value < range_lo)) {
+      mu_i.push_back(s.i_c);
+      mu_v.push_back(s.mu_c);
+    }
+    if (!in_range) continue;
+    phi_i.push_back(s.i_c);
+    phi_v.push_back(s.phi_c);
+    phi_i_mean.push_back({s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error});
+    g_i.push_back(s.i_g);
+    g_v.push_back(p.phi_g);
   }
-  const an::MuOfIFit mu_fit = an::fit_mu_of_i(ic, mu, mue);
-  const an::PackingLawFit phi_fit = an::fit_packing_law(ic, phic, phice);
-  const an::PackingLawFit phig_fit = an::fit_packing_law(ig, phig, phige);
+  // The errors of I enter as effective variances, sigma^2 = sigma_y^2 + (dy/dI sigma_I)^2
+  // at the slope of a first fit (Orear, Am. J. Phys. 50, 912 (1982)): I_c and I_G come
+  // from the same noisy half periods and their errors are not small against phi's.
+  auto packing = [](const std::vector<an::Estimate>& x, const std::vector<an::Estimate>& y) {
+    an::PackingLawFit f = an::fit_packing_law(values(x), values(y), errors(y));
+    if (!f.quality.usable()) return f;
+    std::vector<double> e;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      e.push_back(std::hypot(y[i].error, f.slope_m.value * x[i].error));
+    return an::fit_packing_law(values(x), values(y), e);
+  };
+  an::MuOfIFit mu_fit = an::fit_mu_of_i(values(mu_i), values(mu_v), errors(mu_v));
+  if (mu_fit.quality.usable()) {
+    std::vector<double> e;
+    for (std::size_t i = 0; i < mu_i.size(); ++i)
+      e.push_back(
+          std::hypot(mu_v[i].error, an::mu_of_i_slope(mu_fit.law, mu_i[i].value) * mu_i[i].error));
+    mu_fit = an::fit_mu_of_i(values(mu_i), values(mu_v), e);
+  }
+  const an::PackingLawFit phi_fit = packing(phi_i, phi_v);
+  const an::PackingLawFit phi_fit_mean = packing(phi_i_mean, phi_v);
+  const an::PackingLawFit phig_fit = packing(g_i, g_v);
   const bool own_law = mu_fit.quality.usable();
   const an::MuOfI law = own_law ? mu_fit.law : an::MuOfI{};  // the paper's law if the fit failed
   json out;
@@ -160,100 +271,140 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
         {"mu2", est(mu_fit.mu2)},
         {"I0", est(mu_fit.i0)},
         {"quality", quality(mu_fit.quality)}}},
-      {"phi_of_I",
-       {{"phi_star", est(phi_fit.phi_max)},
-        {"m", est(phi_fit.slope_m)},
-        {"quality", quality(phi_fit.quality)}}},
-      {"phi_G_of_I_G",
-       {{"phi_star_G", est(phig_fit.phi_max)},
-        {"m_G", est(phig_fit.slope_m)},
-        {"quality", quality(phig_fit.quality)}}},
+      {"phi_of_I", packing_law(phi_fit, "phi_star", "m")},
+      {"phi_of_I_mean_normal_stress", packing_law(phi_fit_mean, "phi_star", "m")},
+      {"phi_G_of_I_G", packing_law(phig_fit, "phi_star_G", "m_G")},
+      {"phi_G_range", params["phi_G_range"]},
+      {"loose_points_in_mu_fit", loose_in_mu},
       {"delta_mu_law", own_law ? "fitted mu(I)" : "the paper's mu(I) (the fit is not usable)"}};
-  // Per state point: Delta mu(t), the first phase (tau_1), the maximum, the tail (tau_2).
+  // Per state point: the estimator over all half periods, its bootstrap, kappa(t).
   an::CollapsePoints collapse;
   std::string series =
       "state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
       "kappa\n";
-  std::vector<double> tau1, tau1e, tau2, tau2e, phig_ok1, phig_ok2;
+  std::string collapse_csv = "state_point,label,kappa,delta_mu,delta_mu_sem\n";
   std::vector<double> t1_phig, t1, t1e, t2_phig, t2, t2e;
   out["state_points"] = json::array();
   an::BootstrapOptions bopt;
   bopt.resamples = params["bootstrap"].get<std::size_t>();
   bopt.seed = params["seed"].get<std::uint64_t>();
+  const double half = params["half_period"].get<double>();
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
-    const auto t = p.central.numbers("time"), pc = p.central.numbers("phi_c"),
-               pce = p.central.numbers("phi_c_sem"), mc = p.central.numbers("mu_c"),
-               mce = p.central.numbers("mu_c_sem"), icc = p.central.numbers("I_c"),
-               ice = p.central.numbers("I_c_sem");
-    std::vector<double> dmu, dmue;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const an::Estimate d = an::delta_mu(law, {icc[i], ice[i]}, {mc[i], mce[i]});
-      dmu.push_back(d.value);
-      dmue.push_back(d.error);
-    }
-    const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
-    // The first phase starts once the centre flows the new way (shear_turned_index: before,
-    // mu(I_c) is on the other branch of the odd law and Delta mu jumps by ~2 mu1 / mu).
+    const Steady& s = steady[k];
     an::RelaxationOptions ropt;
-    ropt.first_phase_start = an::shear_turned_index(icc, mc, an::find_maximum(t, pc).index);
-    const an::RelaxationFits rel = an::fit_relaxation(t, dmu, pc, p.phi_c.value, dmue, pce, ropt);
-    json sp = {
-        {"label", p.label},
-        {"phi_G", est(p.phi_g)},
-        {"I_G", est(p.i_g)},
-        {"phi_c", est(p.phi_c)},
-        {"mu_c", est(p.mu_c)},
-        {"I_c", est(p.i_c)},
-        {"first_phase_start",
-         ropt.first_phase_start < t.size() ? json(t[ropt.first_phase_start]) : json(nullptr)},
-        {"maximum",
-         {{"time", rel.peak.time},
-          {"value", rel.peak.value},
-          {"quality", quality(rel.peak.quality)}}},
-        {"tau1",
-         {{"tau", est(rel.tau1.tau)},
-          {"amplitude", est(rel.tau1.amplitude)},
-          {"quality", quality(rel.tau1.quality)}}},
-        {"tau2",
-         {{"tau", est(rel.tau2.tau)},
-          {"amplitude", est(rel.tau2.amplitude)},
-          {"quality", quality(rel.tau2.quality)}}}};
-    if (bopt.resamples > 0 && rel.peak.quality.usable()) {
-      an::CycleMatrix dm, ph;
-      half_matrices(p, law, dm, ph);
+    ropt.tail_delay = params["tail_delay"].get<double>();
+    if (params["tail_asymptote"] == "plateau") {
+      ropt.asymptote = an::TailAsymptote::kGiven;
+      ropt.given_asymptote = s.plateau.usable()
+                                 ? an::Estimate{s.plateau.phi_c.mean, s.plateau.phi_c.sem}
+                                 : an::Estimate{};
+    }
+    const an::CentralRelaxation rel =
+        an::estimate_relaxation(p.times, p.cycles, law, p.density, ropt);
+    const an::CentralSeries& cs = rel.series;
+    const std::vector<double>& t = p.times;
+    const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
+    const bool in_range = p.phi_g.value >= range_lo && p.phi_g.value <= range_hi;
+    json sp = {{"label", p.label},
+               {"phi_G", est(p.phi_g)},
+               {"phi_G_flowing", p.phi_g_flowing},
+               {"I_G", est(s.i_g)},
+               {"phi_c", est(s.phi_c)},
+               {"mu_c", est(s.mu_c)},
+               {"I_c", est(s.i_c)},
+               {"I_c_mean_normal_stress",
+                est(an::Estimate{s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error})},
+               {"steady_source", s.source},
+               {"steady_run",
+                {{"phi_c", est(p.run_phi_c)},
+                 {"mu_c", est(p.run_mu_c)},
+                 {"I_c", est(p.run_i_c)},
+                 {"I_G", est(p.run_i_g)}}},
+               {"plateau",
+                {{"from", num(s.plateau.from)},
+                 {"samples_per_half", s.plateau.samples},
+                 {"half_periods", s.plateau.halves},
+                 {"blocks", s.plateau.blocks}}},
+               {"in_phi_G_range", in_range},
+               {"first_phase_start",
+                rel.first_phase_start < t.size() ? json(t[rel.first_phase_start]) : json(nullptr)},
+               {"maximum",
+                {{"time", num(rel.fits.peak.time)},
+                 {"value", num(rel.fits.peak.value)},
+                 {"quality", quality(rel.fits.peak.quality)}}},
+               {"tau1", exponential(rel.fits.tau1)},
+               {"tau2", exponential(rel.fits.tau2)},
+               {"tail_start", num(rel.fits.tail_start)}};
+    // The error of tau_1 and tau_2: the bootstrap's standard error over half periods when
+    // there is one (the fit's own error treats the samples along t as independent, and they
+    // are not: test_analysis_central.cpp measures 18 % and 57 % coverage for it), else the
+    // fit's. Both are kept.
+    an::Estimate tau1 = rel.fits.tau1.tau, tau2 = rel.fits.tau2.tau;
+    sp["tau1"]["fit_error"] = num(tau1.error);
+    sp["tau2"]["fit_error"] = num(tau2.error);
+    sp["tau1"]["error_source"] = sp["tau2"]["error_source"] = "fit";
+    if (bopt.resamples > 0 && rel.fits.peak.quality.usable()) {
       const an::RelaxationBootstrap b =
-          an::bootstrap_relaxation_times(t, dm, ph, p.phi_c.value, ropt, bopt);
+          an::bootstrap_relaxation(t, p.cycles, law, p.density, ropt, bopt);
       sp["bootstrap"] = {
           {"tau1", boot(b.tau1)}, {"tau2", boot(b.tau2)}, {"peak_time", boot(b.peak_time)}};
+      for (auto [key, e, bs] :
+           {std::tuple<const char*, an::Estimate*, const an::BootstrapEstimate*>{"tau1", &tau1,
+                                                                                 &b.tau1},
+            {"tau2", &tau2, &b.tau2}})
+        if (bs->quality.usable()) {
+          e->error = bs->standard_error;
+          sp[key]["tau"]["error"] = num(e->error);
+          sp[key]["error_source"] = "bootstrap";
+        }
     }
     // The paper's rule: a half period longer than 10 tau_2, so each relaxation is complete
     // before the next reversal. A state point that breaks it keeps its own fits but enters
-    // neither law (its next reversal starts from an unrelaxed state).
-    const double half = params["half_period"].get<double>();
-    const bool complete = !rel.tau2.quality.usable() || 10.0 * rel.tau2.tau.value <= half;
-    sp["in_laws"] = complete;
+    // neither law (its next reversal starts from an unrelaxed state); so does one outside
+    // the phi_G range.
+    const an::ExponentialFit& tail = rel.fits.tau2;
+    const bool complete = !tail.quality.usable() || 10.0 * tail.tau.value <= half;
+    sp["in_laws"] = complete && in_range;
     if (!complete) {
       char why[128];
       std::snprintf(why, sizeof why, "half period %g < 10 tau_2 = %.3g: relaxation incomplete",
-                    half, 10.0 * rel.tau2.tau.value);
+                    half, 10.0 * tail.tau.value);
+      sp["not_in_laws"] = why;
+    } else if (!in_range) {
+      char why[128];
+      std::snprintf(why, sizeof why, "phi_G outside the fit range [%g, %g]", range_lo, range_hi);
       sp["not_in_laws"] = why;
     }
-    if (complete && rel.tau1.quality.usable()) {
+    if (complete && in_range && rel.fits.tau1.quality.usable()) {
       t1_phig.push_back(p.phi_g.value);
-      t1.push_back(rel.tau1.tau.value);
-      t1e.push_back(rel.tau1.tau.error);
+      t1.push_back(tau1.value);
+      t1e.push_back(tau1.error);
     }
-    if (complete && rel.tau2.quality.usable()) {
+    if (complete && in_range && tail.quality.usable()) {
       t2_phig.push_back(p.phi_g.value);
-      t2.push_back(rel.tau2.tau.value);
-      t2e.push_back(rel.tau2.tau.error);
+      t2.push_back(tau2.value);
+      t2e.push_back(tau2.error);
     }
-    if (rel.peak.quality.usable() && kappa.size() == t.size())
-      an::add_first_phase(collapse, k, t, kappa, dmu, dmue, rel.peak, ropt.first_phase_start);
+    if (rel.fits.peak.quality.usable() && kappa.size() == t.size()) {
+      const std::size_t before = collapse.kappa.size();
+      an::add_first_phase(collapse, k, t, kappa, cs.delta_mu, cs.delta_mu_sem, rel.fits.peak,
+                          rel.first_phase_start);
+      // The points the collapse fit takes (the first phase), for fig. 4c.
+      for (std::size_t i = before; i < collapse.kappa.size(); ++i) {
+        collapse_csv += std::to_string(k) + "," + p.label;
+        for (double v : {collapse.kappa[i], collapse.delta_mu[i],
+                         collapse.delta_mu_error.empty() ? an::kNaN : collapse.delta_mu_error[i]}) {
+          collapse_csv += ',';
+          collapse_csv += put(v);
+        }
+        collapse_csv += '\n';
+      }
+    }
     for (std::size_t i = 0; i < t.size(); ++i) {
       series += std::to_string(k) + "," + p.label;
-      for (double v : {t[i], pc[i], pce[i], mc[i], mce[i], icc[i], ice[i], dmu[i], dmue[i],
+      for (double v : {t[i], cs.phi[i], cs.phi_sem[i], cs.mu[i], cs.mu_sem[i], cs.inertial[i],
+                       cs.inertial_sem[i], cs.delta_mu[i], cs.delta_mu_sem[i],
                        i < kappa.size() ? kappa[i] : an::kNaN}) {
         series += ',';
         series += put(v);
@@ -281,15 +432,15 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   const an::NonlocalCollapse c = an::fit_nonlocal_collapse(collapse);
   out["collapse"] = {{"points", collapse.kappa.size()},
                      {"linear_slope", est(c.linear_slope)},
-                     {"linear_max_kappa",
-                      std::isfinite(c.linear_max_kappa) ? json(c.linear_max_kappa) : json(nullptr)},
+                     {"linear_max_kappa", num(c.linear_max_kappa)},
                      {"linear_quality", quality(c.linear_quality)},
                      {"a", est(c.a)},
                      {"b", est(c.b)},
                      {"quality", quality(c.quality)},
-                     {"scatter", std::isfinite(c.scatter) ? json(c.scatter) : json(nullptr)}};
+                     {"scatter", num(c.scatter)}};
   fs.write_atomic(dir + "/fits.json", out.dump(2) + "\n");
   fs.write_atomic(dir + "/series.csv", series);
+  fs.write_atomic(dir + "/collapse.csv", collapse_csv);
 }
 
 }  // namespace granflow::workflow

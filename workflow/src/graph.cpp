@@ -43,8 +43,13 @@ int task_revision(const std::string& kind) {
   // tail from tail_delay tau_1 after the maximum; laws only over complete relaxations.
   // report 2: figures 1a, 2, 3b, 4b and 5.
   // report 3: fig. 5 panels without a usable point.
-  if (kind == "report") return 3;
-  if (kind == "fit") return 2;
+  // aggregate 2: halves.csv with chunk, half, the walls' P and tau; phi_G of the flowing disks.
+  // fit 3: one estimator for the fit and the bootstrap, tau_2 towards its own asymptote from
+  // tail_delay tau_1 after the maximum, steady values from the relaxed plateaus, fit ranges.
+  // report 4: steady table with both phi_G and the plateau source, fig. 4c of the first phase.
+  if (kind == "report") return 4;
+  if (kind == "fit") return 3;
+  if (kind == "aggregate") return 2;
   return 1;
 }
 
@@ -157,6 +162,11 @@ TaskGraph build_graph(const Study& study) {
               {"bootstrap", study.analysis["bootstrap"]},
               {"kappa_band", study.analysis["kappa_band"]},
               {"tail_delay", study.analysis["tail_delay"]},
+              {"tail_asymptote", study.analysis["tail_asymptote"]},
+              {"plateau_from", study.analysis["plateau_from"]},
+              {"steady_values", study.analysis["steady_values"]},
+              {"phi_G_range", study.analysis["phi_G_range"]},
+              {"loose_points_in_mu_fit", study.analysis["loose_points_in_mu_fit"]},
               {"half_period", study.protocol.half_period},
               {"seed", derived_seed(study.seed, "bootstrap/" + cell.name)}},
              aggregates,

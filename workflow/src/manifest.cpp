@@ -311,6 +311,10 @@ Study parse_manifest(const std::string& text, const std::string& source) {
   if (s.sampling.first >= last)
     v.fail("/sampling/first", "must come before the last sample time " + number_text(last));
   s.analysis = doc["analysis"];
+  const json& range = s.analysis["phi_G_range"];
+  if (!(range[0].get<double>() < range[1].get<double>()))
+    v.fail("/analysis/phi_G_range",
+           range.dump() + " is empty; allowed: [low, high] with low < high");
   s.report = doc["report"];
   if (doc.contains("crosscheck")) s.crosscheck = doc["crosscheck"];
   return s;

@@ -335,29 +335,46 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
             fs) &&
        ok;
   add("phi_I", "Fig. 3b: phi_c(t) against I_c(t) after the reversal over the steady phi(I)");
-  // Fig. 4: Delta mu(t), kappa(t), and Delta mu against kappa; phi_c(t). One curve per state
-  // point from series.csv: column x against column y (3 time, 4 phi_c, 10 Delta mu, 12 kappa).
-  auto series_plot = [&](const std::string& name, const std::string& xlabel,
-                         const std::string& ylabel, int x, int y, bool against_time,
+  // Figs. 4a, 4b and phi_c(t): one curve per state point from series.csv against the time
+  // since the reversal (log scale): column y (4 phi_c, 10 Delta mu, 12 kappa) against 3.
+  auto series_plot = [&](const std::string& name, const std::string& ylabel, int y,
                          const std::string& caption) {
     ok = plot(out, name + "_" + cell,
-              common + labels + "set xlabel '" + xlabel + "'\nset ylabel '" + ylabel + "'\n" +
-                  (against_time ? "set logscale x\n" : "") + each + "(column(1)==k ? $" +
-                  std::to_string(x) + " : NaN):" + std::to_string(y) +
-                  (against_time ? " with linespoints pt 7 ps 0.5" : " with points pt 7 ps 0.6") +
-                  title + "\n",
+              common + labels + "set xlabel '{/Symbol g}_w t'\nset ylabel '" + ylabel +
+                  "'\nset logscale x\n" + each + "(column(1)==k ? $3 : NaN):" + std::to_string(y) +
+                  " with linespoints pt 7 ps 0.5" + title + "\n",
               fs) &&
          ok;
     add(name, caption);
   };
-  const std::string time_label = "{/Symbol g}_w t";
-  series_plot("delta_mu", time_label, "{/Symbol D}{/Symbol m}", 3, 10, true,
-              "Fig. 4a: Delta mu(t) in the centre");
-  series_plot("kappa", time_label, "{/Symbol k}", 3, 12, true,
-              "Fig. 4b: kappa(t) = d^2 I''/I in the centre");
-  series_plot("collapse", "{/Symbol k}", "{/Symbol D}{/Symbol m}", 12, 10, false,
-              "Fig. 4c: Delta mu against kappa over all state points");
-  series_plot("phi_c", time_label, "{/Symbol f}_c", 3, 4, true,
+  series_plot("delta_mu", "{/Symbol D}{/Symbol m}", 10, "Fig. 4a: Delta mu(t) in the centre");
+  series_plot("kappa", "{/Symbol k}", 12, "Fig. 4b: kappa(t) = d^2 I''/I in the centre");
+  // Fig. 4c: the first phase only (the points of the chi fit), with the fitted chi(kappa).
+  {
+    fs.write_atomic(fig + "collapse_" + cell + ".csv", fs.read(fdir + "/collapse.csv"));
+    const json& c = fits["collapse"];
+    std::string curves;
+    if (c["quality"]["usable"].get<bool>())
+      curves +=
+          ", " + num(value_of(c["a"])) + "*x/(1+" + num(value_of(c["b"])) +
+          "*abs(x)) with lines lw 2 lc 'black' title '{/Symbol c} = a{/Symbol k}/(1+b|{/Symbol "
+          "k}|)'";
+    if (c["linear_quality"]["usable"].get<bool>())
+      curves += ", (abs(x) <= " + num(value_of({{"value", c["linear_max_kappa"]}})) + " ? " +
+                num(value_of(c["linear_slope"])) +
+                "*x : NaN) with lines lw 2 dt 2 lc 'red' title 'linear, small {/Symbol k}'";
+    ok = plot(out, "collapse_" + cell,
+              common + labels + "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\n" +
+                  "set samples 400\nplot for [k=0:" + last_k + "] 'collapse_" + cell +
+                  ".csv' using (column(1)==k ? $3 : NaN):4 with points pt 7 ps 0.6" + title +
+                  curves + "\n",
+              fs) &&
+         ok;
+    add("collapse",
+        "Fig. 4c: Delta mu against kappa in the first phase (from the turn of the centre to the "
+        "maximum of phi_c) over all state points, with the fitted chi(kappa)");
+  }
+  series_plot("phi_c", "{/Symbol f}_c", 4,
               "phi_c(t) in the centre: the first phase ends at its maximum");
   // Fig. 5: tau_1 and tau_2 against the distance to phi*_G, with the linear laws.
   if (std::isfinite(phi_star_g)) {
@@ -414,6 +431,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   const std::string work = task["work"].get<std::string>();
   fs.make_dirs(dir + "/report/figures");
   fs.make_dirs(dir + "/report/tables");
+  fs.make_dirs(dir + "/report/data");
   const std::string out = dir + "/report";
   const bool figures = p["report"]["figures"].get<bool>() && have_gnuplot();
   std::string md = "# " +
@@ -441,40 +459,63 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     const std::string cell = fits["cell"].get<std::string>();
     const json paper = paper_values(p["report"]["paper_reference"] == "H2" ? "H2" : "H1");
     // Steady state per state point.
+    const json& range = fits["steady"]["phi_G_range"];
+    const std::string range_text =
+        "[" + num(range[0].get<double>()) + ", " + num(range[1].get<double>()) + "]";
     ReportTable steady{"steady_" + cell,
-                       "Steady state per state point, cell " + cell,
-                       {"state point", "phi_G", "I_G", "phi_c", "I_c", "mu_c"},
+                       "Steady state per state point, cell " + cell +
+                           " (phi_G: all disk area between the wall faces, the fits' convention; "
+                           "phi_G flowing: N <a> / (L H); source: the relaxed plateau of every "
+                           "half period or the steady run)",
+                       {"state point", "phi_G", "phi_G flowing", "I_G", "phi_c", "I_c",
+                        "I_c (P mean normal)", "mu_c", "source", "in phi_G range " + range_text},
                        {}};
-    ReportTable relax{"relaxation_" + cell,
-                      "Relaxation after reversal, cell " + cell,
-                      {"state point", "phi_G", "time of max phi_c", "tau_1", "tau_1 (bootstrap)",
-                       "tau_2", "tau_2 (bootstrap)", "in the tau laws"},
-                      {}};
+    ReportTable relax{
+        "relaxation_" + cell,
+        "Relaxation after reversal, cell " + cell +
+            " (tau errors: bootstrap over half periods; the fit's own error beside)",
+        {"state point", "phi_G", "time of max phi_c", "tau_1", "tau_1 fit error", "tail from",
+         "tau_2", "tau_2 fit error", "phi_c asymptote", "in the tau laws"},
+        {}};
     for (const json& sp : fits["state_points"]) {
-      steady.rows.push_back({sp["label"], pm(sp["phi_G"], 4), pm(sp["I_G"]), pm(sp["phi_c"], 4),
-                             pm(sp["I_c"]), pm(sp["mu_c"])});
+      const std::string source =
+          sp["steady_source"] == "plateau"
+              ? "plateau t >= " + num(sp["plateau"]["from"].get<double>()) + ", " +
+                    std::to_string(sp["plateau"]["half_periods"].get<std::size_t>()) + " halves"
+              : std::string("steady run");
+      steady.rows.push_back(
+          {sp["label"], pm(sp["phi_G"], 4), num(sp["phi_G_flowing"].get<double>()), pm(sp["I_G"]),
+           pm(sp["phi_c"], 4), pm(sp["I_c"]), pm(sp["I_c_mean_normal_stress"]), pm(sp["mu_c"]),
+           source, sp["in_phi_G_range"].get<bool>() ? "yes" : "no"});
       auto tau = [&](const char* k) { return fit_cell(sp[k], sp[k]["tau"]); };
-      auto bs = [&](const char* k) -> std::string {
-        if (!sp.contains("bootstrap")) return "—";
-        const json& b = sp["bootstrap"][k];
-        if (!b["quality"]["usable"].get<bool>())
-          return "not estimated: " + b["quality"]["status"].get<std::string>();
-        return pm({{"value", b["value"]}, {"error", b["standard_error"]}});
+      auto fit_error = [&](const char* k) {
+        return sp[k]["quality"]["usable"].get<bool>() && sp[k]["fit_error"].is_number()
+                   ? pm({{"value", sp[k]["fit_error"]}, {"error", nullptr}}, 1)
+                   : std::string("—");
       };
       const std::string peak = sp["maximum"]["quality"]["usable"].get<bool>()
                                    ? pm({{"value", sp["maximum"]["time"]}, {"error", nullptr}})
                                    : "no maximum";
+      const std::string tail = sp["tail_start"].is_number()
+                                   ? pm({{"value", sp["tail_start"]}, {"error", nullptr}})
+                                   : "—";
       const std::string in_laws = !sp.contains("in_laws") || sp["in_laws"].get<bool>()
                                       ? "yes"
                                       : "no: " + sp["not_in_laws"].get<std::string>();
-      relax.rows.push_back({sp["label"], pm(sp["phi_G"], 4), peak, tau("tau1"), bs("tau1"),
-                            tau("tau2"), bs("tau2"), in_laws});
+      relax.rows.push_back({sp["label"], pm(sp["phi_G"], 4), peak, tau("tau1"), fit_error("tau1"),
+                            tail, tau("tau2"), fit_error("tau2"),
+                            fit_cell(sp["tau2"], sp["tau2"]["asymptote"]), in_laws});
     }
     const json& st = fits["steady"];
-    ReportTable params{"fits_" + cell,
-                       "Steady-state fits beside the paper's values, cell " + cell,
-                       {"parameter", "granflow", "paper"},
-                       {}};
+    ReportTable params{
+        "fits_" + cell,
+        "Steady-state fits beside the paper's values, cell " + cell +
+            " (phi(I), phi_G(I_G): the state points in the phi_G range " + range_text +
+            "; mu(I): those" +
+            (st["loose_points_in_mu_fit"].get<bool>() ? " and the looser ones" : "") +
+            "; P = sigma_yy unless said)",
+        {"parameter", "granflow", "paper"},
+        {}};
     auto row = [&](const char* name, const json& fit, const json& e, double paper_value) {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%g", paper_value);
@@ -486,6 +527,9 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     row("phi*", st["phi_of_I"], st["phi_of_I"]["phi_star"], paper["phi_star"]);
     row("m", st["phi_of_I"], st["phi_of_I"]["m"], paper["m"]);
     row("phi*_G", st["phi_G_of_I_G"], st["phi_G_of_I_G"]["phi_star_G"], paper["phi_star_G"]);
+    const json& mean_p = st["phi_of_I_mean_normal_stress"];
+    row("phi* (P = mean normal stress)", mean_p, mean_p["phi_star"], paper["phi_star"]);
+    row("m (P = mean normal stress)", mean_p, mean_p["m"], paper["m"]);
     ReportTable laws{"laws_" + cell,
                      "Relaxation-time laws and the non-local collapse, cell " + cell,
                      {"law", "slope", "intercept", "status"},
@@ -511,6 +555,8 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
          c["quality"]["usable"].get<bool>() ? "ok" : c["quality"]["reason"].get<std::string>()});
     for (auto* t : {&steady, &params, &relax, &laws}) tables.push_back(*t);
     if (figures) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
+    // The fit document itself, for analyses outside granflow (docs/report.md).
+    fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {

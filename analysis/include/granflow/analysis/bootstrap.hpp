@@ -64,32 +64,6 @@ struct RelaxationBootstrap {
   BootstrapEstimate tau1, tau2, peak_time;  ///< all in 1/gamma_w
 };
 
-/// fit_relaxation on the cycle means of Delta mu(t) and phi_c(t) (per-cycle Delta mu, e.g.
-/// delta_mu_series of each cycle), unweighted unless \a weighted (then by the cycle-mean
-/// standard errors of each replicate). \a t: the sample times, one per matrix column.
-RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
-                                               const CycleMatrix& delta_mu,
-                                               const CycleMatrix& phi_c, double phi_steady,
-                                               const RelaxationOptions& fit_options = {},
-                                               const BootstrapOptions& options = {},
-                                               bool weighted = false);
-
-/// Per-half-period series in the central band, as the aggregate task tabulates them.
-struct CentralCycles {
-  CycleMatrix phi_c;         ///< packing fraction
-  CycleMatrix pressure;      ///< P_c = sigma_yy, in m_p gamma_w^2
-  CycleMatrix shear_stress;  ///< tau_c along the drive, in m_p gamma_w^2
-  CycleMatrix shear_rate;    ///< gamma_c along the drive, in gamma_w
-};
-
-/// The same bootstrap from the raw central series: each replicate averages them over its
-/// cycles, forms mu_c = <tau_c> / <P_c>, I_c = <gamma_c> d / sqrt(<P_c> / rho) and
-/// Delta mu = (mu(I_c) - mu_c) / mu(I_c) with the steady \a law (ratios of means, as for
-/// the cycle-mean fit), then fits (unweighted). \a density rho in m_p / d^2.
-RelaxationBootstrap bootstrap_relaxation_times(const std::vector<double>& t,
-                                               const CentralCycles& central, const MuOfI& law,
-                                               double density, double phi_steady,
-                                               const RelaxationOptions& fit_options = {},
-                                               const BootstrapOptions& options = {});
+/// The estimator of one relaxation bootstrapped over cycles: central_relaxation.hpp.
 
 }  // namespace granflow::analysis

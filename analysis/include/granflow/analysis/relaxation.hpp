@@ -2,9 +2,10 @@
 /// \file relaxation.hpp
 /// The relaxation after one reversal at one state point (SPEC "Fits"; the paper, "Time
 /// scales" and fig. 5): tau_1 from an exponential fit of Delta mu(t) in the first phase
-/// (t = 0+ until phi_c(t) is maximal), tau_2 from an exponential fit of the tail
-/// phi_c(t) - mean steady phi_c after the maximum, and the time and value of that maximum.
-/// Times t are strains since the reversal, in 1/gamma_w.
+/// (t = 0+ until phi_c(t) is maximal), tau_2 from an exponential fit of the tail of phi_c(t)
+/// towards its own relaxed value (the asymptote of the same series, fitted, or given with its
+/// error, which is propagated), from a delay of a few tau_1 after the maximum, and the time
+/// and value of that maximum. Times t are strains since the reversal, in 1/gamma_w.
 #include <cstddef>
 #include <vector>
 
@@ -52,10 +53,22 @@ struct PeakEstimate {
 /// samples i-1, i, i+1 (any spacing; Press et al., Numerical Recipes, 2nd ed., eq. 10.2.1).
 PeakEstimate find_maximum(const std::vector<double>& t, const std::vector<double>& y);
 
+/// What the tail of phi_c(t) relaxes to.
+enum class TailAsymptote {
+  kFitted,  ///< phi_c(t) = A exp(-(t - t_max) / tau_2) + c with c free (the default)
+  kGiven,   ///< c given with its error (e.g. the late plateau of the same series)
+};
+
 struct RelaxationOptions {
   ExponentialOptions first_phase;  ///< tau_1 fit (its time_origin is set to 0)
-  ExponentialOptions tail;         ///< tau_2 fit (its time_origin is set to the maximum)
-  double tail_delay = 0.0;         ///< strain after the maximum before the tail fit starts
+  ExponentialOptions tail;         ///< tau_2 fit (time_origin: the maximum; offset: asymptote)
+  /// Delay of the tail fit after the maximum of phi_c, in units of this relaxation's tau_1
+  /// (the fast term must have died out: at 3 tau_1 it is 5 % of its value at the maximum).
+  /// 0: the tail starts at the maximum. With a positive delay and no usable tau_1, tau_2
+  /// is not fitted (kIllPosed, with the reason).
+  double tail_delay = 0.0;
+  TailAsymptote asymptote = TailAsymptote::kFitted;
+  Estimate given_asymptote;  ///< kGiven: the relaxed phi_c and its error
   /// First sample of the tau_1 fit (index into t), e.g. shear_turned_index(); samples with
   /// t <= 0 are skipped in any case.
   std::size_t first_phase_start = 0;
@@ -77,22 +90,27 @@ ExponentialFit fit_first_phase(const std::vector<double>& t, const std::vector<d
                                const std::vector<double>& delta_mu_error, const PeakEstimate& peak,
                                const ExponentialOptions& options = {}, std::size_t start = 0);
 
-/// tau_2: fits phi_c(t) - phi_steady over the samples from the maximum (plus tail_delay) on.
+/// tau_2: fits phi_c(t) over the samples from peak.sample_time + \a delay (a strain) on.
+/// kFitted: A exp(-(t - t_max) / tau) + c, c free (the result's offset). kGiven: A exp(...)
+/// towards the given c, whose error enters tau's in quadrature (half the change of tau
+/// between refits at c +- its error).
 ExponentialFit fit_tail(const std::vector<double>& t, const std::vector<double>& phi_c,
-                        const std::vector<double>& phi_c_error, double phi_steady,
-                        const PeakEstimate& peak, const ExponentialOptions& options = {},
-                        double tail_delay = 0.0);
+                        const std::vector<double>& phi_c_error, const PeakEstimate& peak,
+                        double delay = 0.0, TailAsymptote asymptote = TailAsymptote::kFitted,
+                        const Estimate& given = {}, const ExponentialOptions& options = {});
 
 /// Both phases of one relaxation.
 struct RelaxationFits {
-  PeakEstimate peak;    ///< maximum of phi_c(t): the end of the first phase
-  ExponentialFit tau1;  ///< Delta mu(t) in the first phase
-  ExponentialFit tau2;  ///< phi_c(t) - phi_steady after the maximum
+  PeakEstimate peak;         ///< maximum of phi_c(t): the end of the first phase
+  ExponentialFit tau1;       ///< Delta mu(t) in the first phase
+  ExponentialFit tau2;       ///< the tail of phi_c(t) after the maximum (offset: its asymptote)
+  double tail_start = kNaN;  ///< first time of the tail fit, in 1/gamma_w
 };
 
-/// The maximum of phi_c(t), then tau_1 and tau_2. Errors may be empty (unweighted fits).
+/// The maximum of phi_c(t), then tau_1, then tau_2 from t_max + tail_delay tau_1. Errors may
+/// be empty (unweighted fits).
 RelaxationFits fit_relaxation(const std::vector<double>& t, const std::vector<double>& delta_mu,
-                              const std::vector<double>& phi_c, double phi_steady,
+                              const std::vector<double>& phi_c,
                               const std::vector<double>& delta_mu_error = {},
                               const std::vector<double>& phi_c_error = {},
                               const RelaxationOptions& options = {});

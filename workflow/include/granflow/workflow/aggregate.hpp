@@ -23,7 +23,9 @@ std::vector<SampleRow> parse_samples(const std::string& text, const std::string&
 struct Aggregate {
   std::string profiles;  ///< time_index,time,bin,y, then mean and sem of phi,u,P,tau,T,Z
   std::string central;   ///< per time: phi_c, P_c, tau_c, mu_c, gamma_c, I_c (mean, sem), halves
-  std::string halves;  ///< per half period and time: phi_c, P_c, tau_c, gamma_c (for the bootstrap)
+  /// Per half period (in the order they were run) and time: phi_c, P_c, tau_c, gamma_c in
+  /// the central band and the walls' P and tau (the fit task's estimator and plateau).
+  std::string halves;
   std::size_t half_periods = 0;
 };
 

@@ -1,0 +1,181 @@
+#include "granflow/analysis/central_relaxation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/engine/statistics.hpp"
+
+namespace granflow::analysis {
+
+namespace {
+
+enum Channel : std::size_t { kPhi, kPressure, kStress, kRate, kMuHalf, kInertialHalf, kChannels };
+
+/// The per-half ratios as the aggregate task forms them (0 where P <= 0).
+double ratio_mu(double tau, double p) { return p > 0.0 ? tau / p : 0.0; }
+double ratio_inertial(double gamma, double p, double density) {
+  return p > 0.0 ? gamma / std::sqrt(p / density) : 0.0;
+}
+
+}  // namespace
+
+std::vector<CycleMatrix> central_channels(const CentralCycles& c, double density) {
+  CycleMatrix mu{c.pressure.cycles, c.pressure.times, {}}, inertial = mu;
+  const std::size_t n = c.pressure.values.size();
+  mu.values.resize(n);
+  inertial.values.resize(n);
+  for (std::size_t k = 0;
+       k < n && k < c.shear_stress.values.size() && k < c.shear_rate.values.size(); ++k) {
+    mu.values[k] = ratio_mu(c.shear_stress.values[k], c.pressure.values[k]);
+    inertial.values[k] = ratio_inertial(c.shear_rate.values[k], c.pressure.values[k], density);
+  }
+  return {c.phi_c, c.pressure, c.shear_stress, c.shear_rate, mu, inertial};
+}
+
+CentralSeries central_series(const std::vector<std::vector<MeanSem>>& m, const MuOfI& law,
+                             double density) {
+  CentralSeries s;
+  if (m.size() < kChannels) return s;
+  const std::size_t times = m[kPhi].size();
+  for (std::size_t j = 0; j < times; ++j) {
+    const double p = m[kPressure][j].mean;
+    const double mu = p > 0.0 ? m[kStress][j].mean / p : 0.0;
+    const double inertial = p > 0.0 ? m[kRate][j].mean / std::sqrt(p / density) : 0.0;
+    s.phi.push_back(m[kPhi][j].mean);
+    s.phi_sem.push_back(m[kPhi][j].sem);
+    s.mu.push_back(mu);
+    s.mu_sem.push_back(m[kMuHalf][j].sem);
+    s.inertial.push_back(inertial);
+    s.inertial_sem.push_back(m[kInertialHalf][j].sem);
+    const Estimate d = delta_mu(law, {inertial, m[kInertialHalf][j].sem}, {mu, m[kMuHalf][j].sem});
+    s.delta_mu.push_back(d.value);
+    s.delta_mu_sem.push_back(d.error);
+  }
+  return s;
+}
+
+namespace {
+
+/// Weights of a weighted fit must be positive and finite; a sample with a zero error (one
+/// half period, or identical values) falls back to an unweighted fit of the whole series.
+std::vector<double> usable_errors(const std::vector<double>& e) {
+  for (double v : e)
+    if (!(v > 0.0) || !std::isfinite(v)) return {};
+  return e;
+}
+
+}  // namespace
+
+CentralRelaxation estimate_relaxation(const std::vector<double>& t,
+                                      const std::vector<std::vector<MeanSem>>& means,
+                                      const MuOfI& law, double density,
+                                      const RelaxationOptions& options) {
+  CentralRelaxation out;
+  out.series = central_series(means, law, density);
+  const CentralSeries& s = out.series;
+  if (s.phi.size() != t.size()) {
+    out.fits.peak.quality.status = FitStatus::kInvalidInput;
+    out.fits.peak.quality.reason = "the series and the sample times differ in size";
+    out.fits.tau1.quality = out.fits.tau2.quality = out.fits.peak.quality;
+    return out;
+  }
+  RelaxationOptions o = options;
+  o.first_phase_start = shear_turned_index(s.inertial, s.mu, find_maximum(t, s.phi).index);
+  out.first_phase_start = o.first_phase_start;
+  // Delta mu is NaN where mu(I_c) = 0; such samples before the turn are skipped by the fit's
+  // start, later ones make the fit fail with kInvalidInput (as they should).
+  out.fits = fit_relaxation(t, s.delta_mu, s.phi, usable_errors(s.delta_mu_sem),
+                            usable_errors(s.phi_sem), o);
+  return out;
+}
+
+CentralRelaxation estimate_relaxation(const std::vector<double>& t, const CentralCycles& cycles,
+                                      const MuOfI& law, double density,
+                                      const RelaxationOptions& options) {
+  std::vector<std::vector<MeanSem>> means;
+  for (const CycleMatrix& m : central_channels(cycles, density)) means.push_back(cycle_means(m));
+  return estimate_relaxation(t, means, law, density, options);
+}
+
+RelaxationBootstrap bootstrap_relaxation(const std::vector<double>& t, const CentralCycles& cycles,
+                                         const MuOfI& law, double density,
+                                         const RelaxationOptions& fit_options,
+                                         const BootstrapOptions& options) {
+  // The replicates' fits are the same fits without the R^2 gate: the gate judges the
+  // full-data fit (a label, not part of the value), and applied to the replicates it would
+  // keep only the smoother resamples and shrink the error it is meant to measure.
+  RelaxationOptions replicate = fit_options;
+  replicate.first_phase.min_r_squared = replicate.tail.min_r_squared = 0.0;
+  const CycleEstimator estimator = [&](const std::vector<std::vector<MeanSem>>& m) {
+    const RelaxationFits f = estimate_relaxation(t, m, law, density, replicate).fits;
+    return std::vector<double>{f.tau1.tau.value, f.tau2.tau.value, f.peak.time};
+  };
+  std::vector<BootstrapEstimate> e(3);
+  if (cycles.phi_c.times == t.size()) {
+    e = bootstrap_cycles(central_channels(cycles, density), 3, estimator, options);
+  } else {
+    for (auto& x : e) {
+      x.quality.status = FitStatus::kInvalidInput;
+      x.quality.reason = "matrix columns differ from the times";
+    }
+  }
+  // The value is the reported fit's: where that fit failed its gate, so does the bootstrap.
+  const RelaxationFits main = estimate_relaxation(t, cycles, law, density, fit_options).fits;
+  const FitQuality* gates[3] = {&main.tau1.quality, &main.tau2.quality, &main.peak.quality};
+  for (std::size_t q = 0; q < 3; ++q)
+    if (!gates[q]->usable() && e[q].quality.usable()) {
+      e[q].value = kNaN;
+      e[q].quality.status = gates[q]->status;
+      e[q].quality.reason = "the fit of all half periods failed: " + gates[q]->reason;
+    }
+  return {e[0], e[1], e[2]};
+}
+
+RelaxedPlateau relaxed_plateau(const std::vector<double>& t, const CentralCycles& c, double from,
+                               double density, double wall_shear_rate) {
+  RelaxedPlateau out;
+  out.from = from;
+  out.halves = c.phi_c.cycles;
+  std::vector<std::size_t> window;
+  for (std::size_t j = 0; j < t.size() && j < c.phi_c.times; ++j)
+    if (t[j] >= from) window.push_back(j);
+  out.samples = window.size();
+  if (!out.usable()) return out;
+  const bool walls = c.wall_pressure.values.size() == c.phi_c.values.size();
+  // Per half period: the mean over the window.
+  std::vector<double> phi, p, tau, gamma, wall;
+  for (std::size_t h = 0; h < out.halves; ++h) {
+    double sums[5] = {0, 0, 0, 0, 0};
+    for (std::size_t j : window) {
+      sums[0] += c.phi_c.at(h, j);
+      sums[1] += c.pressure.at(h, j);
+      sums[2] += c.shear_stress.at(h, j);
+      sums[3] += c.shear_rate.at(h, j);
+      if (walls) sums[4] += c.wall_pressure.at(h, j);
+    }
+    const double n = static_cast<double>(window.size());
+    phi.push_back(sums[0] / n);
+    p.push_back(sums[1] / n);
+    tau.push_back(sums[2] / n);
+    gamma.push_back(sums[3] / n);
+    wall.push_back(sums[4] / n);
+  }
+  out.blocks = std::min<std::size_t>(16, out.halves);
+  const std::size_t nb = out.blocks;
+  out.phi_c = block_average(phi, nb);
+  out.pressure_c = block_average(p, nb);
+  out.mu_c = block_ratio(tau, p, nb, ratio_mu);
+  out.inertial_c = block_ratio(
+      gamma, p, nb, [density](double g, double pc) { return ratio_inertial(g, pc, density); });
+  if (walls) {
+    out.wall_pressure = block_average(wall, nb);
+    out.inertial_g = block_ratio(wall, wall, nb, [density, wall_shear_rate](double pw, double) {
+      return ratio_inertial(wall_shear_rate, pw, density);
+    });
+  } else {
+    out.wall_pressure = out.inertial_g = {kNaN, 0.0};
+  }
+  return out;
+}
+
+}  // namespace granflow::analysis

@@ -1,0 +1,266 @@
+// The fit task on synthetic aggregates with known answers (synthetic_relaxation.hpp): six
+// state points whose steady values lie on the paper's mu(I), phi(I) and a phi_G(I_G) line,
+// whose tau_1 and tau_2 follow linear laws in phi*_G - phi_G and (phi*_G - phi_G)^(3/2), and
+// whose first phase has Delta mu = chi kappa with a known slope, written in the aggregate
+// task's formats. The fit task must give every answer back within its errors, take the
+// steady values from the relaxed plateaus (not from the steady run, made off by several of
+// its errors here), and every analysis option of the manifest must change its output.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fake_file_system.hpp"
+#include "granflow/workflow/fit_task.hpp"
+#include "granflow/workflow/graph.hpp"
+#include "granflow/workflow/manifest.hpp"
+#include "synthetic_relaxation.hpp"
+
+using namespace granflow;
+using namespace granflow::workflow;
+using granflow::test::FakeFileSystem;
+using granflow::test::SyntheticPoint;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kPhiStarG = 0.805, kMG = 0.5;        // phi_G = phi*_G - m_G I_G
+constexpr double kTau1At = 0.058, kTau1Slope = 3.35;  // tau_1 = a + b (phi*_G - phi_G)
+constexpr double kTau2At = 0.27, kTau2Slope = 130.0;  // tau_2 = a + b (phi*_G - phi_G)^1.5
+constexpr double kChi = 0.06;                         // kappa = kChi exp(-t / tau_1)
+constexpr double kHalfPeriod = 15.0, kHeight = 18.0;
+const std::vector<double> kInertialG = {0.15, 0.05, 0.03, 0.02, 0.01, 0.005};  // first: loose
+
+std::string put(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+struct Truth {
+  SyntheticPoint s;
+  double phi_g = 0.0, i_g = 0.0;
+};
+
+Truth truth_of(std::size_t k) {
+  Truth t;
+  t.i_g = kInertialG[k];
+  t.phi_g = kPhiStarG - kMG * t.i_g;
+  const double d = kPhiStarG - t.phi_g;
+  t.s.pressure = t.s.density / (t.i_g * t.i_g);  // I_G = gamma_w d / sqrt(P / rho), gamma_w = 1
+  t.s.inertial = 0.8 * t.i_g;
+  t.s.tau1 = k == 0 ? 0.2 : kTau1At + kTau1Slope * d;
+  t.s.tau2 = k == 0 ? 1.0 : kTau2At + kTau2Slope * std::pow(d, 1.5);
+  return t;
+}
+
+/// Writes the aggregate of state point k under /w/tasks/aggregate-k.
+void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed) {
+  const Truth tr = truth_of(k);
+  const SyntheticPoint& s = tr.s;
+  const auto t = granflow::test::log_sample_times(0.01, kHalfPeriod, 80);
+  Rng rng(seed);
+  const analysis::CentralCycles c = granflow::test::synthetic_cycles(s, t, 48, rng);
+  const std::string dir = "/w/tasks/aggregate-" + std::to_string(k);
+  std::string halves =
+      "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau\n";
+  for (std::size_t h = 0; h < c.phi_c.cycles; ++h)
+    for (std::size_t j = 0; j < t.size(); ++j) {
+      const std::string chunk = std::to_string(h / 12), half = std::to_string(h % 12);
+      halves += chunk + "#" + half + "," + chunk + "," + half + "," + std::to_string(j);
+      for (double v : {t[j], c.phi_c.at(h, j), c.pressure.at(h, j), c.shear_stress.at(h, j),
+                       c.shear_rate.at(h, j), c.wall_pressure.at(h, j), 0.0})
+        halves += "," + put(v);
+      halves += "\n";
+    }
+  fs.write_atomic(dir + "/halves.csv", halves);
+  // Mean profiles: u(y) = gamma_c sinh(q y) / q, so gamma(y) = gamma_c cosh(q y) and, at
+  // constant P, kappa = d^2 I'' / I = q^2 at the centre, q^2 = kChi exp(-t / tau_1).
+  std::string prof =
+      "time_index,time,bin,y,phi,phi_sem,u,u_sem,P,P_sem,tau,tau_sem,T,T_sem,Z,Z_sem\n";
+  for (std::size_t j = 0; j < t.size(); ++j) {
+    const double q = std::sqrt(kChi * std::exp(-t[j] / s.tau1));
+    for (std::size_t b = 0; b < 18; ++b) {
+      const double y = -0.5 * kHeight + (b + 0.5) * kHeight / 18.0;
+      prof += std::to_string(j) + "," + put(t[j]) + "," + std::to_string(b) + "," + put(y) +
+              ",0.8,0," + put(s.shear_rate() * std::sinh(q * y) / q) + ",0.001," + put(s.pressure) +
+              ",0,0,0,0,0,0,0\n";
+    }
+  }
+  fs.write_atomic(dir + "/profiles.csv", prof);
+  // The steady run before the reversals: off the plateau by several of its errors.
+  auto ms = [](double mean, double sem) { return json{{"mean", mean}, {"sem", sem}}; };
+  std::vector<double> y, xx, yy;
+  for (std::size_t b = 0; b < 18; ++b) {
+    y.push_back(-0.5 * kHeight + (b + 0.5) * kHeight / 18.0);
+    xx.push_back(0.9 * s.pressure);
+    yy.push_back(s.pressure);
+  }
+  const json steady = {
+      {"label", "H1/P_e=" + std::to_string(k)},
+      {"H", kHeight},
+      {"density", s.density},
+      {"half_periods", 48},
+      {"phi_G_flowing", tr.phi_g - 0.01},
+      {"steady",
+       {{"walls", json::object()},
+        {"central",
+         {{"phi", ms(s.phi_inf() + 0.003, 5e-4)},
+          {"mu", ms(s.mu_inf() + 0.02, 0.004)},
+          {"I", ms(s.inertial * 1.2, 1e-3)}}},
+        {"global", {{"phi_G", ms(tr.phi_g, 1e-5)}, {"I_G", ms(tr.i_g * 1.2, 1e-4)}}}}},
+      {"profiles", {{"y", y}, {"sigma_xx", {{"mean", xx}}}, {"P", {{"mean", yy}}}}}};
+  fs.write_atomic(dir + "/steady.json", steady.dump());
+}
+
+/// The fit task's parameters as the graph derives them from a manifest with \a analysis.
+json fit_params(const json& analysis) {
+  json m = {{"schema", 1},
+            {"study", "synthetic"},
+            {"cells", {{{"name", "H1"}, {"N", 800}}}},
+            {"state_points", {{"P_e", {1, 2, 3, 4, 5, 6}}}},
+            {"protocol", {{"half_period", kHalfPeriod}}},
+            {"analysis", analysis}};
+  const TaskGraph g = build_graph(parse_manifest(m.dump(), "synthetic.json"));
+  for (const Task& t : g.tasks)
+    if (t.kind == "fit") return t.params;
+  FAIL("no fit task");
+  return {};
+}
+
+/// Runs the fit task on the synthetic aggregates and returns fits.json.
+json run_fits(const json& analysis, FakeFileSystem& fs) {
+  json task = {{"kind", "fit"}, {"work", "/w"}, {"params", fit_params(analysis)}};
+  task["params"]["cell"] = "H1";
+  task["inputs"] = json::array();
+  for (std::size_t k = 0; k < kInertialG.size(); ++k)
+    task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "aggregate-" + std::to_string(k)}});
+  run_fit_task(task, "/w/partial/fit", fs);
+  return json::parse(fs.read("/w/partial/fit/fits.json"));
+}
+
+FakeFileSystem synthetic_work() {
+  FakeFileSystem fs;
+  for (std::size_t k = 0; k < kInertialG.size(); ++k) write_aggregate(k, fs, 100 + k);
+  return fs;
+}
+
+double value(const json& e) { return e["value"].get<double>(); }
+double error(const json& e) { return e["error"].get<double>(); }
+
+/// |estimate - truth| within \a n errors.
+bool within(const json& e, double truth, double n = 3.0) {
+  return e["value"].is_number() && std::abs(value(e) - truth) <= n * error(e);
+}
+
+}  // namespace
+
+TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[fit]") {
+  FakeFileSystem fs = synthetic_work();
+  const json f = run_fits({{"bootstrap", 100}, {"loose_points_in_mu_fit", true}}, fs);
+  const json& sps = f["state_points"];
+  REQUIRE(sps.size() == kInertialG.size());
+  for (std::size_t k = 0; k < sps.size(); ++k) {
+    const Truth tr = truth_of(k);
+    const json& sp = sps[k];
+    INFO("state point " << k << ": tau1 " << sp["tau1"]["tau"] << " (truth " << tr.s.tau1
+                        << "), tau2 " << sp["tau2"]["tau"] << " (truth " << tr.s.tau2 << ")");
+    REQUIRE(sp["tau1"]["quality"]["usable"].get<bool>());
+    REQUIRE(sp["tau2"]["quality"]["usable"].get<bool>());
+    // The reported errors of tau are the bootstrap's (the fit's own treat the samples along t
+    // as independent and cover far less: test_analysis_central.cpp).
+    CHECK(within(sp["tau1"]["tau"], tr.s.tau1));
+    CHECK(within(sp["tau2"]["tau"], tr.s.tau2));
+    CHECK(error(sp["tau1"]["tau"]) == sp["bootstrap"]["tau1"]["standard_error"].get<double>());
+    CHECK(value(sp["tau2"]["tau"]) == sp["bootstrap"]["tau2"]["value"].get<double>());
+    CHECK(within(sp["tau2"]["asymptote"], tr.s.phi_inf()));
+    // Steady values from the relaxed plateaus, not from the (off) steady run.
+    CHECK(sp["steady_source"] == "plateau");
+    CHECK(within(sp["phi_c"], tr.s.phi_inf()));
+    CHECK(within(sp["mu_c"], tr.s.mu_inf()));
+    CHECK(within(sp["I_c"], tr.s.inertial, 4.0));
+    CHECK(within(sp["I_G"], tr.i_g, 4.0));
+    CHECK(std::abs(value(sp["steady_run"]["phi_c"]) - value(sp["phi_c"])) > 0.002);
+    CHECK(sp["phi_G_flowing"].get<double>() == Approx(tr.phi_g - 0.01));
+    CHECK(value(sp["I_c_mean_normal_stress"]) == Approx(value(sp["I_c"]) * std::sqrt(1.0 / 0.95)));
+    CHECK(sp["in_phi_G_range"].get<bool>() == (k != 0));
+    CHECK(sp["in_laws"].get<bool>() == (k != 0));
+  }
+  CHECK(sps[0]["not_in_laws"].get<std::string>().find("fit range") != std::string::npos);
+  const json& st = f["steady"];
+  CHECK(within(st["mu_of_I"]["mu1"], 0.277));
+  CHECK(within(st["mu_of_I"]["mu2"], 0.85));
+  CHECK(within(st["mu_of_I"]["I0"], 0.364));
+  CHECK(within(st["phi_of_I"]["phi_star"], 0.813));
+  CHECK(within(st["phi_of_I"]["m"], 0.28));
+  CHECK(within(st["phi_G_of_I_G"]["phi_star_G"], kPhiStarG));
+  CHECK(within(st["phi_G_of_I_G"]["m_G"], kMG));
+  // With P the mean normal stress (sigma_xx = 0.9 sigma_yy here) I_c grows by sqrt(1/0.95).
+  CHECK(value(st["phi_of_I_mean_normal_stress"]["m"]) ==
+        Approx(value(st["phi_of_I"]["m"]) * std::sqrt(0.95)).epsilon(1e-4));
+  const json& laws = f["laws"];
+  CHECK(within(laws["tau1_vs_distance"]["slope"], kTau1Slope));
+  CHECK(within(laws["tau1_vs_distance"]["intercept"], kTau1At));
+  CHECK(within(laws["tau2_vs_distance_3_2"]["slope"], kTau2Slope));
+  CHECK(within(laws["tau2_vs_distance_3_2"]["intercept"], kTau2At));
+  // The first phase: Delta mu = D exp(-t / tau_1) = (D / kChi) kappa.
+  const double slope = SyntheticPoint{}.delta0 / kChi;
+  CHECK(value(f["collapse"]["linear_slope"]) == Approx(slope).epsilon(0.1));
+  // fig. 4c's points are the collapse fit's, first phase only.
+  const std::string collapse = fs.read("/w/partial/fit/collapse.csv");
+  CHECK(static_cast<std::size_t>(std::count(collapse.begin(), collapse.end(), '\n')) ==
+        1 + f["collapse"]["points"].get<std::size_t>());
+}
+
+TEST_CASE("every analysis option of the manifest changes the fit task's output", "[fit]") {
+  FakeFileSystem fs = synthetic_work();
+  const json base = {{"bootstrap", 40}};
+  const json ref = run_fits(base, fs);
+  auto with = [&](const char* key, const json& v) {
+    json a = base;
+    a[key] = v;
+    return run_fits(a, fs);
+  };
+  auto sp = [](const json& f, std::size_t k, const char* a, const char* b) {
+    return f["state_points"][k][a][b];
+  };
+  // bootstrap: the number of resamples.
+  CHECK(with("bootstrap", 20)["state_points"][3]["bootstrap"]["tau2"]["resamples"] == 20);
+  CHECK(with("bootstrap", 0)["state_points"][3].count("bootstrap") == 0);
+  // tail_delay: where the tail fit starts, and so tau_2.
+  const json early = with("tail_delay", 1.0);
+  CHECK(early["state_points"][3]["tail_start"] != ref["state_points"][3]["tail_start"]);
+  CHECK(sp(early, 3, "tau2", "tau") != sp(ref, 3, "tau2", "tau"));
+  // tail_asymptote: tau_2 towards the plateau, whose error enters tau_2's.
+  const json plateau = with("tail_asymptote", "plateau");
+  CHECK(sp(plateau, 3, "tau2", "asymptote")["value"] == sp(ref, 3, "phi_c", "value"));
+  CHECK(sp(plateau, 3, "tau2", "tau") != sp(ref, 3, "tau2", "tau"));
+  // kappa_band: kappa of a cosh profile depends on the band of the quartic fit.
+  CHECK(with("kappa_band", 6.0)["collapse"]["linear_slope"] != ref["collapse"]["linear_slope"]);
+  // plateau_from and steady_values: the steady values.
+  CHECK(sp(with("plateau_from", 0.9), 3, "phi_c", "value") != sp(ref, 3, "phi_c", "value"));
+  const json run = with("steady_values", "steady_run");
+  CHECK(run["state_points"][3]["steady_source"] == "steady_run");
+  CHECK(sp(run, 3, "phi_c", "value") == sp(run, 3, "steady_run", "phi_c")["value"]);
+  // phi_G_range: which state points enter phi(I) and the tau laws.
+  const json narrow = with("phi_G_range", {0.79, 0.809});
+  CHECK(narrow["steady"]["phi_of_I"]["quality"]["points"] == 4);
+  CHECK(ref["steady"]["phi_of_I"]["quality"]["points"] == 5);
+  CHECK(narrow["state_points"][1]["in_laws"] == false);
+  // loose_points_in_mu_fit: the loose state point enters mu(I).
+  CHECK(ref["steady"]["mu_of_I"]["quality"]["points"] == 5);
+  CHECK(with("loose_points_in_mu_fit", true)["steady"]["mu_of_I"]["quality"]["points"] == 6);
+}
+
+TEST_CASE("a bad phi_G range is refused naming the key", "[fit][manifest]") {
+  const json m = {{"schema", 1},
+                  {"study", "s"},
+                  {"cells", {{{"name", "H1"}, {"N", 800}}}},
+                  {"state_points", {{"P_e", {100}}}},
+                  {"analysis", {{"phi_G_range", {0.8, 0.78}}}}};
+  CHECK_THROWS_WITH(parse_manifest(m.dump(), "m.json"),
+                    Catch::Contains("/analysis/phi_G_range") && Catch::Contains("low < high"));
+  json bad = m;
+  bad["analysis"] = {{"tail_asymptote", "steady"}};
+  CHECK_THROWS_WITH(parse_manifest(bad.dump(), "m.json"),
+                    Catch::Contains("/analysis/tail_asymptote") && Catch::Contains("fit|plateau"));
+}
