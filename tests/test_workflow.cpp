@@ -347,3 +347,72 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
   CHECK_THROWS_WITH(select_tasks(g, {"H9"}), Catch::Contains("target 'H9' matches no task"));
   CHECK(select_tasks(g, {"S/P_e=60/r0/c1"}).size() == 4);  // the chunk and its inputs
 }
+
+TEST_CASE("variants and sweeps: each a study of its own, sharing what they share",
+          "[workflow][manifest][graph]") {
+  const json base = smoke();
+  const std::size_t per_variant = 3 * (1 + 1 + 2 + 1) + 1;  // state point chains and the fit
+  json j = base;
+  j["variants"] = {{{"name", "soft"}, {"set", {{"/material/stiffness_number", 1e3}}}},
+                   {{"name", "late"}, {"set", {{"/analysis/tail_delay", 5}}}},
+                   {{"name", "taller"}, {"set", {{"/cells/*/N", 200}}}}};
+  const Study s = study_of(j);
+  REQUIRE(s.variants.size() == 3);
+  CHECK(s.variants[0].material.stiffness == 0.0);
+  CHECK(s.variants[0].stiffness_number == 1e3);
+  CHECK(s.variants[2].cells[0].flowing == 200);
+  const TaskGraph g = build_graph(s);
+  // "late" changes only the analysis: it adds its fit task and shares every simulation.
+  CHECK(g.tasks.size() == 3 * per_variant + 1 + 1);
+  std::set<std::string> fits;
+  for (const Task& t : g.tasks)
+    if (t.kind == "fit") fits.insert(t.params["cell"].get<std::string>());
+  CHECK(fits == std::set<std::string>{"default.S", "soft.S", "late.S", "taller.S"});
+  CHECK(g.find("soft/S/P_e=60") < g.tasks.size());
+  CHECK(g.find("default/S/P_e=60") < g.tasks.size());
+  // The default variant's simulations are those of the plain study (labels aside).
+  const TaskGraph plain = build_graph(study_of(base));
+  CHECK(g.tasks[g.find("default/S/P_e=60")].id == plain.tasks[plain.find("S/P_e=60")].id);
+  // A sweep: the full grid, named after its values.
+  j = base;
+  j["sweep"] = {{"/material/friction", {0.2, 0.6}}, {"/seed", {1, 2}}};
+  const Study grid = study_of(j);
+  std::set<std::string> names;
+  for (const Study& v : grid.variants) names.insert(v.variant);
+  CHECK(names == std::set<std::string>{"friction-0.2_seed-1", "friction-0.2_seed-2",
+                                       "friction-0.6_seed-1", "friction-0.6_seed-2"});
+  // Errors name the variant and the key, and what is allowed.
+  j = base;
+  j["variants"] = {{{"name", "bad"}, {"set", {{"/material/restitution", 2}}}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("variant 'bad'") &&
+                                     Catch::Contains("/material/restitution") &&
+                                     Catch::Contains("out of range"));
+  j["variants"] = {{{"name", "bad"}, {"set", {{"/study", "other"}}}}};
+  CHECK_THROWS_WITH(study_of(j),
+                    Catch::Contains("/variants/0/set") && Catch::Contains("cannot vary"));
+  j["variants"] = {{{"name", "default"}, {"set", json::object()}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("names two variants"));
+  j["variants"] = {{{"name", "kn"}, {"set", {{"/material/kn", 1e6}}}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("excludes /material/stiffness_number"));
+  j["variants"] = {
+      {{"name", "kn"}, {"set", {{"/material/kn", 1e6}, {"/material/stiffness_number", nullptr}}}}};
+  CHECK(study_of(j).variants[0].material.stiffness == 1e6);
+  j = base;
+  j["sweep"] = {{"/material/friction", json::array()}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/sweep/") && Catch::Contains("non-empty"));
+}
+
+TEST_CASE("variants that point nowhere are refused, not crashed on", "[workflow][manifest]") {
+  json j = smoke();
+  for (const char* p : {"/seed/x", "/material/friction/0", "/cells/~2", "/material/"}) {
+    INFO(p);
+    j["variants"] = {{{"name", "v"}, {"set", {{p, 1}}}}};
+    CHECK_THROWS_AS(study_of(j), granflow::InputError);
+  }
+  j.erase("variants");
+  j["sweep"] = {{"/seed", json::array()}};
+  for (int k = 0; k < 10; ++k) j["sweep"]["/seed"].push_back(k);
+  j["sweep"]["/material/friction"] = {0.1, 0.2, 0.3};
+  j["sweep"]["/material/restitution"] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 256"));
+}

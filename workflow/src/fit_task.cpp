@@ -265,6 +265,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   const an::MuOfI law = own_law ? mu_fit.law : an::MuOfI{};  // the paper's law if the fit failed
   json out;
   out["cell"] = params["cell"];
+  out["variant"] = params["variant"];
+  out["cell_name"] = params["cell_name"];
   out["steady"] = {
       {"mu_of_I",
        {{"mu1", est(mu_fit.mu1)},

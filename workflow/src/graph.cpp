@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 
 #include "granflow/engine/material.hpp"
 #include "granflow/version.hpp"
@@ -83,14 +84,12 @@ std::size_t TaskGraph::find(const std::string& name) const {
   return tasks.size();
 }
 
-TaskGraph build_graph(const Study& study) {
-  TaskGraph g;
-  std::vector<std::size_t> report_inputs;
-  auto add = [&](Task t) {
-    t.id = sha256_hex(t.identity(g.tasks).dump());
-    g.tasks.push_back(std::move(t));
-    return g.tasks.size() - 1;
-  };
+/// The tasks of every cell and state point of \a study (one variant) up to its fit tasks,
+/// whose indices go to \a report_inputs; \a variant prefixes the labels ("": no variants).
+template <typename Add>
+void add_cells(const Study& study, const std::string& variant, Add& add,
+               std::vector<std::size_t>& report_inputs) {
+  const std::string prefix = variant.empty() ? "" : variant + "/";
   const ProtocolSpec& pr = study.protocol;
   const std::vector<double> times = study.sampling.times(pr.half_period);
   for (const CellSpec& cell : study.cells) {
@@ -104,7 +103,7 @@ TaskGraph build_graph(const Study& study) {
     for (double pe : study.pressures) {
       Material m = study.material;
       m.stiffness = study.stiffness_for(pe);
-      const std::string point = cell.name + "/P_e=" + pressure_label(pe);
+      const std::string point = prefix + cell.name + "/P_e=" + pressure_label(pe);
       const double n = static_cast<double>(cell.flowing);
       Task prep{"prepare",
                 point,
@@ -157,8 +156,10 @@ TaskGraph build_graph(const Study& study) {
     }
     // The paper's fits over the cell's state points.
     Task fit{"fit",
-             cell.name,
-             {{"cell", cell.name},
+             prefix + cell.name,
+             {{"cell", variant.empty() ? cell.name : variant + "." + cell.name},
+              {"variant", variant},
+              {"cell_name", cell.name},
               {"bootstrap", study.analysis["bootstrap"]},
               {"kappa_band", study.analysis["kappa_band"]},
               {"tail_delay", study.analysis["tail_delay"]},
@@ -173,6 +174,29 @@ TaskGraph build_graph(const Study& study) {
              "",
              0.0};
     report_inputs.push_back(add(fit));
+  }
+}
+
+TaskGraph build_graph(const Study& study) {
+  TaskGraph g;
+  std::vector<std::size_t> report_inputs;
+  // A task that two variants share (the same kind, parameters and inputs: e.g. variants
+  // that differ only in the analysis) is one task.
+  std::unordered_map<std::string, std::size_t> by_id;
+  auto add = [&](Task t) {
+    t.id = sha256_hex(t.identity(g.tasks).dump());
+    const auto [it, fresh] = by_id.emplace(t.id, g.tasks.size());
+    if (fresh) g.tasks.push_back(std::move(t));
+    return it->second;
+  };
+  // The study itself, then its variants; with variants every label starts with the
+  // variant's name ("default" for the study itself).
+  std::vector<const Study*> runs{&study};
+  for (const Study& v : study.variants) runs.push_back(&v);
+  for (const Study* run : runs) {
+    const std::string variant =
+        study.variants.empty() ? "" : (run->variant.empty() ? "default" : run->variant);
+    add_cells(*run, variant, add, report_inputs);
   }
   // The stiff-limit cross-check: one task per part, independent of the cells.
   if (!study.crosscheck.is_null())

@@ -1,6 +1,8 @@
 #include "granflow/workflow/manifest.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <regex>
 #include <set>
@@ -72,6 +74,9 @@ class Validator {
              "unknown key; allowed in " + parent(real) + ": " + children_of(parent_schema(schema)));
       check(v, *k, real);
     }
+    // The keys of /variants/*/set and /sweep are JSON pointers into the manifest, checked by
+    // applying them (apply_variant).
+    if (schema == "/variants/*/set" || schema == "/sweep") return;
     if (v.is_object()) {
       for (const SchemaKey& key : manifest_schema()) {  // required keys present?
         if (!key.required || parent_schema(key.pointer) != schema) continue;
@@ -190,13 +195,9 @@ double Study::stiffness_for(double pressure) const {
   return stiffness_number * (reference_pressure > 0.0 ? reference_pressure : pressure);
 }
 
-Study parse_manifest(const std::string& text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
-    throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
-  }
+namespace {
+
+Study study_of(json doc, const std::string& source) {
   Validator v(source);
   if (!doc.is_object()) v.fail("/", "the manifest must be a JSON object");
   if (doc.contains("schema") && doc["schema"].is_number_integer() &&
@@ -317,6 +318,122 @@ Study parse_manifest(const std::string& text, const std::string& source) {
            range.dump() + " is empty; allowed: [low, high] with low < high");
   s.report = doc["report"];
   if (doc.contains("crosscheck")) s.crosscheck = doc["crosscheck"];
+  return s;
+}
+
+/// Where a variant may change the manifest: what defines the simulations and the analysis.
+bool variable_pointer(const std::string& p) {
+  for (const char* prefix :
+       {"/material/", "/protocol/", "/cells/", "/state_points/", "/sampling/", "/analysis/"})
+    if (p.rfind(prefix, 0) == 0) return true;
+  return p == "/seed";
+}
+
+/// The manifest \a doc with a variant's settings applied ("/cells/*/..." to every cell).
+json apply_variant(json doc, const json& set, const std::string& where, const Validator& v) {
+  for (const auto& [pointer, value] : set.items()) {
+    const std::string& at = where;
+    if (pointer.empty() || pointer[0] != '/' || !variable_pointer(pointer))
+      v.fail(at, "'" + pointer +
+                     "' cannot vary; allowed: JSON pointers below /material, /protocol, "
+                     "/cells, /state_points, /sampling, /analysis, or /seed");
+    std::vector<std::string> targets{pointer};
+    const auto star = pointer.find("/*/");
+    if (star != std::string::npos) {
+      targets.clear();
+      const std::string array = pointer.substr(0, star);
+      const json::json_pointer ap(array);
+      const std::size_t n = doc.contains(ap) && doc.at(ap).is_array() ? doc.at(ap).size() : 0;
+      for (std::size_t i = 0; i < n; ++i)
+        targets.push_back(array + "/" + std::to_string(i) + pointer.substr(star + 2));
+    }
+    for (const std::string& t : targets) {
+      try {
+        const json::json_pointer ptr(t);
+        if (value.is_null()) {
+          if (doc.contains(ptr) && doc.at(ptr.parent_pointer()).is_object())
+            doc.at(ptr.parent_pointer()).erase(ptr.back());
+        } else {
+          doc[ptr] = value;
+        }
+      } catch (const json::exception&) {  // not a pointer, or through a number or a string
+        v.fail(at, "'" + pointer + "' is not a JSON pointer to a key of this manifest");
+      }
+    }
+  }
+  return doc;
+}
+
+/// "stiffness_number-1e5" for one axis value of a sweep.
+std::string axis_name(const std::string& pointer, const json& value) {
+  std::string name = pointer.substr(pointer.rfind('/') + 1) + "-";
+  if (value.is_number()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", value.get<double>());
+    for (const char* c = buf; *c; ++c)
+      if (*c != '+') name += *c;
+  } else {
+    name += value.is_string() ? value.get<std::string>() : value.dump();
+  }
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') c = '_';
+  return name;
+}
+
+}  // namespace
+
+Study parse_manifest(const std::string& text, const std::string& source) {
+  json doc;
+  try {
+    doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
+    throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
+  }
+  Study s = study_of(doc, source);
+  // Variants: the manifest with each one's settings, validated as a manifest of its own.
+  std::vector<std::pair<std::string, json>> variants;
+  const Validator v(source);
+  if (doc.contains("variants"))
+    for (std::size_t i = 0; i < doc["variants"].size(); ++i)
+      variants.emplace_back(doc["variants"][i]["name"].get<std::string>(),
+                            doc["variants"][i]["set"]);
+  if (doc.contains("sweep")) {
+    std::vector<std::pair<std::string, json>> grid{{"", json::object()}};
+    for (const auto& [pointer, values] : doc["sweep"].items()) {
+      if (!values.is_array() || values.empty())
+        v.fail("/sweep/" + pointer, "must be a non-empty array of values");
+      std::vector<std::pair<std::string, json>> next;
+      for (const auto& [name, set] : grid)
+        for (const json& value : values) {
+          json more = set;
+          more[pointer] = value;
+          next.emplace_back(name + (name.empty() ? "" : "_") + axis_name(pointer, value), more);
+        }
+      grid.swap(next);
+    }
+    for (auto& [name, set] : grid) variants.emplace_back(name.size() > 64 ? "" : name, set);
+  }
+  if (variants.size() > 256)
+    v.fail(doc.contains("sweep") ? "/sweep" : "/variants",
+           std::to_string(variants.size()) + " variants; allowed: at most 256");
+  std::set<std::string> names{"default"};
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    auto& [name, set] = variants[i];
+    if (name.empty()) name = "variant-" + std::to_string(i);
+    const std::string where = i < (doc.contains("variants") ? doc["variants"].size() : 0)
+                                  ? "/variants/" + std::to_string(i)
+                                  : "/sweep";
+    if (!names.insert(name).second)
+      v.fail(where + "/name", "'" + name + "' names two variants (or is \"default\")");
+    json vdoc = doc;
+    vdoc.erase("variants");
+    vdoc.erase("sweep");
+    vdoc = apply_variant(vdoc, set, where + "/set", v);
+    Study vs = study_of(vdoc, source + ": variant '" + name + "' (" + where + "/set)");
+    vs.variant = name;
+    vs.variant_set = set;
+    s.variants.push_back(std::move(vs));
+  }
   return s;
 }
 

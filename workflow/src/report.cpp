@@ -418,6 +418,74 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
 }
 }  // namespace
 
+namespace {
+
+/// With variants: per cell, every observable of every variant beside the default's, with its
+/// shift in units of the combined error, (v - v_default) / sqrt(e^2 + e_default^2).
+std::vector<ReportTable> sensitivity_tables(const std::vector<json>& all) {
+  std::vector<ReportTable> out;
+  for (const json& base : all) {
+    if (!base.contains("variant") || base["variant"] != "default") continue;
+    const std::string cell = base["cell_name"].get<std::string>();
+    std::vector<const json*> others;
+    for (const json& f : all)
+      if (f["cell_name"] == cell && f["variant"] != "default") others.push_back(&f);
+    ReportTable t{"sensitivity_" + cell,
+                  "Sensitivity, cell " + cell +
+                      ": each variant beside the default, (shift in combined errors)",
+                  {"observable", "state point", "default"},
+                  {}};
+    for (const json* f : others) t.header.push_back((*f)["variant"].get<std::string>());
+    auto cell_text = [](const json& e, const json& d) {
+      std::string text = pm(e, 4);
+      const double v = value_of(e), v0 = value_of(d);
+      const double err =
+          e.contains("error") && e["error"].is_number() ? e["error"].get<double>() : std::nan("");
+      const double err0 =
+          d.contains("error") && d["error"].is_number() ? d["error"].get<double>() : std::nan("");
+      const double z = (v - v0) / std::hypot(err, err0);
+      if (std::isfinite(z)) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, " (%+.1f)", z);
+        text += buf;
+      }
+      return text;
+    };
+    auto add_row = [&](const std::string& name, std::string point, auto&& get) {
+      if (point.rfind("default/", 0) == 0) point = point.substr(8);
+      std::vector<std::string> row{name, point, pm(get(base), 4)};
+      for (const json* f : others) row.push_back(cell_text(get(*f), get(base)));
+      t.rows.push_back(row);
+    };
+    const std::size_t n = base["state_points"].size();
+    for (const char* q : {"phi_c", "mu_c", "I_c"})
+      for (std::size_t k = 0; k < n; ++k)
+        add_row(q, base["state_points"][k]["label"].get<std::string>(), [&](const json& f) {
+          return k < f["state_points"].size() ? f["state_points"][k][q] : json::object();
+        });
+    for (const char* q : {"tau1", "tau2"})
+      for (std::size_t k = 0; k < n; ++k)
+        add_row(q, base["state_points"][k]["label"].get<std::string>(), [&](const json& f) {
+          if (k >= f["state_points"].size()) return json::object();
+          const json& e = f["state_points"][k][q];
+          return e["quality"]["usable"].get<bool>() ? e["tau"] : json::object();
+        });
+    const std::pair<const char*, const char*> laws[] = {{"mu_of_I", "mu1"},
+                                                        {"phi_of_I", "phi_star"},
+                                                        {"phi_of_I", "m"},
+                                                        {"phi_G_of_I_G", "phi_star_G"}};
+    for (const auto& [fit, q] : laws)
+      add_row(q, "all", [&](const json& f) {
+        const json& l = f["steady"][fit];
+        return l["quality"]["usable"].get<bool>() ? l[q] : json::object();
+      });
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
 json paper_values(const std::string& cell) {
   // Published values: mu(I) and phi(I) fits of the central region, phi_G(I_G) of the cell.
   const bool h2 = cell == "H2";
@@ -451,11 +519,13 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   std::vector<ReportTable> tables;
   std::string figure_md;
   std::size_t fit_count = 0;
+  std::vector<json> all_fits;
   for (const json& in : task["inputs"]) {
     if (in["kind"] != "fit") continue;
     ++fit_count;
     const std::string fdir = work + "/tasks/" + in["dir"].get<std::string>();
     const json fits = json::parse(fs.read(fdir + "/fits.json"));
+    all_fits.push_back(fits);
     const std::string cell = fits["cell"].get<std::string>();
     const json paper = paper_values(p["report"]["paper_reference"] == "H2" ? "H2" : "H1");
     // Steady state per state point.
@@ -558,6 +628,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     // The fit document itself, for analyses outside granflow (docs/report.md).
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }
+  for (ReportTable& t : sensitivity_tables(all_fits)) tables.insert(tables.begin(), t);
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
     md += "\n### " + t.caption + "\n\n" + t.markdown();

@@ -80,6 +80,11 @@ struct Study {
   nlohmann::json report;      ///< report options (validated, with defaults)
   nlohmann::json crosscheck;  ///< the stiff-limit cross-check (with defaults); null if none
   nlohmann::json canonical;   ///< the whole manifest with defaults filled in
+  /// The variants (/variants and /sweep), each the whole study with its settings applied;
+  /// the study itself is the variant "default". Empty: no variants.
+  std::vector<Study> variants;
+  std::string variant;         ///< this variant's name ("" for the study itself)
+  nlohmann::json variant_set;  ///< what it changes: JSON pointer -> value
 
   /// k_n for a state point of imposed stress \a pressure, in m_p gamma_w^2.
   double stiffness_for(double pressure) const;
