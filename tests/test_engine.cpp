@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "granflow/engine/measure.hpp"
+#include "granflow/engine/protocols.hpp"
 #include "granflow/engine/simulation.hpp"
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
@@ -245,6 +246,48 @@ TEST_CASE("without pressure control the walls keep the volume constant", "[engin
   resumed.set_pressure_control(true, 10.0);
   resumed.step();
   CHECK(resumed.cell().wall_top < top);
+}
+
+TEST_CASE("gap control moves the top wall to its target and holds it there", "[engine]") {
+  Configuration c = sheared_cell(100, 10.0, 3);
+  Simulation sim(c, ContactModel::make(test::material(1e5, 0.5, 0.4)));
+  sim.set_wall_speed(1.0);
+  const double top = sim.cell().wall_top, target = top - 0.3, speed = 0.05;
+  sim.set_gap_control(true, target, speed);
+  // Moving at the set speed: after n steps the wall has come n dt speed closer.
+  sim.run(100);
+  CHECK(sim.cell().wall_top == Approx(top - 100 * sim.dt() * speed).epsilon(1e-12));
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    if (sim.particles().body[i] == Body::kTopWall) CHECK(sim.particles().vy[i] == -speed);
+  // Landing on the target exactly, then holding it.
+  sim.run(static_cast<std::uint64_t>(0.3 / (speed * sim.dt())) + 10);
+  CHECK(sim.cell().wall_top == Approx(target).margin(1e-12));
+  sim.set_gap_control(false);
+  const double held = sim.cell().wall_top;
+  sim.run(50);
+  CHECK(sim.cell().wall_top == held);
+}
+
+TEST_CASE("a preparation with a target phi_G ends at it", "[engine][protocol]") {
+  Simulation sim(sheared_cell(150, 15.0, 4), ContactModel::make(test::material(1e6, 0.5, 0.4)));
+  PrepareSpec spec;
+  spec.pressure = 100.0;
+  spec.strain = 8.0;
+  spec.target_phi = 0.76;
+  spec.gap_speed = 0.05;
+  const nlohmann::json out = run_prepare(sim, spec);
+  REQUIRE(out.contains("gap"));
+  CHECK(std::abs(out["gap"]["phi_G"].get<double>() - 0.76) <= spec.phi_tolerance);
+  // The area fraction between the wall faces of the final state, measured afresh.
+  sim.record_contacts(true);
+  sim.step();
+  const double phi = measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top}).phi[0];
+  CHECK(std::abs(phi - 0.76) <= 2.0 * spec.phi_tolerance);
+  CHECK(out["H"].get<double>() == sim.cell().flow_height());
+  // Without a target there is no gap phase.
+  Simulation plain(sheared_cell(150, 15.0, 4), ContactModel::make(test::material(1e6, 0.5, 0.4)));
+  spec.target_phi = 0.0;
+  CHECK_FALSE(run_prepare(plain, spec).contains("gap"));
 }
 
 TEST_CASE("guards stop a run with the cause and the step", "[engine][guards]") {

@@ -416,3 +416,35 @@ TEST_CASE("variants that point nowhere are refused, not crashed on", "[workflow]
   j["sweep"]["/material/restitution"] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 256"));
 }
+
+TEST_CASE("state points placed by target phi_G", "[workflow][manifest][graph]") {
+  json j = smoke();
+  // P_e state points keep their preparation parameters (and identities): no target.
+  for (const Task& t : build_graph(study_of(j)).tasks)
+    if (t.kind == "prepare") CHECK_FALSE(t.params.contains("target_phi_G"));
+  j["state_points"] = {{"phi_G", {0.74, 0.76}}};
+  j["material"]["reference_pressure"] = 100;
+  Study s = study_of(j);
+  CHECK(s.target_phis == std::vector<double>{0.74, 0.76});
+  CHECK(s.pressures == std::vector<double>{1000, 1000});  // /protocol/prepare_pressure
+  TaskGraph g = build_graph(s);
+  const std::size_t i = g.find("S/phi_G=0.76");
+  REQUIRE(i < g.tasks.size());
+  CHECK(g.tasks[i].kind == "prepare");
+  CHECK(g.tasks[i].params["target_phi_G"] == 0.76);
+  CHECK(g.tasks[i].params["phi_G_tolerance"] == 2e-4);
+  CHECK(g.tasks[i].params["P_e"] == 1000);
+  // One preparation pressure per target, or none; targets may not repeat.
+  j["state_points"]["P_e"] = {50, 200};
+  CHECK(study_of(j).pressures == std::vector<double>{50, 200});
+  j["state_points"]["P_e"] = {50};
+  CHECK_THROWS_WITH(study_of(j),
+                    Catch::Contains("/state_points/P_e") && Catch::Contains("one per target"));
+  j["state_points"] = {{"phi_G", {0.74, 0.74}}};
+  CHECK_THROWS_WITH(study_of(j),
+                    Catch::Contains("/state_points/phi_G/1") && Catch::Contains("repeats"));
+  j["state_points"] = json::object();
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("give P_e or phi_G"));
+  j["state_points"] = {{"phi_G", {0.95}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points/phi_G/0"));
+}

@@ -241,6 +241,54 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   return out;
 }
 
+namespace {
+
+/// The area fraction between the wall faces (all disk area in the flowing region, wall
+/// caps included: the steady run's phi_G).
+double packing_between_walls(const Simulation& sim) {
+  return measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top}).phi[0];
+}
+
+/// The gap phase of a preparation with a target phi_G: the disk area between the faces is
+/// A = phi H L, nearly independent of H (wall disks move with the wall), so the gap for the
+/// target is A / (L target); the wall moves there while the cell shears, the packing
+/// settles, and the aim is corrected until phi_G is within the tolerance.
+nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec, double dt) {
+  if (!(spec.target_phi > 0.0 && spec.target_phi < 1.0))
+    throw InputError("target phi_G must lie in (0, 1)");
+  if (!(spec.gap_speed > 0.0)) throw InputError("the gap speed must be positive");
+  const double start_phi = packing_between_walls(sim);
+  double strain = 0.0, phi = start_phi;
+  int aims = 0;
+  for (; aims < 8 && std::abs(phi - spec.target_phi) > spec.phi_tolerance; ++aims) {
+    const double h = sim.cell().flow_height();
+    const double target_top = sim.cell().wall_bottom + h * phi / spec.target_phi;
+    sim.set_gap_control(true, target_top, spec.gap_speed);
+    const double travel = std::abs(target_top - sim.cell().wall_top) / spec.gap_speed;
+    const auto steps =
+        static_cast<std::uint64_t>(std::ceil((travel + spec.settle_strain / spec.shear_rate) / dt));
+    sim.run(steps - 1);
+    sim.record_contacts(true);  // measure_strips reads the contacts of the last step
+    sim.step();
+    sim.record_contacts(false);
+    strain += static_cast<double>(steps) * dt * spec.shear_rate;
+    sim.set_gap_control(false);
+    phi = packing_between_walls(sim);
+  }
+  if (std::abs(phi - spec.target_phi) > spec.phi_tolerance)
+    throw RunError("the preparation could not reach phi_G = " + std::to_string(spec.target_phi) +
+                   " within " + std::to_string(spec.phi_tolerance) + " (reached " +
+                   std::to_string(phi) + " after " + std::to_string(aims) + " aims)");
+  return {{"target_phi_G", spec.target_phi},
+          {"start_phi_G", start_phi},
+          {"phi_G", phi},
+          {"aims", aims},
+          {"strain", strain},
+          {"H", sim.cell().flow_height()}};
+}
+
+}  // namespace
+
 nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
   if (!(spec.pressure > 0.0)) throw InputError("--pressure: P_e must be positive");
   if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
@@ -272,6 +320,8 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Freeze the walls in y: from here on the volume is constant.
   sim.set_pressure_control(false);
+  nlohmann::json gap;
+  if (spec.target_phi > 0.0) gap = move_to_packing_fraction(sim, spec, dt);
   sim.set_shear_rate_follow(0.0);
   sim.set_wall_speed(0.5 * spec.shear_rate * sim.cell().flow_height());
   auto tail = [](const std::vector<double>& v, double fraction) {
@@ -306,6 +356,7 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
                  {"H", sim.cell().flow_height()},
                  {"W", sim.cell().wall_thickness}};
   out["model"] = model_json(sim.model());
+  if (!gap.is_null()) out["gap"] = gap;
   return out;
 }
 

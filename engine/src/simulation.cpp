@@ -149,7 +149,7 @@ void Simulation::apply_wall_velocities() {
   }
   // The top wall moves in y only under pressure control; its velocity stays in the state
   // either way, so a restarted compression continues exactly.
-  const double top_vy = pressure_control_ ? walls_.top_vy : 0.0;
+  const double top_vy = pressure_control_ || gap_control_ ? walls_.top_vy : 0.0;
   for (std::uint32_t i : top_) {
     p_.vx[i] = walls_.top_vx;
     p_.vy[i] = top_vy;
@@ -167,6 +167,15 @@ void Simulation::set_pressure_control(bool enabled, double pressure, double spee
   pressure_ = pressure;
   wall_speed_limit_ = speed_limit;
   if (!enabled) walls_.top_vy = 0.0;  // frozen: from here on the volume is constant
+  apply_wall_velocities();
+}
+
+void Simulation::set_gap_control(bool enabled, double wall_top, double speed) {
+  if (enabled && pressure_control_) set_pressure_control(false);
+  gap_control_ = enabled;
+  gap_target_ = wall_top;
+  gap_speed_ = speed;
+  if (!enabled) walls_.top_vy = 0.0;
   apply_wall_velocities();
 }
 
@@ -437,6 +446,11 @@ void Simulation::step() {
   const double dt = model_.dt, half = 0.5 * dt;
   if (follow_rate_ != 0.0) set_wall_speed(0.5 * follow_rate_ * cell_.flow_height());
   if (pressure_control_) kick_top_wall(half);
+  if (gap_control_) {  // towards the target gap at the set speed, landing on it exactly
+    const double rest = gap_target_ - cell_.wall_top;
+    walls_.top_vy = std::max(-gap_speed_, std::min(gap_speed_, rest / dt));
+    for (std::uint32_t i : top_) p_.vy[i] = walls_.top_vy;
+  }
   // Kick and drift, one loop for all disks: wall disks have zero inverse mass and move
   // with their imposed velocities. The forces are zeroed on the way for their next sum.
   const double limit = 0.25 * options_.skin * options_.skin;  // (skin / 2)^2
@@ -445,7 +459,7 @@ void Simulation::step() {
       kick_drift(n, half, dt, limit, p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
                  p_.omega.data(), p_.angle.data(), fx_.data(), fy_.data(), torque_.data(),
                  inv_mass_.data(), inv_inertia_.data(), list_x_.data(), list_y_.data());
-  if (pressure_control_) cell_.wall_top += dt * walls_.top_vy;
+  if (pressure_control_ || gap_control_) cell_.wall_top += dt * walls_.top_vy;
   if (options_.reference) {
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.y[i]))

@@ -111,6 +111,11 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
   prep.pressure = p["P_e"].get<double>();
   prep.strain = p["strain"].get<double>();
   prep.wall_speed_limit = p["wall_speed_limit"].get<double>();
+  if (p.contains("target_phi_G")) {
+    prep.target_phi = p["target_phi_G"].get<double>();
+    prep.phi_tolerance = p["phi_G_tolerance"].get<double>();
+    prep.gap_speed = p["gap_speed"].get<double>();
+  }
   prep.progress = progress_file(dir, fs);
   const json summary = run_prepare(sim, prep);
   fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));

@@ -100,10 +100,14 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                             {"diameters", cell.diameters.to_string()},
                             {"initial_phi", cell.initial_phi},
                             {"seed", derived_seed(study.seed, "placement/" + cell.name)}};
-    for (double pe : study.pressures) {
+    for (std::size_t sp = 0; sp < study.pressures.size(); ++sp) {
+      const double pe = study.pressures[sp];
+      const double target = study.target_phis.empty() ? 0.0 : study.target_phis[sp];
       Material m = study.material;
       m.stiffness = study.stiffness_for(pe);
-      const std::string point = prefix + cell.name + "/P_e=" + pressure_label(pe);
+      const std::string point =
+          prefix + cell.name +
+          (target > 0.0 ? "/phi_G=" + pressure_label(target) : "/P_e=" + pressure_label(pe));
       const double n = static_cast<double>(cell.flowing);
       Task prep{"prepare",
                 point,
@@ -115,6 +119,11 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                 {},
                 "",
                 n * steps_for(m, pr.prepare_strain)};
+      if (target > 0.0) {  // (only then: the tasks of P_e state points keep their identity)
+        prep.params["target_phi_G"] = target;
+        prep.params["phi_G_tolerance"] = pr.phi_tolerance;
+        prep.params["gap_speed"] = pr.gap_speed;
+      }
       const std::size_t ip = add(prep);
       Task steady{
           "steady",

@@ -257,12 +257,28 @@ Study study_of(json doc, const std::string& source) {
              "walls thinner than half the largest diameter let grains through");
     s.cells.push_back(cell);
   }
-  if (doc.contains("state_points"))
-    for (const json& p : doc["state_points"]["P_e"]) s.pressures.push_back(p.get<double>());
-  for (std::size_t i = 1; i < s.pressures.size(); ++i)
+  if (doc.contains("state_points")) {
+    const json& sp = doc["state_points"];
+    if (!sp.contains("P_e") && !sp.contains("phi_G"))
+      v.fail("/state_points/P_e", "required key missing: give P_e or phi_G (or both)");
+    if (sp.contains("P_e"))
+      for (const json& p : sp["P_e"]) s.pressures.push_back(p.get<double>());
+    if (sp.contains("phi_G")) {
+      for (const json& p : sp["phi_G"]) s.target_phis.push_back(p.get<double>());
+      if (s.pressures.empty())
+        s.pressures.assign(s.target_phis.size(), doc["protocol"]["prepare_pressure"].get<double>());
+      if (s.pressures.size() != s.target_phis.size())
+        v.fail("/state_points/P_e", std::to_string(s.pressures.size()) + " values for " +
+                                        std::to_string(s.target_phis.size()) +
+                                        " targets in /state_points/phi_G; allowed: one per target");
+    }
+  }
+  const std::vector<double>& points = s.target_phis.empty() ? s.pressures : s.target_phis;
+  const std::string points_key =
+      s.target_phis.empty() ? "/state_points/P_e/" : "/state_points/phi_G/";
+  for (std::size_t i = 1; i < points.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (s.pressures[i] == s.pressures[j])
-        v.fail("/state_points/P_e/" + std::to_string(i), "repeats a state point");
+      if (points[i] == points[j]) v.fail(points_key + std::to_string(i), "repeats a state point");
   const json& m = doc["material"];
   s.stiffness_number = has_kn ? 0.0 : m["stiffness_number"].get<double>();
   s.reference_pressure =
@@ -297,6 +313,8 @@ Study study_of(json doc, const std::string& source) {
   s.protocol.cycles = pr["cycles"].get<std::size_t>();
   s.protocol.cycles_per_chunk = pr["cycles_per_chunk"].get<std::size_t>();
   s.protocol.replicas = pr["replicas"].get<std::size_t>();
+  s.protocol.phi_tolerance = pr["phi_G_tolerance"].get<double>();
+  s.protocol.gap_speed = pr["gap_speed"].get<double>();
   const json& sa = doc["sampling"];
   s.sampling.first = sa["first"].get<double>();
   s.sampling.last = sa["last"].get<double>();

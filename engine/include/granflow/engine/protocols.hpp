@@ -48,10 +48,18 @@ struct PrepareSpec {
   double shear_rate = 1.0;        ///< gamma_w during preparation
   double wall_speed_limit = 2.0;  ///< cap on the compressing wall speed, in d gamma_w
   std::size_t blocks = 10;
+  /// A target phi_G (0: none): after the compression under P_e the top wall moves, still
+  /// shearing, at gap_speed to the gap where the area fraction between the wall faces is
+  /// target_phi (re-aimed until within phi_tolerance; RunError if it cannot be reached).
+  double target_phi = 0.0;
+  double gap_speed = 0.02;      ///< in d gamma_w (0.1 % of H per strain at H = 18 d)
+  double phi_tolerance = 2e-4;  ///< largest accepted |phi_G - target_phi|
+  double settle_strain = 2.0;   ///< strain sheared at the target gap before re-measuring
   ProgressFn progress;
 };
 /// Runs the preparation; returns its JSON summary (H, phi_G, walls.P, walls.mu over the
-/// last quarter, and the relative drift of H over the last half as a steadiness check).
+/// last quarter, and the relative drift of H over the last half as a steadiness check;
+/// with a target phi_G also the gap phase: target, reached phi_G, its strain).
 nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec);
 
 /// The model's constants as JSON (kn, kt, restitution, damping, friction, zeta, gamma_n,

@@ -46,6 +46,9 @@ class Simulation {
   /// the cap keeps a loose packing from being slammed during compression and is inactive
   /// once the wall has settled); disabled: the top wall is fixed in y.
   void set_pressure_control(bool enabled, double pressure = 0.0, double speed_limit = 1e300);
+  /// Moves the top wall in y at \a speed (in d gamma_w) until its inner face is at
+  /// \a wall_top (in d), then holds it there; excludes pressure control. Disabled: fixed.
+  void set_gap_control(bool enabled, double wall_top = 0.0, double speed = 0.0);
   /// Keeps U_w = shear_rate H / 2 while H changes (0: off), shear_rate in gamma_w.
   void set_shear_rate_follow(double shear_rate);
   /// A body force per unit mass on the flowing disks, in d gamma_w^2 (off by default).
@@ -120,6 +123,8 @@ class Simulation {
 
   // Drive
   bool pressure_control_ = false;
+  bool gap_control_ = false;
+  double gap_target_ = 0.0, gap_speed_ = 0.0;
   double pressure_ = 0.0;
   double wall_speed_limit_ = 1e300;
   double follow_rate_ = 0.0;

@@ -61,6 +61,8 @@ struct ProtocolSpec {
   std::size_t cycles = 10;        ///< reversal cycles per state point (two half periods each)
   std::size_t cycles_per_chunk = 5;
   std::size_t replicas = 1;  ///< independent replicas per state point (own seeds)
+  double phi_tolerance = 2e-4;  ///< of a target phi_G after the gap phase
+  double gap_speed = 0.02;      ///< of the wall moving to a target gap, in d gamma_w
 };
 
 /// The immutable study description built from a manifest.
@@ -71,6 +73,8 @@ struct Study {
   std::vector<CellSpec> cells;
   std::vector<double>
       pressures;      ///< imposed wall stresses P_e of the state points, in m_p gamma_w^2
+  /// Target phi_G of the state points (empty: placed by P_e alone), one per pressure.
+  std::vector<double> target_phis;
   Material material;  ///< stiffness resolved per state point by `stiffness_for`
   double stiffness_number = 0.0;    ///< k_n / (P d) if the manifest gives it (0 if k_n given)
   double reference_pressure = 0.0;  ///< P of the stiffness number (0: each state point's P_e)
