@@ -98,3 +98,65 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
   }
   fs::remove_all(tmp);
 }
+
+TEST_CASE("with variants the report opens with a sensitivity table, state points by label",
+          "[report]") {
+  // The fixture's fits as the default variant and as a variant that ran only its densest
+  // state point with every phi_c 0.01 higher.
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-sensitivity-test-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  nlohmann::json base =
+      nlohmann::json::parse(read_file(data + "/work/tasks/fit-S-fixture/fits.json"));
+  base["variant"] = "default";
+  base["cell_name"] = "S";
+  base["cell"] = "default.S";
+  nlohmann::json other = base;
+  other["variant"] = "dense";
+  other["cell"] = "dense.S";
+  other["state_points"] = nlohmann::json::array({base["state_points"].back()});
+  nlohmann::json& phi = other["state_points"][0]["phi_c"];
+  phi["value"] = phi["value"].get<double>() + 0.01;
+  for (auto* f : {&base, &other})
+    for (auto& sp : (*f)["state_points"])
+      sp["label"] = (*f)["variant"].get<std::string>() + "/" + sp["label"].get<std::string>();
+  for (const char* v : {"default", "dense"}) {
+    fs::create_directories(tmp / "work" / "tasks" / (std::string("fit-") + v));
+    write_file_atomic((tmp / "work" / "tasks" / (std::string("fit-") + v) / "fits.json").string(),
+                      (std::string(v) == "dense" ? other : base).dump());
+  }
+  nlohmann::json task = {
+      {"id", "fixture"},
+      {"kind", "report"},
+      {"work", (tmp / "work").string()},
+      {"reports", (tmp / "reports").string()},
+      {"inputs",
+       {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-default"}},
+        {{"id", "0123456789abcdef0124"}, {"kind", "fit"}, {"dir", "fit-dense"}}}},
+      {"identity", {{"engine", "granflow 0.1.0"}}},
+      {"params",
+       {{"study", "v"},
+        {"title", ""},
+        {"report", {{"figures", false}, {"paper_reference", "H1"}}},
+        {"manifest", nlohmann::json::object()},
+        {"manifest_sha256", "fixture"}}}};
+  fs::create_directories(tmp / "task");
+  RealFileSystem files;
+  run_report_task(task, (tmp / "task").string(), files);
+  const std::string csv = read_file((tmp / "reports" / "tables" / "sensitivity_S.csv").string());
+  INFO(csv);
+  CHECK(csv.rfind("observable,state point,default,dense\n", 0) == 0);
+  const std::string label = base["state_points"].back()["label"].get<std::string>().substr(8);
+  const auto row = csv.find("phi_c," + label + ",");
+  REQUIRE(row != std::string::npos);
+  const std::string line = csv.substr(row, csv.find('\n', row) - row);
+  CHECK(line.find("(+") != std::string::npos);  // the shift, positive
+  // The other state points have no counterpart in the variant.
+  const std::string first = base["state_points"][0]["label"].get<std::string>().substr(8);
+  const auto r0 = csv.find("phi_c," + first + ",");
+  REQUIRE(r0 != std::string::npos);
+  const std::string first_line = csv.substr(r0, csv.find('\n', r0) - r0);
+  CHECK(first_line.substr(first_line.rfind(',')) == ",—");
+  fs::remove_all(tmp);
+}

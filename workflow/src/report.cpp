@@ -451,25 +451,33 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<json>& all) {
       }
       return text;
     };
-    auto add_row = [&](const std::string& name, std::string point, auto&& get) {
-      if (point.rfind("default/", 0) == 0) point = point.substr(8);
+    auto add_row = [&](const std::string& name, const std::string& point, auto&& get) {
       std::vector<std::string> row{name, point, pm(get(base), 4)};
       for (const json* f : others) row.push_back(cell_text(get(*f), get(base)));
       t.rows.push_back(row);
     };
-    const std::size_t n = base["state_points"].size();
-    for (const char* q : {"phi_c", "mu_c", "I_c"})
-      for (std::size_t k = 0; k < n; ++k)
-        add_row(q, base["state_points"][k]["label"].get<std::string>(), [&](const json& f) {
-          return k < f["state_points"].size() ? f["state_points"][k][q] : json::object();
-        });
-    for (const char* q : {"tau1", "tau2"})
-      for (std::size_t k = 0; k < n; ++k)
-        add_row(q, base["state_points"][k]["label"].get<std::string>(), [&](const json& f) {
-          if (k >= f["state_points"].size()) return json::object();
-          const json& e = f["state_points"][k][q];
+    // State points are matched by their label after the variant's name (a variant may
+    // run a subset of them: "kn1e6/H1/phi_G=0.798" beside "default/H1/phi_G=0.798").
+    auto key = [](const json& sp) {
+      const std::string l = sp["label"].get<std::string>();
+      return l.substr(l.find('/') + 1);
+    };
+    auto point_of = [&](const json& f, const std::string& k) -> const json* {
+      for (const json& sp : f["state_points"])
+        if (key(sp) == k) return &sp;
+      return nullptr;
+    };
+    for (const char* q : {"phi_c", "mu_c", "I_c", "tau1", "tau2"})
+      for (const json& sp : base["state_points"]) {
+        const std::string k = key(sp);
+        add_row(q, k, [&](const json& f) {
+          const json* p = point_of(f, k);
+          if (!p) return json::object();
+          const json& e = (*p)[q];
+          if (!e.contains("tau")) return e;
           return e["quality"]["usable"].get<bool>() ? e["tau"] : json::object();
         });
+      }
     const std::pair<const char*, const char*> laws[] = {{"mu_of_I", "mu1"},
                                                         {"phi_of_I", "phi_star"},
                                                         {"phi_of_I", "m"},
