@@ -19,7 +19,10 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
   const fs::path tmp =
       fs::temp_directory_path() / ("granflow-report-test-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
-  fs::create_directories(tmp / "task");
+  // The task directory's name holds a quote and a command substitution: the figures must
+  // come out (no shell parses the name) and nothing may run.
+  const fs::path task_dir = tmp / "o'brien $(touch pwned)" / "task";
+  fs::create_directories(task_dir);
   nlohmann::json task = {
       {"id", "fixture"},
       {"kind", "report"},
@@ -39,7 +42,12 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
         {"manifest", {{"study", "smoke"}, {"schema", 1}}},
         {"manifest_sha256", "fixture"}}}};
   RealFileSystem files;
-  run_report_task(task, (tmp / "task").string(), files);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(tmp);
+  run_report_task(task, task_dir.string(), files);
+  fs::current_path(cwd);
+  CHECK_FALSE(fs::exists(tmp / "pwned"));
+  CHECK_FALSE(fs::exists(task_dir / "report" / "figures" / "pwned"));
   const fs::path out = tmp / "reports" / "smoke";
   const bool regenerate = std::getenv("GRANFLOW_REGENERATE_REFERENCE") != nullptr;
   const std::vector<std::string> compared = {"report.md",

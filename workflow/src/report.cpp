@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
+#include "granflow/workflow/system.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -95,7 +95,7 @@ struct ReportTable {
   }
 };
 
-bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+bool have_gnuplot() { return on_path("gnuplot"); }
 
 /// Runs a gnuplot script once for SVG and once for PNG; false if gnuplot failed. \a width
 /// and \a height: the SVG's size in pixels (the PNG is 1.25 times larger).
@@ -112,9 +112,8 @@ bool plot(const std::string& dir, const std::string& name, const std::string& bo
             : "set terminal pngcairo size " + size + " enhanced font 'sans,11'";
     const std::string script = dir + "/figures/" + name + "." + kind + ".gp";
     fs.write_atomic(script, term + "\nset output '" + name + "." + kind + "'\n" + body);
-    ok = ok && std::system(("cd '" + dir + "/figures' && gnuplot '" + name + "." + kind +
-                            ".gp' 2>/dev/null")
-                               .c_str()) == 0;
+    // No shell: any directory name is just a directory (docs/report.md).
+    ok = ok && run_in_directory({"gnuplot", name + "." + kind + ".gp"}, dir + "/figures") == 0;
   }
   return ok;
 }

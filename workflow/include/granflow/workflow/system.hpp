@@ -62,6 +62,13 @@ class PosixProcessRunner : public ProcessRunner {
   std::optional<std::pair<int, int>> poll(int milliseconds) override;
 };
 
+/// Runs \a argv (argv[0] looked up on PATH) in the working directory \a dir, without a
+/// shell, stdin from /dev/null and stdout, stderr discarded; waits for it. Returns its exit
+/// status (128 + signal if killed, 127 if it could not be started).
+int run_in_directory(const std::vector<std::string>& argv, const std::string& dir);
+/// True when \a program is an executable file in a directory of PATH.
+bool on_path(const std::string& program);
+
 /// Path of the running executable (for launching `granflow task`).
 std::string self_executable();
 /// This machine's host name.
