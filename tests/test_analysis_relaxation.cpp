@@ -30,6 +30,16 @@ struct TwoPhase {
   double delta_mu(double t) const { return a1 * std::exp(-t / tau1); }
   double phi(double t) const { return phi_ss + b * (std::exp(-t / tau2) - std::exp(-t / tau1)); }
   double t_max() const { return std::log(tau2 / tau1) * tau1 * tau2 / (tau2 - tau1); }
+  std::vector<double> delta_mu_at(const std::vector<double>& t) const {
+    std::vector<double> out;
+    for (double v : t) out.push_back(delta_mu(v));
+    return out;
+  }
+  std::vector<double> phi_at(const std::vector<double>& t) const {
+    std::vector<double> out;
+    for (double v : t) out.push_back(phi(v));
+    return out;
+  }
 };
 
 }  // namespace
@@ -130,11 +140,7 @@ TEST_CASE("the maximum: parabola vertex, or no maximum", "[analysis]") {
 TEST_CASE("two-phase relaxation: tau_1, tau_2 and the maximum are recovered", "[analysis]") {
   const TwoPhase s;
   const auto t = log_times(0.01, 30.0, 80);
-  std::vector<double> dm, phi;
-  for (double v : t) {
-    dm.push_back(s.delta_mu(v));
-    phi.push_back(s.phi(v));
-  }
+  std::vector<double> dm = s.delta_mu_at(t), phi = s.phi_at(t);
   const RelaxationFits exact = fit_relaxation(t, dm, phi);
   REQUIRE(exact.peak.quality.usable());
   CHECK(exact.peak.time == Approx(s.t_max()).epsilon(0.01));
@@ -174,11 +180,7 @@ TEST_CASE("tau_2 relaxes to the series' own asymptote, not to a separate steady 
   // not.
   const TwoPhase s;
   const auto t = log_times(0.01, 30.0, 80);
-  std::vector<double> dm, phi;
-  for (double v : t) {
-    dm.push_back(s.delta_mu(v));
-    phi.push_back(s.phi(v));
-  }
+  std::vector<double> dm = s.delta_mu_at(t), phi = s.phi_at(t);
   RelaxationOptions o;
   o.tail_delay = 5.0;
   const RelaxationFits free = fit_relaxation(t, dm, phi, {}, {}, o);
