@@ -13,10 +13,59 @@
 
 namespace granflow::cli {
 
+namespace {
+
+/// The counts of the command line and what each allows: a count is parsed as a signed
+/// integer first, so "-5" is refused instead of wrapping to 2^64 - 5.
+struct CountRange {
+  const char* option;
+  double min, max;
+};
+constexpr CountRange kCounts[] = {{"n", 1, 1e7},       {"cell-n", 1, 1e7}, {"blocks", 1, 1e6},
+                                  {"samples", 2, 1e8}, {"bins", 0, 10000}, {"collisions", 1, 1e15},
+                                  {"jobs", 1, 4096}};
+
+void check_counts(const po::parsed_options& parsed, const po::options_description& options) {
+  for (const po::option& o : parsed.options) {
+    const po::option_description* d = options.find_nothrow(o.string_key, false);
+    if (!d) continue;
+    const auto* semantic = d->semantic().get();
+    const bool unsigned_value = dynamic_cast<const po::typed_value<std::size_t>*>(semantic) ||
+                                dynamic_cast<const po::typed_value<unsigned>*>(semantic);
+    const bool is_int = dynamic_cast<const po::typed_value<int>*>(semantic) != nullptr;
+    if (!unsigned_value && !is_int) continue;
+    for (const std::string& token : o.value) {
+      std::size_t used = 0;
+      long long v = 0;
+      try {
+        v = std::stoll(token, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      const std::string name = "--" + o.string_key;
+      if (used == 0 || used != token.size())
+        throw InputError(name + ": '" + token + "' is not an integer");
+      if (unsigned_value && v < 0)
+        throw InputError(name + ": " + token + " is negative; allowed: an integer >= 0");
+      for (const CountRange& r : kCounts)
+        if (o.string_key == r.option && (v < r.min || v > r.max)) {
+          char buf[128];
+          std::snprintf(buf, sizeof buf, "%s: %s is out of range; allowed: %g to %g", name.c_str(),
+                        token.c_str(), r.min, r.max);
+          throw InputError(buf);
+        }
+    }
+  }
+}
+
+}  // namespace
+
 bool parse(const std::vector<std::string>& args, const po::options_description& options,
            po::variables_map& vm, const std::string& usage) {
   try {
-    po::store(po::command_line_parser(args).options(options).run(), vm);
+    const po::parsed_options parsed = po::command_line_parser(args).options(options).run();
+    check_counts(parsed, options);
+    po::store(parsed, vm);
     if (vm.count("help")) {
       std::cout << usage << "\n\n" << options << "\n";
       return false;

@@ -32,6 +32,12 @@ check "negative pressure" 2 "--pressure" -- "$gf" prepare --save x.gfc --kn 1e5 
 check "missing file named" 2 "/nonexistent.gfc" -- "$gf" shear --config /nonexistent.gfc --kn 1e5
 check "bad diameters" 2 "--diameters" -- "$gf" prepare --save x.gfc --diameters gauss:1 --kn 1e5
 check "dt too large" 2 "dt-fraction" -- "$gf" prepare --save x.gfc --kn 1e5 --dt-fraction 0.5
+# Counts are parsed signed and range-checked: no wrap to 2^64 (a crash or a huge run).
+check "negative count" 2 "--n: -5 is negative" -- "$gf" prepare --save x.gfc --n -5 --kn 1e5
+check "negative bins" 2 "--bins: -1 is negative" -- "$gf" shear --config x.gfc --bins -1
+check "zero blocks" 2 "--blocks: 0 is out of range" -- "$gf" shear --config x.gfc --blocks 0
+check "negative seed" 2 "--seed: -1 is negative" -- "$gf" prepare --save x.gfc --seed -1 --kn 1e5
+check "not an integer" 2 "--n: '10x' is not an integer" -- "$gf" hard-gas --n 10x --phi 0.5
 [ ! -e x.gfc ] || { echo "FAIL: a failed prepare left x.gfc"; failures=$((failures + 1)); }
 
 check "prepare" 0 '"phi_G"' -- "$gf" prepare --n 100 --length 12 --pressure 20 --stiffness-number 1e4 \
