@@ -43,6 +43,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GSL REQUIRED)
+find_package(md4c CONFIG REQUIRED)  # libmd4c-dev, libmd4c-html0-dev: the HTML report
 
 # The engine version enters every task identity (workflow) and every output header.
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp @ONLY)

@@ -38,7 +38,7 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
         {"report",
          {{"figures", true},
           {"paper_reference", "H1"},
-          {"discussion_text", "The *fixture* is too small for fits.\n"}}},
+          {"discussion_text", "The *fixture* is too small for **fits**; <overlap>/d is text.\n"}}},
         {"manifest", {{"study", "smoke"}, {"schema", 1}}},
         {"manifest_sha256", "fixture"}}}};
   RealFileSystem files;
@@ -74,6 +74,46 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     if (!gnuplot && (name == "report.md" || name == "report.html"))
       continue;  // figure links differ
     CHECK(got == read_file(expected.string()));
+  }
+  // The HTML parses: every tag closed in order, no Markdown left as text, every table of the
+  // Markdown a <table> with its header.
+  {
+    const std::string html = read_file((out / "report.html").string());
+    const std::string md = read_file((out / "report.md").string());
+    std::vector<std::string> open;
+    bool balanced = true;
+    for (std::size_t at = html.find('<'); at != std::string::npos; at = html.find('<', at + 1)) {
+      if (html.compare(at, 2, "<!") == 0) continue;
+      const std::size_t end = html.find_first_of(" >", at);
+      const bool closing = html[at + 1] == '/';
+      const std::string name = html.substr(at + (closing ? 2 : 1), end - at - (closing ? 2 : 1));
+      if (name == "img" || name == "meta" || name == "br" || name == "hr") continue;
+      if (!closing) {
+        open.push_back(name);
+      } else if (open.empty() || open.back() != name) {
+        balanced = false;
+        break;
+      } else {
+        open.pop_back();
+      }
+    }
+    CHECK(balanced);
+    CHECK(open.empty());
+    CHECK(html.find("**") == std::string::npos);
+    CHECK(html.find("```") == std::string::npos);
+    CHECK(html.find("|---") == std::string::npos);
+    std::size_t tables = 0;
+    for (std::size_t at = md.find("\n|---"); at != std::string::npos;
+         at = md.find("\n|---", at + 1))
+      ++tables;
+    std::size_t html_tables = 0;
+    for (std::size_t at = html.find("<table>"); at != std::string::npos;
+         at = html.find("<table>", at + 1))
+      ++html_tables;
+    CHECK(html_tables == tables);
+    CHECK(html.find("<thead>") != std::string::npos);
+    CHECK(html.find("<strong>fits</strong>") != std::string::npos);
+    CHECK(html.find("&lt;overlap&gt;/d") != std::string::npos);
   }
   if (gnuplot) {
     for (const char* f : {"cell_S", "profiles_S", "mu_I_S", "phi_I_S", "phi_c_S", "delta_mu_S",

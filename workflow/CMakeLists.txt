@@ -8,6 +8,7 @@ add_library(granflow_workflow
   src/manifest.cpp
   src/manifest_schema.cpp
   src/report.cpp
+  src/report_html.cpp
   src/runner.cpp
   src/sha256.cpp
   src/slurm.cpp
@@ -16,4 +17,4 @@ add_library(granflow_workflow
 )
 add_library(granflow::workflow ALIAS granflow_workflow)
 target_include_directories(granflow_workflow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json)
+target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json PRIVATE md4c::md4c-html)

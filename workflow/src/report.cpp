@@ -7,12 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
+#include "granflow/workflow/report_html.hpp"
 #include "granflow/workflow/system.hpp"
 
 namespace granflow::workflow {
@@ -662,55 +662,11 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   if (p["report"].contains("discussion_text"))
     md += "\n## Discussion\n\n" + p["report"]["discussion_text"].get<std::string>();
   fs.write_atomic(out + "/report.md", md);
-  // HTML: the same content; tables and headings converted, the rest preformatted.
-  std::string html =
-      "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>granflow report</title><style>"
-      "body{font-family:sans-serif;max-width:60em;margin:auto}table{border-collapse:collapse}"
-      "td,th{border:1px solid #999;padding:2px 6px}</style></head><body>\n";
-  std::istringstream in(md);
-  std::string line;
-  bool pre = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("```", 0) == 0) {
-      html += pre ? "</pre>\n" : "<pre>\n";
-      pre = !pre;
-    } else if (pre) {
-      html += line + "\n";
-    } else if (line.rfind("#### ", 0) == 0) {
-      html += "<h4>" + line.substr(5) + "</h4>\n";
-    } else if (line.rfind("### ", 0) == 0) {
-      html += "<h3>" + line.substr(4) + "</h3>\n";
-    } else if (line.rfind("## ", 0) == 0) {
-      html += "<h2>" + line.substr(3) + "</h2>\n";
-    } else if (line.rfind("# ", 0) == 0) {
-      html += "<h1>" + line.substr(2) + "</h1>\n";
-    } else if (line.rfind("|", 0) == 0) {
-      if (line.find("---") != std::string::npos) continue;
-      html += "<tr>";
-      std::istringstream cells(line.substr(1));
-      for (std::string cell; std::getline(cells, cell, '|');)
-        if (!cell.empty() && cell != " ") html += "<td>" + cell + "</td>";
-      html += "</tr>\n";
-    } else if (line.rfind("![", 0) == 0) {
-      const auto a = line.find("](") + 2;
-      html += "<p><img src='" + line.substr(a, line.size() - a - 1) + "' width='640'></p>\n";
-    } else {
-      html += "<p>" + line + "</p>\n";
-    }
-  }
-  html += "</body></html>\n";
-  // Wrap runs of table rows.
-  std::string wrapped;
-  bool in_table = false;
-  std::istringstream hs(html);
-  while (std::getline(hs, line)) {
-    const bool row = line.rfind("<tr>", 0) == 0;
-    if (row && !in_table) wrapped += "<table>\n";
-    if (!row && in_table) wrapped += "</table>\n";
-    in_table = row;
-    wrapped += line + "\n";
-  }
-  fs.write_atomic(out + "/report.html", wrapped);
+  // HTML: the same Markdown rendered by md4c (report_html.hpp).
+  const std::string title = p["title"].get<std::string>().empty()
+                                ? "granflow report: " + p["study"].get<std::string>()
+                                : p["title"].get<std::string>();
+  fs.write_atomic(out + "/report.html", markdown_page(md, title));
   // Publish: the whole report directory replaces reports/<study>/ in one rename.
   const std::string target = task["reports"].get<std::string>();
   const std::string staging = target + ".new." + std::to_string(::getpid()),
