@@ -3,7 +3,7 @@
 #   WITH_LAMMPS=1  also the lammps package, for bench/run-lammps-comparison.sh
 set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev libboost-dev libboost-program-options-dev
-          nlohmann-json3-dev libgsl-dev catch2 gnuplot-nox
+          nlohmann-json3-dev libgsl-dev catch2 gnuplot-nox python3-scipy
           libmd4c-dev libmd4c-html0-dev)
 # The manifest fuzzer in .ci/run: clang with libFuzzer.
 if [ "${WITH_FUZZER:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi

@@ -40,3 +40,15 @@ set_tests_properties(cli workflow_make PROPERTIES LABELS script)
 add_test(NAME workflow_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_slurm.sh
          $<TARGET_FILE:granflow> ${PROJECT_SOURCE_DIR}/manifests)
 set_tests_properties(workflow_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
+# An independent re-fit (SciPy, Debian's python3-scipy) of tau_2 from the committed quick
+# report's series: it must agree with the report at every state point (skipped without SciPy).
+find_program(GRANFLOW_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRANFLOW_PYTHON3)
+  find_program(GRANFLOW_PYTHON3 python3)
+endif()
+if(GRANFLOW_PYTHON3)
+  add_test(NAME refit_tau2_quick
+           COMMAND ${GRANFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/refit/refit_tau2.py
+                   ${PROJECT_SOURCE_DIR}/reports/quick H1)
+  set_tests_properties(refit_tau2_quick PROPERTIES LABELS script SKIP_RETURN_CODE 77)
+endif()
