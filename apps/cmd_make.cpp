@@ -1,6 +1,8 @@
 // granflow make / status / clean / validate / task: the manifest-driven pipeline.
 #include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -64,6 +66,17 @@ Loaded load(const po::variables_map& vm) {
 
 }  // namespace
 
+namespace {
+
+/// Marks \a w as a granflow work directory (idempotent).
+void mark_work(const wf::Workspace& w, wf::FileSystem& fs) {
+  if (!fs.exists(w.marker()))
+    fs.write_atomic(w.marker(),
+                    "a granflow work directory: `granflow clean MANIFEST` removes it\n");
+}
+
+}  // namespace
+
 int cmd_make(const std::vector<std::string>& args) {
   po::options_description o("granflow make");
   // clang-format off
@@ -118,6 +131,7 @@ int cmd_make(const std::vector<std::string>& args) {
     }
     fs.make_dirs(l.work.root);
     wf::WorkLock lock(l.work.lock());
+    mark_work(l.work, fs);
     return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
   }
   wf::PosixProcessRunner runner;
@@ -127,6 +141,7 @@ int cmd_make(const std::vector<std::string>& args) {
   }
   fs.make_dirs(l.work.root);
   wf::WorkLock lock(l.work.lock());
+  mark_work(l.work, fs);
   if (lock.took_over()) std::cout << "granflow make: took over the lock of a run that was killed\n";
   return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
 }
@@ -243,6 +258,12 @@ int cmd_status(const std::vector<std::string>& args) {
 }
 
 int cmd_clean(const std::vector<std::string>& args) {
+  if (std::none_of(args.begin(), args.end(),
+                   [](const std::string& a) { return !a.empty() && a[0] != '-'; }) &&
+      std::find(args.begin(), args.end(), "--help") == args.end())
+    throw InputError(
+        "give the study's MANIFEST (clean deletes its work directory; it "
+        "does not guess which)");
   po::options_description o("granflow clean");
   o.add_options()("partial-only", po::bool_switch(),
                   "remove only interrupted tasks' partial directories");
@@ -257,14 +278,28 @@ int cmd_clean(const std::vector<std::string>& args) {
     std::cout << "granflow clean: nothing to remove (" << l.work.root << " does not exist)\n";
     return 0;
   }
+  if (!fs.exists(l.work.marker()))
+    throw InputError(l.work.root +
+                     " was not made by granflow make (it has no .granflow-work); refusing to "
+                     "delete it");
   {
     wf::WorkLock lock(l.work.lock());
     fs.remove_all(vm["partial-only"].as<bool>() ? l.work.partial() : l.work.tasks());
-    if (!vm["partial-only"].as<bool>()) fs.remove_all(l.work.partial());
+    if (!vm["partial-only"].as<bool>()) {
+      fs.remove_all(l.work.partial());
+      fs.remove_all(l.work.marker());
+    }
   }
-  if (!vm["partial-only"].as<bool>()) fs.remove_all(l.work.root);
-  std::cout << "granflow clean: removed "
-            << (vm["partial-only"].as<bool>() ? l.work.partial() : l.work.root) << "\n";
+  // Only what granflow wrote is gone; the directory itself goes only if nothing else is in
+  // it (a make that started meanwhile, or a user's file, keeps it).
+  std::error_code ec;
+  if (!vm["partial-only"].as<bool>()) std::filesystem::remove(l.work.root, ec);
+  if (!vm["partial-only"].as<bool>() && fs.exists(l.work.root))
+    std::cout << "granflow clean: removed granflow's files from " << l.work.root
+              << " (other files are in it; it stays)\n";
+  else
+    std::cout << "granflow clean: removed "
+              << (vm["partial-only"].as<bool>() ? l.work.partial() : l.work.root) << "\n";
   return 0;
 }
 

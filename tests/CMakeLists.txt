@@ -31,7 +31,8 @@ target_compile_definitions(granflow_tests PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT
 include(Catch)
 catch_discover_tests(granflow_tests)
 
-add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granflow>)
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granflow>
+         ${PROJECT_SOURCE_DIR}/manifests)
 add_test(NAME workflow_make COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_make.sh
          $<TARGET_FILE:granflow> ${PROJECT_SOURCE_DIR}/manifests)
 set_tests_properties(cli workflow_make PROPERTIES LABELS script)

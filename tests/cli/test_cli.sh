@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Command-line behaviour: exit codes, messages that name the option, nothing half-written,
-# and a small prepare -> shear -> convert round trip. Usage: test_cli.sh path/to/granflow
+# and a small prepare -> shear -> convert round trip.
+# Usage: test_cli.sh path/to/granflow path/to/manifests
 set -uo pipefail
 gf=$(realpath "$1")
+manifests=$(realpath "${2:-$(dirname "$0")/../../manifests}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
@@ -39,6 +41,17 @@ check "zero blocks" 2 "--blocks: 0 is out of range" -- "$gf" shear --config x.gf
 check "negative seed" 2 "--seed: -1 is negative" -- "$gf" prepare --save x.gfc --seed -1 --kn 1e5
 check "not an integer" 2 "--n: '10x' is not an integer" -- "$gf" hard-gas --n 10x --phi 0.5
 [ ! -e x.gfc ] || { echo "FAIL: a failed prepare left x.gfc"; failures=$((failures + 1)); }
+
+# clean deletes only what granflow made, and only for a named study.
+mkdir -p notours && echo keep > notours/mine.txt
+check "clean needs the manifest" 2 "give the study's MANIFEST" -- "$gf" clean
+check "clean refuses a foreign directory" 2 "was not made by granflow make" -- \
+  "$gf" clean "$manifests/smoke.json" --work notours
+[ -s notours/mine.txt ] || { echo "FAIL: clean deleted a foreign file"; failures=$((failures + 1)); }
+"$gf" make "$manifests/smoke.json" --work ours prepare >/dev/null 2>&1
+echo keep > ours/mine.txt
+check "clean keeps a user's file" 0 "other files are in it" -- "$gf" clean "$manifests/smoke.json" --work ours
+[ -s ours/mine.txt ] && [ ! -e ours/tasks ] || { echo "FAIL: clean of ours"; failures=$((failures + 1)); }
 
 check "prepare" 0 '"phi_G"' -- "$gf" prepare --n 100 --length 12 --pressure 20 --stiffness-number 1e4 \
   --strain 4 --save cell.gfc --json prep.json

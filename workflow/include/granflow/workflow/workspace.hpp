@@ -26,6 +26,9 @@ struct Workspace {
   std::string done_dir(const Task& t) const { return tasks() + "/" + t.dir(); }
   std::string partial_dir(const Task& t) const { return partial() + "/" + t.dir(); }
   std::string lock() const { return root + "/lock"; }
+  /// Written by `make` into every work directory it uses: `clean` deletes only directories
+  /// that hold it.
+  std::string marker() const { return root + "/.granflow-work"; }
 };
 
 /// Why a task is or is not up to date.
