@@ -15,6 +15,7 @@
 #include "granflow/workflow/manifest.hpp"
 #include "granflow/workflow/runner.hpp"
 #include "granflow/workflow/sha256.hpp"
+#include "granflow/workflow/slurm.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 using namespace granflow;
@@ -447,4 +448,15 @@ TEST_CASE("state points placed by target phi_G", "[workflow][manifest][graph]") 
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("give P_e or phi_G"));
   j["state_points"] = {{"phi_G", {0.95}}};
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points/phi_G/0"));
+}
+
+TEST_CASE("documents nested deeper than any manifest are refused before anything recurses",
+          "[workflow][manifest]") {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string manifest = R"({"schema": 1, "study": "s", "title": )" + deep + "}";
+  CHECK_THROWS_WITH(parse_manifest(manifest, "deep.json"),
+                    Catch::Contains("deep.json") && Catch::Contains("levels deep"));
+  CHECK_THROWS_WITH(parse_profile(R"({"granflow": )" + deep + "}", "profile.json"),
+                    Catch::Contains("levels deep"));
+  CHECK(json_depth(json::parse(R"({"a": [1, {"b": 2}]})")) == 3);
 }

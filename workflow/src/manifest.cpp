@@ -1,5 +1,6 @@
 #include "granflow/workflow/manifest.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -400,6 +401,19 @@ std::string axis_name(const std::string& pointer, const json& value) {
 
 }  // namespace
 
+std::size_t json_depth(const json& doc) {
+  std::size_t deepest = 0;
+  std::vector<std::pair<const json*, std::size_t>> todo{{&doc, 0}};
+  while (!todo.empty()) {
+    const auto [node, depth] = todo.back();
+    todo.pop_back();
+    deepest = std::max(deepest, depth);
+    if (node->is_structured())
+      for (const json& child : *node) todo.emplace_back(&child, depth + 1);
+  }
+  return deepest;
+}
+
 Study parse_manifest(const std::string& text, const std::string& source) {
   json doc;
   try {
@@ -407,6 +421,9 @@ Study parse_manifest(const std::string& text, const std::string& source) {
   } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
   }
+  if (json_depth(doc) > kMaxJsonDepth)
+    throw InputError(source + ": nested " + std::to_string(json_depth(doc)) +
+                     " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
   Study s = study_of(doc, source);
   // Variants: the manifest with each one's settings, validated as a manifest of its own.
   std::vector<std::pair<std::string, json>> variants;

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/manifest.hpp"
 #include "granflow/workflow/runner.hpp"
 
 namespace granflow::workflow {
@@ -345,6 +346,9 @@ SlurmProfile parse_profile(const std::string& text, const std::string& source) {
   } catch (const json::parse_error& e) {
     throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
   }
+  if (json_depth(doc) > kMaxJsonDepth)
+    throw InputError(source + ": nested " + std::to_string(json_depth(doc)) +
+                     " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
   if (!doc.is_object()) profile_error(source, "", "a profile is a JSON object");
   static const std::vector<std::string> keys = {"partition", "account",     "time",
                                                 "mem",       "sbatch_args", "granflow"};

@@ -60,7 +60,7 @@ struct ProtocolSpec {
   double half_period = 20.0;      ///< strain between reversals
   std::size_t cycles = 10;        ///< reversal cycles per state point (two half periods each)
   std::size_t cycles_per_chunk = 5;
-  std::size_t replicas = 1;  ///< independent replicas per state point (own seeds)
+  std::size_t replicas = 1;     ///< independent replicas per state point (own seeds)
   double phi_tolerance = 2e-4;  ///< of a target phi_G after the gap phase
   double gap_speed = 0.02;      ///< of the wall moving to a target gap, in d gamma_w
 };
@@ -72,10 +72,10 @@ struct Study {
   std::uint64_t seed = 1;
   std::vector<CellSpec> cells;
   std::vector<double>
-      pressures;      ///< imposed wall stresses P_e of the state points, in m_p gamma_w^2
+      pressures;  ///< imposed wall stresses P_e of the state points, in m_p gamma_w^2
   /// Target phi_G of the state points (empty: placed by P_e alone), one per pressure.
   std::vector<double> target_phis;
-  Material material;  ///< stiffness resolved per state point by `stiffness_for`
+  Material material;                ///< stiffness resolved per state point by `stiffness_for`
   double stiffness_number = 0.0;    ///< k_n / (P d) if the manifest gives it (0 if k_n given)
   double reference_pressure = 0.0;  ///< P of the stiffness number (0: each state point's P_e)
   ProtocolSpec protocol;
@@ -93,6 +93,13 @@ struct Study {
   /// k_n for a state point of imposed stress \a pressure, in m_p gamma_w^2.
   double stiffness_for(double pressure) const;
 };
+
+/// Nesting depth of \a doc (a scalar: 0), computed without recursion.
+std::size_t json_depth(const nlohmann::json& doc);
+/// The deepest nesting a manifest or profile may have (ours need 4): deeper documents are
+/// refused before anything recurses over them (a dump of a 1e5-deep title overflowed the
+/// stack).
+inline constexpr std::size_t kMaxJsonDepth = 32;
 
 /// Parses and validates a manifest. Unknown keys, wrong types, values out of range and
 /// impossible combinations throw InputError naming the JSON pointer and what is allowed.
