@@ -35,6 +35,16 @@ echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }
 "$gf" make study.json -j 2 --work ref >ref.log 2>&1 && ok || { bad "reference make"; cat ref.log; }
 "$gf" make study.json -j 2 --work ref >again.log 2>&1
 grep -q "nothing to do" again.log && ok || bad "a second make ran something: $(cat again.log)"
+# A deleted or edited published report is put back by the next make, without rerunning.
+cp reports/smoke/report.md published.md
+rm -rf reports/smoke
+"$gf" make study.json --work ref >restore.log 2>&1
+grep -q "restored the published report" restore.log && grep -q "nothing to do" restore.log &&
+  cmp -s published.md reports/smoke/report.md && ok || bad "a deleted report was not restored: $(cat restore.log)"
+echo "edited" >> reports/smoke/report.html
+"$gf" make study.json --work ref >restore.log 2>&1
+grep -q "restored the published report" restore.log && ! grep -q "^edited" reports/smoke/report.html &&
+  ok || bad "an edited report was not restored"
 
 # Interrupted run: kill -9 the runner and its task processes twice, then finish.
 interrupted=0

@@ -667,19 +667,30 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
                                 ? "granflow report: " + p["study"].get<std::string>()
                                 : p["title"].get<std::string>();
   fs.write_atomic(out + "/report.html", markdown_page(md, title));
-  // Publish: the whole report directory replaces reports/<study>/ in one rename.
-  const std::string target = task["reports"].get<std::string>();
+  publish_report(out, task["reports"].get<std::string>(), fs);
+}
+
+void publish_report(const std::string& built, const std::string& target, FileSystem& fs) {
+  // Built aside, then renamed into place: a reader sees the old report or the new one.
   const std::string staging = target + ".new." + std::to_string(::getpid()),
                     old = target + ".old." + std::to_string(::getpid());
   const auto parent = std::filesystem::path(target).parent_path();
   if (!parent.empty()) fs.make_dirs(parent.string());
   fs.remove_all(staging);
   std::error_code ec;
-  std::filesystem::copy(out, staging, std::filesystem::copy_options::recursive, ec);
+  std::filesystem::copy(built, staging, std::filesystem::copy_options::recursive, ec);
   if (ec) throw RunError("cannot write the report to " + staging + ": " + ec.message());
   if (fs.exists(target)) fs.rename(target, old);
   fs.rename(staging, target);
   fs.remove_all(old);
+}
+
+bool report_published(const std::string& built, const std::string& target, const FileSystem& fs) {
+  for (const char* name : {"report.md", "report.html"}) {
+    const std::string mine = built + "/" + name, theirs = target + "/" + name;
+    if (!fs.exists(theirs) || !fs.exists(mine) || fs.hash(mine) != fs.hash(theirs)) return false;
+  }
+  return true;
 }
 
 }  // namespace granflow::workflow

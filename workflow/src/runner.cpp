@@ -13,6 +13,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/workflow/report.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -153,6 +154,16 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
         << " particle-steps/s per core\n";
     return 0;
   }
+  // A published report that is missing or was changed is put back from its finished task
+  // (a make output like any other; Snakemake restores missing outputs the same way).
+  if (!o.dry_run && !w.reports.empty())
+    for (std::size_t i : selected)
+      if (g.tasks[i].kind == "report" && status[i].up_to_date() &&
+          !report_published(w.done_dir(g.tasks[i]) + "/report", w.reports, fs)) {
+        publish_report(w.done_dir(g.tasks[i]) + "/report", w.reports, fs);
+        out << "granflow make: restored the published report " << w.reports
+            << " (it was missing or changed)\n";
+      }
   if (todo.empty()) {
     out << "granflow make: nothing to do (" << selected.size() << " tasks up to date)\n";
     return 0;

@@ -14,6 +14,12 @@ namespace granflow::workflow {
 
 void run_report_task(const nlohmann::json& task, const std::string& dir, FileSystem& fs);
 
+/// Publishes the report built in \a built to \a target (reports/<study>): copied aside,
+/// then renamed into place, so a reader sees the old report or the new one.
+void publish_report(const std::string& built, const std::string& target, FileSystem& fs);
+/// True when \a target holds the report.md and report.html of \a built, byte for byte.
+bool report_published(const std::string& built, const std::string& target, const FileSystem& fs);
+
 /// The paper's values, for the tables (H1 or H2): mu1, mu2, I0, phi_star, m, phi_star_G.
 nlohmann::json paper_values(const std::string& cell);
 
