@@ -238,6 +238,11 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   CHECK(with("kappa_band", 6.0)["collapse"]["linear_slope"] != ref["collapse"]["linear_slope"]);
   // plateau_from and steady_values: the steady values.
   CHECK(sp(with("plateau_from", 0.9), 3, "phi_c", "value") != sp(ref, 3, "phi_c", "value"));
+  // plateau_min_tau2: a plateau that starts too few tau_2 after the reversal is not used.
+  const json strict = with("plateau_min_tau2", 20.0);
+  CHECK(strict["state_points"][3]["steady_source"] == "steady_run");
+  CHECK(strict["state_points"][3]["plateau"]["relaxed"] == false);
+  CHECK(strict["state_points"][5]["steady_source"] == "plateau");
   const json run = with("steady_values", "steady_run");
   CHECK(run["state_points"][3]["steady_source"] == "steady_run");
   CHECK(sp(run, 3, "phi_c", "value") == sp(run, 3, "steady_run", "phi_c")["value"]);

@@ -171,13 +171,31 @@ struct Steady {
   an::Estimate phi_c, mu_c, i_c, i_g;
   std::string source;
   an::RelaxedPlateau plateau;
+  bool relaxed = false;          ///< the plateau starts after plateau_min_tau2 tau_2
+  double first_tau2 = an::kNaN;  ///< the tau_2 that decided it
 };
 
+/// The relaxation options of the manifest (without a given asymptote).
+an::RelaxationOptions relaxation_options(const json& params) {
+  an::RelaxationOptions o;
+  o.tail_delay = params["tail_delay"].get<double>();
+  return o;
+}
+
+/// The plateau gives the steady values when it starts after plateau_min_tau2 tau_2, tau_2
+/// from a first estimate with the paper's mu(I) (tau_2 hardly depends on the law: only its
+/// tail start moves with tau_1); a state point still relaxing there takes the steady run's.
 Steady steady_values(const Point& p, const json& params) {
   Steady s;
   const double from = params["plateau_from"].get<double>() * params["half_period"].get<double>();
   s.plateau = an::relaxed_plateau(p.times, p.cycles, from, p.density, 1.0);
-  if (params["steady_values"] == "plateau" && s.plateau.usable()) {
+  const an::ExponentialFit tail =
+      an::estimate_relaxation(p.times, p.cycles, an::MuOfI{}, p.density, relaxation_options(params))
+          .fits.tau2;
+  const double need = params["plateau_min_tau2"].get<double>();
+  s.relaxed = tail.quality.usable() && from >= need * tail.tau.value;
+  s.first_tau2 = tail.quality.usable() ? tail.tau.value : an::kNaN;
+  if (params["steady_values"] == "plateau" && s.plateau.usable() && s.relaxed) {
     const an::RelaxedPlateau& q = s.plateau;
     s.phi_c = {q.phi_c.mean, q.phi_c.sem};
     s.mu_c = {q.mu_c.mean, q.mu_c.sem};
@@ -294,8 +312,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
     const Steady& s = steady[k];
-    an::RelaxationOptions ropt;
-    ropt.tail_delay = params["tail_delay"].get<double>();
+    an::RelaxationOptions ropt = relaxation_options(params);
     if (params["tail_asymptote"] == "plateau") {
       ropt.asymptote = an::TailAsymptote::kGiven;
       ropt.given_asymptote = s.plateau.usable()
@@ -325,6 +342,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
                  {"I_G", est(p.run_i_g)}}},
                {"plateau",
                 {{"from", num(s.plateau.from)},
+                 {"relaxed", s.relaxed},
+                 {"first_tau2", num(s.first_tau2)},
                  {"samples_per_half", s.plateau.samples},
                  {"half_periods", s.plateau.halves},
                  {"blocks", s.plateau.blocks}}},

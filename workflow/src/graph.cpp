@@ -48,7 +48,8 @@ int task_revision(const std::string& kind) {
   // fit 3: one estimator for the fit and the bootstrap, tau_2 towards its own asymptote from
   // tail_delay tau_1 after the maximum, steady values from the relaxed plateaus, fit ranges.
   // report 4: steady table with both phi_G and the plateau source, fig. 4c of the first phase.
-  if (kind == "report") return 4;
+  // report 5: md4c HTML, the sensitivity table, data/fits_<cell>.json, the steady source.
+  if (kind == "report") return 5;
   if (kind == "fit") return 3;
   if (kind == "aggregate") return 2;
   return 1;
@@ -174,6 +175,7 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
               {"tail_delay", study.analysis["tail_delay"]},
               {"tail_asymptote", study.analysis["tail_asymptote"]},
               {"plateau_from", study.analysis["plateau_from"]},
+              {"plateau_min_tau2", study.analysis["plateau_min_tau2"]},
               {"steady_values", study.analysis["steady_values"]},
               {"phi_G_range", study.analysis["phi_G_range"]},
               {"loose_points_in_mu_fit", study.analysis["loose_points_in_mu_fit"]},

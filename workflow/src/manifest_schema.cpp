@@ -60,6 +60,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/analysis/kappa_band", "number", "d", "12", 2, 1e6, false, "", "", "height of the central band of the even 4th-degree fit of I(y) for kappa"},
     {"/analysis/tail_asymptote", "string", "", "\"fit\"", 0, kBig, false, "fit|plateau", "", "what the tail of phi_c(t) relaxes to in the tau_2 fit: fit (a free constant of the exponential) or plateau (the relaxed plateau of the same half periods, its error propagated)"},
     {"/analysis/plateau_from", "number", "half period", "0.6", 0, 0.99, true, "", "", "start of the relaxed plateau of every half period, as a fraction of the half period (at 0.6 and a half period of 10 tau_2 it starts 6 tau_2 after the reversal)"},
+    {"/analysis/plateau_min_tau2", "number", "tau_2", "5", 0, 100, false, "", "", "the plateau gives a state point's steady values only when it starts at least this many of its tau_2 after the reversal (else the steady run's, and the table says so)"},
     {"/analysis/steady_values", "string", "", "\"plateau\"", 0, kBig, false, "plateau|steady_run", "", "where the steady phi_c, mu_c, I_c and I_G of a state point come from: the relaxed plateaus of all its half periods, or the steady run before the first reversal"},
     {"/analysis/phi_G_range", "array", "", "[0.767, 0.809]", 2, 2, false, "", "", "[low, high]: the state points whose phi_G lies in it enter the phi(I) and phi_G(I_G) fits and the tau laws (default: the paper's range over both cells)"},
     {"/analysis/phi_G_range/*", "number", "", "", 0, 1, false, "", "", "one bound"},

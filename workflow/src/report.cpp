@@ -559,7 +559,13 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
           sp["steady_source"] == "plateau"
               ? "plateau t >= " + num(sp["plateau"]["from"].get<double>()) + ", " +
                     std::to_string(sp["plateau"]["half_periods"].get<std::size_t>()) + " halves"
-              : std::string("steady run");
+              : std::string(
+                    sp["plateau"].value("relaxed", true)
+                        ? "steady run"
+                        : "steady run (tau_2 ~ " +
+                              pm({{"value", sp["plateau"]["first_tau2"]}, {"error", nullptr}}, 2) +
+                              ": still relaxing at t = " +
+                              num(sp["plateau"]["from"].get<double>()) + ")");
       steady.rows.push_back(
           {sp["label"], pm(sp["phi_G"], 4), num(sp["phi_G_flowing"].get<double>()), pm(sp["I_G"]),
            pm(sp["phi_c"], 4), pm(sp["I_c"]), pm(sp["I_c_mean_normal_stress"]), pm(sp["mu_c"]),
