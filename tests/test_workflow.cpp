@@ -460,3 +460,19 @@ TEST_CASE("documents nested deeper than any manifest are refused before anything
                     Catch::Contains("levels deep"));
   CHECK(json_depth(json::parse(R"({"a": [1, {"b": 2}]})")) == 3);
 }
+
+TEST_CASE("a study with more tasks than the limit is refused naming the cause",
+          "[workflow][manifest]") {
+  json j = smoke();
+  j["protocol"]["cycles"] = 1000000;
+  j["protocol"]["cycles_per_chunk"] = 1;
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/protocol") && Catch::Contains("tasks") &&
+                                     Catch::Contains("at most 100000"));
+  j = smoke();
+  j["protocol"]["cycles"] = 1000;
+  j["protocol"]["cycles_per_chunk"] = 1;
+  j["sweep"] = {{"/seed", json::array()}};
+  for (int k = 0; k < 200; ++k) j["sweep"]["/seed"].push_back(k);
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 100000"));
+  CHECK(task_count(study_of(smoke())) == build_graph(study_of(smoke())).tasks.size());
+}

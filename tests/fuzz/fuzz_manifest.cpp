@@ -13,11 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const granflow::workflow::Study study = granflow::workflow::parse_manifest(text, "fuzz.json");
-    // Bound the work a valid manifest may ask for before building its graph.
-    if (study.protocol.cycles / study.protocol.cycles_per_chunk * study.protocol.replicas * study.pressures.size() *
-            study.cells.size() <
-        100000)
-      (void)granflow::workflow::build_graph(study);
+    // parse_manifest refuses studies of more than kMaxTasks tasks (variants included).
+    (void)granflow::workflow::build_graph(study);
   } catch (const granflow::InputError&) {
   }
   return 0;

@@ -414,6 +414,22 @@ std::size_t json_depth(const json& doc) {
   return deepest;
 }
 
+std::size_t task_count(const Study& study) {
+  std::size_t n = 1 + (study.crosscheck.is_null() ? 0 : study.crosscheck["parts"].size());
+  std::vector<const Study*> runs{&study};
+  for (const Study& v : study.variants) runs.push_back(&v);
+  for (const Study* s : runs) {
+    const ProtocolSpec& p = s->protocol;
+    const std::size_t chunks = (p.cycles + p.cycles_per_chunk - 1) / p.cycles_per_chunk;
+    // Saturating: a study this large is refused anyway.
+    const double per_point = 3.0 + static_cast<double>(chunks) * static_cast<double>(p.replicas);
+    const double total = static_cast<double>(s->cells.size()) *
+                         (1.0 + static_cast<double>(s->pressures.size()) * per_point);
+    n += total > 1e15 ? static_cast<std::size_t>(1e15) : static_cast<std::size_t>(total);
+  }
+  return n;
+}
+
 Study parse_manifest(const std::string& text, const std::string& source) {
   json doc;
   try {
@@ -469,6 +485,11 @@ Study parse_manifest(const std::string& text, const std::string& source) {
     vs.variant_set = set;
     s.variants.push_back(std::move(vs));
   }
+  const std::size_t tasks = task_count(s);
+  if (tasks > kMaxTasks)
+    v.fail("/protocol", "the study would have " + std::to_string(tasks) +
+                            " tasks; allowed: at most " + std::to_string(kMaxTasks) +
+                            " (more cycles per chunk, fewer state points or variants)");
   return s;
 }
 

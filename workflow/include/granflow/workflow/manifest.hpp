@@ -101,6 +101,11 @@ std::size_t json_depth(const nlohmann::json& doc);
 /// stack).
 inline constexpr std::size_t kMaxJsonDepth = 32;
 
+/// The number of tasks the study's graph will have (before sharing between variants), and
+/// the most a manifest may ask for: beyond it parse_manifest refuses the study.
+std::size_t task_count(const Study& study);
+inline constexpr std::size_t kMaxTasks = 100000;
+
 /// Parses and validates a manifest. Unknown keys, wrong types, values out of range and
 /// impossible combinations throw InputError naming the JSON pointer and what is allowed.
 Study parse_manifest(const std::string& text, const std::string& source);
