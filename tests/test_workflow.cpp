@@ -476,3 +476,14 @@ TEST_CASE("a study with more tasks than the limit is refused naming the cause",
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 100000"));
   CHECK(task_count(study_of(smoke())) == build_graph(study_of(smoke())).tasks.size());
 }
+
+TEST_CASE("a sweep's grid is bounded before it is made", "[workflow][manifest]") {
+  json j = smoke();
+  j["sweep"] = json::object();
+  for (int axis = 0; axis < 12; ++axis) {
+    json values = json::array();
+    for (int k = 0; k < 10; ++k) values.push_back(k + 1);
+    j["sweep"]["/seed" + std::string(axis, ' ')] = values;  // distinct keys
+  }
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 256"));
+}

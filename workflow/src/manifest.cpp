@@ -453,6 +453,8 @@ Study parse_manifest(const std::string& text, const std::string& source) {
     for (const auto& [pointer, values] : doc["sweep"].items()) {
       if (!values.is_array() || values.empty())
         v.fail("/sweep/" + pointer, "must be a non-empty array of values");
+      if (grid.size() * values.size() > 256)  // before the grid is made
+        v.fail("/sweep", "more than 256 variants; allowed: at most 256");
       std::vector<std::pair<std::string, json>> next;
       for (const auto& [name, set] : grid)
         for (const json& value : values) {
