@@ -481,10 +481,10 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<json>& all) {
                                                         {"phi_of_I", "phi_star"},
                                                         {"phi_of_I", "m"},
                                                         {"phi_G_of_I_G", "phi_star_G"}};
-    for (const auto& [fit, q] : laws)
-      add_row(q, "all", [&](const json& f) {
-        const json& l = f["steady"][fit];
-        return l["quality"]["usable"].get<bool>() ? l[q] : json::object();
+    for (const auto& law : laws)  // (no structured binding: clang 14 cannot capture one)
+      add_row(law.second, "all", [&](const json& f) {
+        const json& l = f["steady"][law.first];
+        return l["quality"]["usable"].get<bool>() ? l[law.second] : json::object();
       });
     out.push_back(t);
   }
