@@ -173,6 +173,8 @@ struct Steady {
   an::RelaxedPlateau plateau;
   bool relaxed = false;          ///< the plateau starts after plateau_min_tau2 tau_2
   double first_tau2 = an::kNaN;  ///< the tau_2 that decided it
+  bool in_range = false;         ///< phi_G in analysis.phi_G_range
+  an::Estimate i_c_mean;         ///< I_c with P the band's mean normal stress
 };
 
 /// The relaxation options of the manifest (without a given asymptote).
@@ -209,6 +211,9 @@ Steady steady_values(const Point& p, const json& params) {
     s.i_g = p.run_i_g;
     s.source = "steady_run";
   }
+  s.in_range = p.phi_g.value >= params["phi_G_range"][0].get<double>() &&
+               p.phi_g.value <= params["phi_G_range"][1].get<double>();
+  s.i_c_mean = {s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error};
   return s;
 }
 
@@ -245,15 +250,14 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   for (const Point& p : points) {
     steady.push_back(steady_values(p, params));
     const Steady& s = steady.back();
-    const bool in_range = p.phi_g.value >= range_lo && p.phi_g.value <= range_hi;
-    if (in_range || (loose_in_mu && p.phi_g.value < range_lo)) {
+    if (s.in_range || (loose_in_mu && p.phi_g.value < range_lo)) {
       mu_i.push_back(s.i_c);
       mu_v.push_back(s.mu_c);
     }
-    if (!in_range) continue;
+    if (!s.in_range) continue;
     phi_i.push_back(s.i_c);
     phi_v.push_back(s.phi_c);
-    phi_i_mean.push_back({s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error});
+    phi_i_mean.push_back(s.i_c_mean);
     g_i.push_back(s.i_g);
     g_v.push_back(p.phi_g);
   }
@@ -324,7 +328,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     const an::CentralSeries& cs = rel.series;
     const std::vector<double>& t = p.times;
     const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
-    const bool in_range = p.phi_g.value >= range_lo && p.phi_g.value <= range_hi;
+    const bool in_range = s.in_range;
     json sp = {{"label", p.label},
                {"phi_G", est(p.phi_g)},
                {"phi_G_flowing", p.phi_g_flowing},
@@ -332,8 +336,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
                {"phi_c", est(s.phi_c)},
                {"mu_c", est(s.mu_c)},
                {"I_c", est(s.i_c)},
-               {"I_c_mean_normal_stress",
-                est(an::Estimate{s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error})},
+               {"I_c_mean_normal_stress", est(s.i_c_mean)},
                {"steady_source", s.source},
                {"steady_run",
                 {{"phi_c", est(p.run_phi_c)},
