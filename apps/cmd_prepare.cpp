@@ -19,6 +19,7 @@ int cmd_prepare(const std::vector<std::string>& args) {
     ("height", po::value<double>(), "initial height H of the flowing region, in d (instead of --phi)")
     ("phi", po::value<double>()->default_value(0.45, "0.45"), "initial area fraction of the flowing disks (random placement: at most ~0.5)")
     ("wall-thickness", po::value<double>()->default_value(1.5, "1.5"), "W, thickness of each rough wall layer, in d")
+    ("walls", po::value<std::string>()->default_value("deposit"), "wall model: deposit (a row of touching disks on each face, a random deposit on it) | bulk (cut from a sheared bulk packing; docs/model.md)")
     ("diameters", po::value<std::string>()->default_value("uniform:0.5:1.5"), "mono[:D] | uniform:LO:HI | binary:D1:D2:FRACTION, in d")
     ("seed", po::value<std::uint64_t>()->default_value(1, "1"), "random seed of the placement")
     ("pressure", po::value<double>()->default_value(100.0, "100"), "P_e, normal stress imposed on the top wall, in m_p gamma_w^2")
@@ -59,11 +60,20 @@ int cmd_prepare(const std::vector<std::string>& args) {
   SimulationOptions options;
   options.skin = vm["skin"].as<double>();
 
-  Configuration config = make_wall_cell(spec);
+  const WallModel walls = parse_wall_model(vm["walls"].as<std::string>(), "--walls");
+  prep.progress = terminal_progress("prepare");
+  nlohmann::json bulk;
+  Configuration config = walls == WallModel::kBulk
+                             ? bulk_wall_start(spec, material, prep, options, bulk)
+                             : make_wall_cell(spec);
   store_material(material, config);
   Simulation sim(std::move(config), ContactModel::make(material), options);
-  prep.progress = terminal_progress("prepare");
+  if (walls == WallModel::kBulk && prep.progress) {
+    const ProgressFn whole = prep.progress;
+    prep.progress = [whole](double f) { whole(0.5 + 0.5 * f); };
+  }
   nlohmann::json summary = run_prepare(sim, prep);
+  if (walls == WallModel::kBulk) summary["bulk_walls"] = bulk["bulk_walls"];
   Configuration out = sim.configuration();
   out.set_property("prepared.pressure", std::to_string(prep.pressure));
   out.set_property("prepared.seed", std::to_string(spec.seed));

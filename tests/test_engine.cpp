@@ -10,6 +10,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/geometry/strip.hpp"
 #include "support.hpp"
 
 using namespace granflow;
@@ -350,4 +351,51 @@ TEST_CASE("strip stresses add up to the whole-cell stress", "[engine][measure]")
   CHECK(f.contact_yy[0] == Approx(virial_yy).epsilon(1e-12));
   CHECK(f.contact_xy[0] == Approx(virial_xy).margin(1e-12 * std::abs(virial_yy)));
   CHECK(whole.yy > virial_yy);  // plus the kinetic part
+}
+
+TEST_CASE("bulk walls: cut from a sheared packing, denser than the deposit, and they hold",
+          "[engine][protocol][walls]") {
+  WallCellSpec cell;
+  cell.flowing = 150;
+  cell.length = 12.0;
+  cell.seed = 5;
+  const Material m = test::material(1e6, 0.5, 0.4);
+  PrepareSpec prep;
+  prep.pressure = 100.0;
+  prep.strain = 20.0;  // the compression from phi = 0.45 takes about 10 (H 40 -> 23 d)
+  nlohmann::json summary;
+  const Configuration start = bulk_wall_start(cell, m, prep, SimulationOptions{}, summary);
+  const Particles& p = start.particles;
+  REQUIRE(p.count(Body::kFlowing) == 150);
+  CHECK(summary["bulk_walls"]["N"].get<std::size_t>() > 150 + 100);
+  // The paper's definition, literally: every wall disk's centre within W of its face.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.body[i] == Body::kBottomWall) CHECK((p.y[i] >= 0.0 && p.y[i] <= start.cell.wall_bottom));
+    if (p.body[i] == Body::kTopWall)
+      CHECK((p.y[i] >= start.cell.wall_top && p.y[i] <= start.cell.wall_top + 1.5));
+    if (p.body[i] == Body::kFlowing)
+      CHECK((p.y[i] >= start.cell.wall_bottom && p.y[i] <= start.cell.wall_top));
+  }
+  // The inner d of a wall cut from the sheared bulk is as dense as that bulk (its phi_G,
+  // within the fluctuation of a 12 d strip), denser than the deposit's (reference: the
+  // deposit wall of make_wall_cell, same disks and seed).
+  auto inner_phi = [](const Configuration& c) {
+    double area = 0.0;
+    for (std::size_t i = 0; i < c.particles.size(); ++i)
+      area += disk_strip_area(c.particles.y[i], c.particles.radius[i], c.cell.wall_bottom - 1.0,
+                              c.cell.wall_bottom);
+    return area / c.cell.length;
+  };
+  const double bulk_phi = summary["bulk_walls"]["phi_G"].get<double>();
+  CHECK(bulk_phi > 0.75);
+  CHECK(inner_phi(start) == Approx(bulk_phi).margin(0.04));
+  CHECK(inner_phi(start) > inner_phi(make_wall_cell(cell)));
+  // The cut cell prepares and shears without a disk crossing a wall.
+  Simulation sim(start, ContactModel::make(m));
+  const nlohmann::json out = run_prepare(sim, prep);
+  CHECK(out["phi_G"].get<double>() > 0.7);
+  CHECK(stored_material(start, Material{}).stiffness == m.stiffness);
+  CHECK_THROWS_WITH(
+      parse_wall_model("rough", "cell.walls"),
+      Catch::Contains("cell.walls: unknown wall model 'rough' (allowed: deposit, bulk)"));
 }

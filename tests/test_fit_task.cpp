@@ -269,3 +269,67 @@ TEST_CASE("a bad phi_G range is refused naming the key", "[fit][manifest]") {
   CHECK_THROWS_WITH(parse_manifest(bad.dump(), "m.json"),
                     Catch::Contains("/analysis/tail_asymptote") && Catch::Contains("fit|plateau"));
 }
+
+TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[fit]") {
+  // Two more points, exactly on the synthetic truth (SyntheticPoint's phi* and m, the
+  // paper's mu(I), phi_G = kPhiStarG - kMG I_G), with no half periods: an aggregate of a
+  // steady-only state point.
+  FakeFileSystem fs = synthetic_work();
+  const SyntheticPoint law;
+  json task = {{"kind", "fit"}, {"work", "/w"}, {"params", fit_params({{"bootstrap", 0}})}};
+  task["inputs"] = json::array();
+  for (std::size_t k = 0; k < kInertialG.size(); ++k)
+    task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "aggregate-" + std::to_string(k)}});
+  run_fit_task(task, "/w/partial/fit", fs);
+  const json without = json::parse(fs.read("/w/partial/fit/fits.json"));
+  auto ms = [](double mean, double sem) { return json{{"mean", mean}, {"sem", sem}}; };
+  for (double i_g : {0.004, 0.008}) {
+    const double i_c = 0.8 * i_g, phi_g = kPhiStarG - kMG * i_g;
+    const std::string dir = "/w/tasks/steady-" + put(i_g);
+    fs.write_atomic(dir + "/halves.csv",
+                    "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau\n");
+    fs.write_atomic(
+        dir + "/profiles.csv",
+        "time_index,time,bin,y,phi,phi_sem,u,u_sem,P,P_sem,tau,tau_sem,T,T_sem,Z,Z_sem\n");
+    const json steady = {
+        {"label", "H1/P_e=steady" + put(i_g)},
+        {"H", kHeight},
+        {"density", law.density},
+        {"half_periods", 0},
+        {"phi_G_flowing", phi_g - 0.01},
+        {"steady",
+         {{"walls", json::object()},
+          {"central",
+           {{"phi", ms(law.phi_star - law.m * i_c, 2e-4)},
+            {"mu", ms(analysis::mu_of_i(analysis::kPaperMuOfI, i_c), 0.002)},
+            {"I", ms(i_c, 1e-5)}}},
+          {"global", {{"phi_G", ms(phi_g, 1e-5)}, {"I_G", ms(i_g, 1e-5)}}}}},
+        {"profiles", {{"y", {0.0}}, {"sigma_xx", {{"mean", {0.9}}}}, {"P", {{"mean", {1.0}}}}}}};
+    fs.write_atomic(dir + "/steady.json", steady.dump());
+    task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "steady-" + put(i_g)}});
+  }
+  run_fit_task(task, "/w/partial/fit", fs);
+  const json with = json::parse(fs.read("/w/partial/fit/fits.json"));
+  REQUIRE(with["state_points"].size() == kInertialG.size() + 2);
+  for (std::size_t k = kInertialG.size(); k < kInertialG.size() + 2; ++k) {
+    const json& sp = with["state_points"][k];
+    CHECK(sp["steady_only"] == true);
+    CHECK(sp["in_laws"] == false);
+    CHECK(sp["steady_source"] == "steady_run");
+    CHECK(sp["tau2"]["quality"]["usable"] == false);
+    CHECK(sp["in_phi_G_range"] == true);
+  }
+  // Two more points in each steady law, none in the tau laws; the laws stay on the truth.
+  const json &a = without["steady"], &b = with["steady"];
+  CHECK(b["phi_of_I"]["quality"]["points"] == a["phi_of_I"]["quality"]["points"].get<int>() + 2);
+  CHECK(b["mu_of_I"]["quality"]["points"] == a["mu_of_I"]["quality"]["points"].get<int>() + 2);
+  CHECK(b["phi_G_of_I_G"]["quality"]["points"] ==
+        a["phi_G_of_I_G"]["quality"]["points"].get<int>() + 2);
+  CHECK(with["laws"]["tau2_vs_distance_3_2"]["quality"]["points"] ==
+        without["laws"]["tau2_vs_distance_3_2"]["quality"]["points"]);
+  CHECK(within(b["phi_of_I"]["phi_star"], law.phi_star));
+  CHECK(within(b["phi_G_of_I_G"]["phi_star_G"], kPhiStarG));
+  CHECK(error(b["phi_G_of_I_G"]["phi_star_G"]) < error(a["phi_G_of_I_G"]["phi_star_G"]));
+  // The series has no rows for them.
+  CHECK(fs.read("/w/partial/fit/series.csv").find("steady0.004") == std::string::npos);
+}

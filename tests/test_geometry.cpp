@@ -158,3 +158,63 @@ TEST_CASE("the neighbour grid finds exactly the reference's pairs", "[geometry][
   spec.length = 4.6;  // three grid cells exactly
   compare_grid_with_reference(make_wall_cell(spec), 0.0);
 }
+
+TEST_CASE("walls cut from a packing: N flowing in the middle, every centre within W of a face",
+          "[geometry][walls]") {
+  // A synthetic packing with known centres: 40 rows of 10 disks, row j at y = 0.25 + 0.5 j
+  // (+ 0.001 i along the row, so the height order is row by row), id = 10 j + i. The
+  // expected cut follows by hand: N = 200 leaves k = 100 below, the faces lie halfway
+  // between rows 9 and 10 (5.0045) and rows 29 and 30 (15.0045); W = 1.5 takes rows 7-9 and
+  // 30-32 (row 6 at 3.25 + 0.001 i and row 33 at 16.75 lie outside).
+  Configuration c;
+  c.cell.length = 10.0;
+  c.cell.wall_bottom = 0.0;
+  c.cell.wall_top = 20.0;
+  c.cell.wall_thickness = 1.5;
+  c.diameters = DiameterDistribution::parse("mono:0.4", "test");
+  c.density = c.diameters.density();
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 10; ++i) {
+      c.particles.add(static_cast<std::uint32_t>(10 * j + i), Body::kFlowing, 0.5 + i,
+                      0.25 + 0.5 * j + 0.001 * i, 0.2, c.density);
+      c.particles.vx.back() = 0.01 * j;
+    }
+  c.particles.add(400, Body::kBottomWall, 0.5, -0.5, 0.2, c.density);  // an old wall disk
+  c.history = {{150, 151, 0.01},   // flowing-flowing: same order, same sign
+               {95, 105, 0.02},    // becomes (flowing 5, bottom wall 225): order and sign flip
+               {90, 91, 0.03},     // wall-wall: no force, dropped
+               {0, 1, 0.04},       // both dropped
+               {105, 400, 0.05}};  // with an old wall disk: dropped
+  const Configuration cut = cut_walls(c, 200, 1.5);
+  const Particles& p = cut.particles;
+  CHECK(p.count(Body::kFlowing) == 200);
+  CHECK(p.count(Body::kBottomWall) == 30);
+  CHECK(p.count(Body::kTopWall) == 30);
+  CHECK(cut.cell.wall_bottom == 1.5);
+  CHECK(cut.cell.wall_top - cut.cell.wall_bottom == Approx(10.0).epsilon(1e-12));
+  const double shift = 5.0045 - 1.5;
+  for (std::size_t n = 0; n < p.size(); ++n) {
+    const std::uint32_t id = p.id[n];
+    CHECK(id == n);  // flowing 0..199 in the old order, then bottom, then top
+    if (p.body[n] == Body::kFlowing) {
+      const int j = 10 + static_cast<int>(id) / 10, i = static_cast<int>(id) % 10;
+      CHECK(p.y[n] == Approx(0.25 + 0.5 * j + 0.001 * i - shift).epsilon(1e-12));
+      CHECK(p.vx[n] == Approx(0.01 * j));
+    } else {
+      CHECK(p.vx[n] == 0.0);
+      const double face = p.body[n] == Body::kBottomWall ? cut.cell.wall_bottom : cut.cell.wall_top;
+      CHECK(std::abs(p.y[n] - face) <= 1.5);
+    }
+  }
+  REQUIRE(cut.history.size() == 2);
+  CHECK(cut.history[0].lo == 5);
+  CHECK(cut.history[0].hi == 225);  // old 95: row 9, the third bottom row, after rows 7 and 8
+  CHECK(cut.history[0].xi == -0.02);
+  CHECK(cut.history[1].lo == 50);
+  CHECK(cut.history[1].hi == 51);
+  CHECK(cut.history[1].xi == 0.01);
+  cut.validate("cut");
+  // Too few disks beside N for a layer of W on both sides inside the flowing region.
+  CHECK_THROWS_WITH(cut_walls(c, 380, 1.5), Catch::Contains("too few to cut walls"));
+  CHECK_THROWS_WITH(cut_walls(c, 399, 1.5), Catch::Contains("too few for N = 399"));
+}

@@ -11,6 +11,7 @@
 
 #include "fake_file_system.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/execute.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
 #include "granflow/workflow/runner.hpp"
@@ -230,6 +231,46 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   j["cells"].push_back(
       {{"name", "T"}, {"N", 200}, {"L", 15}});  // adding a cell keeps the seeds of S
   CHECK(changed(base, j).size() == 17);
+  j = base;
+  j["cells"][0]["walls"] = "deposit";  // the default, spelt out: nothing
+  CHECK(changed(base, j).empty());
+  j["cells"][0]["walls"] = "bulk";  // another wall: everything
+  CHECK(changed(base, j).size() == g.tasks.size());
+  j["cells"][0]["walls"] = "rough";
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/cells/0/walls") &&
+                                     Catch::Contains("'rough' is not allowed") &&
+                                     Catch::Contains("deposit|bulk"));
+}
+
+TEST_CASE("the wall model reaches the preparation task", "[workflow][walls]") {
+  // The prepare task of a tiny cell, run for real in a fake file system: with bulk walls
+  // its summary carries the bulk run, and the state differs from the deposit walls'.
+  json j = smoke();
+  j["cells"][0] = {{"name", "S"}, {"N", 60}, {"L", 10}};
+  j["state_points"]["P_e"] = {50};
+  j["protocol"]["prepare_strain"] = 20;
+  std::map<std::string, json> summaries;
+  std::map<std::string, std::string> states;
+  for (const char* walls : {"deposit", "bulk"}) {
+    j["cells"][0]["walls"] = walls;
+    const TaskGraph g = build_graph(study_of(j));
+    const std::size_t i = g.find("S/P_e=50");
+    REQUIRE(g.tasks[i].kind == "prepare");
+    granflow::test::FakeFileSystem fs;
+    const Workspace w("/w", "/r");
+    const std::string dir = w.partial_dir(g.tasks[i]);
+    fs.make_dirs(dir);
+    fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump());
+    run_task(dir, fs);
+    const std::string done = w.done_dir(g.tasks[i]);
+    summaries[walls] = json::parse(fs.read(done + "/summary.json"));
+    states[walls] = fs.read(done + "/state.gfc");
+  }
+  CHECK_FALSE(summaries["deposit"].contains("bulk_walls"));
+  REQUIRE(summaries["bulk"].contains("bulk_walls"));
+  CHECK(summaries["bulk"]["bulk_walls"]["N"].get<int>() > 60);
+  CHECK(summaries["bulk"]["cell"]["N"] == 60);
+  CHECK(states["bulk"] != states["deposit"]);
 }
 
 namespace {
@@ -448,6 +489,56 @@ TEST_CASE("state points placed by target phi_G", "[workflow][manifest][graph]") 
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("give P_e or phi_G"));
   j["state_points"] = {{"phi_G", {0.95}}};
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points/phi_G/0"));
+}
+
+TEST_CASE("steady-only state points: prepare, steady and aggregate, into the fit",
+          "[workflow][graph]") {
+  json j = smoke();
+  const TaskGraph before = build_graph(study_of(j));
+  j["state_points"]["steady_only"] = {{"phi_G", {0.79, 0.8}}, {"P_e", {900, 2000}}};
+  const Study s = study_of(j);
+  CHECK(s.steady_target_phis == std::vector<double>{0.79, 0.8});
+  CHECK(s.steady_pressures == std::vector<double>{900, 2000});
+  const TaskGraph g = build_graph(s);
+  CHECK(g.tasks.size() == before.tasks.size() + 2 * 3);  // no reversal chunks
+  auto task = [&](const std::string& kind, const std::string& label) -> const Task& {
+    for (const Task& t : g.tasks)
+      if (t.kind == kind && t.label == label) return t;
+    FAIL("no task " << kind << " " << label);
+    return g.tasks.front();
+  };
+  CHECK(task("aggregate", "S/phi_G=0.8").inputs.size() == 1);  // the steady task only
+  CHECK(task("prepare", "S/phi_G=0.8").params["target_phi_G"] == 0.8);
+  CHECK(task("prepare", "S/phi_G=0.8").params["P_e"] == 2000);
+  CHECK(task("fit", "S").inputs.size() == 3 + 2);
+  // The reversal state points keep their identities.
+  CHECK(changed(smoke(), j) == std::set<std::string>{"prepare S/phi_G=0.79", "steady S/phi_G=0.79",
+                                                     "aggregate S/phi_G=0.79",
+                                                     "prepare S/phi_G=0.8", "steady S/phi_G=0.8",
+                                                     "aggregate S/phi_G=0.8", "fit S", "report t"});
+  CHECK(task_count(s) == g.tasks.size());
+  CHECK(task("steady", "S/phi_G=0.8").params["strain"] == 100);  // /protocol/steady_only_strain
+  CHECK(task("steady", "S/P_e=60").params["strain"] == 4);       // /protocol/steady_strain
+  json longer = j;
+  longer["protocol"]["steady_only_strain"] = 150;
+  CHECK(changed(j, longer) == std::set<std::string>{"steady S/phi_G=0.79", "aggregate S/phi_G=0.79",
+                                                    "steady S/phi_G=0.8", "aggregate S/phi_G=0.8",
+                                                    "fit S", "report t"});
+  // The same rules as the state points; a label may not repeat across the two sets.
+  j["state_points"]["steady_only"] = {{"phi_G", {0.79, 0.8}}, {"P_e", {900}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points/steady_only/P_e") &&
+                                     Catch::Contains("one per target"));
+  j["state_points"]["steady_only"] = {{"P_e", {60}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points/steady_only/P_e/0") &&
+                                     Catch::Contains("repeats a state point"));
+  j["state_points"]["steady_only"] = json::object();
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points/steady_only/P_e") &&
+                                     Catch::Contains("give P_e or phi_G"));
+  // A study of steady-only state points alone: no reversal chunks at all.
+  j["state_points"] = {{"steady_only", {{"P_e", {900}}}}};
+  const TaskGraph alone = build_graph(study_of(j));
+  CHECK(alone.tasks.size() == 3 + 2);
+  for (const Task& t : alone.tasks) CHECK(t.kind != "reversal");
 }
 
 TEST_CASE("documents nested deeper than any manifest are refused before anything recurses",

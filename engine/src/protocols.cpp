@@ -360,4 +360,45 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
   return out;
 }
 
+WallModel parse_wall_model(const std::string& text, const std::string& key) {
+  if (text == "deposit") return WallModel::kDeposit;
+  if (text == "bulk") return WallModel::kBulk;
+  throw InputError(key + ": unknown wall model '" + text + "' (allowed: deposit, bulk)");
+}
+
+std::size_t bulk_wall_disks(const WallCellSpec& cell) {
+  const double layer = cell.wall_thickness + kBulkWallMargin;
+  return cell.flowing + static_cast<std::size_t>(std::ceil(2.0 * layer * cell.length * 0.84 /
+                                                           cell.diameters.mean_area()));
+}
+
+Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,
+                              const SimulationOptions& options, nlohmann::json& summary) {
+  WallCellSpec big = cell;
+  big.height = 0.0;  // from the initial packing fraction, with the extra disks
+  big.flowing = bulk_wall_disks(cell);
+  Configuration start = make_wall_cell(big);
+  store_material(m, start);
+  Simulation bulk(std::move(start), ContactModel::make(m), options);
+  PrepareSpec spec = prep;
+  spec.target_phi = 0.0;
+  if (prep.progress) spec.progress = [&prep](double f) { prep.progress(0.5 * f); };
+  const nlohmann::json run = run_prepare(bulk, spec);
+  // A cut from a packing still compressing has holes that let grains through the walls.
+  if (run["H_relative_drift"].get<double>() < -0.02)
+    throw RunError(
+        "bulk walls: the bulk packing was still compressing after the preparation "
+        "strain " +
+        number_text(prep.strain) + " (H drifted by " +
+        number_text(100.0 * run["H_relative_drift"].get<double>()) +
+        " % over its second half); raise the preparation strain");
+  Configuration cut = cut_walls(bulk.configuration(), cell.flowing, cell.wall_thickness);
+  store_material(m, cut);
+  summary["bulk_walls"] = {{"N", big.flowing},         {"H", run["H"]},
+                           {"phi_G", run["phi_G"]},    {"walls", run["walls"]},
+                           {"strain", run["strain"]},  {"steps", run["steps"]},
+                           {"margin", kBulkWallMargin}};
+  return cut;
+}
+
 }  // namespace granflow

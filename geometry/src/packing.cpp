@@ -208,6 +208,99 @@ Configuration make_wall_cell(const WallCellSpec& spec) {
   return config;
 }
 
+Configuration cut_walls(const Configuration& packing, std::size_t flowing, double wall_thickness) {
+  const Particles& p = packing.particles;
+  if (packing.cell.periodic_y) throw InputError("cut_walls: the packing must have walls");
+  if (!(wall_thickness > 0.0)) throw InputError("cut_walls: W must be positive");
+  std::vector<std::size_t> order;  // flowing disks by centre height (ties by id)
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == Body::kFlowing) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return p.y[a] != p.y[b] ? p.y[a] < p.y[b] : p.id[a] < p.id[b];
+  });
+  const std::size_t m = order.size();
+  const std::string have = "cut_walls: the packing has " + std::to_string(m) + " flowing disks, ";
+  if (flowing == 0 || m < flowing + 2)
+    throw InputError(have + "too few for N = " + std::to_string(flowing) + " and two walls");
+  const std::size_t k = (m - flowing) / 2;
+  const double face_bottom = 0.5 * (p.y[order[k - 1]] + p.y[order[k]]);
+  const double face_top = 0.5 * (p.y[order[k + flowing - 1]] + p.y[order[k + flowing]]);
+  const double W = wall_thickness;
+  if (face_bottom - W < packing.cell.wall_bottom || face_top + W > packing.cell.wall_top)
+    throw InputError(have + "too few to cut walls of thickness W = " + std::to_string(W) +
+                     " on both sides of N = " + std::to_string(flowing) +
+                     " from inside its flowing region");
+  // New role of each old index: 0 dropped, else the body.
+  std::vector<int> role(p.size(), 0);
+  for (std::size_t r = 0; r < m; ++r) {
+    const std::size_t i = order[r];
+    if (r >= k && r < k + flowing)
+      role[i] = 1;
+    else if (r < k && p.y[i] >= face_bottom - W)
+      role[i] = 2;
+    else if (r >= k + flowing && p.y[i] <= face_top + W)
+      role[i] = 3;
+  }
+  Configuration out;
+  out.cell = packing.cell;
+  out.cell.wall_thickness = W;
+  out.cell.wall_bottom = W;
+  const double shift = face_bottom - W;
+  out.cell.wall_top = face_top - shift;
+  out.diameters = packing.diameters;
+  out.density = packing.density;
+  out.time = packing.time;
+  out.step = packing.step;
+  out.rng_state = packing.rng_state;
+  out.properties = packing.properties;
+  std::vector<std::int64_t> new_id(p.size(), -1);
+  std::uint32_t next = 0;
+  const Body bodies[] = {Body::kFlowing, Body::kBottomWall, Body::kTopWall};
+  for (int b = 1; b <= 3; ++b)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (role[i] != b) continue;
+      const bool moving = b == 1;
+      Particles& q = out.particles;
+      q.x.push_back(p.x[i]);
+      q.y.push_back(p.y[i] - shift);
+      q.vx.push_back(moving ? p.vx[i] : 0.0);
+      q.vy.push_back(moving ? p.vy[i] : 0.0);
+      q.omega.push_back(moving ? p.omega[i] : 0.0);
+      q.angle.push_back(p.angle[i]);
+      q.radius.push_back(p.radius[i]);
+      q.mass.push_back(p.mass[i]);
+      q.inertia.push_back(p.inertia[i]);
+      q.id.push_back(next);
+      q.body.push_back(bodies[b - 1]);
+      new_id[i] = next++;
+    }
+  // Springs by old id: the index of each old id, then the pairs that survive with a flowing
+  // disk in them (wall-wall pairs exert no force).
+  std::vector<std::size_t> index_of_id;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] >= index_of_id.size()) index_of_id.resize(p.id[i] + 1, p.size());
+    index_of_id[p.id[i]] = i;
+  }
+  auto lookup = [&](std::uint32_t id) -> std::int64_t {
+    return id < index_of_id.size() && index_of_id[id] < p.size() ? new_id[index_of_id[id]] : -1;
+  };
+  for (const ContactHistory& h : packing.history) {
+    const std::int64_t a = lookup(h.lo), b = lookup(h.hi);
+    if (a < 0 || b < 0) continue;
+    const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
+    if (ua >= flowing && ub >= flowing) continue;
+    if (ua < ub)
+      out.history.push_back({ua, ub, h.xi});
+    else  // n = (r_lo - r_hi) / |r_lo - r_hi| flips, and with it t = (-n_y, n_x)
+      out.history.push_back({ub, ua, -h.xi});
+  }
+  std::sort(out.history.begin(), out.history.end(),
+            [](const ContactHistory& a, const ContactHistory& b) {
+              return a.lo != b.lo ? a.lo < b.lo : a.hi < b.hi;
+            });
+  return out;
+}
+
 Configuration make_periodic_box(const BoxSpec& spec) {
   if (spec.count == 0) throw InputError("N must be at least 1");
   const double phi = spec.packing_fraction;

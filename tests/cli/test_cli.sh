@@ -40,7 +40,10 @@ check "negative bins" 2 "--bins: -1 is negative" -- "$gf" shear --config x.gfc -
 check "zero blocks" 2 "--blocks: 0 is out of range" -- "$gf" shear --config x.gfc --blocks 0
 check "negative seed" 2 "--seed: -1 is negative" -- "$gf" prepare --save x.gfc --seed -1 --kn 1e5
 check "not an integer" 2 "--n: '10x' is not an integer" -- "$gf" hard-gas --n 10x --phi 0.5
+check "unknown wall model" 2 "--walls: unknown wall model 'rough' \(allowed: deposit, bulk\)" -- "$gf" prepare --save x.gfc --walls rough --kn 1e5
 [ ! -e x.gfc ] || { echo "FAIL: a failed prepare left x.gfc"; failures=$((failures + 1)); }
+# Bulk walls, without a terminal (no progress display): the summary has the bulk run.
+check "bulk walls" 0 '"bulk_walls"' -- "$gf" prepare --walls bulk --n 60 --length 10 --pressure 50 --stiffness-number 1e4 --strain 20 --save bulk.gfc
 
 # clean deletes only what granflow made, and only for a named study.
 mkdir -p notours && echo keep > notours/mine.txt

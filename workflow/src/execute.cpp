@@ -104,9 +104,10 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
   spec.packing_fraction = c["initial_phi"].get<double>();
   spec.seed = c["seed"].get<std::uint64_t>();
   const Material m = material_from(p["material"]);
-  Configuration start = make_wall_cell(spec);
-  store_material(m, start);
-  Simulation sim(std::move(start), ContactModel::make(m));
+  // (the key is written only for bulk walls: deposit-wall tasks keep their identity)
+  const WallModel walls = c.contains("walls")
+                              ? parse_wall_model(c["walls"].get<std::string>(), "cell.walls")
+                              : WallModel::kDeposit;
   PrepareSpec prep;
   prep.pressure = p["P_e"].get<double>();
   prep.strain = p["strain"].get<double>();
@@ -117,7 +118,18 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
     prep.gap_speed = p["gap_speed"].get<double>();
   }
   prep.progress = progress_file(dir, fs);
-  const json summary = run_prepare(sim, prep);
+  json bulk;
+  Configuration start = walls == WallModel::kBulk
+                            ? bulk_wall_start(spec, m, prep, SimulationOptions{}, bulk)
+                            : make_wall_cell(spec);
+  store_material(m, start);
+  Simulation sim(std::move(start), ContactModel::make(m));
+  if (walls == WallModel::kBulk && prep.progress) {
+    const ProgressFn whole = prep.progress;
+    prep.progress = [whole](double f) { whole(0.5 + 0.5 * f); };
+  }
+  json summary = run_prepare(sim, prep);
+  if (walls == WallModel::kBulk) summary["bulk_walls"] = bulk["bulk_walls"];
   fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
   write_result(dir, "summary.json", summary, fs);
 }

@@ -72,6 +72,8 @@ struct Point {
   Table profiles;
   std::vector<double> times;  ///< sample times since the reversal
   an::CentralCycles cycles;   ///< per half period, in the order they were run
+  /// A steady-only state point (/state_points/steady_only): no half periods.
+  bool steady_only() const { return cycles.phi_c.cycles == 0; }
 };
 
 /// The half periods of halves.csv as cycle matrices, ordered by (chunk, half).
@@ -189,6 +191,17 @@ an::RelaxationOptions relaxation_options(const json& params) {
 /// tail start moves with tau_1); a state point still relaxing there takes the steady run's.
 Steady steady_values(const Point& p, const json& params) {
   Steady s;
+  s.in_range = p.phi_g.value >= params["phi_G_range"][0].get<double>() &&
+               p.phi_g.value <= params["phi_G_range"][1].get<double>();
+  if (p.steady_only()) {
+    s.phi_c = p.run_phi_c;
+    s.mu_c = p.run_mu_c;
+    s.i_c = p.run_i_c;
+    s.i_g = p.run_i_g;
+    s.source = "steady_run";
+    s.i_c_mean = {s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error};
+    return s;
+  }
   const double from = params["plateau_from"].get<double>() * params["half_period"].get<double>();
   s.plateau = an::relaxed_plateau(p.times, p.cycles, from, p.density, 1.0);
   const an::ExponentialFit tail =
@@ -211,8 +224,6 @@ Steady steady_values(const Point& p, const json& params) {
     s.i_g = p.run_i_g;
     s.source = "steady_run";
   }
-  s.in_range = p.phi_g.value >= params["phi_G_range"][0].get<double>() &&
-               p.phi_g.value <= params["phi_G_range"][1].get<double>();
   s.i_c_mean = {s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error};
   return s;
 }
@@ -316,6 +327,43 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
     const Steady& s = steady[k];
+    if (p.steady_only()) {  // its steady values only: no relaxation to fit
+      an::ExponentialFit none;
+      none.quality.reason = "a steady-only state point: no reversals";
+      an::FitQuality no_peak = none.quality;
+      out["state_points"].push_back(
+          {{"label", p.label},
+           {"steady_only", true},
+           {"phi_G", est(p.phi_g)},
+           {"phi_G_flowing", p.phi_g_flowing},
+           {"I_G", est(s.i_g)},
+           {"phi_c", est(s.phi_c)},
+           {"mu_c", est(s.mu_c)},
+           {"I_c", est(s.i_c)},
+           {"I_c_mean_normal_stress", est(s.i_c_mean)},
+           {"steady_source", s.source},
+           {"steady_run",
+            {{"phi_c", est(p.run_phi_c)},
+             {"mu_c", est(p.run_mu_c)},
+             {"I_c", est(p.run_i_c)},
+             {"I_G", est(p.run_i_g)}}},
+           {"plateau",
+            {{"from", nullptr},
+             {"relaxed", false},
+             {"first_tau2", nullptr},
+             {"samples_per_half", 0},
+             {"half_periods", 0},
+             {"blocks", 0}}},
+           {"in_phi_G_range", s.in_range},
+           {"first_phase_start", nullptr},
+           {"maximum", {{"time", nullptr}, {"value", nullptr}, {"quality", quality(no_peak)}}},
+           {"tau1", exponential(none)},
+           {"tau2", exponential(none)},
+           {"tail_start", nullptr},
+           {"in_laws", false},
+           {"not_in_laws", "steady-only state point (no reversals)"}});
+      continue;
+    }
     an::RelaxationOptions ropt = relaxation_options(params);
     if (params["tail_asymptote"] == "plateau") {
       ropt.asymptote = an::TailAsymptote::kGiven;

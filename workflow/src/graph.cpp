@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "granflow/engine/material.hpp"
+#include "granflow/engine/protocols.hpp"
 #include "granflow/version.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/sha256.hpp"
@@ -95,15 +96,23 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
   const std::vector<double> times = study.sampling.times(pr.half_period);
   for (const CellSpec& cell : study.cells) {
     std::vector<std::size_t> aggregates;
-    const json cell_json = {{"N", cell.flowing},
-                            {"L", cell.length},
-                            {"W", cell.wall_thickness},
-                            {"diameters", cell.diameters.to_string()},
-                            {"initial_phi", cell.initial_phi},
-                            {"seed", derived_seed(study.seed, "placement/" + cell.name)}};
-    for (std::size_t sp = 0; sp < study.pressures.size(); ++sp) {
-      const double pe = study.pressures[sp];
-      const double target = study.target_phis.empty() ? 0.0 : study.target_phis[sp];
+    json cell_json = {{"N", cell.flowing},
+                      {"L", cell.length},
+                      {"W", cell.wall_thickness},
+                      {"diameters", cell.diameters.to_string()},
+                      {"initial_phi", cell.initial_phi},
+                      {"seed", derived_seed(study.seed, "placement/" + cell.name)}};
+    // (only for bulk walls: the tasks of deposit-wall cells keep their identity)
+    if (cell.walls != "deposit") cell_json["walls"] = cell.walls;
+    // The reversal state points, then the steady-only ones (prepare, steady, aggregate).
+    const std::size_t reversal_points = study.pressures.size();
+    for (std::size_t sp = 0; sp < reversal_points + study.steady_pressures.size(); ++sp) {
+      const bool steady_only = sp >= reversal_points;
+      const std::size_t k = steady_only ? sp - reversal_points : sp;
+      const std::vector<double>& targets =
+          steady_only ? study.steady_target_phis : study.target_phis;
+      const double pe = steady_only ? study.steady_pressures[k] : study.pressures[k];
+      const double target = targets.empty() ? 0.0 : targets[k];
       Material m = study.material;
       m.stiffness = study.stiffness_for(pe);
       const std::string point =
@@ -120,22 +129,31 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                 {},
                 "",
                 n * steps_for(m, pr.prepare_strain)};
+      if (cell.walls == "bulk") {  // the bulk run the walls are cut from, first
+        WallCellSpec spec;
+        spec.flowing = cell.flowing;
+        spec.length = cell.length;
+        spec.wall_thickness = cell.wall_thickness;
+        spec.diameters = cell.diameters;
+        prep.particle_steps *= 1.0 + static_cast<double>(bulk_wall_disks(spec)) / n;
+      }
       if (target > 0.0) {  // (only then: the tasks of P_e state points keep their identity)
         prep.params["target_phi_G"] = target;
         prep.params["phi_G_tolerance"] = pr.phi_tolerance;
         prep.params["gap_speed"] = pr.gap_speed;
       }
       const std::size_t ip = add(prep);
-      Task steady{
-          "steady",
-          point,
-          {{"strain", pr.steady_strain}, {"shear_rate", 1.0}, {"bins", study.sampling.bins}},
-          {ip},
-          "",
-          n * steps_for(m, pr.steady_strain)};
+      Task steady{"steady",
+                  point,
+                  {{"strain", steady_only ? pr.steady_only_strain : pr.steady_strain},
+                   {"shear_rate", 1.0},
+                   {"bins", study.sampling.bins}},
+                  {ip},
+                  "",
+                  n * steps_for(m, steady_only ? pr.steady_only_strain : pr.steady_strain)};
       const std::size_t is = add(steady);
       std::vector<std::size_t> chunks;
-      for (std::size_t r = 0; r < pr.replicas; ++r) {
+      for (std::size_t r = 0; r < (steady_only ? 0 : pr.replicas); ++r) {
         std::size_t previous = is;
         for (std::size_t first = 0, c = 0; first < pr.cycles; first += pr.cycles_per_chunk, ++c) {
           const std::size_t cycles = std::min(pr.cycles_per_chunk, pr.cycles - first);

@@ -240,6 +240,7 @@ Study study_of(json doc, const std::string& source) {
     cell.flowing = c["N"].get<std::size_t>();
     cell.length = c["L"].get<double>();
     cell.wall_thickness = c["W"].get<double>();
+    cell.walls = c["walls"].get<std::string>();
     cell.diameters = DiameterDistribution::parse(c["diameters"].get<std::string>(), "diameters");
     cell.initial_phi = c["initial_phi"].get<double>();
     const double d_max = cell.diameters.max_diameter();
@@ -258,28 +259,50 @@ Study study_of(json doc, const std::string& source) {
              "walls thinner than half the largest diameter let grains through");
     s.cells.push_back(cell);
   }
+  // The state points of one set (/state_points, or its steady_only): by P_e, or by target
+  // phi_G with one preparation pressure each (or /protocol/prepare_pressure for all).
+  auto read_points = [&](const json& sp, const std::string& key, std::vector<double>& pressures,
+                         std::vector<double>& targets) {
+    if (!sp.contains("P_e") && !sp.contains("phi_G"))
+      v.fail(key + "/P_e", "required key missing: give P_e or phi_G (or both)" +
+                               std::string(key == "/state_points" ? ", or only steady_only" : ""));
+    if (sp.contains("P_e"))
+      for (const json& p : sp["P_e"]) pressures.push_back(p.get<double>());
+    if (sp.contains("phi_G")) {
+      for (const json& p : sp["phi_G"]) targets.push_back(p.get<double>());
+      if (pressures.empty())
+        pressures.assign(targets.size(), doc["protocol"]["prepare_pressure"].get<double>());
+      if (pressures.size() != targets.size())
+        v.fail(key + "/P_e", std::to_string(pressures.size()) + " values for " +
+                                 std::to_string(targets.size()) + " targets in " + key +
+                                 "/phi_G; allowed: one per target");
+    }
+  };
   if (doc.contains("state_points")) {
     const json& sp = doc["state_points"];
-    if (!sp.contains("P_e") && !sp.contains("phi_G"))
-      v.fail("/state_points/P_e", "required key missing: give P_e or phi_G (or both)");
-    if (sp.contains("P_e"))
-      for (const json& p : sp["P_e"]) s.pressures.push_back(p.get<double>());
-    if (sp.contains("phi_G")) {
-      for (const json& p : sp["phi_G"]) s.target_phis.push_back(p.get<double>());
-      if (s.pressures.empty())
-        s.pressures.assign(s.target_phis.size(), doc["protocol"]["prepare_pressure"].get<double>());
-      if (s.pressures.size() != s.target_phis.size())
-        v.fail("/state_points/P_e", std::to_string(s.pressures.size()) + " values for " +
-                                        std::to_string(s.target_phis.size()) +
-                                        " targets in /state_points/phi_G; allowed: one per target");
-    }
+    // A study (or variant) of steady-only state points has none of its own.
+    if (!sp.contains("steady_only") || sp.contains("P_e") || sp.contains("phi_G"))
+      read_points(sp, "/state_points", s.pressures, s.target_phis);
+    if (sp.contains("steady_only"))
+      read_points(sp["steady_only"], "/state_points/steady_only", s.steady_pressures,
+                  s.steady_target_phis);
   }
-  const std::vector<double>& points = s.target_phis.empty() ? s.pressures : s.target_phis;
-  const std::string points_key =
-      s.target_phis.empty() ? "/state_points/P_e/" : "/state_points/phi_G/";
-  for (std::size_t i = 1; i < points.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (points[i] == points[j]) v.fail(points_key + std::to_string(i), "repeats a state point");
+  // No two state points of a cell may share a label (a steady-only one included).
+  std::vector<std::pair<std::string, double>> seen;
+  auto check_repeats = [&](const std::vector<double>& pressures, const std::vector<double>& targets,
+                           const std::string& key) {
+    const bool by_target = !targets.empty();
+    const std::vector<double>& points = by_target ? targets : pressures;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::pair<std::string, double> label{by_target ? "phi_G" : "P_e", points[i]};
+      if (std::find(seen.begin(), seen.end(), label) != seen.end())
+        v.fail(key + (by_target ? "/phi_G/" : "/P_e/") + std::to_string(i),
+               "repeats a state point");
+      seen.push_back(label);
+    }
+  };
+  check_repeats(s.pressures, s.target_phis, "/state_points");
+  check_repeats(s.steady_pressures, s.steady_target_phis, "/state_points/steady_only");
   const json& m = doc["material"];
   s.stiffness_number = has_kn ? 0.0 : m["stiffness_number"].get<double>();
   s.reference_pressure =
@@ -298,7 +321,8 @@ Study study_of(json doc, const std::string& source) {
             ? 1.0
             : cell.diameters.lo * cell.diameters.lo / cell.diameters.mean_square();
     Material probe = s.material;
-    probe.stiffness = s.stiffness_for(s.pressures.front());
+    probe.stiffness =
+        s.stiffness_for(s.pressures.empty() ? s.steady_pressures.front() : s.pressures.front());
     const ContactModel model = ContactModel::make(probe);
     if (model.dt > 0.2 * model.pair_collision_time(0.5 * lightest))
       v.fail("/material/dt_fraction", number_text(s.material.dt_fraction) +
@@ -310,6 +334,7 @@ Study study_of(json doc, const std::string& source) {
   s.protocol.prepare_strain = pr["prepare_strain"].get<double>();
   s.protocol.wall_speed_limit = pr["wall_speed_limit"].get<double>();
   s.protocol.steady_strain = pr["steady_strain"].get<double>();
+  s.protocol.steady_only_strain = pr["steady_only_strain"].get<double>();
   s.protocol.half_period = pr["half_period"].get<double>();
   s.protocol.cycles = pr["cycles"].get<std::size_t>();
   s.protocol.cycles_per_chunk = pr["cycles_per_chunk"].get<std::size_t>();
@@ -424,7 +449,8 @@ std::size_t task_count(const Study& study) {
     // Saturating: a study this large is refused anyway.
     const double per_point = 3.0 + static_cast<double>(chunks) * static_cast<double>(p.replicas);
     const double total = static_cast<double>(s->cells.size()) *
-                         (1.0 + static_cast<double>(s->pressures.size()) * per_point);
+                         (1.0 + static_cast<double>(s->pressures.size()) * per_point +
+                          3.0 * static_cast<double>(s->steady_pressures.size()));
     n += total > 1e15 ? static_cast<std::size_t>(1e15) : static_cast<std::size_t>(total);
   }
   return n;

@@ -144,13 +144,28 @@ std::string input_dir(const std::string& work, const std::string& dir, const std
   return found;
 }
 
+/// The directory of the \a index-th input of \a kind of the task in \a dir.
+std::string input_dir_at(const std::string& work, const std::string& dir, const std::string& kind,
+                         std::size_t index, FileSystem& fs) {
+  const json t = json::parse(fs.read(dir + "/task.json"));
+  std::size_t k = 0;
+  for (const json& in : t["inputs"])
+    if (in["kind"] == kind && k++ == index) return work + "/tasks/" + in["dir"].get<std::string>();
+  throw RunError(dir + ": the task has no " + kind + " input " + std::to_string(index));
+}
+
 /// The figures of one cell, like the paper's figs 1a, 2, 3, 4 and 5; returns their Markdown.
 /// Data files beside the scripts make every figure redrawable by hand.
 std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,
                          const json& fits, const json& paper, FileSystem& fs) {
   const std::string cell = fits["cell"].get<std::string>();
   const json& sps = fits["state_points"];
-  const std::string last_k = std::to_string(sps.size() - 1);
+  // The reversal state points come first (the steady-only ones, with no series, after
+  // them); the densest of them is the last.
+  std::size_t densest = 0;
+  for (std::size_t k = 0; k < sps.size(); ++k)
+    if (!sps[k].value("steady_only", false)) densest = k;
+  const std::string last_k = std::to_string(densest);
   const std::string fig = out + "/figures/";
   fs.write_atomic(fig + "series_" + cell + ".csv", fs.read(fdir + "/series.csv"));
   const std::string s = "series_" + cell + ".csv";
@@ -193,7 +208,7 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
     md += "![" + caption + "](figures/" + name + "_" + cell + ".svg)\n\n*" + caption + "*\n\n";
   };
   // Figs. 1a and 2 read the densest (last) state point's aggregate and its steady state.
-  const std::string agg = input_dir(work, fdir, "aggregate", fs, true);
+  const std::string agg = input_dir_at(work, fdir, "aggregate", densest, fs);
   // Fig. 1a: the cell of the densest state point after its steady shear, disks drawn.
   {
     const std::string steady_dir = input_dir(work, agg, "steady", fs);
@@ -219,12 +234,12 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
                   ".dat' using 1:2:3:4 with circles lc rgb variable fs solid 0.7 border\n",
               fs, 900, height) &&
          ok;
-    add("cell", "Fig. 1a: the cell at " + sps[sps.size() - 1]["label"].get<std::string>() +
+    add("cell", "Fig. 1a: the cell at " + sps[densest]["label"].get<std::string>() +
                     " after the constant-volume shear (wall disks grey; x periodic, dashed)");
   }
   // Fig. 2: phi(y) in the two phases and u(y), densest state point.
   {
-    const json& sp = sps[sps.size() - 1];
+    const json& sp = sps[densest];
     const Table prof = parse_csv(fs.read(agg + "/profiles.csv"), agg + "/profiles.csv");
     const auto ti = prof.numbers("time_index"), tt = prof.numbers("time"), y = prof.numbers("y"),
                phi = prof.numbers("phi"), u = prof.numbers("u");
@@ -555,8 +570,10 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
          "tau_2", "tau_2 fit error", "phi_c asymptote", "in the tau laws"},
         {}};
     for (const json& sp : fits["state_points"]) {
+      const bool steady_only = sp.value("steady_only", false);
       const std::string source =
-          sp["steady_source"] == "plateau"
+          steady_only ? std::string("steady run (a steady-only state point)")
+          : sp["steady_source"] == "plateau"
               ? "plateau t >= " + num(sp["plateau"]["from"].get<double>()) + ", " +
                     std::to_string(sp["plateau"]["half_periods"].get<std::size_t>()) + " halves"
               : std::string(
@@ -570,6 +587,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
           {sp["label"], pm(sp["phi_G"], 4), num(sp["phi_G_flowing"].get<double>()), pm(sp["I_G"]),
            pm(sp["phi_c"], 4), pm(sp["I_c"]), pm(sp["I_c_mean_normal_stress"]), pm(sp["mu_c"]),
            source, sp["in_phi_G_range"].get<bool>() ? "yes" : "no"});
+      if (steady_only) continue;  // no relaxation
       auto tau = [&](const char* k) { return fit_cell(sp[k], sp[k]["tau"]); };
       auto fit_error = [&](const char* k) {
         return sp[k]["quality"]["usable"].get<bool>() && sp[k]["fit_error"].is_number()
@@ -637,7 +655,10 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
         {"chi = a kappa / (1 + b abs(kappa)): a, b", pm(c["a"]), pm(c["b"]),
          c["quality"]["usable"].get<bool>() ? "ok" : c["quality"]["reason"].get<std::string>()});
     for (auto* t : {&steady, &params, &relax, &laws}) tables.push_back(*t);
-    if (figures) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
+    bool reversals = false;  // a cell of steady-only state points has no relaxation to draw
+    for (const json& sp : fits["state_points"])
+      reversals = reversals || !sp.value("steady_only", false);
+    if (figures && reversals) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
     // The fit document itself, for analyses outside granflow (docs/report.md).
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }

@@ -62,6 +62,29 @@ struct PrepareSpec {
 /// with a target phi_G also the gap phase: target, reached phi_G, its strain).
 nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec);
 
+/// Wall models of a preparation (docs/model.md): "deposit", a closed row of touching disks
+/// on each face with a random deposit on it (make_wall_cell); "bulk", walls cut from a
+/// sheared bulk packing (bulk_wall_start).
+enum class WallModel { kDeposit, kBulk };
+/// "deposit" or "bulk"; InputError naming \a key and the allowed values otherwise.
+WallModel parse_wall_model(const std::string& text, const std::string& key);
+
+/// Disks added per side to the bulk packing, in layers of height W + this margin (in d), so
+/// that the cut layers lie this far from the old walls' layering.
+constexpr double kBulkWallMargin = 3.0;
+
+/// The number of disks of the bulk run that bulk walls are cut from (N plus the extra).
+std::size_t bulk_wall_disks(const WallCellSpec& cell);
+
+/// The start of a preparation with walls cut from a sheared bulk packing: a make_wall_cell
+/// with extra disks (a layer of W + kBulkWallMargin at a packing fraction of 0.84 on each
+/// side, more than the studies' densest), prepared under \a prep's P_e, strain and shear
+/// rate (no target phi_G), then cut_walls to \a cell's N and W. The returned configuration
+/// carries \a m and is ready for run_prepare; \a summary gets the bulk run's summary
+/// (its N, H, phi_G, wall P) under "bulk_walls".
+Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,
+                              const SimulationOptions& options, nlohmann::json& summary);
+
 /// The model's constants as JSON (kn, kt, restitution, damping, friction, zeta, gamma_n,
 /// collision_time, dt).
 nlohmann::json model_json(const ContactModel& model);

@@ -38,6 +38,7 @@ struct CellSpec {
   std::size_t flowing = 800;       ///< N
   double length = 45.0;            ///< L, in d
   double wall_thickness = 1.5;     ///< W, in d
+  std::string walls = "deposit";   ///< wall model: deposit | bulk (engine/protocols.hpp)
   DiameterDistribution diameters;  ///< uniform [0.5, 1.5] d by default
   double initial_phi = 0.45;       ///< area fraction of the random start
 };
@@ -54,11 +55,12 @@ struct SamplingSpec {
 };
 
 struct ProtocolSpec {
-  double prepare_strain = 30.0;   ///< strain of the preparation under P_e
-  double wall_speed_limit = 2.0;  ///< cap on the compressing wall's speed, in d gamma_w
-  double steady_strain = 20.0;    ///< constant-volume shear before the first reversal
-  double half_period = 20.0;      ///< strain between reversals
-  std::size_t cycles = 10;        ///< reversal cycles per state point (two half periods each)
+  double prepare_strain = 30.0;       ///< strain of the preparation under P_e
+  double wall_speed_limit = 2.0;      ///< cap on the compressing wall's speed, in d gamma_w
+  double steady_strain = 20.0;        ///< constant-volume shear before the first reversal
+  double steady_only_strain = 100.0;  ///< constant-volume shear of a steady-only state point
+  double half_period = 20.0;          ///< strain between reversals
+  std::size_t cycles = 10;            ///< reversal cycles per state point (two half periods each)
   std::size_t cycles_per_chunk = 5;
   std::size_t replicas = 1;     ///< independent replicas per state point (own seeds)
   double phi_tolerance = 2e-4;  ///< of a target phi_G after the gap phase
@@ -75,6 +77,10 @@ struct Study {
       pressures;  ///< imposed wall stresses P_e of the state points, in m_p gamma_w^2
   /// Target phi_G of the state points (empty: placed by P_e alone), one per pressure.
   std::vector<double> target_phis;
+  /// State points that are only prepared and sheared steadily (no reversals): their steady
+  /// values enter the fits of mu(I), phi(I) and phi_G(I_G), not the tau laws. Same rules as
+  /// pressures / target_phis (/state_points/steady_only).
+  std::vector<double> steady_pressures, steady_target_phis;
   Material material;                ///< stiffness resolved per state point by `stiffness_for`
   double stiffness_number = 0.0;    ///< k_n / (P d) if the manifest gives it (0 if k_n given)
   double reference_pressure = 0.0;  ///< P of the stiffness number (0: each state point's P_e)
