@@ -143,6 +143,11 @@ int cmd_make(const std::vector<std::string>& args) {
   wf::WorkLock lock(l.work.lock());
   mark_work(l.work, fs);
   if (lock.took_over()) std::cout << "granflow make: took over the lock of a run that was killed\n";
+  const std::size_t stopped = wf::stop_leftover_tasks(l.work, fs);
+  if (stopped)
+    std::cout << "granflow make: stopped " << stopped
+              << " task process(es) left running by an earlier make (they resume from their "
+                 "checkpoints)\n";
   return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
 }
 
@@ -288,6 +293,7 @@ int cmd_clean(const std::vector<std::string>& args) {
     if (!vm["partial-only"].as<bool>()) {
       fs.remove_all(l.work.partial());
       fs.remove_all(l.work.marker());
+      lock.remove_file();  // last, still holding it
     }
   }
   // Only what granflow wrote is gone; the directory itself goes only if nothing else is in
@@ -370,7 +376,13 @@ int cmd_task(const std::vector<std::string>& args) {
     return args.size() == 1 ? 0 : 2;
   }
   wf::RealFileSystem fs;
-  wf::run_task(args[0], fs);
+  // One process per task: a second `granflow task` on the same directory is refused while
+  // this one runs (the lock beside the directory, so none of it lands in the results).
+  std::string dir = args[0];
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  wf::WorkLock lock(dir + ".lock", "task " + dir);
+  wf::run_task(dir, fs);
+  lock.remove_file();
   return 0;
 }
 

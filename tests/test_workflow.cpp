@@ -17,6 +17,7 @@
 #include "granflow/workflow/runner.hpp"
 #include "granflow/workflow/sha256.hpp"
 #include "granflow/workflow/slurm.hpp"
+#include "granflow/workflow/system.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 using namespace granflow;
@@ -577,4 +578,156 @@ TEST_CASE("a sweep's grid is bounded before it is made", "[workflow][manifest]")
     j["sweep"]["/seed" + std::string(axis, ' ')] = values;  // distinct keys
   }
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 256"));
+}
+
+namespace {
+
+/// A file system that "dies" (throws) right after the n-th write of a file with this name.
+class DyingFileSystem : public granflow::test::FakeFileSystem {
+ public:
+  std::string name;
+  int after = 1;
+  void write_atomic(const std::string& p, const std::string& c) override {
+    FakeFileSystem::write_atomic(p, c);
+    if (!name.empty() && p.size() >= name.size() &&
+        p.compare(p.size() - name.size(), name.size(), name) == 0 && --after == 0)
+      throw std::runtime_error("killed");
+  }
+};
+
+/// Runs task \a i of \a g (its inputs finished in \a fs) through its partial directory.
+void run_in(const TaskGraph& g, std::size_t i, granflow::test::FakeFileSystem& fs) {
+  const Workspace w("/w", "/r");
+  const std::string dir = w.partial_dir(g.tasks[i]);
+  fs.make_dirs(dir);
+  fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump());
+  run_task(dir, fs);
+}
+
+}  // namespace
+
+TEST_CASE("a damaged checkpoint is detected and the chunk redone to the same result",
+          "[workflow][reliability]") {
+  json j = smoke();
+  j["cells"][0] = {{"name", "S"}, {"N", 60}, {"L", 10}};
+  j["state_points"]["P_e"] = {50};
+  j["protocol"] = {{"prepare_strain", 20},
+                   {"steady_strain", 2},
+                   {"half_period", 1},
+                   {"cycles", 3},
+                   {"cycles_per_chunk", 3}};
+  j["sampling"] = {{"first", 0.05}, {"count", 4}, {"bins", 4}};
+  const TaskGraph g = build_graph(study_of(j));
+  std::size_t chunk = g.tasks.size();
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    if (g.tasks[i].kind == "reversal") chunk = i;
+  REQUIRE(chunk < g.tasks.size());
+  DyingFileSystem base;
+  for (std::size_t i = 0; i < chunk; ++i) run_in(g, i, base);
+  const Workspace w("/w", "/r");
+  const std::string done = w.done_dir(g.tasks[chunk]) + "/samples.csv";
+  const std::string partial = w.partial_dir(g.tasks[chunk]);
+  DyingFileSystem whole = base;
+  run_in(g, chunk, whole);
+  const std::string reference = whole.read(done);
+  // Killed right after the second checkpoint, then each file of the checkpoint damaged.
+  for (const char* damage : {"none", "samples", "state", "pointer", "missing"}) {
+    DyingFileSystem fs = base;
+    fs.name = "checkpoint.json";
+    fs.after = 2;
+    CHECK_THROWS_WITH(run_in(g, chunk, fs), "killed");
+    fs.name.clear();
+    const json cp = json::parse(fs.read(partial + "/checkpoint.json"));
+    REQUIRE(cp["cycles_done"] == 2);
+    const std::string samples = partial + "/" + cp["samples"].get<std::string>();
+    const std::string state = partial + "/" + cp["state"].get<std::string>();
+    const std::string d = damage;
+    if (d == "samples") {  // a line-aligned truncation: one half period's row gone
+      std::string s = fs.read(samples);
+      s.erase(s.rfind('\n', s.size() - 2) + 1);
+      fs.files[samples] = s;
+    } else if (d == "state") {
+      fs.files[state].replace(fs.files[state].size() / 2, 3, "x!x");
+    } else if (d == "pointer") {
+      fs.files[partial + "/checkpoint.json"] = "{\"cycles_done\": ";
+    } else if (d == "missing") {
+      fs.remove_all(state);
+    }
+    const std::string reuse = fs.read(partial + "/task.json");
+    fs.remove_all(partial + "/task.json");  // run_in writes it again
+    fs.write_atomic(partial + "/task.json", reuse);
+    run_in(g, chunk, fs);
+    INFO("damage: " << damage);
+    CHECK(fs.read(done) == reference);
+    for (const std::string& name : fs.list(w.done_dir(g.tasks[chunk])))
+      CHECK((name.rfind("checkpoint", 0) != 0 && name.rfind("samples-", 0) != 0));
+  }
+}
+
+TEST_CASE("malformed records mean redo, never a crash", "[workflow][reliability]") {
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w("/w", "/r");
+  const Task& t = g.tasks[0];
+  const std::string dir = w.done_dir(t);
+  for (const char* record :
+       {"[1, 2]", "{\"id\": 3}", "{}", "null", "{\"outputs\": 1}",
+        "{\"id\": \"ID\", \"outputs\": {\"state.gfc\": {}}}",
+        "{\"id\": \"ID\", \"outputs\": {\"state.gfc\": {\"size\": \"big\", \"mtime_ns\": 1, "
+        "\"sha256\": \"\"}}}",
+        "{\"id\": \"ID\", \"outputs\": {\"../../x\": {\"size\": 1, \"mtime_ns\": 1, \"sha256\": "
+        "\"\"}}}"}) {
+    granflow::test::FakeFileSystem fs;
+    fs.make_dirs(dir);
+    std::string r = record;
+    const auto at = r.find("ID");
+    if (at != std::string::npos) r.replace(at, 2, t.id);
+    fs.write_atomic(dir + "/record.json", r);
+    fs.write_atomic(dir + "/state.gfc", "x");
+    INFO(record);
+    std::vector<TaskStatus> s;
+    REQUIRE_NOTHROW(s = scan(g, w, fs));
+    CHECK(s[0].state == TaskState::kCorrupt);
+  }
+  // An earlier run's record of the wrong shape only loses the explanation.
+  granflow::test::FakeFileSystem fs;
+  const std::string other =
+      w.tasks() + "/" + t.dir().substr(0, t.dir().size() - 12) + "000000000000";
+  fs.make_dirs(other);
+  fs.write_atomic(other + "/record.json", "{\"label\": \"" + t.label + "\", \"identity\": 5}");
+  CHECK(scan(g, w, fs)[0].state == TaskState::kNew);
+  // A raised revision is said as such, not as "input changed".
+  json identity = t.identity(g.tasks);
+  identity["revision"] = identity["revision"].get<int>() - 1;
+  fs.write_atomic(other + "/record.json",
+                  json({{"label", t.label}, {"identity", identity}}).dump());
+  const TaskStatus st = scan(g, w, fs)[0];
+  CHECK(st.state == TaskState::kCodeChanged);
+  CHECK(st.reason.find("code of the prepare task changed: revision") != std::string::npos);
+}
+
+TEST_CASE("locks: one holder, released when it ends, however it ends", "[workflow][reliability]") {
+  const std::string dir =
+      std::filesystem::temp_directory_path() / ("granflow-lock-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/lock";
+  {
+    WorkLock a(path);
+    CHECK_FALSE(a.took_over());
+    CHECK(lock_holder(path).find(std::to_string(::getpid()) + " ") == 0);
+    CHECK_THROWS_WITH(WorkLock(path), Catch::Contains("in use by another granflow make") &&
+                                          Catch::Contains("pid " + std::to_string(::getpid())));
+    CHECK_THROWS_WITH(WorkLock(path, "task x"),
+                      Catch::Contains("task x is in use by another granflow process"));
+  }
+  CHECK(lock_holder(path).empty());
+  { WorkLock again(path); }
+  // The name of a process that is gone (a killed run): taken over, and said so.
+  { std::ofstream(path) << "999999999 " << host_name() << " 2026-01-01T00:00:00Z\n"; }
+  {
+    WorkLock b(path);
+    CHECK(b.took_over());
+    b.remove_file();
+    CHECK_FALSE(std::filesystem::exists(path));
+  }
+  std::filesystem::remove_all(dir);
 }

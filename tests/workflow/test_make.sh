@@ -70,6 +70,32 @@ for d in ref/tasks/*; do
 done
 [ $differ = 0 ] && ok || bad "outputs after kill -9 and resume differ from the uninterrupted run"
 
+# kill -9 of make alone: its tasks die with it (or the next make stops them), so the make
+# right after neither fails nor runs a task twice at once, and the results are the same.
+same_as_ref() {  # same_as_ref DIR: every output of ref/tasks has the same bytes in DIR/tasks
+  local d f
+  for d in ref/tasks/*; do
+    for f in "$d"/*; do
+      case "$f" in */record.json|*/timing.json|*/log.txt|*/task.json|*/progress) continue ;; esac
+      [ -f "$f" ] || continue
+      cmp -s "$f" "$1/tasks/$(basename "$d")/${f#"$d"/}" || { echo "  differs: $f"; return 1; }
+    done
+  done
+}
+for delay in 1.0 2.5; do
+  rm -rf "$work/orphan"
+  "$gf" make study.json -j 2 --work "$work/orphan" >/dev/null 2>&1 &
+  runner=$!
+  sleep $delay
+  kill -9 $runner 2>/dev/null
+  wait $runner 2>/dev/null
+  "$gf" make study.json -j 2 --work "$work/orphan" >orphan.log 2>&1 && ok ||
+    { bad "the make right after a kill -9 of make failed (after $delay s)"; tail -5 orphan.log; }
+  same_as_ref orphan && ok || bad "results after a kill -9 of make alone differ (after $delay s)"
+  stray=$(find orphan/tasks -name '*.lock' -o -name '*.tmp*' -o -name 'checkpoint*' | head -3)
+  [ -z "$stray" ] && ok || bad "stray files in finished task directories: $stray"
+done
+
 # Damaged task directories are detected and redone, giving the same bytes.
 chunk=$(ls -d cut/tasks/reversal-S_P_e_60_r0_c1-* | head -1)
 [ -d "$chunk" ] || bad "no finished chunk S/P_e=60/r0/c1 in cut/tasks"

@@ -88,9 +88,20 @@ void write_result(const std::string& dir, const std::string& name, json doc, Fil
 const char* kSampleHeader =
     "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau\n";
 
-Configuration input_state(const json& task, const std::string& work) {
-  const std::string dir = task["inputs"][0]["dir"].get<std::string>();
-  return load_configuration(work + "/tasks/" + dir + "/state.gfc");
+/// Removes a partial directory's checkpoint: checkpoint.json first, so that no moment has
+/// a checkpoint.json naming a removed file.
+void remove_checkpoints(const std::string& dir, FileSystem& fs) {
+  fs.remove_all(dir + "/checkpoint.json");
+  for (const std::string& name : fs.list(dir))
+    if (name.rfind("checkpoint-", 0) == 0 || name.rfind("samples-", 0) == 0)
+      fs.remove_all(dir + "/" + name);
+}
+
+/// The final state of the task's first input, read through \a fs like every other file.
+Configuration input_state(const json& task, const FileSystem& fs) {
+  const std::string path = task["work"].get<std::string>() + "/tasks/" +
+                           task["inputs"][0]["dir"].get<std::string>() + "/state.gfc";
+  return parse_configuration(fs.read(path), path);
 }
 
 void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) {
@@ -136,7 +147,7 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
 
 void run_steady_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& p = task["params"];
-  Configuration start = input_state(task, task["work"].get<std::string>());
+  Configuration start = input_state(task, fs);
   const Material m = stored_material(start, Material{});
   Simulation sim(std::move(start), ContactModel::make(m));
   sim.set_wall_speed(0.5 * p["shear_rate"].get<double>() * sim.cell().flow_height());
@@ -158,14 +169,34 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
   std::size_t done = 0;
   std::string rows = kSampleHeader;
   Configuration start;
+  bool resumed = false;
   if (fs.exists(dir + "/checkpoint.json")) {
-    const json cp = json::parse(fs.read(dir + "/checkpoint.json"));
-    done = cp["cycles_done"].get<std::size_t>();
-    start = parse_configuration(fs.read(dir + "/" + cp["state"].get<std::string>()),
-                                dir + "/checkpoint state");
-    rows = fs.read(dir + "/" + cp["samples"].get<std::string>());
-  } else {
-    start = input_state(task, task["work"].get<std::string>());
+    // A checkpoint counts only if every file it names has the hash it recorded; anything
+    // else (truncated, garbled, missing, malformed) is damage: the chunk starts over from
+    // its input, which gives the same result (runs are deterministic).
+    try {
+      const json cp = json::parse(fs.read(dir + "/checkpoint.json"));
+      const std::string state = cp.at("state").get<std::string>(),
+                        samples = cp.at("samples").get<std::string>();
+      for (const auto& [file, key] :
+           {std::pair{state, "state_sha256"}, {samples, "samples_sha256"}})
+        if (!fs.exists(dir + "/" + file) || fs.hash(dir + "/" + file) != cp.at(key))
+          throw InputError(file + " is missing or does not match its hash");
+      start = parse_configuration(fs.read(dir + "/" + state), dir + "/" + state);
+      rows = fs.read(dir + "/" + samples);
+      done = cp.at("cycles_done").get<std::size_t>();
+      if (done > cycles) throw InputError("it claims more cycles than the chunk has");
+      resumed = true;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "granflow task: the checkpoint in %s is damaged (%s); starting over\n",
+                   dir.c_str(), e.what());
+      remove_checkpoints(dir, fs);
+      done = 0;
+      rows = kSampleHeader;
+    }
+  }
+  if (!resumed) {
+    start = input_state(task, fs);
     const std::uint64_t seed = p["replica_seed"].get<std::uint64_t>();
     if (seed != 0) {  // an independent replica: a tiny perturbation of the steady state
       Rng rng(seed);
@@ -200,9 +231,15 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
       const std::string samples = "samples-" + std::to_string(total) + ".csv";
       fs.write_atomic(dir + "/" + samples, rows);
       fs.write_atomic(dir + "/" + state, format_configuration(sim.configuration()));
-      fs.write_atomic(
-          dir + "/checkpoint.json",
-          json({{"cycles_done", total}, {"state", state}, {"samples", samples}}).dump() + "\n");
+      // Written last (the files it names are complete), removed first (remove_checkpoints).
+      fs.write_atomic(dir + "/checkpoint.json",
+                      json({{"cycles_done", total},
+                            {"state", state},
+                            {"state_sha256", fs.hash(dir + "/" + state)},
+                            {"samples", samples},
+                            {"samples_sha256", fs.hash(dir + "/" + samples)}})
+                              .dump() +
+                          "\n");
       if (total > 1) {
         fs.remove_all(dir + "/checkpoint-" + std::to_string(total - 1) + ".gfc");
         fs.remove_all(dir + "/samples-" + std::to_string(total - 1) + ".csv");
@@ -271,6 +308,11 @@ std::vector<std::string> task_outputs(const std::string& kind) {
 void run_task(const std::string& partial_dir, FileSystem& fs) {
   const json task = json::parse(fs.read(partial_dir + "/task.json"));
   const std::string kind = task["kind"].get<std::string>();
+  // A file a killed run was writing (an atomic write's temporary) goes before anything else,
+  // so that none can travel into the finished directory.
+  for (const std::string& name : fs.list(partial_dir))
+    if (name.find(".tmp.") != std::string::npos) fs.remove_all(partial_dir + "/" + name);
+  if (kind == "report") fs.remove_all(partial_dir + "/report");  // written afresh, every file
   const std::string start = now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
   if (kind == "prepare")
@@ -293,9 +335,7 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json record = make_record(task, task_outputs(kind), partial_dir, fs, start, seconds);
   // Checkpoints are no longer needed once the outputs are complete.
-  for (const std::string& name : fs.list(partial_dir))
-    if (name.rfind("checkpoint", 0) == 0 || (name.rfind("samples-", 0) == 0))
-      fs.remove_all(partial_dir + "/" + name);
+  remove_checkpoints(partial_dir, fs);
   fs.write_atomic(partial_dir + "/record.json", record.dump(2) + "\n");
   const std::string work = task["work"].get<std::string>();
   fs.make_dirs(work + "/tasks");

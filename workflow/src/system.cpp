@@ -1,7 +1,9 @@
 #include "granflow/workflow/system.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -66,9 +68,15 @@ std::vector<std::string> RealFileSystem::list(const std::string& dir) const {
 std::string RealFileSystem::hash(const std::string& path) const { return sha256_file(path); }
 
 int PosixProcessRunner::start(const std::vector<std::string>& argv, const std::string& log) {
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw RunError(std::string("cannot start a task process: ") + std::strerror(errno));
   if (pid == 0) {
+    // A task dies with its make, however make dies (kill -9 included): no orphan keeps
+    // writing into a partial directory that the next make will use. (If make is already
+    // gone, the signal was missed: stop now.)
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(128 + SIGTERM);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -46,22 +47,28 @@ std::string differences(const json& before, const json& now, const std::string& 
 
 bool outputs_intact(const json& record, const std::string& dir, const FileSystem& fs,
                     std::string& why) {
-  if (!record.contains("outputs")) {
+  if (!record.contains("outputs") || !record["outputs"].is_object()) {
     why = "record has no outputs";
     return false;
   }
-  for (const auto& [name, meta] : record["outputs"].items()) {
+  for (const auto& [name, meta] : record.at("outputs").items()) {
+    if (!meta.is_object() || !meta.contains("size") || !meta.contains("mtime_ns") ||
+        !meta.contains("sha256") || name.empty() || name[0] == '/' ||
+        name.find("..") != std::string::npos) {
+      why = "record of output " + name + " is malformed";
+      return false;
+    }
     const auto st = fs.stat(dir + "/" + name);
     if (!st) {
       why = "output " + name + " is missing";
       return false;
     }
-    if (st->size != meta["size"].get<std::uint64_t>()) {
+    if (st->size != meta.at("size").get<std::uint64_t>()) {
       why = "output " + name + " changed size";
       return false;
     }
-    if (st->mtime_ns != meta["mtime_ns"].get<std::int64_t>() &&
-        fs.hash(dir + "/" + name) != meta["sha256"]) {
+    if (st->mtime_ns != meta.at("mtime_ns").get<std::int64_t>() &&
+        fs.hash(dir + "/" + name) != meta.at("sha256")) {
       why = "output " + name + " changed";
       return false;
     }
@@ -107,12 +114,16 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
         continue;
       }
       std::string why;
-      if (record.value("id", "") != t.id)
-        s = {TaskState::kCorrupt, "corrupt: record is of another task"};
-      else if (!outputs_intact(record, dir, fs, why))
-        s = {TaskState::kCorrupt, "corrupt: " + why};
-      else
-        s = {TaskState::kDone, "up to date"};
+      try {  // a record of the wrong shape is damage like any other: the task is redone
+        if (!record.is_object() || record.value("id", "") != t.id)
+          s = {TaskState::kCorrupt, "corrupt: record is of another task"};
+        else if (!outputs_intact(record, dir, fs, why))
+          s = {TaskState::kCorrupt, "corrupt: " + why};
+        else
+          s = {TaskState::kDone, "up to date"};
+      } catch (const json::exception&) {
+        s = {TaskState::kCorrupt, "corrupt: record.json is malformed"};
+      }
       continue;
     }
     if (fs.exists(w.partial_dir(t) + "/task.json")) {
@@ -133,15 +144,21 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
       } catch (const std::exception&) {
         continue;
       }
-      if (record.value("label", "") != t.label) continue;
+      if (!record.is_object() || !record.contains("identity") || !record["identity"].is_object() ||
+          record.value("label", "") != t.label)
+        continue;
       const json before = record["identity"], now = t.identity(g.tasks);
-      if (before["engine"] != now["engine"])
+      if (before.value("engine", json()) != now["engine"])
         s = {TaskState::kCodeChanged,
-             "code version changed: " + before["engine"].get<std::string>() + " -> " +
+             "code version changed: " + before.value("engine", json()).dump() + " -> " +
                  now["engine"].get<std::string>()};
-      else if (before["params"] != now["params"])
+      else if (before.value("revision", json()) != now["revision"])
+        s = {TaskState::kCodeChanged, "code of the " + t.kind + " task changed: revision " +
+                                          before.value("revision", json()).dump() + " -> " +
+                                          now["revision"].dump()};
+      else if (before.value("params", json()) != now["params"])
         s = {TaskState::kParamsChanged,
-             "parameters changed: " + differences(before["params"], now["params"])};
+             "parameters changed: " + differences(before.value("params", json()), now["params"])};
       else
         s = {TaskState::kInputChanged, "input changed (an upstream task changed)"};
       break;
@@ -193,38 +210,98 @@ json make_record(const json& task, const std::vector<std::string>& outputs, cons
           {"exit_status", 0}};
 }
 
-WorkLock::WorkLock(const std::string& path) : path_(path) {
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      const std::string text =
-          std::to_string(::getpid()) + " " + host_name() + " " + now_iso8601() + "\n";
-      const ssize_t n = ::write(fd, text.data(), text.size());
-      ::close(fd);
-      if (n != static_cast<ssize_t>(text.size())) throw InputError("cannot write the lock " + path);
-      return;
-    }
-    if (errno != EEXIST)
-      throw InputError("cannot create the lock " + path + ": " + std::strerror(errno));
-    std::ifstream in(path);
-    long pid = 0;
-    std::string host, start;
-    in >> pid >> host >> start;
-    const bool here = host == host_name();
-    const bool alive = pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
-    if (here && !alive) {  // a killed run's lock: take it over
-      ::unlink(path.c_str());
-      took_over_ = true;
-      continue;
-    }
-    throw InputError("the work directory is in use by another granflow make (pid " +
-                     std::to_string(pid) + " on " + host + " since " + start +
-                     "); wait for it to finish" +
-                     (here ? "" : ", or remove " + path + " if that run is dead"));
+namespace {
+
+/// Opens (creating) a lock file and tries the exclusive lock; -1 with errno on failure.
+int try_lock(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return -1;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd);
+    errno = e;
+    return -1;
   }
-  throw InputError("cannot take the lock " + path);
+  return fd;
 }
 
-WorkLock::~WorkLock() { ::unlink(path_.c_str()); }
+std::string read_holder(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+}  // namespace
+
+WorkLock::WorkLock(const std::string& path, const std::string& what) : path_(path) {
+  fd_ = try_lock(path);
+  if (fd_ < 0) {
+    if (errno != EWOULDBLOCK)
+      throw InputError("cannot take the lock " + path + ": " + std::strerror(errno));
+    const std::string holder = read_holder(path);
+    std::istringstream in(holder);
+    std::string pid, host, start;
+    in >> pid >> host >> start;
+    throw InputError("the " + what + " is in use by another granflow " +
+                     (what == "work directory" ? "make" : "process") +
+                     (pid.empty() ? "" : " (pid " + pid + " on " + host + " since " + start + ")") +
+                     "; wait for it to finish");
+  }
+  // Who held it last: a process of this host that is gone was killed.
+  std::istringstream in(read_holder(path));
+  long pid = 0;
+  std::string host;
+  in >> pid >> host;
+  took_over_ = pid > 0 && host == host_name() &&
+               !(::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+  const std::string text =
+      std::to_string(::getpid()) + " " + host_name() + " " + now_iso8601() + "\n";
+  if (::ftruncate(fd_, 0) != 0 ||
+      ::pwrite(fd_, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
+    ::close(fd_);
+    throw InputError("cannot write the lock " + path + ": " + std::strerror(errno));
+  }
+}
+
+WorkLock::~WorkLock() {
+  if (fd_ >= 0) {
+    if (::ftruncate(fd_, 0) != 0) {
+      // nothing to do: the lock goes with the descriptor; the stale name is harmless
+    }
+    ::close(fd_);
+  }
+}
+
+void WorkLock::remove_file() { ::unlink(path_.c_str()); }
+
+std::size_t stop_leftover_tasks(const Workspace& w, const FileSystem& fs) {
+  std::size_t stopped = 0;
+  for (const std::string& name : fs.list(w.partial())) {
+    if (name.size() < 6 || name.compare(name.size() - 5, 5, ".lock") != 0) continue;
+    const std::string path = w.partial() + "/" + name;
+    std::istringstream in(lock_holder(path));
+    long pid = 0;
+    std::string host;
+    in >> pid >> host;
+    if (pid <= 0 || host != host_name()) continue;  // free, or a task of another host
+    ::kill(static_cast<pid_t>(pid), SIGTERM);
+    for (int k = 0; k < 400 && !lock_holder(path).empty(); ++k) {
+      if (k == 200) ::kill(static_cast<pid_t>(pid), SIGKILL);
+      ::usleep(100000);
+    }
+    ++stopped;
+  }
+  return stopped;
+}
+
+std::string lock_holder(const std::string& path) {
+  if (::access(path.c_str(), F_OK) != 0) return "";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return "";
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // (releases the probe's lock if it got one)
+  return held ? read_holder(path) : "";
+}
 
 }  // namespace granflow::workflow

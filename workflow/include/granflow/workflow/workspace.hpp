@@ -62,17 +62,39 @@ nlohmann::json make_record(const nlohmann::json& task, const std::vector<std::st
 
 /// An exclusive lock on a work directory. A lock left by a killed run on this host is taken
 /// over; a live one is refused with InputError naming its pid, host and start.
+/// The lock of a work directory (or of one task's partial directory): an exclusive
+/// flock(2) on the lock file, held for the life of the object, so it is released by the
+/// kernel when its process dies however it dies (no stale locks, no take-over race). The
+/// file names its holder ("pid host start"), written once the lock is held; it is never
+/// unlinked (a process waiting on an unlinked file's lock would hold a lock nobody sees).
 class WorkLock {
  public:
-  explicit WorkLock(const std::string& path);
+  /// Throws InputError naming the holder if another process holds the lock; \a what says
+  /// what is locked, for the message.
+  explicit WorkLock(const std::string& path, const std::string& what = "work directory");
   WorkLock(const WorkLock&) = delete;
   WorkLock& operator=(const WorkLock&) = delete;
   ~WorkLock();
-  bool took_over() const { return took_over_; }  ///< true if a stale lock was replaced
+  /// True if the file named a process of this host that is gone (a killed run).
+  bool took_over() const { return took_over_; }
+  /// Unlinks the lock file while the lock is still held (`clean`, removing the directory):
+  /// a process that opened it before waits in vain and is refused; one that opens it after
+  /// makes a new one.
+  void remove_file();
 
  private:
   std::string path_;
+  int fd_ = -1;
   bool took_over_ = false;
 };
+
+/// Stops the `granflow task` processes of this host that still hold the lock of a partial
+/// directory of \a w (left by a make that was killed before its tasks saw it die): SIGTERM,
+/// then SIGKILL after 20 s; returns how many. Call with the work directory's lock held.
+std::size_t stop_leftover_tasks(const Workspace& w, const FileSystem& fs);
+
+/// The holder of a lock file if a live process holds it: "pid host start"; "" if free (or
+/// missing). Probes without keeping the lock.
+std::string lock_holder(const std::string& path);
 
 }  // namespace granflow::workflow
