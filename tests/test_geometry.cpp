@@ -48,6 +48,10 @@ TEST_CASE("diameter distributions: moments, density, parsing", "[geometry]") {
   CHECK_THROWS_AS(DiameterDistribution::parse("uniform:1.5:0.5", "--diameters"), InputError);
   CHECK_THROWS_WITH(DiameterDistribution::parse("gauss:1", "--diameters"),
                     Catch::Contains("--diameters") && Catch::Contains("allowed"));
+  // No grains a time step or a cell grid cannot serve (1e-200 d hung the wall deposition).
+  for (const char* bad : {"uniform:1e-200:1.5", "mono:1e300", "binary:0.01:1.5:0.5"})
+    CHECK_THROWS_WITH(DiameterDistribution::parse(bad, "--diameters"),
+                      Catch::Contains("out of range") && Catch::Contains("100 times"));
   // Drawn diameters: mean of D^2 from many draws against the closed form.
   Rng rng(3);
   double s = 0.0;

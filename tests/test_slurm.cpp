@@ -373,6 +373,9 @@ TEST_CASE("slurm profiles: keys into #SBATCH lines, errors that name the key",
   CHECK_THAT(chunk, Catch::Contains("#SBATCH --time=1-00:00:00\n"));
   CHECK(parse_profile(R"({ "time": "2:00:00" })", "p").time.at("default") == "2:00:00");
   CHECK(parse_profile("{}", "p").partition.empty());
+  // Longer options that merely start like a reserved one stay allowed.
+  CHECK(parse_profile(R"({ "sbatch_args": ["--mem-per-cpu=2G", "--time-min=10"] })", "p")
+            .sbatch_args.size() == 2);
 
   auto fails = [](const std::string& text, const std::string& what) {
     CHECK_THROWS_AS(parse_profile(text, "cluster.json"), InputError);
@@ -394,6 +397,13 @@ TEST_CASE("slurm profiles: keys into #SBATCH lines, errors that name the key",
         "/sbatch_args/1: '--dependency=afterok:1' is not allowed here: set by make");
   fails(R"({ "sbatch_args": ["-pdebug"] })",
         "/sbatch_args/0: '-pdebug' is not allowed here: use the key /partition");
+  // Abbreviations sbatch would take for a reserved option (getopt_long prefixes).
+  fails(R"({ "sbatch_args": ["--out=x.log"] })",
+        "/sbatch_args/0: '--out=x.log' is not allowed here: the log is <partial dir>/log.txt");
+  fails(R"({ "sbatch_args": ["--dep=afterok:1"] })",
+        "/sbatch_args/0: '--dep=afterok:1' is not allowed here: set by make");
+  fails(R"({ "sbatch_args": ["--part", "debug"] })",
+        "/sbatch_args/0: '--part' is not allowed here: use the key /partition");
   fails(R"({ "sbatch_args": ["--comment=a b"] })",
         "/sbatch_args/0: '--comment=a b' is not one sbatch option");
   fails(R"({ "granflow": "granflow" })", "/granflow: 'granflow' is not an absolute path");

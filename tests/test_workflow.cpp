@@ -178,6 +178,20 @@ TEST_CASE("a manifest's discussion file travels with the report options", "[work
   REQUIRE(ga.tasks.size() == gb.tasks.size());
   for (std::size_t i = 0; i < ga.tasks.size(); ++i)
     CHECK((ga.tasks[i].id == gb.tasks[i].id) == (ga.tasks[i].kind != "report"));
+  // Only files of the manifest's folder: no absolute path, no way out, not through a link.
+  fs::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "more.md") << "More.\n";
+  fs::create_symlink("/etc/passwd", dir / "link.md");
+  for (const char* name : {"/etc/passwd", "../passwd", "sub/../../x.md", "link.md"}) {
+    j["report"] = {{"discussion", name}};
+    std::ofstream(dir / "study.json") << j.dump();
+    INFO(name);
+    CHECK_THROWS_WITH(load_manifest((dir / "study.json").string()),
+                      Catch::Contains("outside the manifest's folder"));
+  }
+  j["report"] = {{"discussion", "sub/more.md"}};
+  std::ofstream(dir / "study.json") << j.dump();
+  CHECK(load_manifest((dir / "study.json").string()).report["discussion_text"] == "More.\n");
   fs::remove_all(dir);
 }
 
@@ -232,6 +246,9 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   j["cells"].push_back(
       {{"name", "T"}, {"N", 200}, {"L", 15}});  // adding a cell keeps the seeds of S
   CHECK(changed(base, j).size() == 17);
+  j = base;
+  j["state_points"]["P_e"] = {20, 20.000001, 180};  // labels exact enough to differ
+  CHECK(changed(base, j).count("prepare S/P_e=20.000001") == 1);
   j = base;
   j["cells"][0]["walls"] = "deposit";  // the default, spelt out: nothing
   CHECK(changed(base, j).empty());
@@ -551,6 +568,20 @@ TEST_CASE("documents nested deeper than any manifest are refused before anything
   CHECK_THROWS_WITH(parse_profile(R"({"granflow": )" + deep + "}", "profile.json"),
                     Catch::Contains("levels deep"));
   CHECK(json_depth(json::parse(R"({"a": [1, {"b": 2}]})")) == 3);
+}
+
+TEST_CASE("a key given twice in one object is refused, not silently the last",
+          "[workflow][manifest]") {
+  std::string m = kSmoke;
+  m.replace(m.find(R"("seed")") == std::string::npos ? m.find(R"("title")") : 0, 0,
+            R"("study": "u", )");
+  CHECK_THROWS_WITH(parse_manifest(m, "twice.json"),
+                    Catch::Contains("twice.json") && Catch::Contains("\"study\" appears twice"));
+  CHECK_THROWS_WITH(parse_profile(R"({"mem": "1G", "mem": "2G"})", "p.json"),
+                    Catch::Contains("\"mem\" appears twice"));
+  // The same key in different objects is fine.
+  CHECK_NOTHROW(
+      parse_user_json(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})", "ok"));
 }
 
 TEST_CASE("a study with more tasks than the limit is refused naming the cause",

@@ -58,6 +58,13 @@ DiameterDistribution DiameterDistribution::parse(const std::string& text, const 
   } else {
     throw InputError(what + ": '" + text + "' is not a diameter distribution; " + allowed);
   }
+  // Within what a cell grid and one time step can serve (a 1e-200 d grain passed the
+  // time-step check through an underflow and hung the wall deposition).
+  const double smallest = std::min(d.lo, d.hi), largest = std::max(d.lo, d.hi);
+  if (smallest < 1e-3 || largest > 1e3 || largest > 100.0 * smallest)
+    throw InputError(what + ": '" + text +
+                     "' is out of range; allowed: diameters from 0.001 to 1000 d, the largest "
+                     "at most 100 times the smallest");
   return d;
 }
 

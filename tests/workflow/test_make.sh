@@ -112,6 +112,8 @@ first=$!
 sleep 0.5
 "$gf" make study.json --work "$work/busy" >out.txt 2>err.txt
 code=$?
+"$gf" status study.json --work "$work/busy" >status.txt 2>&1
+grep -q "running (pid " status.txt && ok || bad "status does not show the running tasks: $(head -3 status.txt)"
 kill -9 $first 2>/dev/null
 pkill -9 -f "granflow task $work/busy/" 2>/dev/null
 wait $first 2>/dev/null

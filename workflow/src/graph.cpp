@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <unordered_map>
 
 #include "granflow/engine/material.hpp"
@@ -25,9 +26,15 @@ json material_json(const Material& m) {
           {"dt_fraction", m.dt_fraction}};
 }
 
+/// A state point's value in its label: %g when that reads back exactly (every shipped
+/// manifest), else as many digits as it takes, so two state points never share a label
+/// (20 and 20.000001 did).
 std::string pressure_label(double p) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", p);
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, p);
+    if (std::strtod(buf, nullptr) == p) break;
+  }
   return buf;
 }
 

@@ -456,16 +456,42 @@ std::size_t task_count(const Study& study) {
   return n;
 }
 
-Study parse_manifest(const std::string& text, const std::string& source) {
+json parse_user_json(const std::string& text, const std::string& source) {
+  // The parser's callback sees every object open and close and every key, in order: one
+  // set of keys per open object; the depth is checked as the document is read.
+  std::vector<std::set<std::string>> open;
+  std::string repeated;
+  int deepest = 0;
+  const json::parser_callback_t check = [&](int depth, json::parse_event_t event, json& parsed) {
+    deepest = std::max(deepest, depth);
+    if (depth > static_cast<int>(kMaxJsonDepth)) throw InputError("too deep");
+    if (event == json::parse_event_t::object_start) open.emplace_back();
+    if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
+    if (event == json::parse_event_t::key && !open.empty() &&
+        !open.back().insert(parsed.get<std::string>()).second && repeated.empty())
+      repeated = parsed.get<std::string>();
+    return true;
+  };
   json doc;
   try {
-    doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    doc = json::parse(text, check, true, /*ignore_comments=*/true);
+  } catch (const InputError&) {
+    throw InputError(source + ": nested more than " + std::to_string(kMaxJsonDepth) +
+                     " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
   } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
   }
+  if (!repeated.empty())
+    throw InputError(source + ": the key \"" + repeated +
+                     "\" appears twice in one object; allowed: each key once");
   if (json_depth(doc) > kMaxJsonDepth)
     throw InputError(source + ": nested " + std::to_string(json_depth(doc)) +
                      " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
+  return doc;
+}
+
+Study parse_manifest(const std::string& text, const std::string& source) {
+  const json doc = parse_user_json(text, source);
   Study s = study_of(doc, source);
   // Variants: the manifest with each one's settings, validated as a manifest of its own.
   std::vector<std::pair<std::string, json>> variants;
@@ -527,8 +553,17 @@ Study load_manifest(const std::string& path) {
   // the report task (and nothing else).
   const std::string name = s.report["discussion"].get<std::string>();
   if (!name.empty()) {
-    const std::filesystem::path file = std::filesystem::path(path).parent_path() / name;
-    if (!std::filesystem::is_regular_file(file))
+    namespace fs = std::filesystem;
+    // Confined to the manifest's folder (symbolic links resolved): a manifest cannot publish
+    // a file from elsewhere (/etc/passwd) into its report.
+    std::error_code ec;
+    const fs::path base = fs::weakly_canonical(fs::absolute(fs::path(path)).parent_path(), ec);
+    const fs::path file = fs::weakly_canonical(base / name, ec);
+    const fs::path rel = file.lexically_relative(base);
+    if (fs::path(name).is_absolute() || ec || rel.empty() || *rel.begin() == "..")
+      throw InputError(path + ": /report/discussion: '" + name +
+                       "' is outside the manifest's folder; allowed: a file in it or below it");
+    if (!fs::is_regular_file(file))
       throw InputError(path + ": /report/discussion: no such file " + file.string() +
                        " (a Markdown file, relative to the manifest)");
     s.report["discussion_text"] = read_file(file.string());

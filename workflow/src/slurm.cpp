@@ -340,15 +340,7 @@ void SlurmScheduler::cancel(const std::vector<std::string>& ids) {
 }
 
 SlurmProfile parse_profile(const std::string& text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": not valid JSON (comments are allowed): " + e.what());
-  }
-  if (json_depth(doc) > kMaxJsonDepth)
-    throw InputError(source + ": nested " + std::to_string(json_depth(doc)) +
-                     " levels deep; allowed: at most " + std::to_string(kMaxJsonDepth));
+  const json doc = parse_user_json(text, source);
   if (!doc.is_object()) profile_error(source, "", "a profile is a JSON object");
   static const std::vector<std::string> keys = {"partition", "account",     "time",
                                                 "mem",       "sbatch_args", "granflow"};
@@ -392,9 +384,13 @@ SlurmProfile parse_profile(const std::string& text, const std::string& source) {
         const std::string a = profile_string(v[i], source, ip, std::regex(R"(-\S+)"),
                                              "one sbatch option without whitespace, e.g. "
                                              "--qos=short or --constraint=skylake");
+        // sbatch takes any unambiguous prefix of a long option (getopt_long): --out= is
+        // --output. A name that starts a reserved one is refused (an ambiguous one would
+        // be refused by sbatch anyway).
+        const std::string name = a.substr(0, a.find('='));
         for (const Reserved& r : kReserved) {
           const std::string l = r.long_name;
-          const bool hit = a == l || a.rfind(l + "=", 0) == 0 ||
+          const bool hit = (name.size() > 2 && name[1] == '-' && l.rfind(name, 0) == 0) ||
                            (r.short_name && a.rfind(r.short_name, 0) == 0 && a[1] != '-');
           if (hit) profile_error(source, ip, "'" + a + "' is not allowed here: " + r.instead);
         }

@@ -128,7 +128,11 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
     }
     if (fs.exists(w.partial_dir(t) + "/task.json")) {
       const bool checkpoint = fs.exists(w.partial_dir(t) + "/checkpoint.json");
-      s = {TaskState::kIncomplete, checkpoint
+      std::istringstream holder(lock_holder(w.partial_dir(t) + ".lock"));
+      std::string pid, host;
+      holder >> pid >> host;
+      s = {TaskState::kIncomplete, !pid.empty() ? "running (pid " + pid + " on " + host + ")"
+                                   : checkpoint
                                        ? "incomplete: interrupted, resumes from its checkpoint"
                                        : "incomplete: interrupted before its first checkpoint"};
       continue;

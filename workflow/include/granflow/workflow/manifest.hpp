@@ -107,6 +107,11 @@ std::size_t json_depth(const nlohmann::json& doc);
 /// stack).
 inline constexpr std::size_t kMaxJsonDepth = 32;
 
+/// Parses a user's JSON document (a manifest, a Slurm profile): comments allowed; refused
+/// with an InputError naming \a source when it is not JSON, nests deeper than kMaxJsonDepth
+/// or repeats a key within one object (nlohmann would keep the last one silently).
+nlohmann::json parse_user_json(const std::string& text, const std::string& source);
+
 /// The number of tasks the study's graph will have (before sharing between variants), and
 /// the most a manifest may ask for: beyond it parse_manifest refuses the study.
 std::size_t task_count(const Study& study);
