@@ -13,7 +13,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GRANFLOW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GRANFLOW_NATIVE "Optimise for the building machine (-march=native)" OFF)
-option(GRANFLOW_BUILD_TESTS "Build the Catch2 tests" ON)
+# Tests only when granflow is the project being built (not inside another via add_subdirectory).
+option(GRANFLOW_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
 option(GRANFLOW_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -46,12 +47,12 @@ find_package(GSL REQUIRED)
 find_package(md4c CONFIG REQUIRED)  # libmd4c-dev, libmd4c-html0-dev: the HTML report
 
 # The engine version enters every task identity (workflow) and every output header.
-configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
 # The quick study is built in: `granflow make` with no manifest runs it.
-file(READ ${CMAKE_SOURCE_DIR}/manifests/quick.json GRANFLOW_QUICK_MANIFEST)
+file(READ ${PROJECT_SOURCE_DIR}/manifests/quick.json GRANFLOW_QUICK_MANIFEST)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS manifests/quick.json)
 configure_file(cmake/default_manifest.hpp.in
-               ${CMAKE_BINARY_DIR}/generated/granflow/default_manifest.hpp @ONLY)
+               ${PROJECT_BINARY_DIR}/generated/granflow/default_manifest.hpp @ONLY)
 
 add_subdirectory(geometry)
 add_subdirectory(engine)
@@ -59,6 +60,37 @@ add_subdirectory(analysis)
 add_subdirectory(eddm)
 add_subdirectory(workflow)
 add_subdirectory(apps)
+
+# Installation: the granflow binary, the libraries with their headers, and a CMake package
+# (find_package(granflow) gives granflow::geometry, ::engine, ::analysis, ::eddm,
+# ::workflow); the shipped manifests and docs under share/granflow.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(GRANFLOW_LIBRARIES granflow_geometry granflow_engine granflow_analysis granflow_eddm
+                       granflow_workflow)
+foreach(lib IN LISTS GRANFLOW_LIBRARIES)
+  string(REPLACE "granflow_" "" short ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
+  target_include_directories(${lib} INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endforeach()
+install(TARGETS granflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${GRANFLOW_LIBRARIES} EXPORT granflowTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(dir geometry engine analysis eddm workflow)
+  install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT granflowTargets NAMESPACE granflow::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)
+configure_package_config_file(cmake/granflowConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/granflowConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/granflowConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/granflowConfig.cmake
+              ${PROJECT_BINARY_DIR}/granflowConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)
+install(DIRECTORY manifests docs DESTINATION ${CMAKE_INSTALL_DATADIR}/granflow)
 
 if(GRANFLOW_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -14,5 +14,5 @@ add_library(granflow_eddm
   src/streaming.cpp
 )
 add_library(granflow::eddm ALIAS granflow_eddm)
-target_include_directories(granflow_eddm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(granflow_eddm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(granflow_eddm PUBLIC granflow::engine)

@@ -8,5 +8,5 @@ add_library(granflow_engine
   src/statistics.cpp
 )
 add_library(granflow::engine ALIAS granflow_engine)
-target_include_directories(granflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(granflow_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(granflow_engine PUBLIC granflow::geometry GSL::gsl nlohmann_json::nlohmann_json)

@@ -12,6 +12,6 @@ add_library(granflow_geometry
 )
 add_library(granflow::geometry ALIAS granflow_geometry)
 target_include_directories(granflow_geometry PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_BINARY_DIR}/generated)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(granflow_geometry PUBLIC Eigen3::Eigen)

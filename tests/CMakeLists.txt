@@ -36,6 +36,10 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TAR
 add_test(NAME workflow_make COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_make.sh
          $<TARGET_FILE:granflow> ${PROJECT_SOURCE_DIR}/manifests)
 set_tests_properties(cli workflow_make PROPERTIES LABELS script)
+# Installed and embedded: cmake --install, a project using the package, add_subdirectory.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_install.sh
+         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install PROPERTIES LABELS script)
 # The Slurm executor on a real one-node cluster: only with GRANFLOW_TEST_SLURM=1 (else
 # skipped); .ci/run starts the cluster (scripts/slurm-local) and runs `ctest -L slurm`.
 add_test(NAME workflow_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_slurm.sh

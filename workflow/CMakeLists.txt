@@ -16,5 +16,5 @@ add_library(granflow_workflow
   src/workspace.cpp
 )
 add_library(granflow::workflow ALIAS granflow_workflow)
-target_include_directories(granflow_workflow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(granflow_workflow PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json PRIVATE md4c::md4c-html)

@@ -1,0 +1,11 @@
+# A project that uses granflow, either installed (find_package) or as a subdirectory.
+cmake_minimum_required(VERSION 3.22)
+project(granflow_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+if(GRANFLOW_SOURCE)
+  add_subdirectory(${GRANFLOW_SOURCE} granflow)
+else()
+  find_package(granflow 0.1 REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE granflow::engine granflow::workflow)
