@@ -10,7 +10,8 @@
 #     interrupted one (checkpoints) damaged in several ways, one at a time; make must detect
 #     it, redo what depends on it and end with the reference's bytes.
 # Prints the counts. Exit 0 when every count of failures is 0.
-# Usage: bench/reliability.sh [path/to/granflow]   (TRIALS=50 by default; SEED for $RANDOM)
+# Usage: bench/reliability.sh [path/to/granflow]
+#   TRIALS=50 (kill trials), SWEEP=1 (0: no corruption sweep), SEED=1 (for $RANDOM).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 gf=$(realpath "${1:-$here/../build/apps/granflow}")
@@ -84,6 +85,8 @@ for ((t = 0; t < TRIALS; t++)); do
 done
 echo "kill -9 trials: $TRIALS (make ${trials[make]:-0}, tasks ${trials[tasks]:-0}, both ${trials[both]:-0}, during the report ${trials[report]:-0})"
 echo "  failed first reruns: $failed_first; not finished after 3 more: $unfinished; results differing: $different; stray files: $stray"
+
+[ "${SWEEP:-1}" = 1 ] || { [ $failed_first = 0 ] && [ $different = 0 ] && [ $stray = 0 ] && [ $unfinished = 0 ]; exit; }
 
 # 2. corruption sweep
 damage() {  # damage FILE HOW
