@@ -60,7 +60,10 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
                                              "tables/relaxation_S.tex",
                                              "tables/laws_S.csv",
                                              "tables/laws_S.tex",
-                                             "data/fits_S.json"};
+                                             "data/fits_S.json",
+                                             "data/state_points.csv",
+                                             "data/series.csv",
+                                             "data/fits.json"};
   const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   for (const std::string& name : compared) {
     INFO(name);
@@ -169,10 +172,26 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   for (auto* f : {&base, &other})
     for (auto& sp : (*f)["state_points"])
       sp["label"] = (*f)["variant"].get<std::string>() + "/" + sp["label"].get<std::string>();
+  // The fixture's tasks behind the fits (the tidy data reads every state point's axes from
+  // them); the dense variant's fit has the densest state point only.
+  fs::create_directories(tmp / "work");
+  fs::copy(data + "/work/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+  nlohmann::json fit_task =
+      nlohmann::json::parse(read_file(data + "/work/tasks/fit-S-fixture/task.json"));
+  const std::string series = read_file(data + "/work/tasks/fit-S-fixture/series.csv");
+  std::string dense_series = series.substr(0, series.find('\n') + 1);
+  for (std::size_t at = series.find("\n2,"); at != std::string::npos;
+       at = series.find("\n2,", at + 1))
+    dense_series += "0" + series.substr(at + 2, series.find('\n', at + 1) - at - 1) + "\n";
   for (const char* v : {"default", "dense"}) {
-    fs::create_directories(tmp / "work" / "tasks" / (std::string("fit-") + v));
-    write_file_atomic((tmp / "work" / "tasks" / (std::string("fit-") + v) / "fits.json").string(),
-                      (std::string(v) == "dense" ? other : base).dump());
+    const fs::path fdir = tmp / "work" / "tasks" / (std::string("fit-") + v);
+    fs::create_directories(fdir);
+    const bool dense = std::string(v) == "dense";
+    write_file_atomic((fdir / "fits.json").string(), (dense ? other : base).dump());
+    nlohmann::json t = fit_task;
+    if (dense) t["inputs"] = nlohmann::json::array({fit_task["inputs"].back()});
+    write_file_atomic((fdir / "task.json").string(), t.dump());
+    write_file_atomic((fdir / "series.csv").string(), dense ? dense_series : series);
   }
   nlohmann::json task = {
       {"id", "fixture"},
@@ -206,5 +225,12 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   REQUIRE(r0 != std::string::npos);
   const std::string first_line = csv.substr(r0, csv.find('\n', r0) - r0);
   CHECK(first_line.substr(first_line.rfind(',')) == ",—");
+  // The tidy data: one row per variant x state point, the variant a column.
+  const std::string points = read_file((tmp / "reports" / "data" / "state_points.csv").string());
+  CHECK(std::count(points.begin(), points.end(), '\n') == 1 + 3 + 1);
+  CHECK(points.find("\ndense,S,dense/") != std::string::npos);
+  const std::string rows = read_file((tmp / "reports" / "data" / "series.csv").string());
+  CHECK(rows.find("\ndense,S,dense/S/P_e=180,") != std::string::npos);
+  CHECK(rows.find("\ndense,S,dense/S/P_e=20,") == std::string::npos);
   fs::remove_all(tmp);
 }

@@ -8,6 +8,7 @@ add_library(granflow_workflow
   src/manifest.cpp
   src/manifest_schema.cpp
   src/report.cpp
+  src/report_data.cpp
   src/report_html.cpp
   src/runner.cpp
   src/sha256.cpp

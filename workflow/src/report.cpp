@@ -12,6 +12,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
+#include "granflow/workflow/report_data.hpp"
 #include "granflow/workflow/report_html.hpp"
 #include "granflow/workflow/system.hpp"
 
@@ -542,10 +543,12 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   std::string figure_md;
   std::size_t fit_count = 0;
   std::vector<json> all_fits;
+  std::vector<std::string> fit_dirs;
   for (const json& in : task["inputs"]) {
     if (in["kind"] != "fit") continue;
     ++fit_count;
     const std::string fdir = work + "/tasks/" + in["dir"].get<std::string>();
+    fit_dirs.push_back(fdir);
     const json fits = json::parse(fs.read(fdir + "/fits.json"));
     all_fits.push_back(fits);
     const std::string cell = fits["cell"].get<std::string>();
@@ -663,6 +666,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }
   for (ReportTable& t : sensitivity_tables(all_fits)) tables.insert(tables.begin(), t);
+  if (!fit_dirs.empty()) write_tidy_data(fit_dirs, work, out + "/data", fs);
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
     md += "\n### " + t.caption + "\n\n" + t.markdown();
