@@ -57,7 +57,8 @@ int task_revision(const std::string& kind) {
   // tail_delay tau_1 after the maximum, steady values from the relaxed plateaus, fit ranges.
   // report 4: steady table with both phi_G and the plateau source, fig. 4c of the first phase.
   // report 5: md4c HTML, the sensitivity table, data/fits_<cell>.json, the steady source.
-  if (kind == "report") return 5;
+  // report 6: the tidy data (data/state_points.csv, series.csv, fits.json), steady-only rows.
+  if (kind == "report") return 6;
   if (kind == "fit") return 3;
   if (kind == "aggregate") return 2;
   return 1;
