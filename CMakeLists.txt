@@ -54,12 +54,33 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS manifests/quick.j
 configure_file(cmake/default_manifest.hpp.in
                ${PROJECT_BINARY_DIR}/generated/granflow/default_manifest.hpp @ONLY)
 
+# The Python module (docs/python.md), when Debian's pybind11 and the Python headers are
+# there: the system interpreter first (the one with Debian's NumPy, pandas and pytest); the
+# libraries are then position-independent, to link into it.
+option(GRANFLOW_PYTHON "Build the Python module when pybind11 and the Python headers are found" ON)
+if(GRANFLOW_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(GRANFLOW_PYTHON_MODULE ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "granflow: no pybind11-dev or python3-dev: the Python module is not built")
+  endif()
+endif()
+
 add_subdirectory(geometry)
 add_subdirectory(engine)
 add_subdirectory(analysis)
 add_subdirectory(eddm)
 add_subdirectory(workflow)
 add_subdirectory(apps)
+if(GRANFLOW_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 # Installation: the granflow binary, the libraries with their headers, and a CMake package
 # (find_package(granflow) gives granflow::geometry, ::engine, ::analysis, ::eddm,

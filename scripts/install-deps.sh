@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev libboost-dev libboost-program-options-dev
           nlohmann-json3-dev libgsl-dev catch2 gnuplot-nox python3-scipy
-          libmd4c-dev libmd4c-html0-dev)
+          libmd4c-dev libmd4c-html0-dev
+          pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest)
 # The manifest fuzzer in .ci/run: clang with libFuzzer.
 if [ "${WITH_FUZZER:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
 if [ "${WITH_LAMMPS:-0}" = 1 ]; then packages+=(lammps); fi

@@ -57,3 +57,10 @@ if(GRANFLOW_PYTHON3)
                    ${PROJECT_SOURCE_DIR}/reports/quick H1)
   set_tests_properties(refit_tau2_quick PROPERTIES LABELS script SKIP_RETURN_CODE 77)
 endif()
+# The Python module (pytest, Debian's python3-pytest), with the session of docs/python.md.
+if(GRANFLOW_PYTHON_MODULE)
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES LABELS script
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
