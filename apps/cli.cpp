@@ -123,7 +123,19 @@ void emit_json(const nlohmann::json& doc, const std::string& path) {
 }
 
 ProgressFn terminal_progress(const std::string& label) {
-  if (!::isatty(STDERR_FILENO)) return {};
+  if (!::isatty(STDERR_FILENO)) {  // into a log: a line every 30 s, with the ETA
+    auto start =
+        std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    auto last = std::make_shared<std::chrono::steady_clock::time_point>(*start);
+    return [start, last, label](double fraction) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - *last < std::chrono::seconds(30) || !(fraction > 0.0 && fraction < 1.0)) return;
+      *last = now;
+      const double el = std::chrono::duration<double>(now - *start).count();
+      std::fprintf(stderr, "%s: %.1f %% after %.0f s, ETA %.0f s\n", label.c_str(),
+                   100.0 * fraction, el, el * (1.0 - fraction) / fraction);
+    };
+  }
   struct State {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point last{};

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -208,15 +209,52 @@ int cmd_status(const std::vector<std::string>& args) {
         {"queued", counts["queued"]}, {"running", counts["running"]}, {"failed", counts["failed"]}};
     if (!slurm_error.empty()) doc["slurm"]["error"] = slurm_error;
   }
+  auto progress_of = [&](const nlohmann::json& t) {
+    try {
+      return ", " +
+             std::to_string(static_cast<int>(
+                 100.0 * std::stod(fs.read(l.work.root + "/partial/" + t["dir"].get<std::string>() +
+                                           "/progress")))) +
+             "% done";
+    } catch (const std::exception&) {
+      return std::string();
+    }
+  };
+  // Per kind, in the order the tasks run: done / all, and how many run now.
+  std::vector<std::string> kinds;
+  std::map<std::string, std::array<std::size_t, 3>> per_kind;  // done, all, running
+  for (const auto& t : doc["tasks"]) {
+    const std::string k = t["kind"];
+    if (!per_kind.count(k)) kinds.push_back(k);
+    auto& c = per_kind[k];
+    c[0] += t["state"] == "up to date";
+    ++c[1];
+    c[2] += t["reason"].get<std::string>().rfind("running", 0) == 0 ||
+            (t.contains("slurm") && t["slurm"]["state"] == "running");
+  }
+  doc["kinds"] = nlohmann::json::object();
+  for (const auto& [k, c] : per_kind)
+    doc["kinds"][k] = {{"up_to_date", c[0]}, {"total", c[1]}, {"running", c[2]}};
   if (vm["json"].as<bool>()) {
     std::cout << doc.dump(2) << "\n";
     return 0;
   }
+  std::string line;
+  for (const std::string& k : kinds) {
+    const auto& c = per_kind[k];
+    line += (line.empty() ? "" : ", ") + k + " " + std::to_string(c[0]) + "/" +
+            std::to_string(c[1]) + (c[2] ? " (" + std::to_string(c[2]) + " running)" : "");
+  }
+  std::cout << l.study.name << ": " << line << "\n";
   for (const auto& t : doc["tasks"]) {
     const std::string name = t["kind"].get<std::string>() + " " + t["label"].get<std::string>();
     if (!t.contains("slurm")) {
-      std::cout << (t["state"] == "up to date" ? "  done  " : "  todo  ") << name << ": "
-                << t["reason"].get<std::string>() << "\n";
+      const std::string reason = t["reason"];
+      const bool running = reason.rfind("running", 0) == 0;
+      std::cout << (t["state"] == "up to date" ? "  done  "
+                    : running                  ? "  running "
+                                               : "  todo  ")
+                << name << ": " << reason << (running ? progress_of(t) : "") << "\n";
       continue;
     }
     const auto& s = t["slurm"];
@@ -227,17 +265,8 @@ int cmd_status(const std::vector<std::string>& args) {
       std::cout << "  queued  " << name << ": " << job << " " << s["slurm_state"].get<std::string>()
                 << why << "\n";
     } else if (state == "running") {
-      std::string progress;
-      try {
-        progress = ", " +
-                   std::to_string(static_cast<int>(
-                       100.0 * std::stod(fs.read(l.work.root + "/partial/" +
-                                                 t["dir"].get<std::string>() + "/progress")))) +
-                   "% done";
-      } catch (const std::exception&) {
-      }
       std::cout << "  running " << name << ": " << job << " " << s["slurm_state"].get<std::string>()
-                << progress << "\n";
+                << progress_of(t) << "\n";
     } else if (state == "failed") {
       std::cout << "  FAILED  " << name << ": " << job;
       if (s["slurm_state"] == "gone")

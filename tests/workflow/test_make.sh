@@ -35,6 +35,9 @@ echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }
 "$gf" make study.json -j 2 --work ref >ref.log 2>&1 && ok || { bad "reference make"; cat ref.log; }
 "$gf" make study.json -j 2 --work ref >again.log 2>&1
 grep -q "nothing to do" again.log && ok || bad "a second make ran something: $(cat again.log)"
+"$gf" status study.json --work ref | head -1 |
+  grep -q "^smoke: prepare 4/4, steady 4/4, reversal 6/6, aggregate 4/4, fit 1/1, report 1/1$" &&
+  ok || bad "status has no per-kind summary: $("$gf" status study.json --work ref | head -1)"
 # A deleted or edited published report is put back by the next make, without rerunning.
 cp reports/smoke/report.md published.md
 rm -rf reports/smoke

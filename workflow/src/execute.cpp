@@ -43,13 +43,25 @@ std::string put(double v) {
   return buf;
 }
 
-/// Writes the fraction done to <dir>/progress at most once a second (read by `make`).
+/// Writes the fraction done to <dir>/progress at most once a second (read by `make` and
+/// `status`), and a line with the ETA to the task's log (stderr) once a minute.
 ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
-  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
-  return [dir, &fs, last](double f) {
+  struct Clock {
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), file{},
+                                          log = start;
+  };
+  auto c = std::make_shared<Clock>();
+  return [dir, &fs, c](double f) {
     const auto now = std::chrono::steady_clock::now();
-    if (f < 1.0 && now - *last < std::chrono::seconds(1)) return;
-    *last = now;
+    if (now - c->log >= std::chrono::seconds(60) && f > 0.0 && f < 1.0) {
+      c->log = now;
+      const double el = std::chrono::duration<double>(now - c->start).count();
+      std::fprintf(stderr, "progress: %.1f %% after %.0f s, ETA %.0f s\n", 100.0 * f, el,
+                   el * (1.0 - f) / f);
+      std::fflush(stderr);
+    }
+    if (f < 1.0 && now - c->file < std::chrono::seconds(1)) return;
+    c->file = now;
     fs.write_atomic(dir + "/progress", put(f) + "\n");
   };
 }
