@@ -12,16 +12,20 @@
 namespace granflow::cli {
 namespace {
 
-/// Format from a file name's ending when not given: .data/.lmp -> lammps, .dump, .vtk.
-std::string guess_format(const std::string& path, const std::string& fallback) {
+/// Format from a file name's ending when not given: .gfc -> granflow, .data/.lmp -> lammps,
+/// .dump, .vtk; any other ending is refused (naming the option that would say it).
+std::string guess_format(const std::string& path, const char* option, bool output) {
   auto ends = [&](const char* s) {
     const std::string e(s);
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
   };
+  if (ends(".gfc")) return "granflow";
   if (ends(".data") || ends(".lmp")) return "lammps";
-  if (ends(".dump")) return "dump";
-  if (ends(".vtk")) return "vtk";
-  return fallback;
+  if (output && ends(".dump")) return "dump";
+  if (output && ends(".vtk")) return "vtk";
+  throw InputError("'" + path + "': the format is not known from its name; give " + option +
+                   (output ? " (granflow, lammps, dump, vtk)" : " (granflow, lammps)") +
+                   " or name it .gfc, .data or .lmp" + (output ? ", .dump, .vtk" : ""));
 }
 
 LammpsTypes types_from(const po::variables_map& vm) {
@@ -52,8 +56,8 @@ int cmd_convert(const std::vector<std::string>& args) {
     ("help,h", "this help")
     ("input", po::value<std::string>()->required(), "input file")
     ("output", po::value<std::string>()->required(), "output file")
-    ("from", po::value<std::string>(), "input format: granflow | lammps [from the name: .data/.lmp = lammps, else granflow]")
-    ("to", po::value<std::string>(), "output format: granflow | lammps | dump | vtk [from the name]")
+    ("from", po::value<std::string>(), "input format: granflow | lammps [from the name: .gfc, .data/.lmp]")
+    ("to", po::value<std::string>(), "output format: granflow | lammps | dump | vtk [from the name: .gfc, .data/.lmp, .dump, .vtk]")
     ("lammps-types", po::value<std::vector<int>>()->multitoken()->default_value({1, 2, 3}, "1 2 3"),
      "LAMMPS atom types of flowing, bottom-wall and top-wall disks");
   // clang-format on
@@ -79,9 +83,9 @@ int cmd_convert(const std::vector<std::string>& args) {
   }
   const std::string in = vm["input"].as<std::string>(), out = vm["output"].as<std::string>();
   const std::string from =
-      vm.count("from") ? vm["from"].as<std::string>() : guess_format(in, "granflow");
+      vm.count("from") ? vm["from"].as<std::string>() : guess_format(in, "--from", false);
   const std::string to =
-      vm.count("to") ? vm["to"].as<std::string>() : guess_format(out, "granflow");
+      vm.count("to") ? vm["to"].as<std::string>() : guess_format(out, "--to", true);
   const LammpsTypes types = types_from(vm);
   const Configuration config = load_any(in, from, types);
   if (to == "granflow")

@@ -1,4 +1,5 @@
 // granflow prepare: build a wall cell, compress it under P_e while shearing, save it.
+#include <cmath>
 #include <iostream>
 
 #include "cli.hpp"
@@ -74,6 +75,21 @@ int cmd_prepare(const std::vector<std::string>& args) {
   }
   nlohmann::json summary = run_prepare(sim, prep);
   if (walls == WallModel::kBulk) summary["bulk_walls"] = bulk["bulk_walls"];
+  // Not converged: H still drifting, or the wall stress far from P_e. Said, not hidden.
+  nlohmann::json warnings = nlohmann::json::array();
+  const double drift = summary["H_relative_drift"].get<double>();
+  const double wall_p = summary["walls"]["P"]["mean"].get<double>();
+  if (std::abs(drift) > 0.01)
+    warnings.push_back("H drifted by " + std::to_string(100.0 * drift) +
+                       " % over the second half: not steady yet (raise --strain)");
+  if (std::abs(wall_p - prep.pressure) > 0.2 * prep.pressure)
+    warnings.push_back("the wall stress " + std::to_string(wall_p) +
+                       " is more than 20 % off P_e = " + std::to_string(prep.pressure) +
+                       " (raise --strain)");
+  summary["converged"] = warnings.empty();
+  if (!warnings.empty()) summary["warnings"] = warnings;
+  for (const auto& w : warnings)
+    std::cerr << "granflow prepare: warning: " << w.get<std::string>() << "\n";
   Configuration out = sim.configuration();
   out.set_property("prepared.pressure", std::to_string(prep.pressure));
   out.set_property("prepared.seed", std::to_string(spec.seed));

@@ -52,21 +52,22 @@ int main(int argc, char** argv) {
   const std::string command = args[0];
   args.erase(args.begin());
   try {
-    if (command == "prepare") return granflow::cli::cmd_prepare(args);
-    if (command == "shear") return granflow::cli::cmd_shear(args);
-    if (command == "convert") return granflow::cli::cmd_convert(args);
-    if (command == "bench") return granflow::cli::cmd_bench(args);
-    if (command == "hard-gas") return granflow::cli::cmd_hard_gas(args);
-    if (command == "crosscheck") return granflow::cli::cmd_crosscheck(args);
-    if (command == "make") return granflow::cli::cmd_make(args);
-    if (command == "status") return granflow::cli::cmd_status(args);
-    if (command == "clean") return granflow::cli::cmd_clean(args);
-    if (command == "validate") return granflow::cli::cmd_validate(args);
-    if (command == "task") return granflow::cli::cmd_task(args);
-    if (command == "report") return granflow::cli::cmd_report(args);
-    std::cerr << "granflow: unknown command '" << command
-              << "'; allowed: prepare, shear, convert, bench, make, status, validate, clean, task, "
-                 "report (granflow --help)\n";
+    // One table for the dispatch and for the message that lists the commands.
+    using Command = int (*)(const std::vector<std::string>&);
+    const std::pair<const char*, Command> commands[] = {
+        {"prepare", granflow::cli::cmd_prepare},   {"shear", granflow::cli::cmd_shear},
+        {"convert", granflow::cli::cmd_convert},   {"bench", granflow::cli::cmd_bench},
+        {"hard-gas", granflow::cli::cmd_hard_gas}, {"crosscheck", granflow::cli::cmd_crosscheck},
+        {"make", granflow::cli::cmd_make},         {"status", granflow::cli::cmd_status},
+        {"clean", granflow::cli::cmd_clean},       {"validate", granflow::cli::cmd_validate},
+        {"task", granflow::cli::cmd_task},         {"report", granflow::cli::cmd_report}};
+    std::string names;
+    for (const auto& [name, run] : commands) {
+      if (command == name) return run(args);
+      names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    std::cerr << "granflow: unknown command '" << command << "'; allowed: " << names
+              << " (granflow --help)\n";
     return 2;
   } catch (const granflow::InputError& e) {
     std::cerr << "granflow " << command << ": error: " << e.what() << "\n";

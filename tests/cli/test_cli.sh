@@ -26,7 +26,7 @@ check() {  # check NAME EXPECTED_CODE PATTERN -- command...
 
 check "usage without a command" 2 "Usage: granflow COMMAND" -- "$gf"
 check "help" 0 "Commands:" -- "$gf" --help
-check "unknown command" 2 "unknown command 'frobnicate'" -- "$gf" frobnicate
+check "unknown command" 2 "unknown command 'frobnicate'; allowed: .*hard-gas, crosscheck, .*report" -- "$gf" frobnicate
 check "unknown option" 2 "unrecognised option|unrecognized option" -- "$gf" prepare --save x.gfc --bogus 1
 check "restitution out of range" 2 "restitution" -- "$gf" prepare --save x.gfc --restitution 1.5 --kn 1e5
 check "two stiffnesses" 2 "exclude each other" -- "$gf" prepare --save x.gfc --kn 1e5 --stiffness-number 10
@@ -59,6 +59,9 @@ check "clean keeps a user's file" 0 "other files are in it" -- "$gf" clean "$man
 check "prepare" 0 '"phi_G"' -- "$gf" prepare --n 100 --length 12 --pressure 20 --stiffness-number 1e4 \
   --strain 4 --save cell.gfc --json prep.json
 [ -s cell.gfc ] && [ -s prep.json ] || { echo "FAIL: prepare wrote no outputs"; failures=$((failures + 1)); }
+# 4 strain from a random start is not enough: said on stderr and in the JSON, not hidden.
+grep -q '"converged": false' prep.json && grep -q "warning: .*raise --strain" err.txt ||
+  { echo "FAIL: an unconverged prepare is not flagged"; failures=$((failures + 1)); }
 check "shear" 0 '"particle_steps_per_s"' -- "$gf" shear --config cell.gfc --strain 2 --discard 0.5 \
   --save sheared.gfc --json shear.json
 for key in '"walls"' '"central"' '"global"' '"phi_G"' '"I_G"' '"mu"' '"sem"' '"steps"'; do
@@ -74,6 +77,9 @@ check "from LAMMPS" 0 "lammps -> granflow" -- "$gf" convert cell.data back.gfc
 check "shear a LAMMPS file" 0 '"walls"' -- "$gf" shear --config cell.data --format lammps --strain 1 --discard 0.5
 check "VTK" 0 "-> vtk" -- "$gf" convert sheared.gfc cell.vtk
 grep -q "POINTS" cell.vtk || { echo "FAIL: VTK has no POINTS"; failures=$((failures + 1)); }
+check "convert: unknown output ending" 2 "'cell.xyz': the format is not known from its name; give --to" -- "$gf" convert sheared.gfc cell.xyz
+[ ! -e cell.xyz ] || { echo "FAIL: convert wrote a file of unknown format"; failures=$((failures + 1)); }
+check "convert: explicit format" 0 "granflow -> granflow" -- "$gf" convert sheared.gfc copy.state --to granflow
 check "bad LAMMPS file" 2 "bad.data" -- bash -c "echo garbage > bad.data; '$gf' convert bad.data x.gfc"
 check "crosscheck: bad part" 2 "--part: 4 is not a part" -- "$gf" crosscheck --part 4
 check "crosscheck: bad friction" 2 "--friction" -- "$gf" crosscheck --part 2 --friction -1
