@@ -55,7 +55,11 @@ if(GRANFLOW_PYTHON3)
   add_test(NAME refit_tau2_quick
            COMMAND ${GRANFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/refit/refit_tau2.py
                    ${PROJECT_SOURCE_DIR}/reports/quick H1)
-  set_tests_properties(refit_tau2_quick PROPERTIES LABELS script SKIP_RETURN_CODE 77)
+  add_test(NAME refit_tau2_medium
+           COMMAND ${GRANFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/refit/refit_tau2.py
+                   ${PROJECT_SOURCE_DIR}/reports/medium H1)
+  set_tests_properties(refit_tau2_quick refit_tau2_medium PROPERTIES LABELS script
+                       SKIP_RETURN_CODE 77)
 endif()
 # The Python module (pytest, Debian's python3-pytest), with the session of docs/python.md.
 if(GRANFLOW_PYTHON_MODULE)

@@ -7,7 +7,7 @@ labels = "H1/P_e=100 H1/P_e=170 H1/P_e=300 H1/P_e=520 H1/P_e=900 H1/P_e=2000 "
 set xlabel 'I_c'
 set ylabel '{/Symbol m}_c'
 mu1=0.277; mu2=0.85; I0=0.364
-g1=0.269165032; g2=0.71954351; gI0=0.212645599
+g1=0.270751351; g2=0.760821622; gI0=0.255439385
 set xrange [0:*]
 set yrange [0:*]
 plot for [k=0:5] 'series_H1.csv' using (column(1)==k && $8>0 ? $8 : NaN):6 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1)), 'steady_H1.csv' using 1:2 with points pt 6 ps 2 lc 'black' title 'steady', mu1 + (mu2-mu1)/(1+I0/x) with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)', g1 + (g2-g1)/(1+gI0/x) with lines lw 2 dt 2 lc 'red' title 'granflow fit'

@@ -7,6 +7,6 @@ labels = "H1/P_e=100 H1/P_e=170 H1/P_e=300 H1/P_e=520 H1/P_e=900 H1/P_e=2000 "
 set xlabel 'I_c'
 set ylabel '{/Symbol f}_c'
 ps=0.813; pm=0.28
-gs=0.814005396; gm=0.328833719
+gs=0.812778848; gm=0.316272593
 set xrange [0:*]
 plot for [k=0:5] 'series_H1.csv' using (column(1)==k && $8>0 ? $8 : NaN):4 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1)), 'steady_H1.csv' using 1:3 with points pt 6 ps 2 lc 'black' title 'steady', ps - pm*x with lines lw 2 lc 'black' title 'paper {/Symbol f}(I)', gs - gm*x with lines lw 2 dt 2 lc 'red' title 'granflow fit'

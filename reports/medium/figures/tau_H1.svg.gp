@@ -9,10 +9,10 @@ set xlabel '{/Symbol f}*_G - {/Symbol f}_G'
 set ylabel '{/Symbol t}_1 {/Symbol g}_w'
 set xrange [0:*]
 set yrange [0:*]
-plot 'steady_H1.csv' using 5:6:7 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_1', 0.0577711577 + 3.3526007*x with lines lc 'red' title 'linear fit'
+plot 'steady_H1.csv' using 5:6:7 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_1', 0.0551848147 + 3.18222723*x with lines lc 'red' title 'linear fit'
 set xlabel '({/Symbol f}*_G - {/Symbol f}_G)^{3/2}'
 set ylabel '{/Symbol t}_2 {/Symbol g}_w'
 set xrange [0:*]
 set yrange [0:*]
-plot 'steady_H1.csv' using ($5**1.5):8:9 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_2', 0.268091099 + 130.284103*x with lines lc 'red' title 'linear fit'
+plot 'steady_H1.csv' using ($5**1.5):8:9 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_2', 0.250631241 + 104.356694*x with lines lc 'red' title 'linear fit'
 unset multiplot
