@@ -752,6 +752,12 @@ TEST_CASE("locks: one holder, released when it ends, however it ends", "[workflo
   }
   CHECK(lock_holder(path).empty());
   { WorkLock again(path); }
+  // An empty lock file (a holder killed before it wrote its name) is simply free.
+  { std::ofstream truncate(path); }
+  {
+    WorkLock c(path);
+    CHECK_FALSE(c.took_over());
+  }
   // The name of a process that is gone (a killed run): taken over, and said so.
   { std::ofstream(path) << "999999999 " << host_name() << " 2026-01-01T00:00:00Z\n"; }
   {
