@@ -409,7 +409,7 @@ int cmd_task(const std::vector<std::string>& args) {
   // this one runs (the lock beside the directory, so none of it lands in the results).
   std::string dir = args[0];
   while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
-  wf::WorkLock lock(dir + ".lock", "task " + dir);
+  wf::WorkLock lock(dir + ".lock", "task " + dir, 2000);
   wf::run_task(dir, fs);
   lock.remove_file();
   return 0;

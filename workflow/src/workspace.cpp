@@ -238,8 +238,13 @@ std::string read_holder(const std::string& path) {
 
 }  // namespace
 
-WorkLock::WorkLock(const std::string& path, const std::string& what) : path_(path) {
+WorkLock::WorkLock(const std::string& path, const std::string& what, int patience_ms)
+    : path_(path) {
   fd_ = try_lock(path);
+  for (int waited = 0; fd_ < 0 && errno == EWOULDBLOCK && waited < patience_ms; waited += 10) {
+    ::usleep(10000);
+    fd_ = try_lock(path);
+  }
   if (fd_ < 0) {
     if (errno != EWOULDBLOCK)
       throw InputError("cannot take the lock " + path + ": " + std::strerror(errno));

@@ -69,9 +69,11 @@ nlohmann::json make_record(const nlohmann::json& task, const std::vector<std::st
 /// unlinked (a process waiting on an unlinked file's lock would hold a lock nobody sees).
 class WorkLock {
  public:
-  /// Throws InputError naming the holder if another process holds the lock; \a what says
+  /// Throws InputError naming the holder if another process holds the lock (after trying
+  /// for \a patience_ms: a `status` probing the lock holds it for an instant); \a what says
   /// what is locked, for the message.
-  explicit WorkLock(const std::string& path, const std::string& what = "work directory");
+  explicit WorkLock(const std::string& path, const std::string& what = "work directory",
+                    int patience_ms = 0);
   WorkLock(const WorkLock&) = delete;
   WorkLock& operator=(const WorkLock&) = delete;
   ~WorkLock();
