@@ -28,7 +28,7 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
       {"kind", "report"},
       {"label", "smoke"},
       {"dir", "report-smoke-fixture"},
-      {"work", data + "/work"},
+      {"work", data + "/study"},
       {"reports", (tmp / "reports" / "smoke").string()},
       {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
       {"identity", {{"engine", "granflow 0.1.0"}}},
@@ -137,7 +137,7 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     CHECK(gp.find("abs(x))") != std::string::npos);
     const std::string points = read_file((out / "figures" / "collapse_S.csv").string());
     const nlohmann::json fits =
-        nlohmann::json::parse(read_file(data + "/work/tasks/fit-S-fixture/fits.json"));
+        nlohmann::json::parse(read_file(data + "/study/tasks/fit-S-fixture/fits.json"));
     CHECK(static_cast<std::size_t>(std::count(points.begin(), points.end(), '\n')) ==
           1 + fits["collapse"]["points"].get<std::size_t>());
     // Fig. 1a draws every disk of the fixture's configuration.
@@ -159,7 +159,7 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
       fs::temp_directory_path() / ("granflow-sensitivity-test-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
   nlohmann::json base =
-      nlohmann::json::parse(read_file(data + "/work/tasks/fit-S-fixture/fits.json"));
+      nlohmann::json::parse(read_file(data + "/study/tasks/fit-S-fixture/fits.json"));
   base["variant"] = "default";
   base["cell_name"] = "S";
   base["cell"] = "default.S";
@@ -175,10 +175,10 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   // The fixture's tasks behind the fits (the tidy data reads every state point's axes from
   // them); the dense variant's fit has the densest state point only.
   fs::create_directories(tmp / "work");
-  fs::copy(data + "/work/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+  fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
   nlohmann::json fit_task =
-      nlohmann::json::parse(read_file(data + "/work/tasks/fit-S-fixture/task.json"));
-  const std::string series = read_file(data + "/work/tasks/fit-S-fixture/series.csv");
+      nlohmann::json::parse(read_file(data + "/study/tasks/fit-S-fixture/task.json"));
+  const std::string series = read_file(data + "/study/tasks/fit-S-fixture/series.csv");
   std::string dense_series = series.substr(0, series.find('\n') + 1);
   for (std::size_t at = series.find("\n2,"); at != std::string::npos;
        at = series.find("\n2,", at + 1))
