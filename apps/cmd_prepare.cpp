@@ -63,18 +63,8 @@ int cmd_prepare(const std::vector<std::string>& args) {
 
   const WallModel walls = parse_wall_model(vm["walls"].as<std::string>(), "--walls");
   prep.progress = terminal_progress("prepare");
-  nlohmann::json bulk;
-  Configuration config = walls == WallModel::kBulk
-                             ? bulk_wall_start(spec, material, prep, options, bulk)
-                             : make_wall_cell(spec);
-  store_material(material, config);
-  Simulation sim(std::move(config), ContactModel::make(material), options);
-  if (walls == WallModel::kBulk && prep.progress) {
-    const ProgressFn whole = prep.progress;
-    prep.progress = [whole](double f) { whole(0.5 + 0.5 * f); };
-  }
-  nlohmann::json summary = run_prepare(sim, prep);
-  if (walls == WallModel::kBulk) summary["bulk_walls"] = bulk["bulk_walls"];
+  PreparedCell prepared = prepare_wall_cell(spec, material, prep, walls, options);
+  nlohmann::json& summary = prepared.summary;
   // Not converged: H still drifting, or the wall stress far from P_e. Said, not hidden.
   nlohmann::json warnings = nlohmann::json::array();
   const double drift = summary["H_relative_drift"].get<double>();
@@ -90,7 +80,7 @@ int cmd_prepare(const std::vector<std::string>& args) {
   if (!warnings.empty()) summary["warnings"] = warnings;
   for (const auto& w : warnings)
     std::cerr << "granflow prepare: warning: " << w.get<std::string>() << "\n";
-  Configuration out = sim.configuration();
+  Configuration& out = prepared.config;
   out.set_property("prepared.pressure", std::to_string(prep.pressure));
   out.set_property("prepared.seed", std::to_string(spec.seed));
   save_configuration(out, vm["save"].as<std::string>());

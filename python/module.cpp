@@ -173,21 +173,15 @@ State prepare(const py::kwargs& kw) {
   if (!(prep.pressure > 0.0)) throw InputError("prepare: pressure must be positive");
   const Material m = material_of(o, Material{}, prep.pressure, "prepare");
   const WallModel walls = parse_wall_model(o.get<std::string>("walls", "deposit"), "walls");
-  json bulk;
   State s;
+  json summary;
   {
     py::gil_scoped_release release;
-    Configuration start = walls == WallModel::kBulk
-                              ? bulk_wall_start(spec, m, prep, SimulationOptions{}, bulk)
-                              : make_wall_cell(spec);
-    store_material(m, start);
-    Simulation sim(std::move(start), ContactModel::make(m));
-    json summary = run_prepare(sim, prep);
-    if (walls == WallModel::kBulk) summary["bulk_walls"] = bulk["bulk_walls"];
-    s.config = sim.configuration();
-    bulk = summary;
+    PreparedCell prepared = prepare_wall_cell(spec, m, prep, walls);
+    s.config = std::move(prepared.config);
+    summary = std::move(prepared.summary);
   }
-  s.summary = to_python(bulk);
+  s.summary = to_python(summary);
   return s;
 }
 

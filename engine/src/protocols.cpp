@@ -401,4 +401,22 @@ Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const
   return cut;
 }
 
+PreparedCell prepare_wall_cell(const WallCellSpec& cell, const Material& m, PrepareSpec prep,
+                               WallModel walls, const SimulationOptions& options) {
+  nlohmann::json bulk;
+  Configuration start = walls == WallModel::kBulk ? bulk_wall_start(cell, m, prep, options, bulk)
+                                                  : make_wall_cell(cell);
+  store_material(m, start);
+  Simulation sim(std::move(start), ContactModel::make(m), options);
+  if (walls == WallModel::kBulk && prep.progress) {
+    const ProgressFn whole = prep.progress;
+    prep.progress = [whole](double f) { whole(0.5 + 0.5 * f); };
+  }
+  PreparedCell out;
+  out.summary = run_prepare(sim, prep);
+  if (walls == WallModel::kBulk) out.summary["bulk_walls"] = bulk["bulk_walls"];
+  out.config = sim.configuration();
+  return out;
+}
+
 }  // namespace granflow

@@ -1,6 +1,8 @@
 #include "granflow/workflow/csv.hpp"
 
 #include <charconv>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "granflow/geometry/error.hpp"
@@ -53,6 +55,15 @@ Table parse_csv(const std::string& text, const std::string& source) {
     t.rows.push_back(std::move(cells));
   }
   return t;
+}
+
+std::string exact_number(double v) {
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
 }
 
 }  // namespace granflow::workflow

@@ -141,19 +141,9 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
     prep.gap_speed = p["gap_speed"].get<double>();
   }
   prep.progress = progress_file(dir, fs);
-  json bulk;
-  Configuration start = walls == WallModel::kBulk
-                            ? bulk_wall_start(spec, m, prep, SimulationOptions{}, bulk)
-                            : make_wall_cell(spec);
-  store_material(m, start);
-  Simulation sim(std::move(start), ContactModel::make(m));
-  if (walls == WallModel::kBulk && prep.progress) {
-    const ProgressFn whole = prep.progress;
-    prep.progress = [whole](double f) { whole(0.5 + 0.5 * f); };
-  }
-  json summary = run_prepare(sim, prep);
-  if (walls == WallModel::kBulk) summary["bulk_walls"] = bulk["bulk_walls"];
-  fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
+  const PreparedCell prepared = prepare_wall_cell(spec, m, prep, walls);
+  fs.write_atomic(dir + "/state.gfc", format_configuration(prepared.config));
+  const json& summary = prepared.summary;
   write_result(dir, "summary.json", summary, fs);
 }
 

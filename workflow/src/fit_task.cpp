@@ -193,24 +193,17 @@ Steady steady_values(const Point& p, const json& params) {
   Steady s;
   s.in_range = p.phi_g.value >= params["phi_G_range"][0].get<double>() &&
                p.phi_g.value <= params["phi_G_range"][1].get<double>();
-  if (p.steady_only()) {
-    s.phi_c = p.run_phi_c;
-    s.mu_c = p.run_mu_c;
-    s.i_c = p.run_i_c;
-    s.i_g = p.run_i_g;
-    s.source = "steady_run";
-    s.i_c_mean = {s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error};
-    return s;
+  if (!p.steady_only()) {  // (a steady-only point has no half periods: its steady run's values)
+    const double from = params["plateau_from"].get<double>() * params["half_period"].get<double>();
+    s.plateau = an::relaxed_plateau(p.times, p.cycles, from, p.density, 1.0);
+    const an::ExponentialFit tail = an::estimate_relaxation(p.times, p.cycles, an::MuOfI{},
+                                                            p.density, relaxation_options(params))
+                                        .fits.tau2;
+    const double need = params["plateau_min_tau2"].get<double>();
+    s.relaxed = tail.quality.usable() && from >= need * tail.tau.value;
+    s.first_tau2 = tail.quality.usable() ? tail.tau.value : an::kNaN;
   }
-  const double from = params["plateau_from"].get<double>() * params["half_period"].get<double>();
-  s.plateau = an::relaxed_plateau(p.times, p.cycles, from, p.density, 1.0);
-  const an::ExponentialFit tail =
-      an::estimate_relaxation(p.times, p.cycles, an::MuOfI{}, p.density, relaxation_options(params))
-          .fits.tau2;
-  const double need = params["plateau_min_tau2"].get<double>();
-  s.relaxed = tail.quality.usable() && from >= need * tail.tau.value;
-  s.first_tau2 = tail.quality.usable() ? tail.tau.value : an::kNaN;
-  if (params["steady_values"] == "plateau" && s.plateau.usable() && s.relaxed) {
+  if (!p.steady_only() && params["steady_values"] == "plateau" && s.plateau.usable() && s.relaxed) {
     const an::RelaxedPlateau& q = s.plateau;
     s.phi_c = {q.phi_c.mean, q.phi_c.sem};
     s.mu_c = {q.mu_c.mean, q.mu_c.sem};
@@ -226,6 +219,33 @@ Steady steady_values(const Point& p, const json& params) {
   }
   s.i_c_mean = {s.i_c.value * std::sqrt(p.normal_ratio), s.i_c.error};
   return s;
+}
+
+/// The steady part of a state point's entry in fits.json (a steady-only point's plateau is
+/// the empty default: no window, no half periods).
+json steady_json(const Point& p, const Steady& s) {
+  return {{"label", p.label},
+          {"phi_G", est(p.phi_g)},
+          {"phi_G_flowing", p.phi_g_flowing},
+          {"I_G", est(s.i_g)},
+          {"phi_c", est(s.phi_c)},
+          {"mu_c", est(s.mu_c)},
+          {"I_c", est(s.i_c)},
+          {"I_c_mean_normal_stress", est(s.i_c_mean)},
+          {"steady_source", s.source},
+          {"steady_run",
+           {{"phi_c", est(p.run_phi_c)},
+            {"mu_c", est(p.run_mu_c)},
+            {"I_c", est(p.run_i_c)},
+            {"I_G", est(p.run_i_g)}}},
+          {"plateau",
+           {{"from", num(s.plateau.from)},
+            {"relaxed", s.relaxed},
+            {"first_tau2", num(s.first_tau2)},
+            {"samples_per_half", s.plateau.samples},
+            {"half_periods", s.plateau.halves},
+            {"blocks", s.plateau.blocks}}},
+          {"in_phi_G_range", s.in_range}};
 }
 
 std::vector<double> values(const std::vector<an::Estimate>& e) {
@@ -331,37 +351,15 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       an::ExponentialFit none;
       none.quality.reason = "a steady-only state point: no reversals";
       an::FitQuality no_peak = none.quality;
-      out["state_points"].push_back(
-          {{"label", p.label},
-           {"steady_only", true},
-           {"phi_G", est(p.phi_g)},
-           {"phi_G_flowing", p.phi_g_flowing},
-           {"I_G", est(s.i_g)},
-           {"phi_c", est(s.phi_c)},
-           {"mu_c", est(s.mu_c)},
-           {"I_c", est(s.i_c)},
-           {"I_c_mean_normal_stress", est(s.i_c_mean)},
-           {"steady_source", s.source},
-           {"steady_run",
-            {{"phi_c", est(p.run_phi_c)},
-             {"mu_c", est(p.run_mu_c)},
-             {"I_c", est(p.run_i_c)},
-             {"I_G", est(p.run_i_g)}}},
-           {"plateau",
-            {{"from", nullptr},
-             {"relaxed", false},
-             {"first_tau2", nullptr},
-             {"samples_per_half", 0},
-             {"half_periods", 0},
-             {"blocks", 0}}},
-           {"in_phi_G_range", s.in_range},
-           {"first_phase_start", nullptr},
-           {"maximum", {{"time", nullptr}, {"value", nullptr}, {"quality", quality(no_peak)}}},
-           {"tau1", exponential(none)},
-           {"tau2", exponential(none)},
-           {"tail_start", nullptr},
-           {"in_laws", false},
-           {"not_in_laws", "steady-only state point (no reversals)"}});
+      json sp = steady_json(p, s);
+      sp["steady_only"] = true;
+      sp["first_phase_start"] = nullptr;
+      sp["maximum"] = {{"time", nullptr}, {"value", nullptr}, {"quality", quality(no_peak)}};
+      sp["tau1"] = sp["tau2"] = exponential(none);
+      sp["tail_start"] = nullptr;
+      sp["in_laws"] = false;
+      sp["not_in_laws"] = "steady-only state point (no reversals)";
+      out["state_points"].push_back(sp);
       continue;
     }
     an::RelaxationOptions ropt = relaxation_options(params);
@@ -377,37 +375,15 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     const std::vector<double>& t = p.times;
     const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
     const bool in_range = s.in_range;
-    json sp = {{"label", p.label},
-               {"phi_G", est(p.phi_g)},
-               {"phi_G_flowing", p.phi_g_flowing},
-               {"I_G", est(s.i_g)},
-               {"phi_c", est(s.phi_c)},
-               {"mu_c", est(s.mu_c)},
-               {"I_c", est(s.i_c)},
-               {"I_c_mean_normal_stress", est(s.i_c_mean)},
-               {"steady_source", s.source},
-               {"steady_run",
-                {{"phi_c", est(p.run_phi_c)},
-                 {"mu_c", est(p.run_mu_c)},
-                 {"I_c", est(p.run_i_c)},
-                 {"I_G", est(p.run_i_g)}}},
-               {"plateau",
-                {{"from", num(s.plateau.from)},
-                 {"relaxed", s.relaxed},
-                 {"first_tau2", num(s.first_tau2)},
-                 {"samples_per_half", s.plateau.samples},
-                 {"half_periods", s.plateau.halves},
-                 {"blocks", s.plateau.blocks}}},
-               {"in_phi_G_range", in_range},
-               {"first_phase_start",
-                rel.first_phase_start < t.size() ? json(t[rel.first_phase_start]) : json(nullptr)},
-               {"maximum",
-                {{"time", num(rel.fits.peak.time)},
-                 {"value", num(rel.fits.peak.value)},
-                 {"quality", quality(rel.fits.peak.quality)}}},
-               {"tau1", exponential(rel.fits.tau1)},
-               {"tau2", exponential(rel.fits.tau2)},
-               {"tail_start", num(rel.fits.tail_start)}};
+    json sp = steady_json(p, s);
+    sp["first_phase_start"] =
+        rel.first_phase_start < t.size() ? json(t[rel.first_phase_start]) : json(nullptr);
+    sp["maximum"] = {{"time", num(rel.fits.peak.time)},
+                     {"value", num(rel.fits.peak.value)},
+                     {"quality", quality(rel.fits.peak.quality)}};
+    sp["tau1"] = exponential(rel.fits.tau1);
+    sp["tau2"] = exponential(rel.fits.tau2);
+    sp["tail_start"] = num(rel.fits.tail_start);
     // The error of tau_1 and tau_2: the bootstrap's standard error over half periods when
     // there is one (the fit's own error treats the samples along t as independent, and they
     // are not: test_analysis_central.cpp measures 18 % and 57 % coverage for it), else the

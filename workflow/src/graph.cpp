@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <unordered_map>
 
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/protocols.hpp"
 #include "granflow/version.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
+#include "granflow/workflow/csv.hpp"
 #include "granflow/workflow/sha256.hpp"
 
 namespace granflow::workflow {
@@ -29,14 +29,7 @@ json material_json(const Material& m) {
 /// A state point's value in its label: %g when that reads back exactly (every shipped
 /// manifest), else as many digits as it takes, so two state points never share a label
 /// (20 and 20.000001 did).
-std::string pressure_label(double p) {
-  char buf[40];
-  for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, p);
-    if (std::strtod(buf, nullptr) == p) break;
-  }
-  return buf;
-}
+std::string pressure_label(double p) { return exact_number(p); }
 
 /// Steps of \a strain at gamma_w = 1 with the time step of material \a m.
 double steps_for(const Material& m, double strain) { return strain / ContactModel::make(m).dt; }

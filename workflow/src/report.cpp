@@ -131,30 +131,6 @@ double value_of(const json& e) {
   return e.contains("value") && e["value"].is_number() ? e["value"].get<double>() : std::nan("");
 }
 
-/// The task directory of the first input of \a kind of the task in \a dir.
-std::string input_dir(const std::string& work, const std::string& dir, const std::string& kind,
-                      FileSystem& fs, bool last = false) {
-  const json t = json::parse(fs.read(dir + "/task.json"));
-  std::string found;
-  for (const json& in : t["inputs"])
-    if (in["kind"] == kind) {
-      found = work + "/tasks/" + in["dir"].get<std::string>();
-      if (!last) break;
-    }
-  if (found.empty()) throw RunError(dir + ": the task has no " + kind + " input");
-  return found;
-}
-
-/// The directory of the \a index-th input of \a kind of the task in \a dir.
-std::string input_dir_at(const std::string& work, const std::string& dir, const std::string& kind,
-                         std::size_t index, FileSystem& fs) {
-  const json t = json::parse(fs.read(dir + "/task.json"));
-  std::size_t k = 0;
-  for (const json& in : t["inputs"])
-    if (in["kind"] == kind && k++ == index) return work + "/tasks/" + in["dir"].get<std::string>();
-  throw RunError(dir + ": the task has no " + kind + " input " + std::to_string(index));
-}
-
 /// The figures of one cell, like the paper's figs 1a, 2, 3, 4 and 5; returns their Markdown.
 /// Data files beside the scripts make every figure redrawable by hand.
 std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,
@@ -212,7 +188,7 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   const std::string agg = input_dir_at(work, fdir, "aggregate", densest, fs);
   // Fig. 1a: the cell of the densest state point after its steady shear, disks drawn.
   {
-    const std::string steady_dir = input_dir(work, agg, "steady", fs);
+    const std::string steady_dir = input_dir_at(work, agg, "steady", 0, fs);
     const Configuration c =
         parse_configuration(fs.read(steady_dir + "/state.gfc"), steady_dir + "/state.gfc");
     std::string disks = "# x y radius rgb (flowing disks blue, wall disks grey)\n";

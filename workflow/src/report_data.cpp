@@ -18,13 +18,7 @@ std::string cell(const json& v) {
   if (v.is_number_integer()) return v.dump();  // seeds: every digit
   if (!v.is_number()) return "nan";
   const double x = v.get<double>();
-  if (!std::isfinite(x)) return "nan";
-  char buf[40];
-  for (int digits = 6; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
+  return std::isfinite(x) ? exact_number(x) : "nan";
 }
 
 /// A text field: quoted only when it must be (RFC 4180).
@@ -37,10 +31,6 @@ std::string text(const std::string& s) {
 
 json task_of(const std::string& dir, const FileSystem& fs) {
   return json::parse(fs.read(dir + "/task.json"));
-}
-
-std::string input(const std::string& work, const json& task, std::size_t k) {
-  return work + "/tasks/" + task.at("inputs").at(k).at("dir").get<std::string>();
 }
 
 /// The axes of one state point, from its preparation's parameters.
@@ -59,15 +49,15 @@ std::string axis_cells(const json& fits, const json& sp, const Axes& a) {
   const json& m = a.prep.at("material");
   const std::string variant = fits.value("variant", "");
   return text(variant.empty() ? "default" : variant) + "," +
-         text(fits.value("cell_name", fits.value("cell", ""))) +
-         "," + text(sp.at("label").get<std::string>()) + "," + cell(c.at("N")) + "," +
-         cell(c.at("L")) + "," + cell(c.at("W")) + "," + text(c.value("walls", "deposit")) + "," +
-         cell(c.value("seed", json())) + "," + cell(a.prep.at("P_e")) + "," + cell(a.prep.value("target_phi_G", json())) + "," +
-         cell(m.value("kn", json())) + "," + cell(m.value("kt_ratio", json())) + "," +
-         cell(m.value("restitution", json())) + "," + text(m.value("damping", "")) + "," +
-         cell(m.value("friction", json())) + "," + cell(m.value("tangential_damping", json())) +
-         "," + cell(m.value("dt_fraction", json())) + "," + cell(a.half_period) + "," +
-         cell(a.height);
+         text(fits.value("cell_name", fits.value("cell", ""))) + "," +
+         text(sp.at("label").get<std::string>()) + "," + cell(c.at("N")) + "," + cell(c.at("L")) +
+         "," + cell(c.at("W")) + "," + text(c.value("walls", "deposit")) + "," +
+         cell(c.value("seed", json())) + "," + cell(a.prep.at("P_e")) + "," +
+         cell(a.prep.value("target_phi_G", json())) + "," + cell(m.value("kn", json())) + "," +
+         cell(m.value("kt_ratio", json())) + "," + cell(m.value("restitution", json())) + "," +
+         text(m.value("damping", "")) + "," + cell(m.value("friction", json())) + "," +
+         cell(m.value("tangential_damping", json())) + "," + cell(m.value("dt_fraction", json())) +
+         "," + cell(a.half_period) + "," + cell(a.height);
 }
 
 /// value and sem of an estimate {value, error}.
@@ -83,6 +73,16 @@ json param(const json& e, const json& quality) {
 }
 
 }  // namespace
+
+std::string input_dir_at(const std::string& work, const std::string& dir, const std::string& kind,
+                         std::size_t index, const FileSystem& fs) {
+  const json t = task_of(dir, fs);
+  std::size_t k = 0;
+  for (const json& in : t.at("inputs"))
+    if (in.at("kind") == kind && k++ == index)
+      return work + "/tasks/" + in["dir"].get<std::string>();
+  throw RunError(dir + ": the task has no " + kind + " input " + std::to_string(index));
+}
 
 void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string& work,
                      const std::string& out_dir, FileSystem& fs) {
@@ -101,9 +101,9 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
     std::vector<Axes> axes;
     for (std::size_t k = 0; k < sps.size(); ++k) {
       // fit <- aggregate k <- steady <- prepare
-      const std::string agg = input(work, ftask, k);
-      const std::string steady = input(work, task_of(agg, fs), 0);
-      const std::string prep = input(work, task_of(steady, fs), 0);
+      const std::string agg = input_dir_at(work, fdir, "aggregate", k, fs);
+      const std::string steady = input_dir_at(work, agg, "steady", 0, fs);
+      const std::string prep = input_dir_at(work, steady, "prepare", 0, fs);
       Axes a;
       a.prep = task_of(prep, fs).at("params");
       a.height = json::parse(fs.read(agg + "/steady.json")).value("H", std::nan(""));
@@ -111,8 +111,8 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
       axes.push_back(a);
       const json& sp = sps[k];
       const bool usable2 = sp.at("tau2").at("quality").value("usable", false);
-      points += axis_cells(fits, sp, a) + "," + (sp.value("steady_only", false) ? "1" : "0") +
-                "," + (sp.value("in_laws", true) ? "1" : "0") + "," +
+      points += axis_cells(fits, sp, a) + "," + (sp.value("steady_only", false) ? "1" : "0") + "," +
+                (sp.value("in_laws", true) ? "1" : "0") + "," +
                 text(sp.value("steady_source", "")) + "," + pair(sp.at("phi_G")) + "," +
                 cell(sp.value("phi_G_flowing", json())) + "," + pair(sp.at("I_G")) + "," +
                 pair(sp.at("phi_c")) + "," + pair(sp.at("mu_c")) + "," + pair(sp.at("I_c")) + "," +
@@ -125,8 +125,8 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
     // The fit's series: state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,
     // delta_mu,delta_mu_sem,kappa.
     const Table s = parse_csv(fs.read(fdir + "/series.csv"), fdir + "/series.csv");
-    const std::vector<std::string> cols = {"time",     "phi_c",        "phi_c_sem", "mu_c",
-                                           "mu_c_sem", "I_c",          "I_c_sem",   "delta_mu",
+    const std::vector<std::string> cols = {"time",         "phi_c", "phi_c_sem", "mu_c",
+                                           "mu_c_sem",     "I_c",   "I_c_sem",   "delta_mu",
                                            "delta_mu_sem", "kappa"};
     std::vector<std::vector<double>> values;
     for (const std::string& c : cols) values.push_back(s.numbers(c));

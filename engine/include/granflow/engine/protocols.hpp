@@ -85,6 +85,17 @@ std::size_t bulk_wall_disks(const WallCellSpec& cell);
 Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,
                               const SimulationOptions& options, nlohmann::json& summary);
 
+/// A wall cell built with \a walls (make_wall_cell, or bulk_wall_start) and prepared by
+/// run_prepare, as `granflow prepare`, the prepare task and the Python module do: the
+/// material is stored in the configuration; with bulk walls the summary has `bulk_walls`
+/// and \a prep's progress runs over the bulk run (first half) and the preparation.
+struct PreparedCell {
+  Configuration config;
+  nlohmann::json summary;
+};
+PreparedCell prepare_wall_cell(const WallCellSpec& cell, const Material& m, PrepareSpec prep,
+                               WallModel walls, const SimulationOptions& options = {});
+
 /// The model's constants as JSON (kn, kt, restitution, damping, friction, zeta, gamma_n,
 /// collision_time, dt).
 nlohmann::json model_json(const ContactModel& model);

@@ -16,6 +16,10 @@ struct Table {
   std::string source;
 };
 
+/// \a v in the shortest %g form that reads back exactly: %g (six digits) when that is exact,
+/// else as many digits as it takes (at most 17).
+std::string exact_number(double v);
+
 /// Parses CSV text (no quoting: granflow's tables hold numbers and simple names).
 Table parse_csv(const std::string& text, const std::string& source);
 

@@ -13,6 +13,11 @@
 
 namespace granflow::workflow {
 
+/// The directory of the \a index-th input of \a kind of the finished task in \a dir (read
+/// from its task.json); RunError if it has none.
+std::string input_dir_at(const std::string& work, const std::string& dir, const std::string& kind,
+                         std::size_t index, const FileSystem& fs);
+
 /// Writes state_points.csv, series.csv and fits.json into \a out_dir from the finished fit
 /// tasks in \a fit_dirs (and, through their task.json inputs, the aggregates, steady runs
 /// and preparations behind every state point).
