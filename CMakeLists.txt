@@ -48,6 +48,22 @@ find_package(md4c CONFIG REQUIRED)  # libmd4c-dev, libmd4c-html0-dev: the HTML r
 
 # The engine version enters every task identity (workflow) and every output header.
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
+# Provenance (every task record, the report, --version): the compiler, the build type and
+# flags, and md4c's version here; the git revision at every build (workflow/CMakeLists.txt).
+get_directory_property(_options COMPILE_OPTIONS)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _type)
+string(JOIN " " GRANFLOW_BUILD_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_type}} ${_options})
+string(STRIP "${GRANFLOW_BUILD_FLAGS}" GRANFLOW_BUILD_FLAGS)
+find_package(PkgConfig QUIET)
+set(GRANFLOW_MD4C_VERSION unknown)
+if(PkgConfig_FOUND)
+  pkg_check_modules(GRANFLOW_MD4C_PC QUIET md4c)
+  if(GRANFLOW_MD4C_PC_FOUND)
+    set(GRANFLOW_MD4C_VERSION ${GRANFLOW_MD4C_PC_VERSION})
+  endif()
+endif()
+configure_file(cmake/build_config.hpp.in ${PROJECT_BINARY_DIR}/generated/granflow/build_config.hpp
+               @ONLY)
 # The quick study is built in: `granflow make` with no manifest runs it.
 file(READ ${PROJECT_SOURCE_DIR}/manifests/quick.json GRANFLOW_QUICK_MANIFEST)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS manifests/quick.json)

@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/version.hpp"
+#include "granflow/workflow/build_info.hpp"
 
 namespace {
 
@@ -46,7 +47,19 @@ int main(int argc, char** argv) {
     return args.empty() ? 2 : 0;
   }
   if (args[0] == "--version") {
+    // The first line is the version alone; then what bit-identity depends on (the same
+    // document as every task record's "build").
+    const auto build = granflow::workflow::build_info();
     std::cout << "granflow " << granflow::kVersion << "\n";
+    std::string dirty = build["git_dirty"].is_boolean()
+                            ? (build["git_dirty"].get<bool>() ? " (uncommitted changes)" : "")
+                            : " (changes unknown)";
+    std::cout << "git revision: " << build["git_revision"].get<std::string>() << dirty << "\n"
+              << "compiler: " << build["compiler"].get<std::string>() << ", "
+              << build["build_type"].get<std::string>() << " " << build["flags"].get<std::string>()
+              << "\n";
+    for (const auto& [name, v] : build["libraries"].items())
+      std::cout << name << ": " << v.get<std::string>() << "\n";
     return 0;
   }
   const std::string command = args[0];

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "granflow/geometry/atomic_file.hpp"
+#include "granflow/workflow/build_info.hpp"
 #include "granflow/workflow/report.hpp"
 
 using namespace granflow;
@@ -65,10 +66,24 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
                                              "data/series.csv",
                                              "data/fits.json"};
   const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  const std::string this_build = build_summary(build_info());
+  {
+    // Provenance: the fit's record names its build, the aggregates' records have none.
+    const std::string md = read_file((out / "report.md").string());
+    CHECK(md.find("| granflow 0.1.0, git 0123456789ab, GNU 12.2.0 Release -O3 -DNDEBUG, Boost "
+                  "1.74.0, Eigen 3.4.0, GSL 2.7.1, md4c 0.4.8, nlohmann_json 3.11.2 | 1 fit |") !=
+          std::string::npos);
+    CHECK(md.find("| not recorded | 3 aggregate |") != std::string::npos);
+    CHECK(md.find("| " + this_build + " | this report |") != std::string::npos);
+  }
   for (const std::string& name : compared) {
     INFO(name);
     REQUIRE(fs::exists(out / name));
     std::string got = read_file((out / name).string());
+    // The report names its own build (revision, compiler, flags): one fixed word in the
+    // reference, so that it holds for every build.
+    for (std::size_t at; (at = got.find(this_build)) != std::string::npos;)
+      got.replace(at, this_build.size(), "THIS-BUILD");
     const fs::path expected = fs::path(data) / "expected" / name;
     if (regenerate) {
       fs::create_directories(expected.parent_path());
@@ -117,6 +132,13 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     CHECK(html.find("<thead>") != std::string::npos);
     CHECK(html.find("<strong>fits</strong>") != std::string::npos);
     CHECK(html.find("&lt;overlap&gt;/d") != std::string::npos);
+    // Text with Markdown's punctuation in it stays text: the stars of phi*_G in a caption
+    // are not emphasis (they were: "<em>Fig. 5: tau_1 against phi</em>_G ...").
+    if (gnuplot) {
+      CHECK(html.find("<em>Fig. 5: tau_1 against phi*_G - phi_G and tau_2 against (phi*_G - "
+                      "phi_G)^(3/2)") != std::string::npos);
+      CHECK(html.find("</em>_") == std::string::npos);
+    }
   }
   if (gnuplot) {
     for (const char* f : {"cell_S", "profiles_S", "mu_I_S", "phi_I_S", "phi_c_S", "delta_mu_S",

@@ -1,5 +1,6 @@
 // The workflow: manifest validation, task identities (which changes rerun what), the scan
 // and the runner, with the file system and the process runner faked behind their interfaces.
+#include <gsl/gsl_version.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -11,6 +12,7 @@
 
 #include "fake_file_system.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/build_info.hpp"
 #include "granflow/workflow/execute.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
@@ -767,4 +769,35 @@ TEST_CASE("locks: one holder, released when it ends, however it ends", "[workflo
     CHECK_FALSE(std::filesystem::exists(path));
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("every task record says which build ran it", "[workflow][provenance]") {
+  granflow::test::FakeFileSystem fs;
+  fs.write_atomic("d/out.txt", "x");
+  const json task = {{"id", "abc"},
+                     {"kind", "fit"},
+                     {"label", "S"},
+                     {"identity", {{"engine", engine_version()}}},
+                     {"inputs", json::array()}};
+  const json record = make_record(task, {"out.txt"}, "d", fs, "2026-01-01T00:00:00Z", 1.0);
+  REQUIRE(record.contains("build"));
+  const json& b = record["build"];
+  CHECK(b == build_info());
+  CHECK(b["version"] == engine_version());
+  const std::string rev = b["git_revision"].get<std::string>();
+  // A git checkout gives the full hash and a yes/no dirty flag; a tarball "unknown" twice.
+  if (rev == "unknown") {
+    CHECK(b["git_dirty"] == "unknown");
+  } else {
+    CHECK(rev.size() == 40);
+    CHECK(rev.find_first_not_of("0123456789abcdef") == std::string::npos);
+    CHECK(b["git_dirty"].is_boolean());
+  }
+  CHECK_FALSE(b["compiler"].get<std::string>().empty());
+  CHECK(b["flags"].get<std::string>().find("-W") != std::string::npos);
+  for (const char* lib : {"GSL", "Boost", "nlohmann_json", "Eigen", "md4c"}) {
+    INFO(lib);
+    CHECK(b["libraries"].contains(lib));
+  }
+  CHECK(b["libraries"]["GSL"].get<std::string>().rfind(gsl_version, 0) == 0);
 }

@@ -26,6 +26,8 @@ check() {  # check NAME EXPECTED_CODE PATTERN -- command...
 
 check "usage without a command" 2 "Usage: granflow COMMAND" -- "$gf"
 check "help" 0 "Commands:" -- "$gf" --help
+check "version names the build" 0 "^git revision: ([0-9a-f]{40}|unknown)" -- "$gf" --version
+check "version names the libraries" 0 "^GSL: [0-9]" -- "$gf" --version
 check "unknown command" 2 "unknown command 'frobnicate'; allowed: .*hard-gas, crosscheck, .*report" -- "$gf" frobnicate
 check "unknown option" 2 "unrecognised option|unrecognized option" -- "$gf" prepare --save x.gfc --bogus 1
 check "restitution out of range" 2 "restitution" -- "$gf" prepare --save x.gfc --restitution 1.5 --kn 1e5

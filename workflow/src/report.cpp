@@ -7,9 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/build_info.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
 #include "granflow/workflow/report_data.hpp"
@@ -46,13 +49,13 @@ struct ReportTable {
   std::vector<std::vector<std::string>> rows;
   std::string markdown() const {
     std::string out = "| ";
-    for (const auto& h : header) out += h + " | ";
+    for (const auto& h : header) out += markdown_text(h) + " | ";
     out += "\n|";
     for (std::size_t k = 0; k < header.size(); ++k) out += "---|";
     out += "\n";
     for (const auto& r : rows) {
       out += "| ";
-      for (const auto& c : r) out += c + " | ";
+      for (const auto& c : r) out += markdown_text(c) + " | ";
       out += "\n";
     }
     return out;
@@ -182,7 +185,8 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   std::string md = "\n### Figures, cell " + cell + "\n\n";
   bool ok = true;
   auto add = [&](const std::string& name, const std::string& caption) {
-    md += "![" + caption + "](figures/" + name + "_" + cell + ".svg)\n\n*" + caption + "*\n\n";
+    md += "![" + markdown_text(caption) + "](figures/" + name + "_" + cell + ".svg)\n\n*" +
+          markdown_text(caption) + "*\n\n";
   };
   // Figs. 1a and 2 read the densest (last) state point's aggregate and its steady state.
   const std::string agg = input_dir_at(work, fdir, "aggregate", densest, fs);
@@ -493,6 +497,43 @@ json paper_values(const std::string& cell) {
           {"m", 0.28},    {"phi_star_G", h2 ? 0.813 : 0.805}};
 }
 
+namespace {
+
+/// The builds that ran the tasks this report rests on (every record reachable from its
+/// inputs, "build" key), each with how many tasks of which kind, then this report's own.
+std::string builds_markdown(const json& task, const std::string& work, const FileSystem& fs) {
+  std::map<std::string, std::map<std::string, int>> builds;  // summary -> kind -> tasks
+  std::set<std::string> seen;
+  std::vector<json> todo(task["inputs"].begin(), task["inputs"].end());
+  while (!todo.empty()) {
+    const json in = todo.back();
+    todo.pop_back();
+    const std::string d = in.value("dir", std::string());
+    if (d.empty() || !seen.insert(d).second) continue;
+    const std::string path = work + "/tasks/" + d + "/record.json";
+    if (!fs.exists(path)) continue;
+    const json record = json::parse(fs.read(path), nullptr, false);
+    if (!record.is_object()) continue;
+    ++builds[build_summary(record.value("build", json()))][in.value("kind", std::string("?"))];
+    if (record.contains("inputs") && record["inputs"].is_array())
+      for (const json& next : record["inputs"]) todo.push_back(next);
+  }
+  std::string md =
+      "\nBuilds that ran these tasks (git revision, compiler and flags, "
+      "libraries; \"not recorded\": a record from before records named their build):\n\n"
+      "| build | tasks |\n|---|---|\n";
+  for (const auto& [summary, kinds] : builds) {
+    std::string count;
+    for (const auto& [kind, n] : kinds)
+      count += (count.empty() ? "" : ", ") + std::to_string(n) + " " + kind;
+    md += "| " + summary + " | " + count + " |\n";
+  }
+  md += "| " + build_summary(build_info()) + " | this report |\n";
+  return md;
+}
+
+}  // namespace
+
 void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& p = task["params"];
   const std::string work = task["work"].get<std::string>();
@@ -514,6 +555,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   for (const json& in : task["inputs"])
     md += "| " + in["kind"].get<std::string>() + " " + in["dir"].get<std::string>() + " | `" +
           in["id"].get<std::string>().substr(0, 16) + "` |\n";
+  md += builds_markdown(task, work, fs);
   md += "\n## Manifest summary\n\n```json\n" + p["manifest"].dump(2) + "\n```\n";
   std::vector<ReportTable> tables;
   std::string figure_md;
@@ -645,7 +687,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   if (!fit_dirs.empty()) write_tidy_data(fit_dirs, work, out + "/data", fs);
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
-    md += "\n### " + t.caption + "\n\n" + t.markdown();
+    md += "\n### " + markdown_text(t.caption) + "\n\n" + t.markdown();
     fs.write_atomic(out + "/tables/" + t.name + ".csv", t.csv());
     fs.write_atomic(out + "/tables/" + t.name + ".tex", t.latex());
   }

@@ -6,6 +6,17 @@
 
 namespace granflow::workflow {
 
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    if (c == '\\' || c == '`' || c == '*' || c == '[' || c == ']' || c == '<' || c == '|')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string html_escape(const std::string& text) {
   std::string out;
   for (char c : text) switch (c) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/build_info.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -206,6 +207,7 @@ json make_record(const json& task, const std::vector<std::string>& outputs, cons
           {"inputs", task["inputs"]},
           {"outputs", out},
           {"code_version", task["identity"]["engine"]},
+          {"build", build_info()},
           {"host", host_name()},
           {"pid", static_cast<long>(::getpid())},
           {"start", start},
