@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -88,13 +89,16 @@ int cmd_make(const std::vector<std::string>& args) {
     ("keep-going", po::bool_switch(), "after a failure, run every task that does not depend on it")
     ("executor", po::value<std::string>()->default_value("local"), "local | slurm (submit every task as an sbatch job and exit; docs/slurm.md)")
     ("profile", po::value<std::string>(), "Slurm cluster profile (JSON: partition, account, time, mem, sbatch_args, granflow; docs/slurm.md)")
+    ("speed", po::value<double>(), "engine speed for the cost estimate, particle-steps/s per core (default: the recorded speed of finished tasks, else a 1-s micro-benchmark)")
+    ("speed-from", po::value<std::vector<std::string>>(), "also take recorded speeds from the finished tasks of this work directory (repeatable): plan a study from a smaller one")
     ("target", po::value<std::vector<std::string>>(), "kinds, labels or label prefixes (default: all)");
   // clang-format on
   po::variables_map vm;
   if (!parse_study_command(
           args, o, vm,
           "Usage: granflow make [MANIFEST] [-j N] [-n|--dry-run] [--explain] [--keep-going]\n"
-          "       [--executor local|slurm] [--profile FILE] [--work DIR] [TARGET...]\n\n"
+          "       [--speed S] [--speed-from DIR] [--executor local|slurm] [--profile FILE]\n"
+          "       [--work DIR] [TARGET...]\n\n"
           "Runs the study's tasks that are not up to date (prepare -> steady -> reversal\n"
           "chunks), independent ones in parallel, each as its own `granflow task` process.\n"
           "A second make while one runs is refused; a killed run's lock is taken over and\n"
@@ -119,6 +123,25 @@ int cmd_make(const std::vector<std::string>& args) {
     throw InputError("--profile: a cluster profile needs --executor slurm");
   opt.terminal = ::isatty(STDOUT_FILENO) != 0;
   wf::RealFileSystem fs;
+  double speed = 0.0;
+  if (vm.count("speed")) {
+    speed = vm["speed"].as<double>();
+    if (!(speed > 0.0) || !std::isfinite(speed))
+      throw InputError("--speed: " + std::to_string(speed) +
+                       " is not a speed; give particle-steps/s per core, > 0");
+  }
+  std::vector<std::string> speed_dirs = {l.work.root};
+  if (vm.count("speed-from"))
+    for (const std::string& d : vm["speed-from"].as<std::vector<std::string>>()) {
+      if (!fs.exists(d + "/tasks"))
+        throw InputError("--speed-from: " + d +
+                         " is not a granflow work directory (it has no tasks/)");
+      speed_dirs.push_back(d);
+    }
+  // Only the dry run prints costs; a real run orders by them, for which the speed of tasks
+  // that step is a common factor: no benchmark then.
+  opt.cost = wf::cost_model(speed_dirs, fs, speed,
+                            [&] { return opt.dry_run ? wf::benchmark_engine_speed() : 3e7; });
   wf::select_tasks(l.graph, opt.targets);  // reject unknown targets before touching anything
   if (opt.executor == "slurm") {
     // Validate the profile before touching anything; then submit under the lock and exit.
@@ -127,7 +150,6 @@ int cmd_make(const std::vector<std::string>& args) {
                                          : wf::SlurmProfile{};
     wf::SlurmScheduler slurm;
     if (opt.dry_run) {
-      opt.particle_steps_per_s = wf::engine_speed(l.graph, l.work, fs);
       return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
     }
     fs.make_dirs(l.work.root);
@@ -137,7 +159,6 @@ int cmd_make(const std::vector<std::string>& args) {
   }
   wf::PosixProcessRunner runner;
   if (opt.dry_run) {  // touches nothing: no work directory is created
-    opt.particle_steps_per_s = wf::engine_speed(l.graph, l.work, fs);
     return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
   }
   fs.make_dirs(l.work.root);

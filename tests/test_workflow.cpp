@@ -391,20 +391,21 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
   {
     granflow::test::FakeFileSystem fs;
     FakeRunner runner(fs);
-    runner.failing = {"prepare S/P_e=20"};
+    // The densest state point's chain is the longest (the smallest time step): it starts first.
+    runner.failing = {"prepare S/P_e=180"};
     CHECK(make(g, w, fs, runner, o, out) == 1);
     CHECK(runner.order ==
-          std::vector<std::string>{"prepare S/P_e=20"});  // stopped at the first failure
+          std::vector<std::string>{"prepare S/P_e=180"});  // stopped at the first failure
   }
   {
     granflow::test::FakeFileSystem fs;
     FakeRunner runner(fs);
-    runner.failing = {"prepare S/P_e=20"};
+    runner.failing = {"prepare S/P_e=180"};
     o.keep_going = true;
     CHECK(make(g, w, fs, runner, o, out) == 1);
     CHECK(runner.order.size() == 1 + 2 * 5);  // the other two state points ran through
     for (const std::string& label : runner.order)
-      CHECK((label == "prepare S/P_e=20" || label.find("S/P_e=20") == std::string::npos));
+      CHECK((label == "prepare S/P_e=180" || label.find("S/P_e=180") == std::string::npos));
   }
   CHECK_THROWS_WITH(select_tasks(g, {"H9"}), Catch::Contains("target 'H9' matches no task"));
   CHECK(select_tasks(g, {"S/P_e=60/r0/c1"}).size() == 4);  // the chunk and its inputs
@@ -800,4 +801,105 @@ TEST_CASE("every task record says which build ran it", "[workflow][provenance]")
     CHECK(b["libraries"].contains(lib));
   }
   CHECK(b["libraries"]["GSL"].get<std::string>().rfind(gsl_version, 0) == 0);
+}
+
+TEST_CASE("the cost model: recorded speed per kind, --speed, the benchmark as fallback",
+          "[workflow][cost]") {
+  granflow::test::FakeFileSystem fs;
+  auto finished = [&](const std::string& root, const std::string& name, const std::string& kind,
+                      double steps, const std::string& record) {
+    fs.make_dirs(root + "/tasks");
+    fs.make_dirs(root + "/tasks/" + name);
+    fs.write_atomic(root + "/tasks/" + name + "/task.json",
+                    json{{"kind", kind}, {"particle_steps", steps}}.dump());
+    fs.write_atomic(root + "/tasks/" + name + "/record.json", record);
+  };
+  finished("w", "r1", "reversal", 1e8, R"({"seconds": 10})");
+  finished("w", "r2", "reversal", 2e8, R"({"seconds": 10})");
+  finished("w", "p1", "prepare", 1e7, R"({"seconds": 2})");
+  finished("w", "a1", "aggregate", 0, R"({"seconds": 4})");
+  finished("w", "a2", "aggregate", 0, R"({"seconds": 6})");
+  finished("w", "bad", "reversal", 1e9, R"({"seconds": )");  // damaged: ignored
+  int benchmarks = 0;
+  auto bench = [&] {
+    ++benchmarks;
+    return 1e6;
+  };
+  const CostModel c = cost_model({"w"}, fs, 0.0, bench);
+  CHECK(benchmarks == 0);
+  CHECK(c.speed.at("reversal") == Approx(1.5e7));
+  CHECK(c.speed.at("prepare") == Approx(5e6));
+  CHECK(c.seconds.at("aggregate") == Approx(5.0));
+  CHECK(c.default_speed == Approx(3.1e8 / 22.0));  // pooled, for a kind not yet recorded
+  CHECK_THAT(c.source, Catch::Contains("reversal 1.5e+07 (2 tasks)"));
+  Task rev{"reversal", "x", json::object(), {}, "id", 3e8};
+  CHECK(c.task_seconds(rev) == Approx(20.0));
+  Task steady{"steady", "x", json::object(), {}, "id", 3.1e8 / 22.0};
+  CHECK(c.task_seconds(steady) == Approx(1.0));
+  Task agg{"aggregate", "x", json::object(), {}, "id", 0.0};
+  CHECK(c.task_seconds(agg) == Approx(5.0));
+  // --speed overrides every stepping kind.
+  const CostModel s = cost_model({"w"}, fs, 3e7, bench);
+  CHECK(s.task_seconds(rev) == Approx(10.0));
+  CHECK(s.task_seconds(agg) == Approx(5.0));
+  CHECK_THAT(s.source, Catch::Contains("--speed"));
+  // Another study's records (--speed-from) count beside the study's own.
+  finished("other", "r3", "reversal", 6e8, R"({"seconds": 10})");
+  CHECK(cost_model({"w", "other"}, fs, 0.0, bench).speed.at("reversal") == Approx(3e7));
+  CHECK(benchmarks == 0);
+  // Nothing recorded: the micro-benchmark, once.
+  const CostModel b = cost_model({"empty"}, fs, 0.0, bench);
+  CHECK(benchmarks == 1);
+  CHECK(b.task_seconds(rev) == Approx(300.0));
+  CHECK_THAT(b.source, Catch::Contains("micro-benchmark"));
+}
+
+TEST_CASE("the plan: total, critical path, and the list schedule's wall time", "[workflow][cost]") {
+  // Four 50-s tasks first in graph order, then a chain of three 100-s tasks.
+  TaskGraph g;
+  for (int k = 0; k < 4; ++k)
+    g.tasks.push_back({"steady", "s" + std::to_string(k), {}, {}, "", 1.5e9});
+  g.tasks.push_back({"reversal", "c0", {}, {}, "", 3e9});
+  g.tasks.push_back({"reversal", "c1", {}, {4}, "", 3e9});
+  g.tasks.push_back({"reversal", "c2", {}, {5}, "", 3e9});
+  CostModel c;  // 3e7 particle-steps/s: 50 s and 100 s
+  const std::vector<std::size_t> all = {0, 1, 2, 3, 4, 5, 6};
+  const std::vector<double> path = remaining_path(g, all, c);
+  CHECK(path[4] == Approx(300.0));
+  CHECK(path[6] == Approx(100.0));
+  CHECK(path[0] == Approx(50.0));
+  const Plan two = plan(g, all, c, 2);
+  CHECK(two.total == Approx(500.0));
+  CHECK(two.critical_path == Approx(300.0));
+  // The chain starts at once beside the short tasks: max(300, 500 / 2). In graph order it
+  // would start after all four: 400.
+  CHECK(two.wall == Approx(300.0));
+  CHECK(plan(g, all, c, 1).wall == Approx(500.0));
+  CHECK(plan(g, {0, 1}, c, 2).wall == Approx(50.0));
+}
+
+TEST_CASE("make starts the ready task with the longest remaining path first",
+          "[workflow][runner][cost]") {
+  // A second, bigger cell listed after the first: in graph order its chain would start last.
+  json j = smoke();
+  j["cells"].push_back({{"name", "B"}, {"N", 600}, {"L", 30}});
+  const TaskGraph g = build_graph(study_of(j));
+  granflow::test::FakeFileSystem fs;
+  FakeRunner runner(fs);
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  REQUIRE_FALSE(runner.order.empty());
+  CHECK(runner.order.front().rfind("prepare B/", 0) == 0);
+  // Dry run: the totals line with the critical path and the expected wall time at -j.
+  granflow::test::FakeFileSystem empty;
+  o.dry_run = true;
+  o.jobs = 2;
+  std::ostringstream dry;
+  CHECK(make(g, w, empty, runner, o, dry) == 0);
+  CHECK_THAT(dry.str(), Catch::Contains("; critical path "));
+  CHECK_THAT(dry.str(), Catch::Contains("expected wall time "));
+  CHECK_THAT(dry.str(), Catch::Contains(" at -j 2\ncosts from "));
 }

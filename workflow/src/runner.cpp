@@ -1,5 +1,6 @@
 #include "granflow/workflow/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +32,17 @@ std::string format_core_hours(double core_hours) {
     std::snprintf(buf, sizeof buf, "%.1f core-min", core_hours * 60.0);
   else
     std::snprintf(buf, sizeof buf, "%.2f core-h", core_hours);
+  return buf;
+}
+
+std::string format_duration(double seconds) {
+  char buf[64];
+  if (seconds < 60.0)
+    std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+  else if (seconds < 3600.0)
+    std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60.0);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f h", seconds / 3600.0);
   return buf;
 }
 
@@ -88,19 +100,148 @@ std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std:
   return out;
 }
 
-double engine_speed(const TaskGraph& g, const Workspace& w, const FileSystem& fs) {
-  double steps = 0.0, seconds = 0.0;
-  for (const Task& t : g.tasks) {
-    const std::string record = w.done_dir(t) + "/record.json";
-    if (!fs.exists(record)) continue;
-    try {
-      const json r = json::parse(fs.read(record));
-      steps += t.particle_steps;
-      seconds += r["seconds"].get<double>();
-    } catch (const std::exception&) {
+double CostModel::task_seconds(const Task& t) const {
+  if (t.particle_steps > 0.0) {
+    const auto it = speed.find(t.kind);
+    return t.particle_steps / (it != speed.end() ? it->second : default_speed);
+  }
+  const auto it = seconds.find(t.kind);
+  return it != seconds.end() ? it->second : 0.0;
+}
+
+CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs, double speed,
+                     const std::function<double()>& benchmark) {
+  std::map<std::string, std::pair<double, double>> stepping;  // kind -> steps, seconds
+  std::map<std::string, std::pair<double, int>> other;        // kind -> seconds, tasks
+  std::map<std::string, int> count;
+  for (const std::string& dir : dirs) {
+    const std::string tasks = dir + "/tasks";
+    if (!fs.exists(tasks)) continue;
+    for (const std::string& name : fs.list(tasks)) {
+      const std::string d = tasks + "/" + name;
+      if (!fs.exists(d + "/record.json") || !fs.exists(d + "/task.json")) continue;
+      const json t = json::parse(fs.read(d + "/task.json"), nullptr, false);
+      const json r = json::parse(fs.read(d + "/record.json"), nullptr, false);
+      if (!t.is_object() || !r.is_object() || !t.contains("kind") || !t["kind"].is_string() ||
+          !r.contains("seconds") || !r["seconds"].is_number())
+        continue;  // damaged: make redoes it; it says nothing about speed
+      const std::string kind = t["kind"].get<std::string>();
+      const double steps = t.value("particle_steps", 0.0), sec = r["seconds"].get<double>();
+      if (steps > 0.0) {
+        stepping[kind].first += steps;
+        stepping[kind].second += sec;
+      } else {
+        other[kind].first += sec;
+        ++other[kind].second;
+      }
+      ++count[kind];
     }
   }
-  if (seconds > 1.0) return steps / seconds;
+  CostModel c;
+  for (const auto& [kind, v] : other) c.seconds[kind] = v.first / v.second;
+  double all_steps = 0.0, all_seconds = 0.0;
+  std::string recorded;
+  for (const auto& [kind, v] : stepping) {
+    if (!(v.second > 0.0)) continue;
+    c.speed[kind] = v.first / v.second;
+    all_steps += v.first;
+    all_seconds += v.second;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%s %.3g (%d tasks)", recorded.empty() ? "" : ", ",
+                  kind.c_str(), c.speed[kind], count[kind]);
+    recorded += buf;
+  }
+  char buf[160];
+  if (speed > 0.0) {
+    c.speed.clear();
+    c.default_speed = speed;
+    std::snprintf(buf, sizeof buf, "--speed %.3g particle-steps/s per core", speed);
+    c.source = buf;
+  } else if (all_seconds > 0.0) {
+    // A stepping kind with nothing recorded yet goes at the pooled speed of the others.
+    c.default_speed = all_steps / all_seconds;
+    c.source = "the recorded speed of finished tasks, particle-steps/s per core: " + recorded;
+  } else {
+    c.default_speed = benchmark();
+    std::snprintf(buf, sizeof buf,
+                  "a 1-s micro-benchmark on this machine now (no finished task that steps; "
+                  "--speed sets it): %.3g particle-steps/s per core",
+                  c.default_speed);
+    c.source = buf;
+  }
+  return c;
+}
+
+std::vector<double> remaining_path(const TaskGraph& g, const std::vector<std::size_t>& todo,
+                                   const CostModel& cost) {
+  std::vector<double> path(g.tasks.size(), 0.0);
+  std::vector<bool> in(g.tasks.size(), false);
+  for (std::size_t i : todo) in[i] = true;
+  // Users come after their inputs: one pass backwards.
+  std::vector<double> longest_user(g.tasks.size(), 0.0);
+  for (std::size_t i = g.tasks.size(); i-- > 0;) {
+    if (!in[i]) continue;
+    path[i] = cost.task_seconds(g.tasks[i]) + longest_user[i];
+    for (std::size_t input : g.tasks[i].inputs)
+      longest_user[input] = std::max(longest_user[input], path[i]);
+  }
+  return path;
+}
+
+namespace {
+
+/// The tasks of \a todo in the order make prefers them when several are ready: the
+/// longest remaining path first, graph order among equals.
+std::vector<std::size_t> by_priority(const std::vector<std::size_t>& todo,
+                                     const std::vector<double>& path) {
+  std::vector<std::size_t> order = todo;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return path[a] > path[b]; });
+  return order;
+}
+
+}  // namespace
+
+Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostModel& cost,
+          int jobs) {
+  Plan p;
+  const std::vector<double> path = remaining_path(g, todo, cost);
+  std::vector<bool> in(g.tasks.size(), false);
+  for (std::size_t i : todo) {
+    in[i] = true;
+    p.total += cost.task_seconds(g.tasks[i]);
+    p.critical_path = std::max(p.critical_path, path[i]);
+  }
+  // The local executor's list schedule, simulated: at each moment the ready tasks with the
+  // longest remaining path take the free cores.
+  std::vector<double> end(g.tasks.size(), -1.0);  // finish time; -1: not yet
+  std::vector<std::pair<double, std::size_t>> running;
+  std::vector<std::size_t> waiting = by_priority(todo, path);
+  double now = 0.0;
+  while (!waiting.empty() || !running.empty()) {
+    for (auto it = waiting.begin();
+         it != waiting.end() && static_cast<int>(running.size()) < jobs;) {
+      bool ready = true;
+      for (std::size_t input : g.tasks[*it].inputs)
+        ready = ready && (!in[input] || end[input] >= 0.0);
+      if (ready) {
+        running.push_back({now + cost.task_seconds(g.tasks[*it]), *it});
+        it = waiting.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (running.empty()) break;  // cannot happen in a graph without cycles
+    const auto first = std::min_element(running.begin(), running.end());
+    now = first->first;
+    end[first->second] = now;
+    running.erase(first);
+  }
+  p.wall = now;
+  return p;
+}
+
+double benchmark_engine_speed() {
   // No history: what the tasks simulate, small: a wall cell compressed under P_e = 100 at
   // k_n / P = 1e4, then timed in steady shear for about 0.3 s (about a second in all).
   WallCellSpec spec;
@@ -142,16 +283,14 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
     for (std::size_t i : selected)
       out << g.tasks[i].label << " [" << g.tasks[i].kind << "]: " << status[i].reason << "\n";
   if (o.dry_run) {
-    double total = 0.0;
-    for (std::size_t i : todo) {
-      const double hours = g.tasks[i].particle_steps / o.particle_steps_per_s / 3600.0;
-      total += hours;
+    for (std::size_t i : todo)
       out << "would run " << g.tasks[i].kind << " " << g.tasks[i].label << ": " << status[i].reason
-          << " (~" << format_core_hours(hours) << ")\n";
-    }
+          << " (~" << format_core_hours(o.cost.task_seconds(g.tasks[i]) / 3600.0) << ")\n";
+    const Plan p = plan(g, todo, o.cost, o.jobs);
     out << todo.size() << " of " << selected.size() << " tasks would run, estimated "
-        << format_core_hours(total) << " at " << o.particle_steps_per_s
-        << " particle-steps/s per core\n";
+        << format_core_hours(p.total / 3600.0) << "; critical path "
+        << format_duration(p.critical_path) << ", expected wall time " << format_duration(p.wall)
+        << " at -j " << o.jobs << "\ncosts from " << o.cost.source << "\n";
     return 0;
   }
   // A published report that is missing or was changed is put back from its finished task
@@ -194,8 +333,12 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
   };
   const std::string exe = o.granflow.empty() ? self_executable() : o.granflow;
   std::size_t finished = 0;
+  // Ready tasks start longest remaining path first, so that a long chain (the densest state
+  // point's reversal chunks) does not start last and run alone at the end.
+  const std::vector<std::size_t> order = by_priority(todo, remaining_path(g, todo, o.cost));
   for (;;) {
-    for (auto& [i, s] : state) {
+    for (std::size_t i : order) {
+      Run& s = state[i];
       if (s == Run::kWaiting && input_failed(i)) s = Run::kSkipped;
       if (stop || s != Run::kWaiting || static_cast<int>(running.size()) >= o.jobs ||
           !input_ready(i))

@@ -484,13 +484,15 @@ int make_slurm(const TaskGraph& g, const Workspace& w, FileSystem& fs, Scheduler
   if (o.dry_run) {
     double total = 0.0;
     for (std::size_t i : submit) {
-      const double hours = g.tasks[i].particle_steps / o.particle_steps_per_s / 3600.0;
+      const double hours = o.cost.task_seconds(g.tasks[i]) / 3600.0;
       total += hours;
       out << "would submit " << g.tasks[i].kind << " " << g.tasks[i].label << ": "
           << status[i].reason << " (~" << format_core_hours(hours) << ")\n";
     }
     out << submit.size() << " of " << selected.size() << " tasks would be submitted to Slurm ("
-        << live << " queued or running already), estimated " << format_core_hours(total) << "\n";
+        << live << " queued or running already), estimated " << format_core_hours(total)
+        << "; critical path " << format_duration(plan(g, submit, o.cost, 1).critical_path)
+        << "\ncosts from " << o.cost.source << "\n";
     return 0;
   }
   if (submit.empty()) {
