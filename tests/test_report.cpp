@@ -10,6 +10,7 @@
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/workflow/build_info.hpp"
 #include "granflow/workflow/report.hpp"
+#include "granflow/workflow/report_html.hpp"
 
 using namespace granflow;
 using namespace granflow::workflow;
@@ -84,6 +85,12 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     // reference, so that it holds for every build.
     for (std::size_t at; (at = got.find(this_build)) != std::string::npos;)
       got.replace(at, this_build.size(), "THIS-BUILD");
+    // The embedded figures' bytes are gnuplot's (its version, its fonts): one word too.
+    for (std::size_t at = got.find(";base64,"); at != std::string::npos;
+         at = got.find(";base64,", at + 1)) {
+      const std::size_t end = got.find('"', at);
+      got.replace(at + 8, end - at - 8, "BYTES");
+    }
     const fs::path expected = fs::path(data) / "expected" / name;
     if (regenerate) {
       fs::create_directories(expected.parent_path());
@@ -132,6 +139,13 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     CHECK(html.find("<thead>") != std::string::npos);
     CHECK(html.find("<strong>fits</strong>") != std::string::npos);
     CHECK(html.find("&lt;overlap&gt;/d") != std::string::npos);
+    // The page works copied alone: every figure is in it (the PNG beside each SVG).
+    if (gnuplot) {
+      CHECK(html.find("<img src=\"figures/") == std::string::npos);
+      const std::string png = read_file((out / "figures" / "tau_S.png").string());
+      CHECK(html.find("<img src=\"data:image/png;base64," + base64(png) + "\"") !=
+            std::string::npos);
+    }
     // Text with Markdown's punctuation in it stays text: the stars of phi*_G in a caption
     // are not emphasis (they were: "<em>Fig. 5: tau_1 against phi</em>_G ...").
     if (gnuplot) {
@@ -255,4 +269,16 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   CHECK(rows.find("\ndense,S,dense/S/P_e=180,") != std::string::npos);
   CHECK(rows.find("\ndense,S,dense/S/P_e=20,") == std::string::npos);
   fs::remove_all(tmp);
+}
+
+TEST_CASE("base64 is RFC 4648's", "[report]") {
+  // The test vectors of RFC 4648, section 10.
+  CHECK(base64("").empty());
+  CHECK(base64("f") == "Zg==");
+  CHECK(base64("fo") == "Zm8=");
+  CHECK(base64("foo") == "Zm9v");
+  CHECK(base64("foob") == "Zm9vYg==");
+  CHECK(base64("fooba") == "Zm9vYmE=");
+  CHECK(base64("foobar") == "Zm9vYmFy");
+  CHECK(base64(std::string("\xff\x00\xfe", 3)) == "/wD+");
 }

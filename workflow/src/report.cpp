@@ -715,7 +715,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   const std::string title = p["title"].get<std::string>().empty()
                                 ? "granflow report: " + p["study"].get<std::string>()
                                 : p["title"].get<std::string>();
-  fs.write_atomic(out + "/report.html", markdown_page(md, title));
+  fs.write_atomic(out + "/report.html", embed_figures(markdown_page(md, title), out, fs));
   publish_report(out, task["reports"].get<std::string>(), fs);
 }
 

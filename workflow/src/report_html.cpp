@@ -41,6 +41,53 @@ std::string html_escape(const std::string& text) {
   return out;
 }
 
+std::string base64(const std::string& bytes) {
+  static const char* const digits =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t k = 0;
+  for (; k + 2 < bytes.size(); k += 3) {
+    const unsigned v = static_cast<unsigned char>(bytes[k]) << 16 |
+                       static_cast<unsigned char>(bytes[k + 1]) << 8 |
+                       static_cast<unsigned char>(bytes[k + 2]);
+    out += {digits[v >> 18], digits[v >> 12 & 63], digits[v >> 6 & 63], digits[v & 63]};
+  }
+  if (k + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[k]) << 16;
+    out += {digits[v >> 18], digits[v >> 12 & 63], '=', '='};
+  } else if (k + 2 == bytes.size()) {
+    const unsigned v =
+        static_cast<unsigned char>(bytes[k]) << 16 | static_cast<unsigned char>(bytes[k + 1]) << 8;
+    out += {digits[v >> 18], digits[v >> 12 & 63], digits[v >> 6 & 63], '='};
+  }
+  return out;
+}
+
+std::string embed_figures(const std::string& html, const std::string& dir, const FileSystem& fs) {
+  const std::string open = "<img src=\"figures/";
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t at = html.find(open); at != std::string::npos; at = html.find(open, from)) {
+    const std::size_t end = html.find('"', at + open.size());
+    if (end == std::string::npos) break;
+    const std::string name = html.substr(at + open.size(), end - at - open.size());
+    out += html.substr(from, at - from);
+    from = end + 1;
+    const std::string svg = dir + "/figures/" + name;
+    const bool is_svg = name.size() > 4 && name.compare(name.size() - 4, 4, ".svg") == 0;
+    const std::string png = is_svg ? svg.substr(0, svg.size() - 4) + ".png" : "";
+    if (is_svg && fs.exists(png))
+      out += "<img src=\"data:image/png;base64," + base64(fs.read(png)) + "\"";
+    else if (is_svg && fs.exists(svg))
+      out += "<img src=\"data:image/svg+xml;base64," + base64(fs.read(svg)) + "\"";
+    else
+      out += html.substr(at, end + 1 - at);
+  }
+  out += html.substr(from);
+  return out;
+}
+
 std::string markdown_page(const std::string& markdown, const std::string& title) {
   std::string body;
   // Tables on; raw HTML off, so a "<overlap>/d" in a table header is text, not a tag.
