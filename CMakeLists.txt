@@ -25,6 +25,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 # No -ffast-math: results must be bit-identical across runs and restarts, and
 # the reference paths compare against the fast ones exactly.
+# No contraction of a * b + c into an FMA either (GCC contracts by default in GNU modes,
+# clang within an expression): the pair kernels (engine/src/pair_kernel.hpp) give the same
+# bits as the scalar loop only if every product is rounded on its own, in every kernel.
+add_compile_options(-ffp-contract=off)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
 endif()

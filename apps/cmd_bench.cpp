@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
@@ -12,6 +13,17 @@
 
 namespace granflow::cli {
 namespace {
+
+/// The processor's model name (/proc/cpuinfo), "unknown" elsewhere.
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  return "unknown";
+}
 
 /// Mobile particle-steps per second of \a steps steps (after \a warmup untimed ones).
 double time_steps(Simulation& sim, std::uint64_t warmup, std::uint64_t steps) {
@@ -57,7 +69,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     ("stiffness-number", po::value<double>()->default_value(1e4, "1e4"), "k_n / (P d)")
     ("prepare-strain", po::value<double>()->default_value(15.0, "15"), "strain of the (soft) preparation")
     ("seconds", po::value<double>()->default_value(2.0, "2"), "target timed seconds per size")
-    ("sizes", po::value<std::vector<int>>()->multitoken(), "copies of the H1 cell side by side in x [1 4 16 64]");
+    ("sizes", po::value<std::vector<int>>()->multitoken(), "copies of the H1 cell side by side in x [1 4 16 64]")
+    ("kernel", po::value<std::string>()->default_value("auto"), "pair kernel of the sizes' runs: auto | scalar | split | avx2 (all give the same bits; the kernel table compares them)");
   // clang-format on
   po::positional_options_description pos;
   pos.add("what", 1);
@@ -92,6 +105,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   for (int s : sizes)
     if (s < 1) throw InputError("--sizes: copies must be at least 1");
 
+  const SimulationOptions::PairKernel kernel = parse_pair_kernel(vm["kernel"].as<std::string>());
   Material m;  // the paper's material: e_n = 0.5, mu_p = 0.4, k_t = k_n / 2, dt = t_c / 25
   m.stiffness = vm["stiffness-number"].as<double>() * pressure;
   m.validate("--");
@@ -105,8 +119,10 @@ int cmd_bench(const std::vector<std::string>& args) {
   out["phi_G"] = global_packing_fraction(h1);
   out["sizes"] = nlohmann::json::array();
   double base = 0.0;
+  SimulationOptions chosen;
+  chosen.pair_kernel = kernel;
   for (int copies : sizes) {
-    Simulation sim(tile_x(h1, copies), model);
+    Simulation sim(tile_x(h1, copies), model, chosen);
     sim.set_wall_speed(0.5 * h1.cell.flow_height());  // gamma_w = 1
     // Calibrate the number of steps on a short run, then time about `seconds`.
     const double rough = time_steps(sim, 200, 200);
@@ -133,6 +149,32 @@ int cmd_bench(const std::vector<std::string>& args) {
   out["reference_particle_steps_per_s"] = ref_rate;
   out["speedup_over_reference"] = out["sizes"][0]["particle_steps_per_s"].get<double>() / ref_rate;
   out["particle_steps_per_s"] = out["sizes"][0]["particle_steps_per_s"];
+  // The pair kernels on N = 800, against the scalar loop in the same run: three rounds
+  // of short runs in turn, the best of each kernel kept (a loaded machine slows all alike).
+  {
+    using K = SimulationOptions::PairKernel;
+    std::vector<std::pair<std::string, K>> kernels = {{"scalar", K::kScalar}, {"split", K::kSplit}};
+    if (avx2_available()) kernels.push_back({"avx2", K::kAvx2});
+    std::vector<double> best(kernels.size(), 0.0);
+    const double per_round = std::max(0.2, seconds / 3.0);
+    for (int round = 0; round < 3; ++round)
+      for (std::size_t k = 0; k < kernels.size(); ++k) {
+        SimulationOptions o;
+        o.pair_kernel = kernels[k].second;
+        Simulation sim(h1, model, o);
+        sim.set_wall_speed(0.5 * h1.cell.flow_height());
+        const double rough = time_steps(sim, 200, 200);
+        const auto steps =
+            static_cast<std::uint64_t>(std::max(200.0, per_round * rough / sim.flowing_count()));
+        best[k] = std::max(best[k], time_steps(sim, 0, steps));
+      }
+    out["kernels"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < kernels.size(); ++k)
+      out["kernels"].push_back({{"kernel", kernels[k].first},
+                                {"particle_steps_per_s", best[k]},
+                                {"speedup_over_scalar", best[k] / best[0]}});
+  }
+  out["cpu"] = cpu_model();
   if (json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -150,6 +192,12 @@ int cmd_bench(const std::vector<std::string>& args) {
   std::printf(
       "reference path (all pairs, N = 800): %.4g particle-steps/s; fast path is %.1fx faster\n",
       ref_rate, out["speedup_over_reference"].get<double>());
+  std::printf("pair kernels on N = 800 (best of 3 rounds each, in turn):\n");
+  for (const auto& row : out["kernels"])
+    std::printf("%8s %16.4g particle-steps/s  %5.2fx the scalar loop\n",
+                row["kernel"].get<std::string>().c_str(), row["particle_steps_per_s"].get<double>(),
+                row["speedup_over_scalar"].get<double>());
+  std::printf("cpu: %s\n", out["cpu"].get<std::string>().c_str());
   std::printf("particle_steps_per_s %.6g\n", out["particle_steps_per_s"].get<double>());
   return 0;
 }

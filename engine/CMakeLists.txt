@@ -2,6 +2,7 @@ add_library(granflow_engine
   src/damping.cpp
   src/material.cpp
   src/measure.cpp
+  src/pair_kernel.cpp
   src/protocols.cpp
   src/reversal.cpp
   src/simulation.cpp

@@ -205,6 +205,53 @@ TEST_CASE("fast path and reference path agree, and history survives list rebuild
   }
 }
 
+TEST_CASE("the pair kernels give the scalar loop's bits", "[engine][kernel]") {
+  // The scalar loop (one branch per pair) is the slow, plain version; the split loop and
+  // its AVX2 form must reproduce it bit for bit: same positions, velocities, springs and
+  // forces after thousands of steps of dense shear with sliding contacts and rebuilds.
+  using Kernel = SimulationOptions::PairKernel;
+  Configuration start = dense_sheared(120, 12.0);
+  std::vector<Kernel> kernels = {Kernel::kSplit, Kernel::kAuto};
+  Configuration probe = start;
+  try {
+    SimulationOptions o;
+    o.pair_kernel = Kernel::kAvx2;
+    Simulation s(probe, ContactModel::make(test::material(2e4, 0.5, 0.4)), o);
+    kernels.push_back(Kernel::kAvx2);
+  } catch (const InputError& e) {
+    WARN("no AVX2 here, its kernel is not compared: " << e.what());
+  }
+  for (const double tangential_damping : {0.0, 0.5})
+    for (const double stiffness_ratio : {0.5, 0.0}) {
+      Material mat = test::material(2e4, 0.5, 0.4);
+      mat.tangential_damping = tangential_damping;
+      mat.stiffness_ratio = stiffness_ratio;
+      auto run = [&](Kernel k) {
+        SimulationOptions o;
+        o.pair_kernel = k;
+        o.skin = 0.1;
+        Simulation s(start, ContactModel::make(mat), o);
+        s.set_wall_speed(0.5 * start.cell.flow_height());
+        s.run(3000);
+        s.record_contacts(true);
+        s.run(1);
+        std::size_t sliding = 0;
+        for (const ContactRecord& c : s.contacts())
+          sliding += std::abs(std::abs(c.ft) - 0.4 * c.fn) <= 1e-12 * c.fn;
+        CHECK(sliding > 0);  // the Coulomb cap is exercised
+        s.record_contacts(false);
+        s.run(200);
+        return format_configuration(s.configuration());
+      };
+      const std::string scalar = run(Kernel::kScalar);
+      for (const Kernel k : kernels) {
+        INFO("kernel " << static_cast<int>(k) << ", eta_t " << tangential_damping << ", kt/kn "
+                       << stiffness_ratio);
+        CHECK(run(k) == scalar);
+      }
+    }
+}
+
 TEST_CASE("runs are deterministic and a restart continues bit-identically", "[engine][restart]") {
   Configuration start = dense_sheared(100, 10.0);
   Material mat = test::material(2e4, 0.5, 0.4);

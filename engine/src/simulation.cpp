@@ -6,6 +6,7 @@
 
 #include "granflow/engine/contact_law.hpp"
 #include "granflow/geometry/error.hpp"
+#include "pair_kernel.hpp"
 
 namespace granflow {
 namespace {
@@ -65,11 +66,33 @@ void kick(std::size_t n, double half, double* __restrict vx, double* __restrict 
 
 }  // namespace
 
+SimulationOptions::PairKernel parse_pair_kernel(const std::string& text, const std::string& key) {
+  using K = SimulationOptions::PairKernel;
+  if (text == "auto") return K::kAuto;
+  if (text == "scalar") return K::kScalar;
+  if (text == "split") return K::kSplit;
+  if (text == "avx2") return K::kAvx2;
+  throw InputError(key + ": '" + text +
+                   "' is not a pair kernel; allowed: auto, scalar, split, avx2");
+}
+
+bool avx2_available() { return kernel::avx2_available(); }
+
 Simulation::Simulation(Configuration config, const ContactModel& model,
                        const SimulationOptions& options)
     : model_(model), options_(options) {
   config.validate("configuration");
   model_.material.validate("--");
+  kernel_ = options_.pair_kernel;
+  // Measured (granflow bench engine, the kernel table): on the AMD EPYC this was tuned on
+  // the scalar loop is the fastest, the split loop 0.63-0.78x and its AVX2 form 0.79-0.98x
+  // of it; auto is the scalar loop until a processor says otherwise.
+  if (kernel_ == SimulationOptions::PairKernel::kAuto)
+    kernel_ = SimulationOptions::PairKernel::kScalar;
+  if (kernel_ == SimulationOptions::PairKernel::kAvx2 && !kernel::avx2_available())
+    throw InputError(
+        "pair kernel avx2: this processor (or build) has no AVX2; use auto, "
+        "split or scalar");
   if (!(options_.skin > 0.0))
     throw InputError("skin must be positive, got " + std::to_string(options_.skin));
   cell_ = config.cell;
@@ -285,6 +308,7 @@ void Simulation::build_pair_list(const std::vector<double>& xs, const std::vecto
   shift_y_.resize(m);
   pair_damping_.resize(m);
   pair_xi_.resize(m);
+  touching_.resize(m);
   for (std::size_t k = 0; k < m; ++k) {
     PairCandidate c = candidates_[k];
     if (p_.id[c.i] > p_.id[c.j]) c = {c.j, c.i, -c.shift_x, -c.shift_y};
@@ -303,6 +327,31 @@ void Simulation::build_pair_list(const std::vector<double>& xs, const std::vecto
 
 template <bool kRecord>
 void Simulation::pair_loop(double spring_dt) {
+  if constexpr (!kRecord) {
+    const kernel::Pairs pairs{pair_i_.data(),  pair_j_.data(),       shift_x_.data(),
+                              shift_y_.data(), pair_damping_.data(), pair_xi_.data(),
+                              pair_i_.size()};
+    const kernel::Disks disks{p_.x.data(),  p_.y.data(),     p_.vx.data(),
+                              p_.vy.data(), p_.omega.data(), p_.radius.data(),
+                              fx_.data(),   fy_.data(),      torque_.data()};
+    const kernel::Law law{
+        model_.material.stiffness, model_.material.stiffness * model_.material.stiffness_ratio,
+        model_.material.friction,  model_.material.tangential_damping,
+        options_.max_overlap,      spring_dt};
+    bool too_deep = false;
+    switch (kernel_) {
+      case SimulationOptions::PairKernel::kScalar:
+        too_deep = kernel::pair_forces_scalar(pairs, disks, law);
+        break;
+      case SimulationOptions::PairKernel::kAvx2:
+        too_deep = kernel::pair_forces_avx2(pairs, disks, law, touching_.data());
+        break;
+      default:
+        too_deep = kernel::pair_forces_split(pairs, disks, law, touching_.data());
+    }
+    if (too_deep) name_too_deep_pair();
+    return;
+  }
   const double* x = p_.x.data();
   const double* y = p_.y.data();
   const double* vx = p_.vx.data();
@@ -350,20 +399,27 @@ void Simulation::pair_loop(double spring_dt) {
     if constexpr (kRecord)
       contacts_.push_back({i, j, dx, dy, fcx, fcy, fn, ft, overlap, pair_xi_[k]});
   }
-  if (too_deep) {
-    for (std::size_t k = 0; k < m; ++k) {  // name the offending pair (rare path)
-      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-      const double dx = x[i] - x[j] + shift_x_[k], dy = y[i] - y[j] + shift_y_[k];
-      const double reach = rad[i] + rad[j], overlap = reach - std::sqrt(dx * dx + dy * dy);
-      if (overlap > guard * reach) {
-        std::ostringstream msg;
-        msg << "overlap of disks " << p_.id[i] << " and " << p_.id[j] << " is " << overlap / reach
-            << " of their radii sum, beyond the guard " << guard
-            << " (the stiffness is too low for the load, or the time step too large)";
-        fail(msg.str());
-      }
+  if (too_deep) name_too_deep_pair();
+}
+
+void Simulation::name_too_deep_pair() const {
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  const double* rad = p_.radius.data();
+  const double guard = options_.max_overlap;
+  for (std::size_t k = 0; k < pair_i_.size(); ++k) {  // name the offending pair (rare path)
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const double dx = x[i] - x[j] + shift_x_[k], dy = y[i] - y[j] + shift_y_[k];
+    const double reach = rad[i] + rad[j], overlap = reach - std::sqrt(dx * dx + dy * dy);
+    if (overlap > guard * reach) {
+      std::ostringstream msg;
+      msg << "overlap of disks " << p_.id[i] << " and " << p_.id[j] << " is " << overlap / reach
+          << " of their radii sum, beyond the guard " << guard
+          << " (the stiffness is too low for the load, or the time step too large)";
+      fail(msg.str());
     }
   }
+  fail("an overlap beyond the guard " + std::to_string(guard));
 }
 
 void Simulation::compute_forces_reference(double spring_dt) {

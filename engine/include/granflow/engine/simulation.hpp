@@ -17,7 +17,21 @@ struct SimulationOptions {
   /// The plain reference path: every pair tested at every step, contact history in a map
   /// keyed by the pair. Slow and obviously correct; the tests compare the fast path with it.
   bool reference = false;
+  /// The pair-force loop of the fast path; all give the same bits (engine/src/pair_kernel.hpp):
+  /// kScalar one branch per pair, kSplit the pairs in contact first then their forces,
+  /// kAvx2 the split loop four contacts at a time (refused on a processor without AVX2),
+  /// kAuto the one measured fastest (the scalar loop so far: bench/README.md).
+  enum class PairKernel { kAuto, kScalar, kSplit, kAvx2 };
+  PairKernel pair_kernel = PairKernel::kAuto;
 };
+
+/// "auto" | "scalar" | "split" | "avx2"; an InputError naming \a key and the allowed values
+/// otherwise.
+SimulationOptions::PairKernel parse_pair_kernel(const std::string& text,
+                                                const std::string& key = "--kernel");
+
+/// Whether the AVX2 pair kernel runs on this processor (and this build).
+bool avx2_available();
 
 /// One contact of the last force evaluation (recorded on request, for measurements and tests).
 struct ContactRecord {
@@ -97,6 +111,7 @@ class Simulation {
   template <bool kRecord>
   void pair_loop(double spring_dt);
   void compute_forces_reference(double spring_dt);
+  [[noreturn]] void name_too_deep_pair() const;
   void sum_wall_forces();
   void apply_wall_velocities();
   void kick_top_wall(double half_dt);
@@ -111,6 +126,7 @@ class Simulation {
   WallState walls_;
   ContactModel model_;
   SimulationOptions options_;
+  SimulationOptions::PairKernel kernel_ = SimulationOptions::PairKernel::kSplit;  // resolved
   double time_ = 0.0;
   std::uint64_t step_ = 0;
   std::string rng_state_;
@@ -135,6 +151,7 @@ class Simulation {
   std::vector<PairCandidate> candidates_;
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<double> shift_x_, shift_y_, pair_damping_, pair_xi_;
+  std::vector<std::uint32_t> touching_;  // the split loops' pairs in contact, sized with the list
   std::vector<double> list_x_, list_y_;
   // Scratch of the rebuild, kept so that a rebuild allocates nothing once warmed up.
   std::vector<ContactHistory> history_scratch_;
