@@ -395,9 +395,8 @@ int cmd_report(const std::vector<std::string>& args) {
     return 0;
   Loaded l = load(vm);
   wf::RealFileSystem fs;
-  const std::size_t r = l.graph.find(l.study.name);
-  if (r == l.graph.tasks.size() || l.graph.tasks[r].kind != "report")
-    throw InputError("the study has no report task");
+  const std::size_t r = l.graph.report();
+  if (r == l.graph.tasks.size()) throw InputError("the study has no report task");
   const auto status = wf::scan(l.graph, l.work, fs);
   std::string missing;
   for (std::size_t i : wf::select_tasks(l.graph, {"report"}))

@@ -903,3 +903,12 @@ TEST_CASE("make starts the ready task with the longest remaining path first",
   CHECK_THAT(dry.str(), Catch::Contains("expected wall time "));
   CHECK_THAT(dry.str(), Catch::Contains(" at -j 2\ncosts from "));
 }
+
+TEST_CASE("a study named like one of its cells still has its report found", "[workflow][graph]") {
+  json j = smoke();
+  j["study"] = "S";  // the cell's name: the fit task of cell S is labelled "S" too
+  const TaskGraph g = build_graph(study_of(j));
+  REQUIRE(g.report() < g.tasks.size());
+  CHECK(g.tasks[g.report()].kind == "report");
+  CHECK(g.tasks[g.find("S")].kind == "fit");  // why find(study name) was the wrong lookup
+}

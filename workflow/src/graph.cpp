@@ -87,6 +87,12 @@ std::size_t TaskGraph::find(const std::string& name) const {
   return tasks.size();
 }
 
+std::size_t TaskGraph::report() const {
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    if (tasks[i].kind == "report") return i;
+  return tasks.size();
+}
+
 /// The tasks of every cell and state point of \a study (one variant) up to its fit tasks,
 /// whose indices go to \a report_inputs; \a variant prefixes the labels ("": no variants).
 template <typename Add>

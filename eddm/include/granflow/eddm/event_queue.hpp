@@ -1,8 +1,9 @@
 #pragma once
 /// \file event_queue.hpp
 /// The future event list: one predicted event per disk, sorted by time, with cheap
-/// invalidation by per-disk event counters. Two sorters: a binary heap (fast) and a linear
-/// scan (the reference, DynamO's ReferenceFEL).
+/// invalidation by per-disk event counters. Three sorters, one tie rule: a calendar queue
+/// (O(1) per event), a binary heap (O(log N)) and a linear scan (the reference, DynamO's
+/// ReferenceFEL).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -31,6 +31,9 @@ struct TaskGraph {
   std::vector<Task> tasks;  ///< in dependency order: inputs come before their users
   /// Index of the task with this id or directory name or label; tasks.size() if none.
   std::size_t find(const std::string& name) const;
+  /// Index of the study's report task; tasks.size() if none. (Not find(study name): a study
+  /// named like one of its cells shares its label with that cell's fit task.)
+  std::size_t report() const;
 };
 
 /// The engine version that enters every identity; bump when results change.

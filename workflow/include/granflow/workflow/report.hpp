@@ -4,7 +4,7 @@
 /// report.md and report.html with the manifest summary and provenance, tables (also as CSV
 /// and LaTeX booktabs files), and figures like the paper's (gnuplot, SVG and PNG; the report
 /// says so when gnuplot is missing). Written in the task directory, then published to
-/// reports/<study>/ in one rename.
+/// reports/<study>/: copied aside, the old one renamed away, the new one renamed into place.
 #include <nlohmann/json.hpp>
 #include <string>
 
