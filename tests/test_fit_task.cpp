@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fake_file_system.hpp"
+#include "granflow/geometry/exact_text.hpp"
 #include "granflow/workflow/fit_task.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
@@ -29,12 +30,6 @@ constexpr double kTau2At = 0.27, kTau2Slope = 130.0;  // tau_2 = a + b (phi*_G -
 constexpr double kChi = 0.06;                         // kappa = kChi exp(-t / tau_1)
 constexpr double kHalfPeriod = 15.0, kHeight = 18.0;
 const std::vector<double> kInertialG = {0.15, 0.05, 0.03, 0.02, 0.01, 0.005};  // first: loose
-
-std::string put(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 struct Truth {
   SyntheticPoint s;
@@ -69,7 +64,7 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed) {
       halves += chunk + "#" + half + "," + chunk + "," + half + "," + std::to_string(j);
       for (double v : {t[j], c.phi_c.at(h, j), c.pressure.at(h, j), c.shear_stress.at(h, j),
                        c.shear_rate.at(h, j), c.wall_pressure.at(h, j), 0.0})
-        halves += "," + put(v);
+        halves += "," + exact_text(v);
       halves += "\n";
     }
   fs.write_atomic(dir + "/halves.csv", halves);
@@ -81,9 +76,9 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed) {
     const double q = std::sqrt(kChi * std::exp(-t[j] / s.tau1));
     for (std::size_t b = 0; b < 18; ++b) {
       const double y = -0.5 * kHeight + (b + 0.5) * kHeight / 18.0;
-      prof += std::to_string(j) + "," + put(t[j]) + "," + std::to_string(b) + "," + put(y) +
-              ",0.8,0," + put(s.shear_rate() * std::sinh(q * y) / q) + ",0.001," + put(s.pressure) +
-              ",0,0,0,0,0,0,0\n";
+      prof += std::to_string(j) + "," + exact_text(t[j]) + "," + std::to_string(b) + "," +
+              exact_text(y) + ",0.8,0," + exact_text(s.shear_rate() * std::sinh(q * y) / q) +
+              ",0.001," + exact_text(s.pressure) + ",0,0,0,0,0,0,0\n";
     }
   }
   fs.write_atomic(dir + "/profiles.csv", prof);
@@ -285,14 +280,14 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
   auto ms = [](double mean, double sem) { return json{{"mean", mean}, {"sem", sem}}; };
   for (double i_g : {0.004, 0.008}) {
     const double i_c = 0.8 * i_g, phi_g = kPhiStarG - kMG * i_g;
-    const std::string dir = "/w/tasks/steady-" + put(i_g);
+    const std::string dir = "/w/tasks/steady-" + exact_text(i_g);
     fs.write_atomic(dir + "/halves.csv",
                     "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau\n");
     fs.write_atomic(
         dir + "/profiles.csv",
         "time_index,time,bin,y,phi,phi_sem,u,u_sem,P,P_sem,tau,tau_sem,T,T_sem,Z,Z_sem\n");
     const json steady = {
-        {"label", "H1/P_e=steady" + put(i_g)},
+        {"label", "H1/P_e=steady" + exact_text(i_g)},
         {"H", kHeight},
         {"density", law.density},
         {"half_periods", 0},
@@ -306,7 +301,7 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
           {"global", {{"phi_G", ms(phi_g, 1e-5)}, {"I_G", ms(i_g, 1e-5)}}}}},
         {"profiles", {{"y", {0.0}}, {"sigma_xx", {{"mean", {0.9}}}}, {"P", {{"mean", {1.0}}}}}}};
     fs.write_atomic(dir + "/steady.json", steady.dump());
-    task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "steady-" + put(i_g)}});
+    task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "steady-" + exact_text(i_g)}});
   }
   run_fit_task(task, "/w/partial/fit", fs);
   const json with = json::parse(fs.read("/w/partial/fit/fits.json"));

@@ -9,15 +9,10 @@
 #include <unordered_map>
 
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 
 namespace granflow::eddm {
 namespace {
-
-std::string number(double v) {
-  char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  return std::string(buf, static_cast<std::size_t>(n));
-}
 
 double parse_number(const std::string& text, const std::string& what) {
   double v = 0.0;
@@ -94,7 +89,7 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
     throw InputError(
         "eddm: the cell must be longer (and a periodic box higher) than two "
         "largest contact distances, " +
-        number(2.0 * reach_) + " d");
+        exact_text(2.0 * reach_) + " d");
   if (!(options_.max_collision_rate >= 0.0))
     throw InputError("eddm: max_collision_rate must be >= 0 (0: off)");
   const std::vector<double> last = parse_tc_memory(tc_recent, p);
@@ -111,10 +106,10 @@ void Simulation::check_collapse() {
   const double rate = static_cast<double>(window) /
                       (static_cast<double>(std::max<std::size_t>(flowing_, 1)) * elapsed);
   if (!(elapsed > 0.0) || (options_.max_collision_rate > 0.0 && rate > options_.max_collision_rate))
-    fail("inelastic collapse: " + std::to_string(window) + " collisions in " + number(elapsed) +
-         " (" + number(rate) + " per disk per unit time, limit " +
-         number(options_.max_collision_rate) + ") despite the TC model (t_c = " +
-         number(model_.tc) + "); raise e_n or t_c, or lower the density");
+    fail("inelastic collapse: " + std::to_string(window) + " collisions in " + exact_text(elapsed) +
+         " (" + exact_text(rate) + " per disk per unit time, limit " +
+         exact_text(options_.max_collision_rate) + ") despite the TC model (t_c = " +
+         exact_text(model_.tc) + "); raise e_n or t_c, or lower the density");
   guard_time_ = time();
   guard_next_ = totals_.collisions + window;
 }
@@ -304,12 +299,12 @@ Configuration Simulation::configuration() const {
   c.step = totals_.collisions;
   c.rng_state = rng_state_;
   c.properties = properties_;
-  c.set_property("eddm.restitution", number(model_.restitution));
-  c.set_property("eddm.friction", number(model_.friction));
-  c.set_property("eddm.tangential_restitution", number(model_.tangential_restitution));
-  c.set_property("eddm.tc", number(model_.tc));
+  c.set_property("eddm.restitution", exact_text(model_.restitution));
+  c.set_property("eddm.friction", exact_text(model_.friction));
+  c.set_property("eddm.tangential_restitution", exact_text(model_.tangential_restitution));
+  c.set_property("eddm.tc", exact_text(model_.tc));
   c.set_property("eddm.tc_friction", model_.tc_friction ? "1" : "0");
-  if (growth_ != 0.0) c.set_property("eddm.growth_rate", number(growth_));
+  if (growth_ != 0.0) c.set_property("eddm.growth_rate", exact_text(growth_));
   std::string recent;
   Particles& q = c.particles;
   for (std::size_t i = 0; i < disks_.size(); ++i) {
@@ -329,7 +324,7 @@ Configuration Simulation::configuration() const {
     if (model_.tc > 0.0 && disks_.now() - last < model_.tc) {
       if (!recent.empty()) recent.push_back(',');
       recent.append(std::to_string(id(i))).push_back(':');
-      recent.append(number(last - disks_.now()));
+      recent.append(exact_text(last - disks_.now()));
     }
   }
   if (!recent.empty()) c.set_property("eddm.tc_recent", recent);
@@ -337,7 +332,7 @@ Configuration Simulation::configuration() const {
 }
 
 void Simulation::fail(const std::string& cause) const {
-  throw RunError(cause + " at t = " + number(time()) + " after " +
+  throw RunError(cause + " at t = " + exact_text(time()) + " after " +
                  std::to_string(totals_.collisions) + " collisions");
 }
 

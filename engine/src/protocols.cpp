@@ -12,16 +12,11 @@
 #include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/snapshot_io.hpp"
 
 namespace granflow {
 namespace {
-
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
 
@@ -40,13 +35,13 @@ struct Series {
 }  // namespace
 
 void store_material(const Material& m, Configuration& config) {
-  config.set_property("material.kn", number_text(m.stiffness));
-  config.set_property("material.kt_ratio", number_text(m.stiffness_ratio));
-  config.set_property("material.restitution", number_text(m.restitution));
+  config.set_property("material.kn", exact_text(m.stiffness));
+  config.set_property("material.kt_ratio", exact_text(m.stiffness_ratio));
+  config.set_property("material.restitution", exact_text(m.restitution));
   config.set_property("material.damping", to_string(m.damping));
-  config.set_property("material.friction", number_text(m.friction));
-  config.set_property("material.tangential_damping", number_text(m.tangential_damping));
-  config.set_property("material.dt_fraction", number_text(m.dt_fraction));
+  config.set_property("material.friction", exact_text(m.friction));
+  config.set_property("material.tangential_damping", exact_text(m.tangential_damping));
+  config.set_property("material.dt_fraction", exact_text(m.dt_fraction));
 }
 
 bool has_stored_material(const Configuration& config) {
@@ -389,8 +384,8 @@ Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const
     throw RunError(
         "bulk walls: the bulk packing was still compressing after the preparation "
         "strain " +
-        number_text(prep.strain) + " (H drifted by " +
-        number_text(100.0 * run["H_relative_drift"].get<double>()) +
+        exact_text(prep.strain) + " (H drifted by " +
+        exact_text(100.0 * run["H_relative_drift"].get<double>()) +
         " % over its second half); raise the preparation strain");
   Configuration cut = cut_walls(bulk.configuration(), cell.flowing, cell.wall_thickness);
   store_material(m, cut);

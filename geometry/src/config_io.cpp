@@ -7,20 +7,15 @@
 
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 
 namespace granflow {
 namespace {
 
-void put(std::string& out, double v) {
-  char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  out.append(buf, static_cast<std::size_t>(n));
-}
-
 template <typename... T>
 void line(std::string& out, const char* key, T... values) {
   out += key;
-  ((out += ' ', put(out, static_cast<double>(values))), ...);
+  ((out += ' ', append_exact(out, static_cast<double>(values))), ...);
   out += '\n';
 }
 
@@ -103,24 +98,24 @@ std::string format_configuration(const Configuration& c) {
     for (double v :
          {p.radius[i], p.mass[i], p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.angle[i]}) {
       out += ' ';
-      put(out, v);
+      append_exact(out, v);
     }
     if (forces)
       for (double v : {c.fx[i], c.fy[i], c.torque[i]}) {
         out += ' ';
-        put(out, v);
+        append_exact(out, v);
       }
     if (list)
       for (double v : {c.list_x[i], c.list_y[i]}) {
         out += ' ';
-        put(out, v);
+        append_exact(out, v);
       }
     out += '\n';
   }
   out += "history " + std::to_string(c.history.size()) + "\n";
   for (const ContactHistory& h : c.history) {
     out += std::to_string(h.lo) + " " + std::to_string(h.hi) + " ";
-    put(out, h.xi);
+    append_exact(out, h.xi);
     out += '\n';
   }
   out += "end\n";

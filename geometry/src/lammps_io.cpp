@@ -14,6 +14,7 @@
 
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 
 namespace granflow {
 
@@ -60,26 +61,21 @@ double lammps_mass(double diameter, double density) {
 
 namespace {
 
-/// `v` with 17 significant digits, so that it reads back bit-identically.
-std::string num(double v) {
-  char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  return std::string(buf, static_cast<std::size_t>(n));
-}
-
 /// Title and the `# granflow` metadata lines. Each stays well below LAMMPS's old 256
 /// character line buffer, which is why the metadata is not all on the title line.
 std::string data_header(const Configuration& c, const LammpsTypes& types) {
   const Cell& cell = c.cell;
   std::string out = "LAMMPS data file written by granflow (atom_style sphere, dimension 2)\n";
-  out += "# granflow cell L=" + num(cell.length) + " periodic_y=" + (cell.periodic_y ? "1" : "0") +
-         " box_height=" + num(cell.box_height) + " wall_bottom=" + num(cell.wall_bottom) +
-         " wall_top=" + num(cell.wall_top) + " wall_thickness=" + num(cell.wall_thickness) + "\n";
-  out +=
-      "# granflow material diameters=" + c.diameters.to_string() + " rho=" + num(c.density) + "\n";
-  out += "# granflow state time=" + num(c.time) + " step=" + std::to_string(c.step) +
-         " top_vx=" + num(c.walls.top_vx) + " top_vy=" + num(c.walls.top_vy) +
-         " bottom_vx=" + num(c.walls.bottom_vx) + "\n";
+  out += "# granflow cell L=" + exact_text(cell.length) +
+         " periodic_y=" + (cell.periodic_y ? "1" : "0") +
+         " box_height=" + exact_text(cell.box_height) +
+         " wall_bottom=" + exact_text(cell.wall_bottom) + " wall_top=" + exact_text(cell.wall_top) +
+         " wall_thickness=" + exact_text(cell.wall_thickness) + "\n";
+  out += "# granflow material diameters=" + c.diameters.to_string() +
+         " rho=" + exact_text(c.density) + "\n";
+  out += "# granflow state time=" + exact_text(c.time) + " step=" + std::to_string(c.step) +
+         " top_vx=" + exact_text(c.walls.top_vx) + " top_vy=" + exact_text(c.walls.top_vy) +
+         " bottom_vx=" + exact_text(c.walls.bottom_vx) + "\n";
   for (const auto& [key, value] : c.properties)
     out += "# granflow property " + key + " " + value + "\n";
   out += "# granflow id = LAMMPS id - 1; types " + describe_lammps_types(types) + "\n";
@@ -89,8 +85,9 @@ std::string data_header(const Configuration& c, const LammpsTypes& types) {
   const int ntypes = std::max({types.flowing, types.bottom_wall, types.top_wall});
   out +=
       std::to_string(c.particles.size()) + " atoms\n" + std::to_string(ntypes) + " atom types\n\n";
-  out += num(b.xlo) + " " + num(b.xhi) + " xlo xhi\n" + num(b.ylo) + " " + num(b.yhi) +
-         " ylo yhi\n" + num(b.zlo) + " " + num(b.zhi) + " zlo zhi\n";
+  out += exact_text(b.xlo) + " " + exact_text(b.xhi) + " xlo xhi\n" + exact_text(b.ylo) + " " +
+         exact_text(b.yhi) + " ylo yhi\n" + exact_text(b.zlo) + " " + exact_text(b.zhi) +
+         " zlo zhi\n";
   return out;
 }
 
@@ -105,16 +102,16 @@ std::string format_lammps_data(const Configuration& c, const LammpsTypes& types)
     const double diameter = 2.0 * p.radius[i];
     const double density = p.mass[i] / (kLammps4Pi3 * p.radius[i] * p.radius[i] * p.radius[i]);
     out += std::to_string(std::uint64_t{p.id[i]} + 1) + " " +
-           std::to_string(lammps_type(p.body[i], types)) + " " + num(diameter) + " " +
-           num(density) + " " + num(p.x[i]) + " " + num(p.y[i]) + " 0";
+           std::to_string(lammps_type(p.body[i], types)) + " " + exact_text(diameter) + " " +
+           exact_text(density) + " " + exact_text(p.x[i]) + " " + exact_text(p.y[i]) + " 0";
     // LAMMPS's product cannot reach every double: carry the exact mass in a comment.
-    if (lammps_mass(diameter, density) != p.mass[i]) out += " # mass=" + num(p.mass[i]);
+    if (lammps_mass(diameter, density) != p.mass[i]) out += " # mass=" + exact_text(p.mass[i]);
     out += '\n';
   }
   out += "\nVelocities\n\n";
   for (std::size_t i = 0; i < p.size(); ++i)
-    out += std::to_string(std::uint64_t{p.id[i]} + 1) + " " + num(p.vx[i]) + " " + num(p.vy[i]) +
-           " 0 0 0 " + num(p.omega[i]) + "\n";
+    out += std::to_string(std::uint64_t{p.id[i]} + 1) + " " + exact_text(p.vx[i]) + " " +
+           exact_text(p.vy[i]) + " 0 0 0 " + exact_text(p.omega[i]) + "\n";
   return out;
 }
 
@@ -536,12 +533,13 @@ void apply_metadata(const DataReader& r, const Metadata& meta, const DataHeader&
   c.walls.bottom_vx = m.number("bottom_vx");
   c.properties = meta.properties;
   if (cell.length != h.xhi - h.xlo)
-    r.fail(m.get("L").line, "granflow L=" + num(cell.length) +
-                                " disagrees with the box, xhi - xlo = " + num(h.xhi - h.xlo));
+    r.fail(m.get("L").line,
+           "granflow L=" + exact_text(cell.length) +
+               " disagrees with the box, xhi - xlo = " + exact_text(h.xhi - h.xlo));
   if (cell.periodic_y && cell.box_height != h.yhi - h.ylo)
     r.fail(m.get("box_height").line,
-           "granflow box_height=" + num(cell.box_height) +
-               " disagrees with the box, yhi - ylo = " + num(h.yhi - h.ylo));
+           "granflow box_height=" + exact_text(cell.box_height) +
+               " disagrees with the box, yhi - ylo = " + exact_text(h.yhi - h.ylo));
 }
 
 /// Mean of `v` over the disks of one body (0 if there are none).

@@ -3,22 +3,17 @@
 #include <cstdio>
 #include <initializer_list>
 
+#include "granflow/geometry/exact_text.hpp"
+
 namespace granflow {
 namespace {
-
-/// Appends `v` with 17 significant digits.
-void put(std::string& out, double v) {
-  char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  out.append(buf, static_cast<std::size_t>(n));
-}
 
 /// Appends `values` separated by spaces, then a newline.
 void row(std::string& out, std::initializer_list<double> values) {
   bool first = true;
   for (double v : values) {
     if (!first) out += ' ';
-    put(out, v);
+    append_exact(out, v);
     first = false;
   }
   out += '\n';
@@ -50,7 +45,7 @@ std::string format_vtk(const Configuration& c) {
   const Particles& p = c.particles;
   const std::string n = std::to_string(p.size());
   std::string out = "# vtk DataFile Version 3.0\ngranflow configuration, time ";
-  put(out, c.time);
+  append_exact(out, c.time);
   out += " (1/gamma_w), step " + std::to_string(c.step) + "\nASCII\nDATASET POLYDATA\n";
   out += "POINTS " + n + " double\n";
   for (std::size_t i = 0; i < p.size(); ++i) row(out, {p.x[i], p.y[i], 0.0});

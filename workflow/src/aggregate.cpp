@@ -12,15 +12,10 @@
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 
 namespace granflow::workflow {
 namespace {
-
-std::string put(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 double number(const std::string& s, const std::string& where) {
   double v = 0.0;
@@ -33,7 +28,7 @@ double number(const std::string& s, const std::string& where) {
 /// Appends ",value" (appending, not "," + string: GCC 12 warns falsely on that, PR 105329).
 void cell(std::string& out, double v) {
   out += ',';
-  out += put(v);
+  out += exact_text(v);
 }
 
 /// Values of one quantity over half periods, for mean and standard error.

@@ -11,6 +11,7 @@
 #include "granflow/engine/reversal.hpp"
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/geometry/units.hpp"
@@ -37,12 +38,6 @@ Material material_from(const json& m) {
   return out;
 }
 
-std::string put(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 /// Writes the fraction done to <dir>/progress at most once a second (read by `make` and
 /// `status`), and a line with the ETA to the task's log (stderr) once a minute.
 ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
@@ -62,7 +57,7 @@ ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
     }
     if (f < 1.0 && now - c->file < std::chrono::seconds(1)) return;
     c->file = now;
-    fs.write_atomic(dir + "/progress", put(f) + "\n");
+    fs.write_atomic(dir + "/progress", exact_text(f) + "\n");
   };
 }
 
@@ -72,11 +67,12 @@ std::string sample_rows(const ReversalSample& s, double centre) {
   auto row = [&](const char* region, std::size_t k, const StripFields& f, double y) {
     const double tau = -s.direction * f.sigma_xy(k);  // along the drive (units.hpp)
     out += std::to_string(s.half) + "," + (s.direction > 0 ? "1" : "-1") + "," +
-           std::to_string(s.time_index) + "," + put(s.time) + "," + region + "," +
-           std::to_string(k) + "," + put(y) + "," + put(f.phi[k]) + "," +
-           put(s.direction * f.u[k]) + "," + put(f.sigma_yy(k)) + "," + put(tau) + "," +
-           put(f.temperature[k]) + "," + put(f.coordination[k]) + "," + put(s.walls.pressure) +
-           "," + put(s.walls.shear) + "\n";
+           std::to_string(s.time_index) + "," + exact_text(s.time) + "," + region + "," +
+           std::to_string(k) + "," + exact_text(y) + "," + exact_text(f.phi[k]) + "," +
+           exact_text(s.direction * f.u[k]) + "," + exact_text(f.sigma_yy(k)) + "," +
+           exact_text(tau) + "," + exact_text(f.temperature[k]) + "," +
+           exact_text(f.coordination[k]) + "," + exact_text(s.walls.pressure) + "," +
+           exact_text(s.walls.shear) + "\n";
   };
   for (std::size_t k = 0; k < s.bins.size(); ++k)
     row("bin", k, s.bins, 0.5 * (s.bins.edges[k] + s.bins.edges[k + 1]) - centre);

@@ -16,6 +16,7 @@
 #include "granflow/analysis/scaling.hpp"
 #include "granflow/analysis/steady_fits.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 #include "granflow/workflow/csv.hpp"
 
 namespace granflow::workflow {
@@ -54,12 +55,6 @@ json exponential(const an::ExponentialFit& f) {
 }
 
 an::Estimate mean_of(const json& j) { return {j["mean"].get<double>(), j["sem"].get<double>()}; }
-
-std::string put(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 /// One state point's aggregate, read back.
 struct Point {
@@ -444,7 +439,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
         for (double v : {collapse.kappa[i], collapse.delta_mu[i],
                          collapse.delta_mu_error.empty() ? an::kNaN : collapse.delta_mu_error[i]}) {
           collapse_csv += ',';
-          collapse_csv += put(v);
+          collapse_csv += exact_text(v);
         }
         collapse_csv += '\n';
       }
@@ -455,7 +450,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
                        cs.inertial_sem[i], cs.delta_mu[i], cs.delta_mu_sem[i],
                        i < kappa.size() ? kappa[i] : an::kNaN}) {
         series += ',';
-        series += put(v);
+        series += exact_text(v);
       }
       series += '\n';
     }
