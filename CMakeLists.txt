@@ -73,6 +73,11 @@ file(READ ${PROJECT_SOURCE_DIR}/manifests/quick.json GRANFLOW_QUICK_MANIFEST)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS manifests/quick.json)
 configure_file(cmake/default_manifest.hpp.in
                ${PROJECT_BINARY_DIR}/generated/granflow/default_manifest.hpp @ONLY)
+# The paper's numbers, one data file: built in for the report's fidelity table.
+file(READ ${PROJECT_SOURCE_DIR}/data/paper-reference.json GRANFLOW_PAPER_REFERENCE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/paper-reference.json)
+configure_file(cmake/paper_reference.hpp.in
+               ${PROJECT_BINARY_DIR}/generated/granflow/paper_reference.hpp @ONLY)
 
 # The Python module (docs/python.md), when Debian's pybind11 and the Python headers are
 # there: the system interpreter first (the one with Debian's NumPy, pandas and pytest); the
@@ -131,7 +136,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/granflowConfigVersion.cma
 install(FILES ${PROJECT_BINARY_DIR}/granflowConfig.cmake
               ${PROJECT_BINARY_DIR}/granflowConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)
-install(DIRECTORY manifests docs DESTINATION ${CMAKE_INSTALL_DATADIR}/granflow)
+install(DIRECTORY manifests docs data DESTINATION ${CMAKE_INSTALL_DATADIR}/granflow)
 
 if(GRANFLOW_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -62,6 +62,8 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
                                              "tables/relaxation_S.tex",
                                              "tables/laws_S.csv",
                                              "tables/laws_S.tex",
+                                             "tables/fidelity_S.csv",
+                                             "tables/fidelity_S.tex",
                                              "data/fits_S.json",
                                              "data/state_points.csv",
                                              "data/series.csv",
@@ -99,6 +101,16 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     if (!gnuplot && (name == "report.md" || name == "report.html"))
       continue;  // figure links differ
     CHECK(got == read_file(expected.string()));
+  }
+  // The fidelity table: the fixture's phi*_G = 0.80864 +- 0.0059 is 0.6 of its errors from
+  // the paper's 0.805, its phi* = 0.79296 +- 0.0044 4.6 from 0.813 (by hand); the paper's
+  // values come from data/paper-reference.json.
+  {
+    const std::string csv = read_file((out / "tables" / "fidelity_S.csv").string());
+    CHECK(csv.find("phi*_G (phi_G(I_G)),0.805,0.8086 ± 0.0059,agrees within 2 sigma (0.6 sigma)") !=
+          std::string::npos);
+    CHECK(csv.find("phi* (phi(I)),0.813,0.793 ± 0.0044,differs by 4.6 sigma") != std::string::npos);
+    CHECK(csv.find("mu1 (mu(I)),0.277,not fitted") != std::string::npos);
   }
   // The HTML parses: every tag closed in order, no Markdown left as text, every table of the
   // Markdown a <table> with its header.

@@ -51,7 +51,8 @@ int task_revision(const std::string& kind) {
   // report 4: steady table with both phi_G and the plateau source, fig. 4c of the first phase.
   // report 5: md4c HTML, the sensitivity table, data/fits_<cell>.json, the steady source.
   // report 6: the tidy data (data/state_points.csv, series.csv, fits.json), steady-only rows.
-  if (kind == "report") return 6;
+  // report 7: the builds table, Markdown escaping, embedded figures, the fidelity table.
+  if (kind == "report") return 7;
   if (kind == "fit") return 3;
   if (kind == "aggregate") return 2;
   return 1;

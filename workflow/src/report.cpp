@@ -12,6 +12,7 @@
 
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/paper_reference.hpp"
 #include "granflow/workflow/build_info.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
@@ -490,12 +491,167 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<json>& all) {
 }  // namespace
 
 json paper_values(const std::string& cell) {
-  // Published values: mu(I) and phi(I) fits of the central region, phi_G(I_G) of the cell.
-  const bool h2 = cell == "H2";
-  return {{"mu1", 0.277}, {"mu2", 0.85},
-          {"I0", 0.364},  {"phi_star", h2 ? 0.818 : 0.813},
-          {"m", 0.28},    {"phi_star_G", h2 ? 0.813 : 0.805}};
+  // Published values (data/paper-reference.json): mu(I) and phi(I) fits of the central
+  // region, phi_G(I_G) of the cell.
+  const json ref = json::parse(kPaperReference);
+  const std::string c = cell == "H2" ? "H2" : "H1";
+  json out = json::object();
+  for (const auto& [key, v] : ref["values"].items()) out[key] = v[c];
+  return out;
 }
+
+namespace {
+
+/// Whether a fit document has a reversal state point (a cell of steady-only state points
+/// has no relaxation to draw or judge).
+bool reversals_in(const json& fits) {
+  for (const json& sp : fits["state_points"])
+    if (!sp.value("steady_only", false)) return true;
+  return false;
+}
+
+/// How far \a value +- \a error lies from the paper's \a paper, in granflow's errors (the
+/// paper gives none).
+std::string verdict(double value, double error, double paper) {
+  if (!std::isfinite(value)) return "not measured";
+  if (!(error > 0.0) || !std::isfinite(error)) return "measured, no error to judge by";
+  const double n = std::abs(value - paper) / error;
+  char buf[64];
+  std::snprintf(buf, sizeof buf,
+                n <= 2.0 ? "agrees within 2 sigma (%.1f sigma)" : "differs by %.1f sigma", n);
+  return buf;
+}
+
+double value_or_nan(const json& e, const char* key) {
+  return e.contains(key) && e[key].is_number() ? e[key].get<double>() : std::nan("");
+}
+
+/// Every number and claim of the paper (data/paper-reference.json) beside granflow's
+/// value and a verdict.
+ReportTable fidelity_table(const json& fits, const std::string& cell, const std::string& ref_cell) {
+  const json ref = json::parse(kPaperReference);
+  const json paper = paper_values(ref_cell);
+  ReportTable t{"fidelity_" + cell,
+                "Fidelity: granflow against the paper's numbers and claims, cell " + cell +
+                    " against the paper's " + ref_cell +
+                    " (the paper gives no errors: a verdict counts the difference in granflow's "
+                    "standard errors)",
+                {"claim", "paper", "granflow", "verdict"},
+                {}};
+  auto number = [](double v, const char* format = "%g") {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, format, v);
+    return std::string(buf);
+  };
+  const json& st = fits["steady"];
+  auto fitted = [&](const char* name, const json& fit, const json& e, const char* key) {
+    const bool usable = fit["quality"]["usable"].get<bool>();
+    t.rows.push_back({name, number(paper[key].get<double>()), fit_cell(fit, e),
+                      usable ? verdict(value_or_nan(e, "value"), value_or_nan(e, "error"),
+                                       paper[key].get<double>())
+                             : "not measured"});
+  };
+  fitted("mu1 (mu(I))", st["mu_of_I"], st["mu_of_I"]["mu1"], "mu1");
+  fitted("mu2 (mu(I))", st["mu_of_I"], st["mu_of_I"]["mu2"], "mu2");
+  fitted("I0 (mu(I))", st["mu_of_I"], st["mu_of_I"]["I0"], "I0");
+  fitted("phi* (phi(I))", st["phi_of_I"], st["phi_of_I"]["phi_star"], "phi_star");
+  fitted("m (phi(I))", st["phi_of_I"], st["phi_of_I"]["m"], "m");
+  fitted("phi*_G (phi_G(I_G))", st["phi_G_of_I_G"], st["phi_G_of_I_G"]["phi_star_G"], "phi_star_G");
+  // The relaxations: every reversal state point with both times fitted.
+  double sum_w = 0.0, sum_wr = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
+  double densest = -1.0, t_max_ratio = std::nan(""), t_max_error = std::nan("");
+  std::size_t above = 0, maxima = 0;
+  const json& phi_star = st["phi_of_I"]["phi_star"];
+  const bool phi_star_known = st["phi_of_I"]["quality"]["usable"].get<bool>();
+  for (const json& sp : fits["state_points"]) {
+    if (sp.value("steady_only", false)) continue;
+    const json& t1 = sp["tau1"];
+    const json& t2 = sp["tau2"];
+    if (phi_star_known && sp["maximum"]["quality"]["usable"].get<bool>()) {
+      ++maxima;
+      above += value_or_nan(sp["maximum"], "value") >
+               value_or_nan(phi_star, "value") + 2.0 * value_or_nan(phi_star, "error");
+    }
+    if (!t1["quality"]["usable"].get<bool>()) continue;
+    const double a = value_or_nan(t1["tau"], "value"), ea = value_or_nan(t1["tau"], "error");
+    const double phi = value_or_nan(sp["phi_G"], "value");
+    if (phi > densest && sp["maximum"]["quality"]["usable"].get<bool>()) {
+      densest = phi;
+      t_max_ratio = value_or_nan(sp["maximum"], "time") / a;
+      t_max_error = t_max_ratio * ea / a;
+    }
+    if (!t2["quality"]["usable"].get<bool>()) continue;
+    const double b = value_or_nan(t2["tau"], "value"), eb = value_or_nan(t2["tau"], "error");
+    const double r = b / a, er = r * std::sqrt((ea / a) * (ea / a) + (eb / b) * (eb / b));
+    if (!(er > 0.0) || !std::isfinite(r)) continue;
+    lo = std::min(lo, r);
+    hi = std::max(hi, r);
+    sum_w += 1.0 / (er * er);
+    sum_wr += r / (er * er);
+  }
+  const json& claims = ref["claims"];
+  const double ten = claims["tau2_over_tau1"]["value"].get<double>();
+  if (sum_w > 0.0) {
+    const double mean = sum_wr / sum_w, err = 1.0 / std::sqrt(sum_w);
+    t.rows.push_back({"tau_2 / tau_1", "about " + number(ten),
+                      number(lo, "%.2g") + " to " + number(hi, "%.2g") + " (weighted mean " +
+                          number(mean, "%.3g") + " ± " + number(err, "%.2g") + ")",
+                      verdict(mean, err, ten)});
+  } else {
+    t.rows.push_back({"tau_2 / tau_1", "about " + number(ten), "—", "not measured"});
+  }
+  const double three = claims["t_max_over_tau1"]["value"].get<double>();
+  t.rows.push_back({"t_max / tau_1 at the densest state point", "about " + number(three),
+                    std::isfinite(t_max_ratio)
+                        ? number(t_max_ratio, "%.3g") + " ± " + number(t_max_error, "%.2g") +
+                              " (phi_G " + number(densest, "%.4g") + ")"
+                        : "—",
+                    verdict(t_max_ratio, t_max_error, three)});
+  for (const auto& [key, name] :
+       {std::pair<const char*, const char*>{"tau1_vs_distance",
+                                            "tau_1 linear in phi*_G - phi_G, finite at phi*_G"},
+        {"tau2_vs_distance_3_2", "tau_2 linear in (phi*_G - phi_G)^(3/2), finite at phi*_G"}}) {
+    if (!fits["laws"].contains(key) || !fits["laws"][key]["quality"]["usable"].get<bool>()) {
+      t.rows.push_back({name, "yes", "—", "not measured"});
+      continue;
+    }
+    const json& l = fits["laws"][key];
+    const double b = value_or_nan(l["intercept"], "value"),
+                 eb = value_or_nan(l["intercept"], "error");
+    const double n = b / eb;
+    t.rows.push_back(
+        {name, "yes",
+         "slope " + pm(l["slope"]) + ", intercept " + pm(l["intercept"]) + ", r^2 " +
+             number(value_or_nan(l["quality"], "r_squared"), "%.3f") + ", " +
+             std::to_string(l["quality"]["points"].get<int>()) + " state points",
+         n >= 2.0 ? "agrees: finite at phi*_G (intercept " + number(n, "%.1f") + " sigma above 0)"
+                  : "intercept " + number(n, "%.1f") + " sigma from 0: finiteness not shown"});
+  }
+  t.rows.push_back(
+      {"the maximum of phi_c lies above phi* (at finite I_c)", "yes",
+       maxima ? std::to_string(above) + " of " + std::to_string(maxima) +
+                    " state points above phi* by more than 2 of its errors (I_c at the maximum "
+                    "not recorded)"
+              : "—",
+       maxima == 0       ? "not measured"
+       : above == maxima ? "agrees"
+       : above > 0 ? "partly (" + std::to_string(above) + " of " + std::to_string(maxima) + ")"
+                   : "differs"});
+  t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes",
+                    "figs. 3a, 3b", "not measured (no criterion computed)"});
+  const json& c = fits["collapse"];
+  t.rows.push_back({"Delta mu collapses on chi(kappa) in the first phase", "yes (both heights)",
+                    c["quality"]["usable"].get<bool>()
+                        ? "chi = a kappa / (1 + b |kappa|) over " +
+                              std::to_string(c["points"].get<int>()) + " points, rms residual " +
+                              number(value_or_nan(c["quality"], "rms_residual"), "%.2g")
+                        : "not fitted: " + c["quality"]["reason"].get<std::string>(),
+                    "measured for this height (no criterion in the paper); across heights not "
+                    "measured"});
+  return t;
+}
+
+}  // namespace
 
 namespace {
 
@@ -676,10 +832,9 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
         {"chi = a kappa / (1 + b abs(kappa)): a, b", pm(c["a"]), pm(c["b"]),
          c["quality"]["usable"].get<bool>() ? "ok" : c["quality"]["reason"].get<std::string>()});
     for (auto* t : {&steady, &params, &relax, &laws}) tables.push_back(*t);
-    bool reversals = false;  // a cell of steady-only state points has no relaxation to draw
-    for (const json& sp : fits["state_points"])
-      reversals = reversals || !sp.value("steady_only", false);
-    if (figures && reversals) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
+    if (p["report"]["paper_reference"] != "none" && reversals_in(fits))
+      tables.push_back(fidelity_table(fits, cell, p["report"]["paper_reference"]));
+    if (figures && reversals_in(fits)) figure_md += cell_figures(out, work, fdir, fits, paper, fs);
     // The fit document itself, for analyses outside granflow (docs/report.md).
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }
