@@ -820,6 +820,9 @@ TEST_CASE("the cost model: recorded speed per kind, --speed, the benchmark as fa
   finished("w", "a1", "aggregate", 0, R"({"seconds": 4})");
   finished("w", "a2", "aggregate", 0, R"({"seconds": 6})");
   finished("w", "bad", "reversal", 1e9, R"({"seconds": )");  // damaged: ignored
+  fs.make_dirs("w/tasks/bad2");
+  fs.write_atomic("w/tasks/bad2/task.json", R"({"kind": "reversal", "particle_steps": "x"})");
+  fs.write_atomic("w/tasks/bad2/record.json", R"({"seconds": 1})");  // damaged too
   int benchmarks = 0;
   auto bench = [&] {
     ++benchmarks;

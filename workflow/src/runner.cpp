@@ -123,7 +123,8 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
       const json t = json::parse(fs.read(d + "/task.json"), nullptr, false);
       const json r = json::parse(fs.read(d + "/record.json"), nullptr, false);
       if (!t.is_object() || !r.is_object() || !t.contains("kind") || !t["kind"].is_string() ||
-          !r.contains("seconds") || !r["seconds"].is_number())
+          !r.contains("seconds") || !r["seconds"].is_number() ||
+          (t.contains("particle_steps") && !t["particle_steps"].is_number()))
         continue;  // damaged: make redoes it; it says nothing about speed
       const std::string kind = t["kind"].get<std::string>();
       const double steps = t.value("particle_steps", 0.0), sec = r["seconds"].get<double>();
