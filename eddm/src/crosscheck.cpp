@@ -19,8 +19,6 @@
 namespace granflow::eddm {
 namespace {
 
-nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
-
 /// The common start: a hard-disk gas at T = 1, equilibrated by eddm, synchronized.
 Configuration common_start(const CrosscheckSpec& spec, double phi) {
   HardGasSpec g;

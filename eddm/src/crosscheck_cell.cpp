@@ -169,19 +169,18 @@ nlohmann::json soft_shear(granflow::Simulation& sim, const ShearedCrosscheckSpec
     temp.push_back(t_sum / static_cast<double>(bins));
     z.push_back(mean_coordination(sim));
   }
-  auto js = [](const MeanSem& m) { return nlohmann::json{{"mean", m.mean}, {"sem", m.sem}}; };
   auto ratio = [](double a, double b) { return a / b; };
   nlohmann::json out;
-  out["walls"] = {{"P", js(block_average(wall_p, nb))},
-                  {"tau", js(block_average(wall_tau, nb))},
-                  {"mu", js(block_ratio(wall_tau, wall_p, nb, ratio))}};
-  out["central"] = {{"P", js(block_average(cp, nb))},
-                    {"tau", js(block_average(ctau, nb))},
-                    {"mu", js(block_ratio(ctau, cp, nb, ratio))},
-                    {"phi", js(block_average(cphi, nb))}};
-  out["global"] = {{"phi_G", js(block_average(phi_g, nb))},
-                   {"T", js(block_average(temp, nb))},
-                   {"Z", js(block_average(z, nb))}};
+  out["walls"] = {{"P", to_json(block_average(wall_p, nb))},
+                  {"tau", to_json(block_average(wall_tau, nb))},
+                  {"mu", to_json(block_ratio(wall_tau, wall_p, nb, ratio))}};
+  out["central"] = {{"P", to_json(block_average(cp, nb))},
+                    {"tau", to_json(block_average(ctau, nb))},
+                    {"mu", to_json(block_ratio(ctau, cp, nb, ratio))},
+                    {"phi", to_json(block_average(cphi, nb))}};
+  out["global"] = {{"phi_G", to_json(block_average(phi_g, nb))},
+                   {"T", to_json(block_average(temp, nb))},
+                   {"Z", to_json(block_average(z, nb))}};
   out["profiles"] = profile_json(
       cell, edges, {{"phi", &phi}, {"u", &u}, {"T", &T}, {"tau", &tau}, {"P", &P}}, nb);
   out["steps"] = sim.steps() - start;

@@ -45,8 +45,6 @@ void thermalize(Configuration& c, double temperature) {
   c.rng_state = rng_to_string(rng);
 }
 
-nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
-
 /// The cooling trace: collisions and time since the measured run began, and T, one CSV row
 /// per call; written atomically on commit().
 class Trace {

@@ -11,8 +11,6 @@
 namespace granflow::eddm {
 namespace {
 
-nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
-
 /// One series per measured field, one value per sample interval.
 struct Series {
   std::vector<double> wall_p, wall_tau, tau_top, tau_bottom, central_p, central_tau, central_phi,

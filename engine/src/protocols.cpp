@@ -18,8 +18,6 @@
 namespace granflow {
 namespace {
 
-nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
-
 /// Strain rate imposed by the walls, |U_top - U_bottom| / H, in gamma_w.
 double wall_shear_rate(const Simulation& sim) {
   return std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace granflow {
@@ -9,6 +10,9 @@ struct MeanSem {
   double mean = 0.0;
   double sem = 0.0;
 };
+
+/// The one JSON form of a mean with its error: {"mean": ..., "sem": ...}.
+inline nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
 
 /// Means of \a blocks contiguous blocks of equal length (a trailing remainder is dropped).
 std::vector<double> block_means(const std::vector<double>& series, std::size_t blocks);
