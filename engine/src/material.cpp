@@ -35,6 +35,28 @@ void Material::validate(const std::string& prefix) const {
   need(dt_fraction > 0.0 && dt_fraction <= 0.2, "dt-fraction", "0 < dt/t_c <= 0.2", dt_fraction);
 }
 
+nlohmann::json material_to_json(const Material& m) {
+  return {{"kn", m.stiffness},
+          {"kt_ratio", m.stiffness_ratio},
+          {"restitution", m.restitution},
+          {"damping", to_string(m.damping)},
+          {"friction", m.friction},
+          {"tangential_damping", m.tangential_damping},
+          {"dt_fraction", m.dt_fraction}};
+}
+
+Material material_from_json(const nlohmann::json& j, const std::string& where) {
+  Material out;
+  out.stiffness = j.at("kn").get<double>();
+  out.stiffness_ratio = j.at("kt_ratio").get<double>();
+  out.restitution = j.at("restitution").get<double>();
+  out.damping = parse_damping(j.at("damping").get<std::string>(), where + ".damping");
+  out.friction = j.at("friction").get<double>();
+  out.tangential_damping = j.at("tangential_damping").get<double>();
+  out.dt_fraction = j.at("dt_fraction").get<double>();
+  return out;
+}
+
 ContactModel ContactModel::make(const Material& m) {
   ContactModel model;
   model.material = m;

@@ -26,18 +26,6 @@ namespace {
 
 using json = nlohmann::json;
 
-Material material_from(const json& m) {
-  Material out;
-  out.stiffness = m["kn"].get<double>();
-  out.stiffness_ratio = m["kt_ratio"].get<double>();
-  out.restitution = m["restitution"].get<double>();
-  out.damping = parse_damping(m["damping"].get<std::string>(), "material.damping");
-  out.friction = m["friction"].get<double>();
-  out.tangential_damping = m["tangential_damping"].get<double>();
-  out.dt_fraction = m["dt_fraction"].get<double>();
-  return out;
-}
-
 /// Writes the fraction done to <dir>/progress at most once a second (read by `make` and
 /// `status`), and a line with the ETA to the task's log (stderr) once a minute.
 ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
@@ -122,7 +110,7 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
   spec.diameters = DiameterDistribution::parse(c["diameters"].get<std::string>(), "cell.diameters");
   spec.packing_fraction = c["initial_phi"].get<double>();
   spec.seed = c["seed"].get<std::uint64_t>();
-  const Material m = material_from(p["material"]);
+  const Material m = material_from_json(p["material"], "material");
   // (the key is written only for bulk walls: deposit-wall tasks keep their identity)
   const WallModel walls = c.contains("walls")
                               ? parse_wall_model(c["walls"].get<std::string>(), "cell.walls")

@@ -16,16 +16,6 @@ namespace {
 
 using json = nlohmann::json;
 
-json material_json(const Material& m) {
-  return {{"kn", m.stiffness},
-          {"kt_ratio", m.stiffness_ratio},
-          {"restitution", m.restitution},
-          {"damping", to_string(m.damping)},
-          {"friction", m.friction},
-          {"tangential_damping", m.tangential_damping},
-          {"dt_fraction", m.dt_fraction}};
-}
-
 /// A state point's value in its label: %g when that reads back exactly (every shipped
 /// manifest), else as many digits as it takes, so two state points never share a label
 /// (20 and 20.000001 did).
@@ -131,7 +121,7 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                 point,
                 {{"cell", cell_json},
                  {"P_e", pe},
-                 {"material", material_json(m)},
+                 {"material", material_to_json(m)},
                  {"strain", pr.prepare_strain},
                  {"wall_speed_limit", pr.wall_speed_limit}},
                 {},

@@ -1,4 +1,5 @@
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace granflow {
@@ -24,6 +25,12 @@ struct Material {
   /// Throws InputError naming the option (\a prefix + name) of a value out of range.
   void validate(const std::string& prefix) const;
 };
+
+/// The material as task files hold it (a task's parameters, hence its identity): kn,
+/// kt_ratio, restitution, damping, friction, tangential_damping, dt_fraction.
+nlohmann::json material_to_json(const Material& m);
+/// The inverse of material_to_json; \a where names the document in errors.
+Material material_from_json(const nlohmann::json& j, const std::string& where);
 
 /// The contact law's constants derived from a Material, for grains of mean mass 1.
 struct ContactModel {
