@@ -64,15 +64,7 @@ int cmd_shear(const std::vector<std::string>& args) {
   if (!(U > 0.0) || !std::isfinite(U))
     throw InputError("--wall-speed/--shear-rate must be positive");
   const std::uint64_t seed = vm["seed"].as<std::uint64_t>();
-  if (seed != 0) {
-    Rng rng(seed);
-    for (std::size_t i = 0; i < config.particles.size(); ++i)
-      if (config.particles.body[i] == Body::kFlowing) {
-        config.particles.vx[i] += 1e-6 * U * (2.0 * uniform01(rng) - 1.0);
-        config.particles.vy[i] += 1e-6 * U * (2.0 * uniform01(rng) - 1.0);
-      }
-    config.rng_state = rng_to_string(rng);
-  }
+  if (seed != 0) config.rng_state = rng_to_string(perturb_velocities(config, seed, U));
   store_material(material, config);
   SimulationOptions options;
   options.skin = vm["skin"].as<double>();

@@ -446,3 +446,23 @@ TEST_CASE("bulk walls: cut from a sheared packing, denser than the deposit, and 
       parse_wall_model("rough", "cell.walls"),
       Catch::Contains("cell.walls: unknown wall model 'rough' (allowed: deposit, bulk)"));
 }
+
+TEST_CASE("a replica's perturbation: flowing disks only, 1e-6 of the speed, two draws each",
+          "[engine][protocol]") {
+  Configuration c = test::empty_wall_cell(20.0, 10.0);
+  c.particles.add(0, Body::kFlowing, 5.0, 5.0, 0.5, c.density);
+  c.particles.add(1, Body::kBottomWall, 6.0, 0.5, 0.5, c.density);
+  c.particles.add(2, Body::kFlowing, 8.0, 5.0, 0.5, c.density);
+  const Configuration before = c;
+  Rng after = perturb_velocities(c, 42, 3.0);
+  // The same stream drawn by hand: x then y of disk 0, then of disk 2; the wall disk none.
+  Rng rng(42);
+  for (std::size_t i : {0u, 2u}) {
+    CHECK(c.particles.vx[i] == before.particles.vx[i] + 3e-6 * (2.0 * uniform01(rng) - 1.0));
+    CHECK(c.particles.vy[i] == before.particles.vy[i] + 3e-6 * (2.0 * uniform01(rng) - 1.0));
+    CHECK(c.particles.vx[i] != before.particles.vx[i]);
+  }
+  CHECK(c.particles.vx[1] == before.particles.vx[1]);
+  CHECK(c.particles.vy[1] == before.particles.vy[1]);
+  CHECK(rng_to_string(after) == rng_to_string(rng));
+}

@@ -32,6 +32,17 @@ struct Series {
 
 }  // namespace
 
+Rng perturb_velocities(Configuration& config, std::uint64_t seed, double speed) {
+  Rng rng(seed);
+  Particles& p = config.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == Body::kFlowing) {
+      p.vx[i] += 1e-6 * speed * (2.0 * uniform01(rng) - 1.0);
+      p.vy[i] += 1e-6 * speed * (2.0 * uniform01(rng) - 1.0);
+    }
+  return rng;
+}
+
 void store_material(const Material& m, Configuration& config) {
   config.set_property("material.kn", exact_text(m.stiffness));
   config.set_property("material.kt_ratio", exact_text(m.stiffness_ratio));

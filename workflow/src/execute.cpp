@@ -184,15 +184,8 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
   if (!resumed) {
     start = input_state(task, fs);
     const std::uint64_t seed = p["replica_seed"].get<std::uint64_t>();
-    if (seed != 0) {  // an independent replica: a tiny perturbation of the steady state
-      Rng rng(seed);
-      const double u = std::abs(start.walls.top_vx);
-      for (std::size_t i = 0; i < start.particles.size(); ++i)
-        if (start.particles.body[i] == Body::kFlowing) {
-          start.particles.vx[i] += 1e-6 * u * (2.0 * uniform01(rng) - 1.0);
-          start.particles.vy[i] += 1e-6 * u * (2.0 * uniform01(rng) - 1.0);
-        }
-    }
+    // An independent replica: a tiny perturbation of the steady state.
+    if (seed != 0) perturb_velocities(start, seed, std::abs(start.walls.top_vx));
   }
   const Material m = stored_material(start, Material{});
   Simulation sim(std::move(start), ContactModel::make(m));

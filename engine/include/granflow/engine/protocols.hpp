@@ -10,6 +10,7 @@
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/simulation.hpp"
 #include "granflow/geometry/packing.hpp"
+#include "granflow/geometry/rng.hpp"
 
 namespace granflow {
 
@@ -22,6 +23,11 @@ void store_material(const Material& m, Configuration& config);
 Material stored_material(const Configuration& config, const Material& fallback);
 /// True if the configuration carries a stored stiffness.
 bool has_stored_material(const Configuration& config);
+
+/// An independent replica's start: every flowing disk's velocity gets uniform noise of
+/// relative size 1e-6 \a speed per component, drawn from \a seed (two draws per disk, in
+/// disk order). Returns the generator after the draws.
+Rng perturb_velocities(Configuration& config, std::uint64_t seed, double speed);
 
 /// Steady shear at constant volume with sampling.
 struct ShearSpec {
