@@ -31,6 +31,17 @@ echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }
 [ $? = 2 ] && grep -q "/cells" err.txt && ok || bad "an invalid manifest: want exit 2 naming /cells"
 [ ! -e work ] && ok || bad "an invalid manifest created a work directory"
 "$gf" make study.json -n >out.txt 2>&1 && grep -q "would run" out.txt && [ ! -e work ] && ok || bad "dry run"
+# --speed sets the estimate (100x the speed, a 100x smaller total), --speed-from must be a
+# work directory.
+"$gf" make study.json -n --speed 1e6 2>&1 | grep -q "estimated .*costs from\|--speed 1e+06" && ok ||
+  bad "--speed is not said in the dry run"
+slow=$("$gf" make study.json -n --speed 1e6 2>&1 | sed -n 's/.*estimated \([0-9.]*\) \(core-[a-z]*\).*/\1 \2/p')
+fast=$("$gf" make study.json -n --speed 1e8 2>&1 | sed -n 's/.*estimated \([0-9.]*\) \(core-[a-z]*\).*/\1 \2/p')
+[ -n "$slow" ] && [ "$slow" != "$fast" ] && ok || bad "--speed does not change the estimate ($slow, $fast)"
+"$gf" make study.json -n --speed 0 >/dev/null 2>err.txt; [ $? = 2 ] && grep -q -- "--speed" err.txt && ok ||
+  bad "--speed 0 is not refused with exit 2"
+"$gf" make study.json -n --speed-from nowhere >/dev/null 2>err.txt
+[ $? = 2 ] && grep -q -- "--speed-from: nowhere" err.txt && ok || bad "--speed-from of no work directory"
 
 "$gf" make study.json -j 2 --work ref >ref.log 2>&1 && ok || { bad "reference make"; cat ref.log; }
 "$gf" make study.json -j 2 --work ref >again.log 2>&1
