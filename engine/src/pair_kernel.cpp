@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <vector>
 
 #include "granflow/engine/contact_law.hpp"
 
@@ -17,6 +18,7 @@ namespace {
 struct Contact {
   double fcx, fcy, torque_i, torque_j, xi;
   bool too_deep;
+  double fn, ft, overlap;  // for a recorded contact
 };
 
 struct Constants {
@@ -40,7 +42,10 @@ inline Contact contact_force(double dx, double dy, double reach, double r2, doub
           contact::torque_on(ri, ft),
           contact::torque_on(rj, ft),
           xi,
-          too_deep};
+          too_deep,
+          fn,
+          ft,
+          overlap};
 }
 
 // The loops take their arrays as restrict parameters: the force arrays, the springs and
@@ -69,7 +74,9 @@ inline Contact contact_force(double dx, double dy, double reach, double r2, doub
     tq[j] += (cf).torque_j;    \
   } while (false)
 
-bool scalar_loop(GRANFLOW_KERNEL_PARAMS) {
+/// The scalar loop; with kRecord every contact is also appended to \a record.
+template <bool kRecord>
+bool scalar_loop(std::vector<ContactRecord>* record, GRANFLOW_KERNEL_PARAMS) {
   bool too_deep = false;
   for (std::size_t k = 0; k < m; ++k) {
     const std::uint32_t i = pi[k], j = pj[k];
@@ -86,6 +93,8 @@ bool scalar_loop(GRANFLOW_KERNEL_PARAMS) {
     xi[k] = f.xi;
     GRANFLOW_ADD(f, i, j);
     too_deep |= f.too_deep;
+    if constexpr (kRecord)
+      record->push_back({i, j, dx, dy, f.fcx, f.fcy, f.fn, f.ft, f.overlap, f.xi});
   }
   return too_deep;
 }
@@ -210,7 +219,7 @@ __attribute__((target("avx2"))) bool avx2_loop(std::uint32_t* __restrict touchin
     _mm256_store_pd(tqj, _mm256_mul_pd(_mm256_xor_pd(rj, sign), ft));
     for (int l = 0; l < 4; ++l) {
       xi[ks[l]] = xi_out[l];
-      const Contact f4{fcx[l], fcy[l], tqi[l], tqj[l], 0.0, false};
+      const Contact f4{fcx[l], fcy[l], tqi[l], tqj[l], 0.0, false, 0.0, 0.0, 0.0};
       GRANFLOW_ADD(f4, is[l], js[l]);
     }
   }
@@ -225,7 +234,12 @@ __attribute__((target("avx2"))) bool avx2_loop(std::uint32_t* __restrict touchin
 }  // namespace
 
 bool pair_forces_scalar(const Pairs& p, const Disks& d, const Law& law) {
-  return scalar_loop(GRANFLOW_KERNEL_ARGS);
+  return scalar_loop<false>(nullptr, GRANFLOW_KERNEL_ARGS);
+}
+
+bool pair_forces_recorded(const Pairs& p, const Disks& d, const Law& law,
+                          std::vector<ContactRecord>& record) {
+  return scalar_loop<true>(&record, GRANFLOW_KERNEL_ARGS);
 }
 
 bool pair_forces_split(const Pairs& p, const Disks& d, const Law& law, std::uint32_t* touching) {

@@ -7,6 +7,9 @@
 // added to the disks in the order of the list in all three, so the sums are identical.
 #include <cstddef>
 #include <cstdint>
+#include <vector>
+
+#include "granflow/engine/simulation.hpp"
 
 namespace granflow::kernel {
 
@@ -39,6 +42,10 @@ struct Law {
 /// Adds the contact forces and torques of every pair in contact; releases the spring of a
 /// pair that is not. Returns true if an overlap exceeded guard x (r_i + r_j).
 bool pair_forces_scalar(const Pairs& p, const Disks& d, const Law& law);
+
+/// The scalar loop, every contact also appended to \a record (measurement steps).
+bool pair_forces_recorded(const Pairs& p, const Disks& d, const Law& law,
+                          std::vector<ContactRecord>& record);
 
 /// The same in two passes; \a touching has room for p.count indices.
 bool pair_forces_split(const Pairs& p, const Disks& d, const Law& law, std::uint32_t* touching);

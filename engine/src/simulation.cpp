@@ -325,20 +325,20 @@ void Simulation::build_pair_list(const std::vector<double>& xs, const std::vecto
   }
 }
 
-template <bool kRecord>
 void Simulation::pair_loop(double spring_dt) {
-  if constexpr (!kRecord) {
-    const kernel::Pairs pairs{pair_i_.data(),  pair_j_.data(),       shift_x_.data(),
-                              shift_y_.data(), pair_damping_.data(), pair_xi_.data(),
-                              pair_i_.size()};
-    const kernel::Disks disks{p_.x.data(),  p_.y.data(),     p_.vx.data(),
-                              p_.vy.data(), p_.omega.data(), p_.radius.data(),
-                              fx_.data(),   fy_.data(),      torque_.data()};
-    const kernel::Law law{
-        model_.material.stiffness, model_.material.stiffness * model_.material.stiffness_ratio,
-        model_.material.friction,  model_.material.tangential_damping,
-        options_.max_overlap,      spring_dt};
-    bool too_deep = false;
+  const kernel::Pairs pairs{pair_i_.data(),       pair_j_.data(),  shift_x_.data(), shift_y_.data(),
+                            pair_damping_.data(), pair_xi_.data(), pair_i_.size()};
+  const kernel::Disks disks{p_.x.data(),  p_.y.data(),     p_.vx.data(),
+                            p_.vy.data(), p_.omega.data(), p_.radius.data(),
+                            fx_.data(),   fy_.data(),      torque_.data()};
+  const kernel::Law law{
+      model_.material.stiffness, model_.material.stiffness * model_.material.stiffness_ratio,
+      model_.material.friction,  model_.material.tangential_damping,
+      options_.max_overlap,      spring_dt};
+  bool too_deep = false;
+  if (record_) {  // a measurement step: the scalar loop, which also records every contact
+    too_deep = kernel::pair_forces_recorded(pairs, disks, law, contacts_);
+  } else {
     switch (kernel_) {
       case SimulationOptions::PairKernel::kScalar:
         too_deep = kernel::pair_forces_scalar(pairs, disks, law);
@@ -349,55 +349,6 @@ void Simulation::pair_loop(double spring_dt) {
       default:
         too_deep = kernel::pair_forces_split(pairs, disks, law, touching_.data());
     }
-    if (too_deep) name_too_deep_pair();
-    return;
-  }
-  const double* x = p_.x.data();
-  const double* y = p_.y.data();
-  const double* vx = p_.vx.data();
-  const double* vy = p_.vy.data();
-  const double* w = p_.omega.data();
-  const double* rad = p_.radius.data();
-  double* fx = fx_.data();
-  double* fy = fy_.data();
-  double* tq = torque_.data();
-  const double kn = model_.material.stiffness;
-  const double kt = kn * model_.material.stiffness_ratio;
-  const double mu = model_.material.friction;
-  const double eta_t_ratio = model_.material.tangential_damping;
-  const double guard = options_.max_overlap;
-  bool too_deep = false;
-  const std::size_t m = pair_i_.size();
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-    const double dx = x[i] - x[j] + shift_x_[k];
-    const double dy = y[i] - y[j] + shift_y_[k];
-    const double reach = rad[i] + rad[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= reach * reach) {
-      pair_xi_[k] = 0.0;  // contact lost: the tangential spring is released
-      continue;
-    }
-    const double r = std::sqrt(r2);
-    const double nx = dx / r, ny = dy / r;
-    const double overlap = reach - r;
-    too_deep |= overlap > guard * reach;
-    const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
-    const double vn = dvx * nx + dvy * ny;
-    const double eta = pair_damping_[k];
-    const double fn = contact::normal_force(overlap, vn, kn, eta);
-    const double vt = contact::tangential_velocity(dvx, dvy, -ny, nx, w[i], rad[i], w[j], rad[j]);
-    const double ft =
-        contact::tangential_force(pair_xi_[k], vt, fn, kt, eta_t_ratio * eta, mu, spring_dt);
-    const double fcx = fn * nx - ft * ny, fcy = fn * ny + ft * nx;
-    fx[i] += fcx;
-    fy[i] += fcy;
-    fx[j] -= fcx;
-    fy[j] -= fcy;
-    tq[i] += contact::torque_on(rad[i], ft);
-    tq[j] += contact::torque_on(rad[j], ft);
-    if constexpr (kRecord)
-      contacts_.push_back({i, j, dx, dy, fcx, fcy, fn, ft, overlap, pair_xi_[k]});
   }
   if (too_deep) name_too_deep_pair();
 }
@@ -473,10 +424,8 @@ void Simulation::compute_forces(double spring_dt, bool zeroed) {
   if (record_) contacts_.clear();
   if (options_.reference)
     compute_forces_reference(spring_dt);
-  else if (record_)
-    pair_loop<true>(spring_dt);
   else
-    pair_loop<false>(spring_dt);
+    pair_loop(spring_dt);
   if (gravity_x_ != 0.0 || gravity_y_ != 0.0)
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (p_.body[i] == Body::kFlowing) {

@@ -108,7 +108,6 @@ class Simulation {
   void collect_history(std::vector<ContactHistory>& out) const;
   void reorder(const std::vector<std::uint32_t>& order);
   void compute_forces(double spring_dt, bool zeroed = false);
-  template <bool kRecord>
   void pair_loop(double spring_dt);
   void compute_forces_reference(double spring_dt);
   [[noreturn]] void name_too_deep_pair() const;
