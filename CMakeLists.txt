@@ -101,19 +101,30 @@ add_subdirectory(geometry)
 add_subdirectory(engine)
 add_subdirectory(analysis)
 add_subdirectory(eddm)
+add_subdirectory(crosscheck)
 add_subdirectory(workflow)
 add_subdirectory(apps)
 if(GRANFLOW_PYTHON_MODULE)
   add_subdirectory(python)
 endif()
 
+# The layers (ARCHITECTURE.md): a library that links or includes a layer not listed for it
+# stops the configure. Neither engine uses the other.
+include(cmake/check_layers.cmake)
+granflow_check_layer(geometry geometry ALLOWED)
+granflow_check_layer(engine engine ALLOWED geometry)
+granflow_check_layer(eddm eddm ALLOWED geometry)
+granflow_check_layer(analysis analysis ALLOWED geometry)
+granflow_check_layer(crosscheck crosscheck ALLOWED geometry engine eddm)
+granflow_check_layer(workflow workflow ALLOWED geometry engine eddm analysis crosscheck)
+
 # Installation: the granflow binary, the libraries with their headers, and a CMake package
 # (find_package(granflow) gives granflow::geometry, ::engine, ::analysis, ::eddm,
-# ::workflow); the shipped manifests and docs under share/granflow.
+# ::crosscheck, ::workflow); the shipped manifests and docs under share/granflow.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(GRANFLOW_LIBRARIES granflow_geometry granflow_engine granflow_analysis granflow_eddm
-                       granflow_workflow)
+                       granflow_crosscheck granflow_workflow)
 foreach(lib IN LISTS GRANFLOW_LIBRARIES)
   string(REPLACE "granflow_" "" short ${lib})
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
@@ -122,7 +133,7 @@ endforeach()
 install(TARGETS granflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${GRANFLOW_LIBRARIES} EXPORT granflowTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(dir geometry engine analysis eddm workflow)
+foreach(dir geometry engine analysis eddm crosscheck workflow)
   install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(DIRECTORY ${PROJECT_BINARY_DIR}/generated/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

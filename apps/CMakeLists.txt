@@ -10,4 +10,4 @@ add_executable(granflow
   cmd_shear.cpp
   main.cpp
 )
-target_link_libraries(granflow PRIVATE granflow::engine granflow::eddm granflow::workflow Boost::program_options)
+target_link_libraries(granflow PRIVATE granflow::engine granflow::eddm granflow::crosscheck granflow::workflow Boost::program_options)

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "granflow/eddm/crosscheck.hpp"
+#include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
 
@@ -81,11 +81,9 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
     if (p < 1 || p > 3)
       throw InputError("--part: " + std::to_string(p) + " is not a part; allowed: 1, 2, 3");
 
-  eddm::CrosscheckSpec gas;
+  crosscheck::CrosscheckSpec gas;
   gas.count = vm["n"].as<std::size_t>();
   if (vm.count("phi")) gas.packing_fractions = vm["phi"].as<std::vector<double>>();
-  for (double phi : gas.packing_fractions)
-    if (!(phi > 0.0 && phi < 0.8)) throw InputError("--phi: every value must lie in (0, 0.8)");
   if (vm.count("stiffness")) gas.stiffness = vm["stiffness"].as<std::vector<double>>();
   gas.diameters = DiameterDistribution::parse(vm["diameters"].as<std::string>(), "--diameters");
   gas.duration = positive<double>(vm, "duration");
@@ -94,7 +92,7 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
   gas.blocks = vm["blocks"].as<std::size_t>();
   gas.seed = vm["seed"].as<std::uint64_t>();
 
-  eddm::ShearedCrosscheckSpec cell;
+  crosscheck::ShearedCrosscheckSpec cell;
   cell.count = vm["cell-n"].as<std::size_t>();
   cell.length = vm["cell-length"].as<double>();
   cell.diameters =
@@ -139,12 +137,12 @@ int cmd_crosscheck(const std::vector<std::string>& args) {
     cell.packing_fractions.clear();
     const char* phi_key = p == 2 ? "part2-phi" : "part3-phi";
     if (p != 1 && vm.count(phi_key)) cell.packing_fractions = vm[phi_key].as<std::vector<double>>();
-    result["parts"].push_back(eddm::run_crosscheck_part(p, gas, cell));
+    result["parts"].push_back(crosscheck::run_crosscheck_part(p, gas, cell));
   }
-  result["conclusion"] = eddm::crosscheck_conclusion(result["parts"]);
+  result["conclusion"] = crosscheck::crosscheck_conclusion(result["parts"]);
   if (vm.count("markdown"))
     write_file_atomic(vm["markdown"].as<std::string>(),
-                      eddm::crosscheck_markdown_parts(result["parts"]));
+                      crosscheck::crosscheck_markdown_parts(result["parts"]));
   emit_json(result, vm.count("json") ? vm["json"].as<std::string>() : "");
   std::cerr << result["conclusion"]["text"].get<std::string>() << "\n";
   return 0;

@@ -1,7 +1,5 @@
 add_library(granflow_eddm
   src/collision_rule.cpp
-  src/crosscheck.cpp
-  src/crosscheck_cell.cpp
   src/eos.cpp
   src/gas.cpp
   src/event_loop.cpp
@@ -15,4 +13,4 @@ add_library(granflow_eddm
 )
 add_library(granflow::eddm ALIAS granflow_eddm)
 target_include_directories(granflow_eddm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(granflow_eddm PUBLIC granflow::engine)
+target_link_libraries(granflow_eddm PUBLIC granflow::geometry nlohmann_json::nlohmann_json)

@@ -6,7 +6,6 @@ add_library(granflow_engine
   src/protocols.cpp
   src/reversal.cpp
   src/simulation.cpp
-  src/statistics.cpp
 )
 add_library(granflow::engine ALIAS granflow_engine)
 target_include_directories(granflow_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -12,7 +12,7 @@ add_executable(granflow_tests
   test_config_io.cpp
   test_damping.cpp
   test_eddm_core.cpp
-  test_eddm_crosscheck.cpp
+  test_crosscheck.cpp
   test_eddm_dissipation.cpp
   test_eddm_eos.cpp
   test_eddm_reference.cpp
@@ -26,7 +26,7 @@ add_executable(granflow_tests
   test_slurm.cpp
   test_workflow.cpp
 )
-target_link_libraries(granflow_tests PRIVATE granflow::analysis granflow::engine granflow::eddm granflow::workflow Catch2::Catch2)
+target_link_libraries(granflow_tests PRIVATE granflow::analysis granflow::engine granflow::eddm granflow::crosscheck granflow::workflow Catch2::Catch2)
 target_compile_definitions(granflow_tests PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(Catch)
 catch_discover_tests(granflow_tests)
@@ -40,6 +40,10 @@ set_tests_properties(cli workflow_make PROPERTIES LABELS script)
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_install.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install PROPERTIES LABELS script)
+# The layering check of ARCHITECTURE.md can fail (an engine linking or including the other).
+add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_layering.sh
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS script)
 # The Slurm executor on a real one-node cluster: only with GRANFLOW_TEST_SLURM=1 (else
 # skipped); .ci/run starts the cluster (scripts/slurm-local) and runs `ctest -L slurm`.
 add_test(NAME workflow_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/test_slurm.sh

@@ -5,8 +5,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/eddm/collision_rule.hpp"
-#include "granflow/eddm/crosscheck.hpp"
 #include "granflow/eddm/gas.hpp"
 #include "granflow/eddm/growth.hpp"
 #include "granflow/eddm/sheared_cell.hpp"
@@ -61,7 +61,7 @@ TEST_CASE("Walton's beta_0 matches the soft engine's sticking oblique collision"
   // against Schwager & Poeschel, Phys. Rev. E 78, 051304 (2008) in test_collisions.cpp),
   // for a nearly head-on impact where Walton's rule predicts sticking.
   for (const double e : {0.5, 1.0}) {
-    const double beta0 = eddm::matched_tangential_restitution(0.5, e);
+    const double beta0 = crosscheck::matched_tangential_restitution(0.5, e);
     const double soft = soft_tangential_restitution(0.02, 0.5, e, 0.4);
     INFO("e_n = " << e << ": matched beta_0 = " << beta0 << ", soft " << soft);
     CHECK(soft == Approx(beta0).margin(0.02));
@@ -79,7 +79,7 @@ TEST_CASE("Walton's sliding branch matches the soft engine's grazing collision",
   k.inv_mass = 2.0;      // two mean grains
   k.inv_rotation = 4.0;  // r^2 / I = 2 / m each
   const eddm::Impulse J =
-      eddm::collision_impulse(k, e, mu, eddm::matched_tangential_restitution(0.5, e));
+      eddm::collision_impulse(k, e, mu, crosscheck::matched_tangential_restitution(0.5, e));
   CHECK(J.sliding);
   const double hard = -(gt + J.tangential * (k.inv_mass + k.inv_rotation)) / gt;
   CHECK(hard == Approx(-1.0 + mu * (1.0 + e) * 3.0 / gt).margin(1e-12));
@@ -129,7 +129,7 @@ TEST_CASE("sheared hard disks: momentum balance between the walls and through th
   eddm::CollisionModel m;
   m.restitution = 0.5;
   m.friction = 0.4;
-  m.tangential_restitution = eddm::matched_tangential_restitution(0.5, 0.5);
+  m.tangential_restitution = crosscheck::matched_tangential_restitution(0.5, 0.5);
   m.tc = 1e-3;
   const Configuration grown = eddm::grow_wall_cell(small_cell(), 0.7);
   eddm::Simulation sim(grown, m);
@@ -166,8 +166,8 @@ TEST_CASE("the collapse guard stops a run whose collision rate explodes", "[eddm
 
 namespace {
 
-eddm::ShearedCrosscheckSpec tiny_cell() {
-  eddm::ShearedCrosscheckSpec spec;
+crosscheck::ShearedCrosscheckSpec tiny_cell() {
+  crosscheck::ShearedCrosscheckSpec spec;
   spec.count = 100;
   spec.length = 10.0;
   spec.frictions = {0.4};
@@ -182,8 +182,8 @@ eddm::ShearedCrosscheckSpec tiny_cell() {
 
 TEST_CASE("a miniature part 2 gives its tables and a conclusion, bit-identically",
           "[eddm][crosscheck]") {
-  const eddm::CrosscheckSpec gas;
-  const nlohmann::json part = eddm::run_crosscheck_part(2, gas, tiny_cell());
+  const crosscheck::CrosscheckSpec gas;
+  const nlohmann::json part = crosscheck::run_crosscheck_part(2, gas, tiny_cell());
   CHECK(part["part"] == 2);
   REQUIRE(part["cases"].size() == 1);
   const auto& c = part["cases"][0];
@@ -225,7 +225,7 @@ TEST_CASE("a miniature part 2 gives its tables and a conclusion, bit-identically
   CHECK(c["ladder"][0]["hard_rung"]["tc"].get<double>() ==
         Approx(std::sqrt(10.0) * c["ladder"][1]["hard_rung"]["tc"].get<double>()).epsilon(1e-9));
   const nlohmann::json parts = nlohmann::json::array({part});
-  const nlohmann::json conclusion = eddm::crosscheck_conclusion(parts);
+  const nlohmann::json conclusion = crosscheck::crosscheck_conclusion(parts);
   CHECK(conclusion.contains("stiffness"));
   CHECK(conclusion.contains("stiffness_2sem"));
   CHECK(conclusion.contains("stiffness_single"));
@@ -234,69 +234,69 @@ TEST_CASE("a miniature part 2 gives its tables and a conclusion, bit-identically
   CHECK(conclusion["text"].get<std::string>().find("2 sem") != std::string::npos);
   CHECK(conclusion["cases"].size() == 1);
   CHECK(conclusion["text"].get<std::string>().rfind("Conclusion: ", 0) == 0);
-  const std::string md = eddm::crosscheck_markdown_parts(parts);
+  const std::string md = crosscheck::crosscheck_markdown_parts(parts);
   CHECK(md.find("## Part 2") != std::string::npos);
   CHECK(md.find("| own t_c = ") != std::string::npos);  // each row names its reference
   CHECK(md.find(conclusion["text"].get<std::string>()) != std::string::npos);
   // Determinism: the same seed gives the same JSON, bit for bit.
-  CHECK(eddm::run_crosscheck_part(2, gas, tiny_cell()).dump() == part.dump());
-  CHECK_THROWS_AS(eddm::run_crosscheck_part(4, gas, tiny_cell()), InputError);
-  eddm::ShearedCrosscheckSpec bad = tiny_cell();
+  CHECK(crosscheck::run_crosscheck_part(2, gas, tiny_cell()).dump() == part.dump());
+  CHECK_THROWS_AS(crosscheck::run_crosscheck_part(4, gas, tiny_cell()), InputError);
+  crosscheck::ShearedCrosscheckSpec bad = tiny_cell();
   bad.frictions = {-1.0};
-  CHECK_THROWS_WITH(eddm::run_crosscheck_part(2, gas, bad), Catch::Contains("--friction"));
+  CHECK_THROWS_WITH(crosscheck::run_crosscheck_part(2, gas, bad), Catch::Contains("--friction"));
 }
 
 TEST_CASE("match_tc_per_rung off compares every rung with the single reference",
           "[eddm][crosscheck]") {
-  const eddm::CrosscheckSpec gas;
-  eddm::ShearedCrosscheckSpec spec = tiny_cell();
+  const crosscheck::CrosscheckSpec gas;
+  crosscheck::ShearedCrosscheckSpec spec = tiny_cell();
   spec.frictions = {0.0};
   spec.stiffness = {1e3};
   spec.match_tc_per_rung = false;
-  const nlohmann::json part = eddm::run_crosscheck_part(2, gas, spec);
+  const nlohmann::json part = crosscheck::run_crosscheck_part(2, gas, spec);
   const auto& r = part["cases"][0]["ladder"][0];
   CHECK_FALSE(r.contains("hard_rung"));
   CHECK(r["reference"] == "single");
   CHECK(r["errors"] == r["errors_single"]);
   CHECK(r["agrees"] == r["agrees_single"]);
   const nlohmann::json parts = nlohmann::json::array({part});
-  CHECK(eddm::crosscheck_conclusion(parts)["cases"][0]["reference"] == "single");
-  CHECK(eddm::crosscheck_markdown_parts(parts).find("| single |") != std::string::npos);
+  CHECK(crosscheck::crosscheck_conclusion(parts)["cases"][0]["reference"] == "single");
+  CHECK(crosscheck::crosscheck_markdown_parts(parts).find("| single |") != std::string::npos);
 }
 
 TEST_CASE("a hard reference that collapses is recorded, and the case never agrees",
           "[eddm][crosscheck]") {
   // The collapse guard at 1 collision per disk per unit time trips during equilibration.
-  const eddm::CrosscheckSpec gas;
-  eddm::ShearedCrosscheckSpec spec = tiny_cell();
+  const crosscheck::CrosscheckSpec gas;
+  crosscheck::ShearedCrosscheckSpec spec = tiny_cell();
   spec.max_collision_rate = 1.0;
-  const nlohmann::json part = eddm::run_crosscheck_part(2, gas, spec);
+  const nlohmann::json part = crosscheck::run_crosscheck_part(2, gas, spec);
   const auto& c = part["cases"][0];
   CHECK(c["hard"]["collapsed"].get<bool>());
   CHECK(c["hard"]["message"].get<std::string>().find("collapse") != std::string::npos);
   CHECK(c["ladder"].empty());
   const nlohmann::json parts = nlohmann::json::array({part});
-  const nlohmann::json conclusion = eddm::crosscheck_conclusion(parts);
+  const nlohmann::json conclusion = crosscheck::crosscheck_conclusion(parts);
   CHECK(conclusion["stiffness"].is_null());
   CHECK(conclusion["cases"][0]["reference"] == "collapsed");
   CHECK(conclusion["text"].get<std::string>().find("collapses") != std::string::npos);
-  CHECK(eddm::crosscheck_markdown_parts(parts).find("the reference collapsed") !=
+  CHECK(crosscheck::crosscheck_markdown_parts(parts).find("the reference collapsed") !=
         std::string::npos);
 }
 
 TEST_CASE("part 1 runs as a part and joins the report and the conclusion", "[eddm][crosscheck]") {
-  eddm::CrosscheckSpec gas;
+  crosscheck::CrosscheckSpec gas;
   gas.count = 100;
   gas.packing_fractions = {0.5};
   gas.stiffness = {1e3, 1e4, 1e5};
   gas.hard_collisions = 200.0;
   gas.samples = 20;
   gas.duration = 3.0;
-  const nlohmann::json part = eddm::run_crosscheck_part(1, gas, {});
+  const nlohmann::json part = crosscheck::run_crosscheck_part(1, gas, {});
   CHECK(part["part"] == 1);
   const nlohmann::json parts = nlohmann::json::array({part});
-  CHECK(eddm::crosscheck_conclusion(parts)["part1"].size() == 1);
-  const std::string md = eddm::crosscheck_markdown_parts(parts);
+  CHECK(crosscheck::crosscheck_conclusion(parts)["part1"].size() == 1);
+  const std::string md = crosscheck::crosscheck_markdown_parts(parts);
   CHECK(md.find("## Part 1") != std::string::npos);
   CHECK(md.find("### phi = 0.5") != std::string::npos);
 }

@@ -157,6 +157,14 @@ TEST_CASE("a cross-check study: one task per part, no cells needed", "[workflow]
   j = hard;
   j["crosscheck"]["gas"] = {{"stiffness", {1e3, 1e4}}};
   fails(j, "/crosscheck/gas/stiffness: 2 elements");
+  // The cross-check's ranges are its library's (one table): values the library refuses no
+  // longer validate and then fail in the middle of `make`.
+  j = hard;
+  j["crosscheck"]["cell"] = {{"phi_binary", {0.45}}};
+  fails(j, "/crosscheck/cell/phi_binary/0: 0.45 is out of range");
+  j = hard;
+  j["crosscheck"]["cell"] = {{"L", 5.5}};
+  fails(j, "/crosscheck/cell/L: 5.5 is out of range");
 }
 
 TEST_CASE("a manifest's discussion file travels with the report options", "[workflow][manifest]") {

@@ -28,5 +28,5 @@ add_library(granflow_workflow
 )
 add_library(granflow::workflow ALIAS granflow_workflow)
 target_include_directories(granflow_workflow PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json PRIVATE md4c::md4c-html)
+target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json PRIVATE granflow::crosscheck md4c::md4c-html)
 add_dependencies(granflow_workflow granflow_build_revision)

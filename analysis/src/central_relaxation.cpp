@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "granflow/engine/statistics.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow::analysis {
 

@@ -9,11 +9,11 @@
 #include "granflow/eddm/growth.hpp"
 #include "granflow/eddm/measure.hpp"
 #include "granflow/eddm/simulation.hpp"
-#include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow::eddm {
 namespace {

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "granflow/eddm/measure.hpp"
-#include "granflow/engine/measure.hpp"
-#include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/fields.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow::eddm {
 namespace {

@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include "granflow/engine/measure.hpp"
-#include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/snapshot_io.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow {
 namespace {

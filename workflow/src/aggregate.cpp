@@ -10,9 +10,9 @@
 #include <tuple>
 
 #include "granflow/engine/measure.hpp"
-#include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow::workflow {
 namespace {

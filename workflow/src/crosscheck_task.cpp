@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "granflow/eddm/crosscheck.hpp"
+#include "granflow/crosscheck/crosscheck.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -63,8 +63,8 @@ double crosscheck_cost(const json& params) {
 void run_crosscheck_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& p = task["params"];
   const int part = p["part"].get<int>();
-  eddm::CrosscheckSpec gas;
-  eddm::ShearedCrosscheckSpec cell;
+  crosscheck::CrosscheckSpec gas;
+  crosscheck::ShearedCrosscheckSpec cell;
   if (part == 1) {
     const json& g = p["gas"];
     gas.count = g["N"].get<std::size_t>();
@@ -93,15 +93,15 @@ void run_crosscheck_task(const json& task, const std::string& dir, FileSystem& f
     }
     cell.seed = p["seed"].get<std::uint64_t>();
   }
-  const json result = eddm::run_crosscheck_part(part, gas, cell);
+  const json result = crosscheck::run_crosscheck_part(part, gas, cell);
   fs.write_atomic(dir + "/part.json", result.dump(2) + "\n");
-  fs.write_atomic(dir + "/part.md", eddm::crosscheck_markdown_parts(json::array({result})));
+  fs.write_atomic(dir + "/part.md", crosscheck::crosscheck_markdown_parts(json::array({result})));
 }
 
 std::string crosscheck_report_section(const json& parts) {
   // One heading level down: the document's title becomes the report's section.
   std::string out, line;
-  std::istringstream in(eddm::crosscheck_markdown_parts(parts));
+  std::istringstream in(crosscheck::crosscheck_markdown_parts(parts));
   while (std::getline(in, line)) out += (line.rfind('#', 0) == 0 ? "#" : "") + line + "\n";
   return out;
 }

@@ -1,9 +1,35 @@
 // The manifest schema: one row per key. docs/manifest.md is checked against this table.
 #include <cstdio>
+#include <utility>
 
+#include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/workflow/manifest.hpp"
 
 namespace granflow::workflow {
+namespace {
+
+/// A schema row whose range is the library's rule (field_rule.hpp): one table for both.
+SchemaKey ranged(std::string pointer, std::string type, std::string unit, std::string fallback,
+                 const FieldRule& rule, std::string doc) {
+  SchemaKey key;
+  key.pointer = std::move(pointer);
+  key.type = std::move(type);
+  key.unit = std::move(unit);
+  key.fallback = std::move(fallback);
+  key.min = rule.min;
+  key.max = rule.max;
+  key.min_exclusive = rule.min_exclusive;
+  key.doc = std::move(doc);
+  return key;
+}
+const FieldRule& gas(const char* field) {
+  return rule_of(crosscheck::gas_crosscheck_rules(), field);
+}
+const FieldRule& cell(const char* field) {
+  return rule_of(crosscheck::sheared_crosscheck_rules(), field);
+}
+
+}  // namespace
 
 const std::vector<SchemaKey>& manifest_schema() {
   constexpr double kBig = 1e300;
@@ -76,31 +102,31 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/crosscheck/parts", "array", "", "[1, 2, 3]", 1, 3, false, "", "", "parts to run: 1 elastic gas, 2 sheared cell with binary collisions, 3 towards the paper's densities"},
     {"/crosscheck/parts/*", "integer", "", "", 1, 3, false, "", "", "one part, 1 to 3"},
     {"/crosscheck/gas", "object", "", "{}", -kBig, kBig, false, "", "", "part 1: an elastic frictionless gas in a periodic box"},
-    {"/crosscheck/gas/N", "integer", "", "400", 16, 100000, false, "", "", "disks per box"},
+    ranged("/crosscheck/gas/N", "integer", "", "400", gas("count"), "disks per box"),
     {"/crosscheck/gas/phi", "array", "", "[0.5, 0.65]", 1, 8, false, "", "", "area fractions, one table each"},
-    {"/crosscheck/gas/phi/*", "number", "", "", 0, 0.8, true, "", "", "one area fraction in (0, 0.8]"},
+    ranged("/crosscheck/gas/phi/*", "number", "", "", gas("packing_fractions"), "one area fraction in (0, 0.8]"),
     {"/crosscheck/gas/stiffness", "array", "", "[1e3, 3e3, 1e4, 3e4, 1e5, 3e5]", 3, 16, false, "", "", "the ladder of S = k_n d^2 / (k T)"},
-    {"/crosscheck/gas/stiffness/*", "number", "", "", 10, 1e12, false, "", "", "one stiffness S"},
-    {"/crosscheck/gas/duration", "number", "d sqrt(m_p / kT)", "100", 0, 1e6, true, "", "", "soft run per stiffness"},
-    {"/crosscheck/gas/collisions", "number", "", "2000", 0, 1e7, true, "", "", "eddm collisions per disk measured"},
+    ranged("/crosscheck/gas/stiffness/*", "number", "", "", gas("stiffness"), "one stiffness S"),
+    ranged("/crosscheck/gas/duration", "number", "d sqrt(m_p / kT)", "100", gas("duration"), "soft run per stiffness"),
+    ranged("/crosscheck/gas/collisions", "number", "", "2000", gas("hard_collisions"), "eddm collisions per disk measured"),
     {"/crosscheck/cell", "object", "", "{}", -kBig, kBig, false, "", "", "parts 2 and 3: the paper's walled cell sheared at constant volume, both engines from one hard start"},
-    {"/crosscheck/cell/N", "integer", "", "400", 20, 100000, false, "", "", "flowing disks"},
-    {"/crosscheck/cell/L", "number", "d", "22.5", 5, 100000, false, "", "", "cell length (the height follows from N, L and phi_G)"},
+    ranged("/crosscheck/cell/N", "integer", "", "400", cell("count"), "flowing disks"),
+    ranged("/crosscheck/cell/L", "number", "d", "22.5", cell("length"), "cell length (the height follows from N, L and phi_G)"),
     {"/crosscheck/cell/diameters", "string", "d", "\"uniform:0.5:1.5\"", 0, kBig, false, "", "diameters", "diameter law of flowing and wall disks (the paper's by default)"},
     {"/crosscheck/cell/phi_binary", "array", "", "[0.72]", 1, 8, false, "", "", "part 2: global area fractions where collisions are binary"},
-    {"/crosscheck/cell/phi_binary/*", "number", "", "", 0.3, 0.8, false, "", "", "one phi_G"},
-    {"/crosscheck/cell/restitution_binary", "number", "", "0.9", 0, 1, true, "", "", "part 2: e_n of both engines, high enough that eddm needs no TC model (docs/crosscheck.md)"},
+    ranged("/crosscheck/cell/phi_binary/*", "number", "", "", cell("packing_fractions"), "one phi_G"),
+    ranged("/crosscheck/cell/restitution_binary", "number", "", "0.9", cell("restitution"), "part 2: e_n of both engines, high enough that eddm needs no TC model (docs/crosscheck.md)"),
     {"/crosscheck/cell/tc_binary", "boolean", "", "false", -kBig, kBig, false, "", "", "part 2: eddm with the TC model at each rung's contact time (false: TC off, the true hard limit)"},
-    {"/crosscheck/cell/strain_binary", "number", "", "300", 0, 1e6, true, "", "", "part 2: strain measured by both engines (sem of P, mu below 1 %)"},
+    ranged("/crosscheck/cell/strain_binary", "number", "", "300", cell("strain"), "part 2: strain measured by both engines (sem of P, mu below 1 %)"),
     {"/crosscheck/cell/phi_dense", "array", "", "[0.78, 0.79]", 1, 8, false, "", "", "part 3: global area fractions towards the paper's"},
-    {"/crosscheck/cell/phi_dense/*", "number", "", "", 0.3, 0.8, false, "", "", "one phi_G"},
+    ranged("/crosscheck/cell/phi_dense/*", "number", "", "", cell("packing_fractions"), "one phi_G"),
     {"/crosscheck/cell/friction", "array", "", "[0, 0.4]", 1, 4, false, "", "", "mu_p of both engines, one case each (Walton's rule in eddm)"},
-    {"/crosscheck/cell/friction/*", "number", "", "", 0, 10, false, "", "", "one mu_p"},
-    {"/crosscheck/cell/restitution", "number", "", "0.5", 0, 1, true, "", "", "part 3: e_n of both engines (the paper's material)"},
+    ranged("/crosscheck/cell/friction/*", "number", "", "", cell("frictions"), "one mu_p"),
+    ranged("/crosscheck/cell/restitution", "number", "", "0.5", cell("restitution"), "part 3: e_n of both engines (the paper's material)"),
     {"/crosscheck/cell/stiffness", "array", "", "[1e2, 1e3, 1e4, 1e5, 1e6]", 2, 16, false, "", "", "the ladder of S = k_n / (P d), P the hard-disk wall pressure"},
-    {"/crosscheck/cell/stiffness/*", "number", "", "", 10, 1e12, false, "", "", "one stiffness number"},
-    {"/crosscheck/cell/equilibrate", "number", "", "50", 0, 1e6, true, "", "", "eddm shear strain from the grown cell to the common start"},
-    {"/crosscheck/cell/strain", "number", "", "80", 0, 1e6, true, "", "", "part 3: strain measured by both engines"},
+    ranged("/crosscheck/cell/stiffness/*", "number", "", "", cell("stiffness"), "one stiffness number"),
+    ranged("/crosscheck/cell/equilibrate", "number", "", "50", cell("equilibrate"), "eddm shear strain from the grown cell to the common start"),
+    ranged("/crosscheck/cell/strain", "number", "", "80", cell("strain"), "part 3: strain measured by both engines"),
     {"/variants", "array", "", "", 1, 256, false, "", "", "variants of the study, each run on every cell and state point beside the manifest itself (variant \"default\"); docs/manifest.md, Variants and sweeps"},
     {"/variants/*", "object", "", "", -kBig, kBig, false, "", "", "one variant"},
     {"/variants/*/name", "string", "", "", 0, kBig, false, "", "name", "variant name (unique, not \"default\"): names its state points and tables", true},

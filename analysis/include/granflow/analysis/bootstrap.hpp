@@ -13,7 +13,7 @@
 #include "granflow/analysis/derived.hpp"
 #include "granflow/analysis/fit_result.hpp"
 #include "granflow/analysis/relaxation.hpp"
-#include "granflow/engine/statistics.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow::analysis {
 

@@ -16,7 +16,7 @@
 #include <limits>
 #include <string>
 
-#include "granflow/engine/statistics.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 namespace granflow::analysis {
 

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "granflow/eddm/collision_rule.hpp"
-#include "granflow/engine/protocols.hpp"
 #include "granflow/geometry/configuration.hpp"
+#include "granflow/geometry/progress.hpp"
 
 namespace granflow::eddm {
 

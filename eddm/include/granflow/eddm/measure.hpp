@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "granflow/eddm/simulation.hpp"
-#include "granflow/engine/measure.hpp"
+#include "granflow/geometry/fields.hpp"
 
 namespace granflow::eddm {
 

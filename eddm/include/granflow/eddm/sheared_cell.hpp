@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "granflow/eddm/simulation.hpp"
-#include "granflow/engine/protocols.hpp"
+#include "granflow/geometry/progress.hpp"
 
 namespace granflow::eddm {
 

@@ -10,12 +10,10 @@
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/simulation.hpp"
 #include "granflow/geometry/packing.hpp"
+#include "granflow/geometry/progress.hpp"
 #include "granflow/geometry/rng.hpp"
 
 namespace granflow {
-
-/// Called now and then with the fraction of the run done (0..1).
-using ProgressFn = std::function<void(double fraction)>;
 
 /// Writes the material into a configuration's properties (keys `material.*`).
 void store_material(const Material& m, Configuration& config);

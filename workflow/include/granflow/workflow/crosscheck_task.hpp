@@ -1,7 +1,7 @@
 #pragma once
 /// \file crosscheck_task.hpp
 /// The crosscheck task: one part of the stiff-limit cross-check (eddm/crosscheck.hpp) from a
-/// manifest's /crosscheck section. Writes part.json (eddm::run_crosscheck_part's result) and
+/// manifest's /crosscheck section. Writes part.json (crosscheck::run_crosscheck_part's result) and
 /// part.md (that part's Markdown). A part runs as one piece without checkpoints (minutes):
 /// a kill loses that part only.
 #include <nlohmann/json.hpp>

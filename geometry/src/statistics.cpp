@@ -1,4 +1,4 @@
-#include "granflow/engine/statistics.hpp"
+#include "granflow/geometry/statistics.hpp"
 
 #include <cmath>
 

@@ -1,32 +1,32 @@
-#include "granflow/eddm/crosscheck.hpp"
-
+// Part 1 of the stiff-limit cross-check: the elastic frictionless gas, Z(S) against eddm.
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_multifit.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/eddm/eos.hpp"
 #include "granflow/eddm/gas.hpp"
 #include "granflow/eddm/measure.hpp"
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/simulation.hpp"
-#include "granflow/engine/statistics.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/statistics.hpp"
+#include "internal.hpp"
 
-namespace granflow::eddm {
+namespace granflow::crosscheck {
 namespace {
 
 /// The common start: a hard-disk gas at T = 1, equilibrated by eddm, synchronized.
 Configuration common_start(const CrosscheckSpec& spec, double phi) {
-  HardGasSpec g;
+  eddm::HardGasSpec g;
   g.count = spec.count;
   g.packing_fraction = phi;
   g.diameters = spec.diameters;
   g.seed = spec.seed;
-  Simulation sim(make_hard_gas(g), CollisionModel{});
+  HardSimulation sim(eddm::make_hard_gas(g), CollisionModel{});
   sim.run_collisions(static_cast<std::uint64_t>(spec.equilibrate * spec.count));
   sim.synchronize();
   return sim.configuration();
@@ -34,12 +34,12 @@ Configuration common_start(const CrosscheckSpec& spec, double phi) {
 
 /// Z of the hard disks from the start, over spec.samples intervals of equal collision count.
 MeanSem hard_z(const CrosscheckSpec& spec, const Configuration& start) {
-  Simulation sim(start, CollisionModel{});
+  HardSimulation sim(start, CollisionModel{});
   const auto per = std::max<std::uint64_t>(
       1, static_cast<std::uint64_t>(spec.hard_collisions * spec.count / spec.samples));
   std::vector<double> z;
   for (std::size_t s = 0; s < spec.samples; ++s) {
-    const CollisionTotals a = sim.totals();
+    const eddm::CollisionTotals a = sim.totals();
     sim.run_collisions(per);
     z.push_back(interval_averages(sim, a, sim.totals())
                     .compressibility(sim.cell().flow_area(), sim.flowing_count()));
@@ -48,7 +48,7 @@ MeanSem hard_z(const CrosscheckSpec& spec, const Configuration& start) {
 }
 
 /// Translational temperature of the soft engine's disks about their mean velocity.
-double soft_temperature(const granflow::Simulation& sim) {
+double soft_temperature(const SoftSimulation& sim) {
   const Particles& p = sim.particles();
   double m = 0.0, px = 0.0, py = 0.0, e = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -68,7 +68,7 @@ nlohmann::json soft_rung(const CrosscheckSpec& spec, const Configuration& start,
   m.friction = 0.0;
   SimulationOptions options;
   options.max_overlap = 0.5;  // soft rungs overlap by ~sqrt(kT / k_n), more in fast collisions
-  granflow::Simulation sim(start, ContactModel::make(m), options);
+  SoftSimulation sim(start, ContactModel::make(m), options);
   // One sample per collision time: the contacts of successive samples are then mostly new,
   // and the noisy instantaneous virial of stiff disks is averaged over every contact.
   const auto steps = static_cast<std::uint64_t>(std::ceil(spec.duration / sim.dt()));
@@ -180,11 +180,7 @@ void fit_ladder(nlohmann::json& part) {
 }  // namespace
 
 nlohmann::json run_crosscheck(const CrosscheckSpec& spec) {
-  if (spec.stiffness.size() < 3) throw InputError("--stiffness: need at least three rungs");
-  for (double s : spec.stiffness)
-    if (!(s > 0.0)) throw InputError("--stiffness: every S must be positive");
-  if (spec.samples < spec.blocks || spec.blocks < 2)
-    throw InputError("crosscheck: need 2 <= blocks <= samples");
+  validate(spec);
   nlohmann::json out;
   out["N"] = spec.count;
   out["diameters"] = spec.diameters.to_string();
@@ -198,7 +194,7 @@ nlohmann::json run_crosscheck(const CrosscheckSpec& spec) {
     part["phi"] = phi;
     part["N"] = spec.count;
     part["Z_hard"] = to_json(hard_z(spec, start));
-    part["Z_eos"] = mixture_z(phi, spec.diameters.mean(), spec.diameters.mean_square());
+    part["Z_eos"] = eddm::mixture_z(phi, spec.diameters.mean(), spec.diameters.mean_square());
     if (spec.progress) spec.progress(++done / total);
     part["ladder"] = nlohmann::json::array();
     for (double S : spec.stiffness) {
@@ -211,54 +207,4 @@ nlohmann::json run_crosscheck(const CrosscheckSpec& spec) {
   return out;
 }
 
-std::string crosscheck_markdown(const nlohmann::json& r) {
-  std::string md = "# Stiff-limit crosscheck: soft engine vs event-driven hard disks\n\n";
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "Elastic frictionless disks (e_n = 1, mu_p = 0), N = %zu, diameters %s, T = 1; "
-                "S = k_n d^2 / (k T). Z = P A / (N k T).\n\n",
-                r["N"].get<std::size_t>(), r["diameters"].get<std::string>().c_str());
-  md += line;
-  for (const auto& p : r["parts"]) {
-    std::snprintf(line, sizeof line,
-                  "## phi = %.3g\n\nHard disks (eddm): Z = %.4f +- %.4f (equation of state: "
-                  "%.4f)\n\n| S | dt | steps | Z | Z - Z_hard | <overlap>/d | max overlap/d |\n"
-                  "|---|---|---|---|---|---|---|\n",
-                  p["phi"].get<double>(), p["Z_hard"]["mean"].get<double>(),
-                  p["Z_hard"]["sem"].get<double>(), p["Z_eos"].get<double>());
-    md += line;
-    for (const auto& q : p["ladder"]) {
-      std::snprintf(line, sizeof line,
-                    "| %.3g | %.3g | %llu | %.4f +- %.4f | %+.4f | %.2e | %.2e |\n",
-                    q["S"].get<double>(), q["dt"].get<double>(),
-                    static_cast<unsigned long long>(q["steps"].get<std::uint64_t>()),
-                    q["Z"]["mean"].get<double>(), q["Z"]["sem"].get<double>(),
-                    q["Z"]["mean"].get<double>() - p["Z_hard"]["mean"].get<double>(),
-                    q["mean_overlap"].get<double>(), q["max_overlap"].get<double>());
-      md += line;
-    }
-    if (p.contains("fit")) {
-      const auto& f = p["fit"];
-      std::snprintf(line, sizeof line,
-                    "\nFit %s: Z_inf = %.4f +- %.4f (%+.1f sigma from Z_hard), leading "
-                    "correction a = %.2f +- %.2f, b = %.1f +- %.1f, chi2/dof = %.2f.\n",
-                    f["model"].get<std::string>().c_str(), f["Z_inf"].get<double>(),
-                    f["Z_inf_sem"].get<double>(), f["deviation_sigma"].get<double>(),
-                    f["a"].get<double>(), f["a_sem"].get<double>(), f["b"].get<double>(),
-                    f["b_sem"].get<double>(), f["chi2_per_dof"].get<double>());
-      md += line;
-    }
-    if (p.contains("exponent")) {
-      std::snprintf(line, sizeof line,
-                    "Leading correction: |Z - Z_hard| ~ S^a with a = %.3f +- %.3f over %zu "
-                    "resolved rungs (-1/2 expected).\n",
-                    p["exponent"]["value"].get<double>(), p["exponent"]["sem"].get<double>(),
-                    p["exponent"]["points"].get<std::size_t>());
-      md += line;
-    }
-    md += "\n";
-  }
-  return md;
-}
-
-}  // namespace granflow::eddm
+}  // namespace granflow::crosscheck

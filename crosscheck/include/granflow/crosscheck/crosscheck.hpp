@@ -30,10 +30,11 @@
 #include <string>
 #include <vector>
 
-#include "granflow/engine/protocols.hpp"
 #include "granflow/geometry/diameters.hpp"
+#include "granflow/geometry/field_rule.hpp"
+#include "granflow/geometry/progress.hpp"
 
-namespace granflow::eddm {
+namespace granflow::crosscheck {
 
 struct CrosscheckSpec {
   std::size_t count = 400;                                      ///< N per box
@@ -118,6 +119,12 @@ struct ShearedCrosscheckSpec {
   ProgressFn progress;
 };
 
+/// The validation tables (field_rule.hpp) of CrosscheckSpec (part 1) and
+/// ShearedCrosscheckSpec (parts 2 and 3): every run checks its spec against them, and the
+/// manifest's /crosscheck/gas and /crosscheck/cell keys take their ranges from them.
+const std::vector<FieldRule>& gas_crosscheck_rules();
+const std::vector<FieldRule>& sheared_crosscheck_rules();
+
 /// Runs one part: 1 (the gas of \a gas; the JSON of run_crosscheck under "gas"), 2 or 3
 /// (the sheared cell of \a cell). JSON: {part, title, ...}; parts 2 and 3 have spec (the
 /// parameters, beta_0 and t_c used) and cases[] of {phi_target, friction, start {phi_G, H,
@@ -135,7 +142,8 @@ struct ShearedCrosscheckSpec {
 /// at 20 times `hard`'s collision rate, heating without bound or collapsing, is `collapsed`
 /// and leaves the rung compared with `hard` and never agreeing). A case whose single
 /// reference collapses has hard {collapsed, message} and an empty ladder.
-/// Throws InputError naming the option of a bad value (part outside 1..3 included).
+/// Throws InputError naming the field of a bad value (the rules above: its manifest key and
+/// option too) or a part outside 1..3.
 nlohmann::json run_crosscheck_part(int part, const CrosscheckSpec& gas,
                                    const ShearedCrosscheckSpec& cell);
 
@@ -158,4 +166,4 @@ std::string crosscheck_markdown_parts(const nlohmann::json& parts);
 /// part1[] {phi, stiffness (Z within 1 %)}, text}; text is the one conclusion line.
 nlohmann::json crosscheck_conclusion(const nlohmann::json& parts);
 
-}  // namespace granflow::eddm
+}  // namespace granflow::crosscheck

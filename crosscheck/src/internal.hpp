@@ -1,0 +1,81 @@
+#pragma once
+/// \file internal.hpp
+/// What the sources of the cross-check share and nothing outside uses: the names taken from
+/// each engine, the material matching of the two engines, the soft engine's sampler, the
+/// comparison of a rung with its hard reference, and the Markdown helpers.
+#include <cstdint>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+
+#include "granflow/crosscheck/crosscheck.hpp"
+#include "granflow/eddm/collision_rule.hpp"
+#include "granflow/eddm/simulation.hpp"
+#include "granflow/engine/material.hpp"
+#include "granflow/engine/simulation.hpp"
+
+namespace granflow::crosscheck {
+
+/// The two engines' simulations, named apart (both are called Simulation in their layer).
+using HardSimulation = eddm::Simulation;
+using SoftSimulation = granflow::Simulation;
+using eddm::CollisionModel;
+
+constexpr double kTolerance = 0.01;  // "agrees within 1 %"
+
+inline double mean_of(const nlohmann::json& j) { return j["mean"].get<double>(); }
+inline double sem_of(const nlohmann::json& j) { return j["sem"].get<double>(); }
+
+// model.cpp: one material for both engines.
+/// The soft material of a rung: the paper's contact law at k_n = S P d.
+Material soft_material(const ShearedCrosscheckSpec& spec, double friction, double kn);
+/// Walton's beta_0 of the spec: given, or matched to k_t / k_n and e_n.
+double beta0_of(const ShearedCrosscheckSpec& spec);
+/// The soft engine's mean-pair collision time at k_n = S P (the TC duration of eddm).
+double soft_collision_time(const ShearedCrosscheckSpec& spec, double S, double P);
+/// The hard collision model of a case.
+CollisionModel hard_model(const ShearedCrosscheckSpec& spec, double friction, double tc);
+
+// validate.cpp (the tables are in crosscheck.hpp)
+/// Throws InputError naming the field (and its CLI option and manifest key) of the first
+/// value outside what part 1 accepts.
+void validate(const CrosscheckSpec& spec);
+/// Throws InputError naming the spec's field (and its CLI option and manifest key) of the
+/// first value outside what parts 2 and 3 accept; \a phis are the part's target phi_G.
+void validate(const ShearedCrosscheckSpec& spec, const std::vector<double>& phis);
+
+// soft_shear.cpp
+/// Steady shear of the soft engine measured like eddm's run_hard_shear (sheared_cell.hpp),
+/// on \a bins y-bins; JSON with its keys (walls, central, global, profiles) plus steps,
+/// contact_duration and overlap {mean, max}.
+nlohmann::json soft_shear(SoftSimulation& sim, const ShearedCrosscheckSpec& spec, std::size_t bins);
+
+// compare.cpp
+/// Relative errors of the soft rung \a soft against the hard run \a hard: errors, errors_sem
+/// and the agreement flags (point estimates; 1 % not excluded at two standard errors).
+struct Comparison {
+  nlohmann::json errors, errors_sem;
+  bool agrees = false, agrees_2sem = false;
+};
+Comparison compare(const nlohmann::json& soft, const nlohmann::json& hard);
+/// Largest deviations of the soft profiles from the hard ones (same bins).
+nlohmann::json profile_deviation(const nlohmann::json& soft, const nlohmann::json& hard,
+                                 double wall_speed);
+/// Smallest S from which on every rung agrees (null if none), by the flag \a key.
+nlohmann::json smallest_agreeing(const nlohmann::json& ladder, const char* key = "agrees");
+
+// markdown.cpp
+/// printf into a string of whatever length the result has.
+template <typename... Args>
+std::string format(const char* fmt, Args... args) {
+  const int n = std::snprintf(nullptr, 0, fmt, args...);
+  if (n <= 0) return {};
+  std::string out(static_cast<std::size_t>(n), '\0');
+  std::snprintf(out.data(), out.size() + 1, fmt, args...);
+  return out;
+}
+/// A relative error as a signed percentage, "+1.23 %".
+inline std::string percent(double v) { return format("%+.2f %%", 100.0 * v); }
+
+}  // namespace granflow::crosscheck
