@@ -372,7 +372,7 @@ int cmd_validate(const std::vector<std::string>& args) {
                            "prints\nthe reference table of docs/manifest.md."))
     return 0;
   Loaded l = load(vm);
-  std::size_t counts[4] = {0, 0, 0, 0};
+  std::size_t counts[4] = {0, 0, 0, 0};  // prepare, steady, reversal, the rest
   for (const wf::Task& t : l.graph.tasks)
     counts[t.kind == "prepare" ? 0 : t.kind == "steady" ? 1 : t.kind == "reversal" ? 2 : 3]++;
   std::cout << (vm.count("manifest") ? vm["manifest"].as<std::string>() : kDefaultManifestName)

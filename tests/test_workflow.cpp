@@ -20,6 +20,7 @@
 #include "granflow/workflow/sha256.hpp"
 #include "granflow/workflow/slurm.hpp"
 #include "granflow/workflow/system.hpp"
+#include "granflow/workflow/task_kinds.hpp"
 #include "granflow/workflow/workspace.hpp"
 
 using namespace granflow;
@@ -922,4 +923,33 @@ TEST_CASE("a study named like one of its cells still has its report found", "[wo
   REQUIRE(g.report() < g.tasks.size());
   CHECK(g.tasks[g.report()].kind == "report");
   CHECK(g.tasks[g.find("S")].kind == "fit");  // why find(study name) was the wrong lookup
+}
+
+TEST_CASE("one table of task kinds: every kind a study makes, its outputs, Slurm keys",
+          "[workflow][graph]") {
+  // Every task of a study with cells, variants and a cross-check has its kind in the table,
+  // and the identity carries the table's revision.
+  json j = smoke();
+  j["crosscheck"] = {{"parts", {1}}};
+  const TaskGraph g = build_graph(study_of(j));
+  std::set<std::string> made;
+  for (const Task& t : g.tasks) {
+    const TaskKind& k = task_kind(t.kind);
+    made.insert(t.kind);
+    CHECK(t.identity(g.tasks)["revision"] == k.revision);
+    CHECK(k.steps == (t.particle_steps > 0.0));
+    CHECK_FALSE(k.outputs.empty());
+  }
+  std::set<std::string> listed;
+  for (const TaskKind& k : task_kinds()) listed.insert(std::string(k.name));
+  CHECK(made == listed);  // no kind in the table that no study makes
+  CHECK_THROWS_WITH(task_kind("bogus"), Catch::Contains("unknown task kind 'bogus'") &&
+                                            Catch::Contains("prepare, steady, reversal"));
+  CHECK(slurm_time_keys() == std::vector<std::string>{"prepare", "steady", "reversal", "default"});
+  // A profile's time object accepts those keys and names them when it does not.
+  CHECK_NOTHROW(parse_profile(R"({"time": {"reversal": "1:00:00", "default": "10:00"}})", "p"));
+  CHECK_THROWS_WITH(parse_profile(R"({"time": {"fit": "10:00"}})", "p"),
+                    Catch::Contains("allowed in /time: prepare, steady, reversal, default"));
+  // A target that matches nothing lists the kinds from the table.
+  CHECK_THROWS_WITH(select_tasks(g, {"nothing"}), Catch::Contains("aggregate, fit, crosscheck"));
 }

@@ -24,6 +24,7 @@ add_library(granflow_workflow
   src/sha256.cpp
   src/slurm.cpp
   src/system.cpp
+  src/task_kinds.cpp
   src/workspace.cpp
 )
 add_library(granflow::workflow ALIAS granflow_workflow)

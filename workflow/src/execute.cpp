@@ -16,10 +16,9 @@
 #include "granflow/geometry/rng.hpp"
 #include "granflow/geometry/units.hpp"
 #include "granflow/workflow/aggregate.hpp"
-#include "granflow/workflow/crosscheck_task.hpp"
-#include "granflow/workflow/fit_task.hpp"
-#include "granflow/workflow/report.hpp"
+#include "granflow/workflow/task_kinds.hpp"
 #include "granflow/workflow/workspace.hpp"
+#include "simulation_tasks.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -99,6 +98,8 @@ Configuration input_state(const json& task, const FileSystem& fs) {
                            task["inputs"][0]["dir"].get<std::string>() + "/state.gfc";
   return parse_configuration(fs.read(path), path);
 }
+
+}  // namespace
 
 void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& p = task["params"];
@@ -271,19 +272,6 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
   fs.write_atomic(dir + "/steady.json", s.dump(2) + "\n");
 }
 
-}  // namespace
-
-std::vector<std::string> task_outputs(const std::string& kind) {
-  if (kind == "prepare") return {"state.gfc", "summary.json"};
-  if (kind == "steady") return {"state.gfc", "shear.json"};
-  if (kind == "reversal") return {"samples.csv", "state.gfc", "summary.json"};
-  if (kind == "aggregate") return {"central.csv", "halves.csv", "profiles.csv", "steady.json"};
-  if (kind == "fit") return {"collapse.csv", "fits.json", "series.csv"};
-  if (kind == "crosscheck") return {"part.json", "part.md"};
-  if (kind == "report") return {"report/report.md", "report/report.html"};
-  throw InputError("unknown task kind '" + kind + "'");
-}
-
 void run_task(const std::string& partial_dir, FileSystem& fs) {
   const json task = json::parse(fs.read(partial_dir + "/task.json"));
   const std::string kind = task["kind"].get<std::string>();
@@ -291,28 +279,20 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
   // so that none can travel into the finished directory.
   for (const std::string& name : fs.list(partial_dir))
     if (name.find(".tmp.") != std::string::npos) fs.remove_all(partial_dir + "/" + name);
-  if (kind == "report") fs.remove_all(partial_dir + "/report");  // written afresh, every file
+  const TaskKind* found = nullptr;
+  try {
+    found = &task_kind(kind);
+  } catch (const InputError& e) {
+    throw InputError(partial_dir + "/task.json: " + e.what());
+  }
+  const TaskKind& k = *found;
+  if (!k.fresh_dir.empty()) fs.remove_all(partial_dir + "/" + std::string(k.fresh_dir));
   const std::string start = now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
-  if (kind == "prepare")
-    run_prepare_task(task, partial_dir, fs);
-  else if (kind == "steady")
-    run_steady_task(task, partial_dir, fs);
-  else if (kind == "reversal")
-    run_reversal_task(task, partial_dir, fs);
-  else if (kind == "aggregate")
-    run_aggregate_task(task, partial_dir, fs);
-  else if (kind == "fit")
-    run_fit_task(task, partial_dir, fs);
-  else if (kind == "crosscheck")
-    run_crosscheck_task(task, partial_dir, fs);
-  else if (kind == "report")
-    run_report_task(task, partial_dir, fs);
-  else
-    throw InputError(partial_dir + "/task.json: unknown task kind '" + kind + "'");
+  k.run(task, partial_dir, fs);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const json record = make_record(task, task_outputs(kind), partial_dir, fs, start, seconds);
+  const json record = make_record(task, k.outputs, partial_dir, fs, start, seconds);
   // Checkpoints are no longer needed once the outputs are complete.
   remove_checkpoints(partial_dir, fs);
   fs.write_atomic(partial_dir + "/record.json", record.dump(2) + "\n");

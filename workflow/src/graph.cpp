@@ -10,6 +10,7 @@
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/csv.hpp"
 #include "granflow/workflow/sha256.hpp"
+#include "granflow/workflow/task_kinds.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -28,25 +29,7 @@ double steps_for(const Material& m, double strain) { return strain / ContactMode
 
 std::string engine_version() { return std::string("granflow ") + kVersion; }
 
-int task_revision(const std::string& kind) {
-  // Raise a kind's number whenever a change of the code alters what its tasks write, so a
-  // study made with the older code reruns exactly those tasks (and what depends on them).
-  // fit 2: the first phase starts where the centre has turned (shear_turned_index); the
-  // tail from tail_delay tau_1 after the maximum; laws only over complete relaxations.
-  // report 2: figures 1a, 2, 3b, 4b and 5.
-  // report 3: fig. 5 panels without a usable point.
-  // aggregate 2: halves.csv with chunk, half, the walls' P and tau; phi_G of the flowing disks.
-  // fit 3: one estimator for the fit and the bootstrap, tau_2 towards its own asymptote from
-  // tail_delay tau_1 after the maximum, steady values from the relaxed plateaus, fit ranges.
-  // report 4: steady table with both phi_G and the plateau source, fig. 4c of the first phase.
-  // report 5: md4c HTML, the sensitivity table, data/fits_<cell>.json, the steady source.
-  // report 6: the tidy data (data/state_points.csv, series.csv, fits.json), steady-only rows.
-  // report 7: the builds table, Markdown escaping, embedded figures, the fidelity table.
-  if (kind == "report") return 7;
-  if (kind == "fit") return 3;
-  if (kind == "aggregate") return 2;
-  return 1;
-}
+int task_revision(const std::string& kind) { return task_kind(kind).revision; }
 
 std::uint64_t derived_seed(std::uint64_t master, const std::string& purpose) {
   const std::string h = sha256_hex(std::to_string(master) + "/" + purpose);

@@ -15,6 +15,7 @@
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/workflow/report.hpp"
+#include "granflow/workflow/task_kinds.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -85,11 +86,14 @@ std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std:
         any = true;
       }
     }
-    if (!any)
-      throw InputError(
-          "target '" + target +
-          "' matches no task; targets are kinds (prepare, steady, reversal), labels or label "
-          "prefixes such as H1/P_e=100 (granflow status lists them)");
+    if (!any) {
+      std::string kinds;
+      for (const TaskKind& k : task_kinds())
+        kinds += (kinds.empty() ? "" : ", ") + std::string(k.name);
+      throw InputError("target '" + target + "' matches no task; targets are kinds (" + kinds +
+                       "), labels or label prefixes such as H1/P_e=100 (granflow status lists "
+                       "them)");
+    }
   }
   for (std::size_t i = g.tasks.size(); i-- > 0;)  // inputs come before their users
     if (want[i])
@@ -101,7 +105,7 @@ std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std:
 }
 
 double CostModel::task_seconds(const Task& t) const {
-  if (t.particle_steps > 0.0) {
+  if (task_kind(t.kind).steps) {
     const auto it = speed.find(t.kind);
     return t.particle_steps / (it != speed.end() ? it->second : default_speed);
   }
@@ -127,8 +131,11 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
           (t.contains("particle_steps") && !t["particle_steps"].is_number()))
         continue;  // damaged: make redoes it; it says nothing about speed
       const std::string kind = t["kind"].get<std::string>();
+      const auto known = std::find_if(task_kinds().begin(), task_kinds().end(),
+                                      [&](const TaskKind& k) { return k.name == kind; });
+      if (known == task_kinds().end()) continue;  // a kind of another granflow
       const double steps = t.value("particle_steps", 0.0), sec = r["seconds"].get<double>();
-      if (steps > 0.0) {
+      if (known->steps) {
         stepping[kind].first += steps;
         stepping[kind].second += sec;
       } else {

@@ -19,6 +19,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/manifest.hpp"
 #include "granflow/workflow/runner.hpp"
+#include "granflow/workflow/task_kinds.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -195,7 +196,8 @@ std::string sbatch_header(const SlurmProfile& p, const std::string& kind, const 
   h += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
   if (!p.partition.empty()) h += "#SBATCH --partition=" + p.partition + "\n";
   if (!p.account.empty()) h += "#SBATCH --account=" + p.account + "\n";
-  const auto t = p.time.count(kind) ? p.time.find(kind) : p.time.find("default");
+  const std::string key(task_kind(kind).slurm_time_key);
+  const auto t = p.time.count(key) ? p.time.find(key) : p.time.find("default");
   if (t != p.time.end()) h += "#SBATCH --time=" + t->second + "\n";
   if (!p.mem.empty()) h += "#SBATCH --mem=" + p.mem + "\n";
   for (const std::string& a : p.sbatch_args) h += "#SBATCH " + a + "\n";
@@ -344,7 +346,9 @@ SlurmProfile parse_profile(const std::string& text, const std::string& source) {
   if (!doc.is_object()) profile_error(source, "", "a profile is a JSON object");
   static const std::vector<std::string> keys = {"partition", "account",     "time",
                                                 "mem",       "sbatch_args", "granflow"};
-  static const std::vector<std::string> kinds = {"prepare", "steady", "reversal", "default"};
+  static const std::vector<std::string> kinds = slurm_time_keys();
+  std::string allowed_kinds;
+  for (const std::string& k : kinds) allowed_kinds += (allowed_kinds.empty() ? "" : ", ") + k;
   SlurmProfile p;
   for (const auto& [key, v] : doc.items()) {
     const std::string ptr = "/" + key;
@@ -365,9 +369,9 @@ SlurmProfile parse_profile(const std::string& text, const std::string& source) {
       } else if (v.is_object()) {
         for (const auto& [kind, t] : v.items()) {
           if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
-            profile_error(source, ptr + "/" + kind,
-                          "unknown task kind; allowed in /time: prepare, steady, reversal, default "
-                          "(every other kind)");
+            profile_error(
+                source, ptr + "/" + kind,
+                "unknown task kind; allowed in /time: " + allowed_kinds + " (every other kind)");
           p.time[kind] = profile_string(t, source, ptr + "/" + kind, kTime, kTimeAllowed);
         }
       } else {

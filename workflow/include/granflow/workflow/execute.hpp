@@ -11,9 +11,6 @@
 
 namespace granflow::workflow {
 
-/// Outputs of each task kind (the files its record hashes).
-std::vector<std::string> task_outputs(const std::string& kind);
-
 /// Runs the task in \a partial_dir. Throws InputError / RunError on failure; the partial
 /// directory (with its log and checkpoints) stays for the next attempt.
 void run_task(const std::string& partial_dir, FileSystem& fs);

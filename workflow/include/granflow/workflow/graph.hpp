@@ -15,7 +15,7 @@
 namespace granflow::workflow {
 
 struct Task {
-  std::string kind;                 ///< prepare | steady | reversal | aggregate
+  std::string kind;                 ///< one of task_kinds() (task_kinds.hpp)
   std::string label;                ///< readable name, e.g. H1/P_e=300/r0/c2
   nlohmann::json params;            ///< what determines the output besides the inputs
   std::vector<std::size_t> inputs;  ///< indices of the input tasks in the graph
@@ -39,8 +39,9 @@ struct TaskGraph {
 /// The engine version that enters every identity; bump when results change.
 std::string engine_version();
 
-/// The revision of the code of one task kind; part of every task identity beside the engine
-/// version, so a code change that alters one kind's outputs reruns just those tasks.
+/// The revision of the code of one task kind (task_kinds.hpp); part of every task identity
+/// beside the engine version, so a code change that alters one kind's outputs reruns just
+/// those tasks.
 int task_revision(const std::string& kind);
 
 /// Builds the graph of a study and computes the identities.

@@ -1,0 +1,48 @@
+#pragma once
+/// \file task_kinds.hpp
+/// The one table of task kinds: for each, its outputs (the files its record hashes), the
+/// function that runs it, how the cost model prices it, the key of a Slurm profile's time
+/// table, and the revision of its code that enters every identity. Everything that needs to
+/// know about a kind (graph.cpp's identities, execute.cpp's dispatch, the cost model,
+/// slurm.cpp's profile and job scripts, `granflow validate`'s counts) reads it here.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "granflow/workflow/system.hpp"
+
+namespace granflow::workflow {
+
+struct TaskKind {
+  std::string_view name;             ///< prepare | steady | reversal | aggregate | ...
+  std::vector<std::string> outputs;  ///< the files its record hashes
+  /// Runs a task of this kind: reads task.json's parameters and its inputs' outputs, writes
+  /// the outputs into \a dir (the partial directory).
+  void (*run)(const nlohmann::json& task, const std::string& dir, FileSystem& fs);
+  /// True if its tasks step a simulation (the cross-check steps the soft engine): the cost
+  /// model prices them by particle-steps at the kind's recorded speed, else by the kind's
+  /// mean recorded seconds.
+  bool steps;
+  /// The key of a Slurm profile's `time` object for this kind ("default" for the rest).
+  std::string_view slurm_time_key;
+  /// Raised whenever a change of the code alters what the kind's tasks write, so a study
+  /// made with the older code reruns exactly those tasks (and what depends on them).
+  int revision;
+  /// A subdirectory of the outputs written afresh at every attempt ("" for none): a resumed
+  /// task keeps none of its files from the attempt before.
+  std::string_view fresh_dir;
+  std::string_view summary;  ///< one line for `granflow validate`, help and errors
+};
+
+/// Every kind, in the order a study runs them.
+const std::vector<TaskKind>& task_kinds();
+
+/// The kind named \a name; throws InputError naming it and the kinds there are.
+const TaskKind& task_kind(std::string_view name);
+
+/// The Slurm profile's `time` keys: the kinds with their own (the long simulation kinds)
+/// and "default" (every other kind).
+std::vector<std::string> slurm_time_keys();
+
+}  // namespace granflow::workflow

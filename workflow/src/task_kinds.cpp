@@ -1,0 +1,103 @@
+// The table of task kinds (task_kinds.hpp).
+#include "granflow/workflow/task_kinds.hpp"
+
+#include "granflow/geometry/error.hpp"
+#include "granflow/workflow/crosscheck_task.hpp"
+#include "granflow/workflow/fit_task.hpp"
+#include "granflow/workflow/report.hpp"
+#include "simulation_tasks.hpp"
+
+namespace granflow::workflow {
+
+const std::vector<TaskKind>& task_kinds() {
+  // Revisions, and what raised them:
+  // aggregate 2: halves.csv with chunk, half, the walls' P and tau; phi_G of the flowing disks.
+  // fit 2: the first phase starts where the centre has turned (shear_turned_index); the
+  // tail from tail_delay tau_1 after the maximum; laws only over complete relaxations.
+  // fit 3: one estimator for the fit and the bootstrap, tau_2 towards its own asymptote from
+  // tail_delay tau_1 after the maximum, steady values from the relaxed plateaus, fit ranges.
+  // report 2: figures 1a, 2, 3b, 4b and 5.
+  // report 3: fig. 5 panels without a usable point.
+  // report 4: steady table with both phi_G and the plateau source, fig. 4c of the first phase.
+  // report 5: md4c HTML, the sensitivity table, data/fits_<cell>.json, the steady source.
+  // report 6: the tidy data (data/state_points.csv, series.csv, fits.json), steady-only rows.
+  // report 7: the builds table, Markdown escaping, embedded figures, the fidelity table.
+  static const std::vector<TaskKind> kinds = {
+      {"prepare",
+       {"state.gfc", "summary.json"},
+       run_prepare_task,
+       true,
+       "prepare",
+       1,
+       "",
+       "a cell prepared under the imposed wall pressure (or to a target phi_G)"},
+      {"steady",
+       {"state.gfc", "shear.json"},
+       run_steady_task,
+       true,
+       "steady",
+       1,
+       "",
+       "steady shear at constant volume, measured"},
+      {"reversal",
+       {"samples.csv", "state.gfc", "summary.json"},
+       run_reversal_task,
+       true,
+       "reversal",
+       1,
+       "",
+       "a chunk of shear-reversal cycles of one replica"},
+      {"aggregate",
+       {"central.csv", "halves.csv", "profiles.csv", "steady.json"},
+       run_aggregate_task,
+       false,
+       "default",
+       2,
+       "",
+       "a state point's series and profiles"},
+      {"fit",
+       {"collapse.csv", "fits.json", "series.csv"},
+       run_fit_task,
+       false,
+       "default",
+       3,
+       "",
+       "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
+      {"crosscheck",
+       {"part.json", "part.md"},
+       run_crosscheck_task,
+       true,
+       "default",
+       1,
+       "",
+       "a part of the stiff-limit cross-check"},
+      {"report",
+       {"report/report.md", "report/report.html"},
+       run_report_task,
+       false,
+       "default",
+       7,
+       "report",
+       "the study's report"},
+  };
+  return kinds;
+}
+
+const TaskKind& task_kind(std::string_view name) {
+  std::string names;
+  for (const TaskKind& k : task_kinds()) {
+    if (k.name == name) return k;
+    names += (names.empty() ? "" : ", ") + std::string(k.name);
+  }
+  throw InputError("unknown task kind '" + std::string(name) + "'; the kinds are: " + names);
+}
+
+std::vector<std::string> slurm_time_keys() {
+  std::vector<std::string> out;
+  for (const TaskKind& k : task_kinds())
+    if (k.slurm_time_key != "default") out.emplace_back(k.slurm_time_key);
+  out.emplace_back("default");
+  return out;
+}
+
+}  // namespace granflow::workflow
