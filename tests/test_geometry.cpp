@@ -126,7 +126,9 @@ std::set<std::tuple<std::uint32_t, std::uint32_t, double, double>> pair_set(
   return s;
 }
 
-void compare_grid_with_reference(const Configuration& c, double skin) {
+/// Compares the grid's pairs with the reference's; returns whether the grid fell back to all
+/// pairs (uses_reference).
+bool compare_grid_with_reference(const Configuration& c, double skin) {
   const Particles& p = c.particles;
   PairQuery q{&c.cell, p.x.data(), p.y.data(), p.radius.data(), p.body.data(), p.size(), skin};
   std::vector<PairCandidate> fast, slow;
@@ -137,6 +139,7 @@ void compare_grid_with_reference(const Configuration& c, double skin) {
   CHECK(fast.size() == slow.size());
   CHECK(pair_set(fast) == pair_set(slow));
   CHECK(pair_set(fast).size() == fast.size());  // no pair twice
+  return grid.uses_reference();
 }
 
 }  // namespace
@@ -148,19 +151,24 @@ TEST_CASE("the neighbour grid finds exactly the reference's pairs", "[geometry][
   spec.packing_fraction = 0.45;
   for (double skin : {0.0, 0.1, 0.3, 1.0}) {
     INFO("skin " << skin);
-    compare_grid_with_reference(make_wall_cell(spec), skin);
+    CHECK_FALSE(compare_grid_with_reference(make_wall_cell(spec), skin));
   }
   BoxSpec box;
   box.count = 500;
   box.packing_fraction = 0.6;
   box.diameters = DiameterDistribution::parse("mono", "test");
-  compare_grid_with_reference(make_periodic_box(box), 0.3);
-  box.count = 12;  // a box too small for three grid cells: the grid falls back to all pairs
+  CHECK_FALSE(compare_grid_with_reference(make_periodic_box(box), 0.3));
+  // A box too small for three grid cells falls back to all pairs: 4 disks at 0.3 make a
+  // box of side 3.24 d, two cells of 1.3 d. (12 disks, as this test had, make 5.6 d: four
+  // cells, so the fallback was never exercised.)
+  box.count = 4;
   box.packing_fraction = 0.3;
-  compare_grid_with_reference(make_periodic_box(box), 0.3);
+  CHECK(compare_grid_with_reference(make_periodic_box(box), 0.3));
   spec.flowing = 30;
-  spec.length = 4.6;  // three grid cells exactly
-  compare_grid_with_reference(make_wall_cell(spec), 0.0);
+  spec.length = 4.6;  // three grid cells exactly: still the grid
+  CHECK_FALSE(compare_grid_with_reference(make_wall_cell(spec), 0.0));
+  // With a skin of 0.3 d a cell is 1.8 d wide: two across 4.6 d, so all pairs.
+  CHECK(compare_grid_with_reference(make_wall_cell(spec), 0.3));
 }
 
 TEST_CASE("walls cut from a packing: N flowing in the middle, every centre within W of a face",
