@@ -38,7 +38,8 @@ bool parse_study_command(const std::vector<std::string>& args, po::options_descr
     ("help,h", "this help")
     ("manifest", po::value<std::string>(), "the study manifest (JSON, comments allowed) [the built-in quick study, manifests/quick.json]")
     ("work", po::value<std::string>(), "work directory of the study [work/<study>]")
-    ("reports", po::value<std::string>(), "report directory of the study [reports/<study>]");
+    ("reports", po::value<std::string>(), "report directory of the study [reports/<study>]")
+    ("accept-code", po::value<std::string>(), "KINDS: keep finished results of these kinds (comma-separated, or all) made by older code, instead of rerunning them (docs/manifest.md, Code changes)");
   // clang-format on
   po::positional_options_description pos;
   pos.add("manifest", 1).add("target", -1);
@@ -63,6 +64,15 @@ Loaded load(const po::variables_map& vm) {
   l.work.root = vm.count("work") ? vm["work"].as<std::string>() : "work/" + l.study.name;
   l.work.reports =
       vm.count("reports") ? vm["reports"].as<std::string>() : "reports/" + l.study.name;
+  if (vm.count("accept-code")) {
+    std::vector<std::string> kinds;
+    std::stringstream list(vm["accept-code"].as<std::string>());
+    for (std::string k; std::getline(list, k, ',');)
+      if (!k.empty()) kinds.push_back(k);
+    if (kinds.empty()) throw InputError("--accept-code: name the kinds (comma-separated) or all");
+    wf::RealFileSystem fs;
+    wf::accept_older_code(l.graph, l.work, fs, kinds);
+  }
   return l;
 }
 

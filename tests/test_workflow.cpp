@@ -953,3 +953,80 @@ TEST_CASE("one table of task kinds: every kind a study makes, its outputs, Slurm
   // A target that matches nothing lists the kinds from the table.
   CHECK_THROWS_WITH(select_tasks(g, {"nothing"}), Catch::Contains("aggregate, fit, crosscheck"));
 }
+
+TEST_CASE("code identities: a code change reruns its kinds, --accept-code keeps older results",
+          "[workflow][graph]") {
+  // Every kind has a code identity from the build, and it is part of every identity.
+  for (const TaskKind& k : task_kinds()) CHECK(build::code_identity(k.name).size() == 64);
+  CHECK(build::code_identity("prepare") == build::code_identity("steady"));  // same sources
+  CHECK(build::code_identity("fit") != build::code_identity("prepare"));
+  granflow::test::FakeFileSystem fs;
+  FakeRunner runner(fs);
+  TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  REQUIRE(make(g, w, fs, runner, o, out) == 0);
+  // Make the finished results look as an older build made them: each record's identity
+  // with code "older", its id that identity's hash (inputs' older ids included), its
+  // directory renamed to match.
+  std::vector<std::string> old_ids;
+  for (const Task& t : g.tasks) {
+    json identity = t.identity(g.tasks);
+    identity["code"] = "older";
+    identity["inputs"] = json::array();
+    for (std::size_t in : t.inputs) identity["inputs"].push_back(old_ids[in]);
+    old_ids.push_back(sha256_hex(identity.dump()));
+    Task old = t;
+    old.id = old_ids.back();
+    json record = json::parse(fs.read(w.done_dir(t) + "/record.json"));
+    record["id"] = old.id;
+    record["identity"] = identity;
+    fs.write_atomic(w.done_dir(t) + "/record.json", record.dump());
+    fs.rename(w.done_dir(t), w.done_dir(old));
+  }
+  auto count_done = [&](const TaskGraph& graph) {
+    std::size_t n = 0;
+    for (const TaskStatus& s : scan(graph, w, fs)) n += s.up_to_date();
+    return n;
+  };
+  CHECK(count_done(g) == 0);
+  const std::vector<TaskStatus> before = scan(g, w, fs);
+  CHECK(before[0].state == TaskState::kCodeChanged);
+  CHECK(before[0].reason.find("code of the prepare task changed") != std::string::npos);
+  CHECK(before[0].reason.find("--accept-code prepare") != std::string::npos);
+  // All kinds: every older result is taken, and said so.
+  TaskGraph all = g;
+  CHECK(accept_older_code(all, w, fs, {"all"}) == g.tasks.size());
+  for (std::size_t i = 0; i < g.tasks.size(); ++i) CHECK(all.tasks[i].id == old_ids[i]);
+  const std::vector<TaskStatus> accepted = scan(all, w, fs);
+  for (const TaskStatus& s : accepted) CHECK(s.up_to_date());
+  CHECK(accepted[0].reason == "up to date (result of older prepare code accepted: older)");
+  // Only prepare: the steady tasks keep their own (changed) code and rerun, so does all
+  // downstream of them; the prepare tasks are not rerun.
+  TaskGraph some = g;
+  accept_older_code(some, w, fs, {"prepare"});
+  const std::vector<TaskStatus> partly = scan(some, w, fs);
+  for (std::size_t i = 0; i < some.tasks.size(); ++i) {
+    INFO(some.tasks[i].kind << " " << some.tasks[i].label << ": " << partly[i].reason);
+    CHECK(partly[i].up_to_date() == (some.tasks[i].kind == "prepare"));
+    if (some.tasks[i].kind == "steady")
+      CHECK(partly[i].reason.find("code of the steady task changed") != std::string::npos);
+  }
+  // Nothing that differs in parameters is taken, with any kinds accepted.
+  json changed_json = smoke();
+  changed_json["material"]["restitution"] = 0.6;
+  TaskGraph changed = build_graph(study_of(changed_json));
+  CHECK(accept_older_code(changed, w, fs, {"all"}) == 0);
+  CHECK_THROWS_WITH(accept_older_code(g, w, fs, {"prepare", "bogus"}),
+                    Catch::Contains("--accept-code: unknown task kind 'bogus'"));
+  // A damaged older result is not taken.
+  TaskGraph damaged = g;
+  Task first = g.tasks[0];
+  first.id = old_ids[0];
+  fs.write_atomic(w.done_dir(first) + "/out.txt", "damaged");
+  accept_older_code(damaged, w, fs, {"prepare"});
+  CHECK(damaged.tasks[0].id == g.tasks[0].id);
+  CHECK_FALSE(damaged.accepted_code.count(0));
+}

@@ -50,7 +50,8 @@ json Task::identity(const std::vector<Task>& all) const {
           {"params", params},
           {"inputs", in},
           {"engine", engine_version()},
-          {"revision", task_revision(kind)}};
+          {"revision", task_revision(kind)},
+          {"code", std::string(build::code_identity(kind))}};
 }
 
 std::size_t TaskGraph::find(const std::string& name) const {

@@ -8,10 +8,14 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/build_info.hpp"
+#include "granflow/workflow/sha256.hpp"
+#include "granflow/workflow/task_kinds.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -121,7 +125,11 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
         else if (!outputs_intact(record, dir, fs, why))
           s = {TaskState::kCorrupt, "corrupt: " + why};
         else
-          s = {TaskState::kDone, "up to date"};
+          s = {TaskState::kDone,
+               !g.accepted_code.count(i)
+                   ? "up to date"
+                   : "up to date (result of older " + t.kind +
+                         " code accepted: " + g.accepted_code.at(i).substr(0, 12) + ")"};
       } catch (const json::exception&) {
         s = {TaskState::kCorrupt, "corrupt: record.json is malformed"};
       }
@@ -164,12 +172,81 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
       else if (before.value("params", json()) != now["params"])
         s = {TaskState::kParamsChanged,
              "parameters changed: " + differences(before.value("params", json()), now["params"])};
+      else if (before.value("code", json()) != now["code"])
+        s = {TaskState::kCodeChanged,
+             "code of the " + t.kind + " task changed (its sources differ from those of the " +
+                 "build that ran it; --accept-code " + t.kind + " keeps that result)"};
       else
         s = {TaskState::kInputChanged, "input changed (an upstream task changed)"};
       break;
     }
   }
   return out;
+}
+
+std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem& fs,
+                              const std::vector<std::string>& kinds) {
+  bool all = false;
+  std::set<std::string> wanted;
+  for (const std::string& k : kinds) {
+    if (k == "all") {
+      all = true;
+      continue;
+    }
+    try {
+      task_kind(k);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--accept-code: ") + e.what() + ", or all");
+    }
+    wanted.insert(k);
+  }
+  // The finished results by label: their directories and records.
+  std::map<std::string, std::vector<std::pair<std::string, json>>> by_label;
+  if (fs.exists(w.tasks()))
+    for (const std::string& name : fs.list(w.tasks())) {
+      json r;
+      try {
+        r = json::parse(fs.read(w.tasks() + "/" + name + "/record.json"));
+      } catch (const std::exception&) {
+        continue;
+      }
+      if (!r.is_object() || !r.contains("id") || !r["id"].is_string() || !r.contains("label") ||
+          !r["label"].is_string() || !r.contains("identity") || !r["identity"].is_object())
+        continue;
+      by_label[r["label"].get<std::string>()].emplace_back(name, r);
+    }
+  g.accepted_code.clear();
+  for (std::size_t i = 0; i < g.tasks.size(); ++i) {  // inputs come before their users
+    Task& t = g.tasks[i];
+    const json now = t.identity(g.tasks);
+    t.id = sha256_hex(now.dump());  // an input may have taken an older result
+    if (fs.exists(w.done_dir(t)) || !(all || wanted.count(t.kind))) continue;
+    json key = now;
+    key.erase("code");
+    for (const auto& [name, record] : by_label[t.label]) {
+      json before = record["identity"];
+      const json code = before.value("code", json("none"));
+      before.erase("code");
+      std::string why;
+      if (before != key) continue;
+      const std::string old_id = t.id;
+      t.id = record["id"].get<std::string>();
+      // Only an intact result in the directory its id names is taken.
+      try {
+        if (w.done_dir(t) != w.tasks() + "/" + name ||
+            !outputs_intact(record, w.done_dir(t), fs, why)) {
+          t.id = old_id;
+          continue;
+        }
+      } catch (const json::exception&) {
+        t.id = old_id;
+        continue;
+      }
+      g.accepted_code[i] = code.is_string() ? code.get<std::string>() : "none";
+      break;
+    }
+  }
+  return g.accepted_code.size();
 }
 
 json task_json(const TaskGraph& g, std::size_t index, const Workspace& w) {

@@ -6,6 +6,7 @@
 /// and the engine version. Fields that cannot change a result (titles, report options) are
 /// not in any simulation task's parameters.
 #include <cstddef>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,12 +24,16 @@ struct Task {
   double particle_steps = 0.0;      ///< cost estimate: flowing disks x steps
   /// Directory name under work/<study>/tasks/: kind-label-id12, readable and unique.
   std::string dir() const;
-  /// The canonical JSON whose hash is the id (kind, params, input ids, engine version).
+  /// The canonical JSON whose hash is the id (kind, params, input ids, engine version, the
+  /// kind's revision and code identity).
   nlohmann::json identity(const std::vector<Task>& all) const;
 };
 
 struct TaskGraph {
   std::vector<Task> tasks;  ///< in dependency order: inputs come before their users
+  /// The tasks for which `--accept-code` took a finished result of older code, by index:
+  /// the code identity of that result ("none" for one from before code identities).
+  std::map<std::size_t, std::string> accepted_code;
   /// Index of the task with this id or directory name or label; tasks.size() if none.
   std::size_t find(const std::string& name) const;
   /// Index of the study's report task; tasks.size() if none. (Not find(study name): a study

@@ -12,6 +12,17 @@
 
 #include "granflow/workflow/system.hpp"
 
+namespace granflow::build {
+
+/// The code identity of a task kind: the SHA-256 of the sources its results depend on
+/// (their paths and contents), computed at every build by cmake/code_identity.cmake from
+/// the lists in workflow/CMakeLists.txt; "" for a kind it does not know. Part of every
+/// task identity, so a code change reruns exactly the tasks of the kinds it touches
+/// (`make --accept-code` keeps results of older code instead).
+std::string_view code_identity(std::string_view kind);
+
+}  // namespace granflow::build
+
 namespace granflow::workflow {
 
 struct TaskKind {

@@ -37,7 +37,7 @@ enum class TaskState {
   kNew,            ///< never run with this label
   kParamsChanged,  ///< a task of this label ran with other parameters
   kInputChanged,   ///< ... with other inputs
-  kCodeChanged,    ///< ... with another engine version
+  kCodeChanged,    ///< ... with another engine version, kind revision or code identity
   kIncomplete,     ///< started and interrupted (resumes from its checkpoint)
   kCorrupt,        ///< its directory is damaged (record missing, an output changed)
 };
@@ -51,6 +51,17 @@ struct TaskStatus {
 
 /// The status of every task of the graph, from the files alone.
 std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileSystem& fs);
+
+/// `--accept-code KINDS` (Snakemake's rerun triggers without "code", for some kinds): keeps
+/// the finished results of older code. In dependency order, each task of those kinds (or of
+/// every kind for "all") that has no finished result of its own takes the id of a finished
+/// task of the same label whose identity differs from its own only in the code identity;
+/// the tasks downstream then see the ids they were made from, and nothing that differs in
+/// parameters, inputs, engine version or revision is ever taken. scan() says "up to date
+/// (result of older <kind> code accepted)" for them. Throws InputError naming an unknown
+/// kind. Returns how many tasks took an older result.
+std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem& fs,
+                              const std::vector<std::string>& kinds);
 
 /// The task description a task process reads from its partial directory.
 nlohmann::json task_json(const TaskGraph& g, std::size_t index, const Workspace& w);
