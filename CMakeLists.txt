@@ -17,11 +17,18 @@ option(GRANFLOW_NATIVE "Optimise for the building machine (-march=native)" OFF)
 option(GRANFLOW_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
 option(GRANFLOW_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+option(GRANFLOW_WERROR "Treat warnings in granflow's own sources as errors (CI)" OFF)
+# Warnings are a property of granflow's targets (each links granflow_warnings PRIVATE), not
+# of the directory: a project that embeds granflow keeps its own.
+add_library(granflow_warnings INTERFACE)
+target_compile_options(granflow_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # GCC 12 at -O3 warns falsely (-Wrestrict) inside std::string concatenation (GCC bugs
 # 105329, 105651, fixed in 13); that one diagnostic is off there, everything else stays on.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-restrict)
+  target_compile_options(granflow_warnings INTERFACE -Wno-restrict)
+endif()
+if(GRANFLOW_WERROR)
+  target_compile_options(granflow_warnings INTERFACE -Werror)
 endif()
 # No -ffast-math: results must be bit-identical across runs and restarts, and
 # the reference paths compare against the fast ones exactly.

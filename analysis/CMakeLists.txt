@@ -12,3 +12,4 @@ add_library(granflow_analysis
 add_library(granflow::analysis ALIAS granflow_analysis)
 target_include_directories(granflow_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(granflow_analysis PUBLIC granflow::geometry GSL::gsl)
+target_link_libraries(granflow_analysis PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

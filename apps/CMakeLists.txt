@@ -11,3 +11,4 @@ add_executable(granflow
   main.cpp
 )
 target_link_libraries(granflow PRIVATE granflow::engine granflow::eddm granflow::crosscheck granflow::workflow Boost::program_options)
+target_link_libraries(granflow PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

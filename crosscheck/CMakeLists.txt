@@ -14,3 +14,4 @@ target_include_directories(granflow_crosscheck PUBLIC $<BUILD_INTERFACE:${CMAKE_
 target_link_libraries(granflow_crosscheck
   PUBLIC granflow::geometry nlohmann_json::nlohmann_json
   PRIVATE granflow::engine granflow::eddm GSL::gsl)
+target_link_libraries(granflow_crosscheck PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

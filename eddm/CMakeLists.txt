@@ -14,3 +14,4 @@ add_library(granflow_eddm
 add_library(granflow::eddm ALIAS granflow_eddm)
 target_include_directories(granflow_eddm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(granflow_eddm PUBLIC granflow::geometry nlohmann_json::nlohmann_json)
+target_link_libraries(granflow_eddm PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

@@ -9,4 +9,5 @@ add_library(granflow_engine
 )
 add_library(granflow::engine ALIAS granflow_engine)
 target_include_directories(granflow_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(granflow_engine PUBLIC granflow::geometry GSL::gsl nlohmann_json::nlohmann_json)
+target_link_libraries(granflow_engine PUBLIC granflow::geometry nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
+target_link_libraries(granflow_engine PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

@@ -3,6 +3,7 @@ add_library(granflow_geometry
   src/config_io.cpp
   src/configuration.cpp
   src/diameters.cpp
+  src/fabric.cpp
   src/field_rule.cpp
   src/fields.cpp
   src/lammps_io.cpp
@@ -18,3 +19,4 @@ target_include_directories(granflow_geometry PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_link_libraries(granflow_geometry PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(granflow_geometry PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

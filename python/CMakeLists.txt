@@ -7,3 +7,4 @@ target_link_libraries(_granflow PRIVATE granflow::engine)
 set_target_properties(_granflow PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                            ${PROJECT_BINARY_DIR}/python/granflow)
 configure_file(granflow/__init__.py ${PROJECT_BINARY_DIR}/python/granflow/__init__.py COPYONLY)
+target_link_libraries(_granflow PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

@@ -72,3 +72,4 @@ if(GRANFLOW_PYTHON_MODULE)
   set_tests_properties(python_module PROPERTIES LABELS script
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
+target_link_libraries(granflow_tests PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

@@ -466,3 +466,62 @@ TEST_CASE("a replica's perturbation: flowing disks only, 1e-6 of the speed, two 
   CHECK(c.particles.vy[1] == before.particles.vy[1]);
   CHECK(rng_to_string(after) == rng_to_string(rng));
 }
+
+TEST_CASE("the contact fabric against closed forms", "[engine][fabric]") {
+  // Two contact directions theta_a +- phi (phi < pi/4): F = R diag(cos^2 phi, sin^2 phi) R^T,
+  // so a = 2 (cos^2 phi - sin^2 phi) = 2 cos 2 phi along theta_a (fabric.hpp).
+  const double theta_a = 0.3, phi = 0.2;
+  FabricSum pair;
+  pair.add(std::cos(theta_a + phi), std::sin(theta_a + phi));
+  pair.add(-3.0 * std::cos(theta_a - phi), -3.0 * std::sin(theta_a - phi));  // any length, sign
+  const Fabric f = pair.result();
+  CHECK(f.contacts == 2);
+  CHECK(f.tensor.trace() == Approx(1.0).epsilon(1e-14));
+  CHECK(f.anisotropy() == Approx(2.0 * std::cos(2.0 * phi)).epsilon(1e-12));
+  CHECK(f.direction() == Approx(theta_a).epsilon(1e-12));
+  // Normals along one line: a = 2; a line near the vertical folds into (-pi/2, pi/2].
+  FabricSum line;
+  line.add(std::cos(2.0), std::sin(2.0));
+  CHECK(line.result().anisotropy() == Approx(2.0).epsilon(1e-12));
+  CHECK(line.result().direction() == Approx(2.0 - M_PI).epsilon(1e-12));
+  CHECK(FabricSum().result().anisotropy() == 0.0);
+
+  // The soft engine: a periodic triangular lattice of slightly overlapping disks has six
+  // contacts per disk along 0, 60 and 120 degrees, and equally spaced directions over pi
+  // give F = I / 2 exactly: isotropic.
+  Configuration c;
+  const int cols = 8, rows = 6;  // an even number of rows: periodic in y
+  const double a = 0.99;         // spacing below d = 1: every neighbour pair overlaps
+  c.cell.periodic_y = true;
+  c.cell.length = cols * a;
+  c.cell.box_height = rows * a * std::sqrt(3.0) / 2.0;
+  c.diameters = DiameterDistribution::parse("mono", "test");
+  c.density = c.diameters.density();
+  std::uint32_t id = 0;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      c.particles.add(id++, Body::kFlowing, (i + 0.5 * (j % 2)) * a,
+                      (j + 0.5) * a * std::sqrt(3.0) / 2.0, 0.5, c.density);
+  Simulation lattice(c, ContactModel::make(test::material(1e4, 0.5, 0.0)));
+  lattice.record_contacts(true);
+  lattice.step();
+  const Fabric iso = contact_fabric(lattice, 0.0, c.cell.box_height);
+  CHECK(iso.contacts == static_cast<std::size_t>(3 * cols * rows));
+  CHECK(iso.anisotropy() == Approx(0.0).margin(1e-12));
+  CHECK(iso.tensor(0, 0) == Approx(0.5).epsilon(1e-12));
+
+  // A column of touching disks between the walls: every contact vertical (a = 2, theta_a =
+  // pi/2); the band keeps only the contacts whose midpoint lies in it.
+  Configuration col = test::empty_wall_cell(10.0, 6.0);
+  for (std::uint32_t k = 0; k < 6; ++k)
+    col.particles.add(k, Body::kFlowing, 5.0, 0.5 + 0.999 * k, 0.5, col.density);
+  Simulation column(col, ContactModel::make(test::material(1e4, 0.5, 0.0)));
+  CHECK_THROWS_AS(contact_fabric(column, 0.0, 6.0), std::logic_error);  // nothing recorded
+  column.record_contacts(true);
+  column.step();
+  const Fabric vertical = contact_fabric(column, 0.0, 6.0);
+  CHECK(vertical.contacts == 5);
+  CHECK(vertical.anisotropy() == Approx(2.0).epsilon(1e-12));
+  CHECK(vertical.direction() == Approx(M_PI / 2.0).epsilon(1e-12));
+  CHECK(contact_fabric(column, 0.0, 2.0).contacts == 2);  // midpoints at ~1.0 and ~2.0-
+}

@@ -73,5 +73,8 @@ add_library(granflow_workflow
 )
 add_library(granflow::workflow ALIAS granflow_workflow)
 target_include_directories(granflow_workflow PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(granflow_workflow PUBLIC granflow::engine granflow::eddm granflow::analysis nlohmann_json::nlohmann_json PRIVATE granflow::crosscheck md4c::md4c-html)
+# Public: what workflow's headers include (the engine's material, JSON); the rest private.
+target_link_libraries(granflow_workflow PUBLIC granflow::engine nlohmann_json::nlohmann_json
+                      PRIVATE granflow::eddm granflow::analysis granflow::crosscheck md4c::md4c-html)
 add_dependencies(granflow_workflow granflow_build_revision granflow_code_identity)
+target_link_libraries(granflow_workflow PRIVATE $<BUILD_INTERFACE:granflow_warnings>)

@@ -3,6 +3,7 @@
 #include <gsl/gsl_fit.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "granflow/geometry/strip.hpp"
@@ -82,6 +83,20 @@ StressTensor global_stress(const Simulation& sim) {
   s.yx /= area;
   s.yy /= area;
   return s;
+}
+
+Fabric contact_fabric(const Simulation& sim, double y0, double y1) {
+  if (sim.contacts_step() != sim.steps())
+    throw std::logic_error("contact_fabric: the contacts of the last step were not recorded");
+  const Particles& p = sim.particles();
+  FabricSum sum;
+  for (const ContactRecord& c : sim.contacts()) {
+    // Midpoint of the branch vector r_i - r_j, from disk j (minimum image), in the box.
+    double y = p.y[c.j] + 0.5 * c.ly;
+    if (sim.cell().periodic_y) y -= sim.cell().box_height * std::floor(y / sim.cell().box_height);
+    if (y >= y0 && y < y1) sum.add(c.lx, c.ly);
+  }
+  return sum.result();
 }
 
 double mean_coordination(const Simulation& sim) {

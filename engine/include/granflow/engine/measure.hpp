@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "granflow/engine/simulation.hpp"
+#include "granflow/geometry/fabric.hpp"
 #include "granflow/geometry/fields.hpp"
 
 namespace granflow {
@@ -26,6 +27,13 @@ StressTensor global_stress(const Simulation& sim);
 /// in [lo, hi]; 0 with fewer than two strips there.
 double shear_rate_in(const std::vector<double>& centres, const std::vector<double>& u, double lo,
                      double hi);
+
+/// The contact fabric (fabric.hpp) of the contacts of the last recorded step whose
+/// midpoint lies in [y0, y1) (the central band: central_band(cell); in a periodic box the
+/// midpoint is taken into [0, box height)), wall contacts included;
+/// the normal is the branch vector's direction. Needs the contacts of that step
+/// (Simulation::record_contacts(true)); throws std::logic_error otherwise.
+Fabric contact_fabric(const Simulation& sim, double y0, double y1);
 
 /// Contacts per flowing disk over the whole cell (wall contacts count for the flowing partner).
 double mean_coordination(const Simulation& sim);
