@@ -62,8 +62,10 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/granflow/ver
 # Provenance (every task record, the report, --version): the compiler, the build type and
 # flags, and md4c's version here; the git revision at every build (workflow/CMakeLists.txt).
 get_directory_property(_options COMPILE_OPTIONS)
+get_target_property(_warnings granflow_warnings INTERFACE_COMPILE_OPTIONS)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _type)
-string(JOIN " " GRANFLOW_BUILD_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_type}} ${_options})
+string(JOIN " " GRANFLOW_BUILD_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_type}} ${_options}
+       ${_warnings})
 string(STRIP "${GRANFLOW_BUILD_FLAGS}" GRANFLOW_BUILD_FLAGS)
 find_package(PkgConfig QUIET)
 set(GRANFLOW_MD4C_VERSION unknown)

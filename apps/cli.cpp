@@ -112,7 +112,7 @@ Material material_from(const po::variables_map& vm, const Material& base, double
   if (vm.count("dt-fraction")) m.dt_fraction = vm["dt-fraction"].as<double>();
   if (!(m.stiffness > 0.0))
     throw InputError("no stiffness: give --kn K or --stiffness-number S with --pressure P");
-  m.validate("--");
+  m.validate();
   return m;
 }
 

@@ -108,7 +108,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   const SimulationOptions::PairKernel kernel = parse_pair_kernel(vm["kernel"].as<std::string>());
   Material m;  // the paper's material: e_n = 0.5, mu_p = 0.4, k_t = k_n / 2, dt = t_c / 25
   m.stiffness = vm["stiffness-number"].as<double>() * pressure;
-  m.validate("--");
+  m.validate();
   const ContactModel model = ContactModel::make(m);
   const Configuration h1 = h1_cell(m, pressure, vm["prepare-strain"].as<double>(), !json);
 

@@ -106,7 +106,11 @@ Material material_of(const Options& o, Material m, double pressure, const std::s
   m.dt_fraction = o.get<double>("dt_fraction", m.dt_fraction);
   if (!(m.stiffness > 0.0))
     throw InputError(where + ": no stiffness: give kn or stiffness_number (with pressure)");
-  m.validate(where + ": ");
+  try {
+    m.validate();
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
   return m;
 }
 

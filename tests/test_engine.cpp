@@ -348,9 +348,20 @@ TEST_CASE("guards stop a run with the cause and the step", "[engine][guards]") {
   Configuration light = c;
   light.particles.mass[0] = light.particles.mass[1] = 0.1;  // light grains collide faster
   light.particles.inertia[0] = light.particles.inertia[1] = 0.1 * 0.125;
-  CHECK_THROWS_WITH(Simulation(light, ContactModel::make(m)), Catch::Contains("--dt-fraction"));
+  // The error names the field as the library, the manifest and the command line spell it
+  // (material_rules), whichever front end the value came from.
+  CHECK_THROWS_WITH(Simulation(light, ContactModel::make(m)),
+                    Catch::Contains("dt_fraction (manifest /material/dt_fraction, option "
+                                    "--dt-fraction): the time step"));
   m.dt_fraction = 0.3;
-  CHECK_THROWS_AS(Simulation(c, ContactModel::make(m)), InputError);
+  CHECK_THROWS_WITH(Simulation(c, ContactModel::make(m)),
+                    Catch::Contains("dt_fraction (manifest /material/dt_fraction, option "
+                                    "--dt-fraction): 0.3 is out of range; allowed: 0 < dt/t_c "
+                                    "<= 0.2"));
+  Material bad = test::material(1e4, 0.5, 0.4);
+  bad.stiffness_ratio = -1.0;
+  CHECK_THROWS_WITH(bad.validate(), Catch::Contains("stiffness_ratio (manifest /material/kt_ratio, "
+                                                    "option --kt-ratio)"));
   // An overlap beyond the guard: a head-on collision far too fast for a soft spring.
   Configuration fast = c;
   fast.particles.vx[0] = 50.0;

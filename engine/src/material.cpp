@@ -18,21 +18,29 @@ const char* to_string(DampingConvention c) {
   return c == DampingConvention::kLammps ? "lammps" : "restitution";
 }
 
-void Material::validate(const std::string& prefix) const {
-  auto need = [&](bool ok, const char* name, const char* allowed, double v) {
-    if (!ok)
-      throw InputError(prefix + name + ": " + std::to_string(v) +
-                       " is out of range; allowed: " + allowed);
+const std::vector<FieldRule>& material_rules() {
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"stiffness", "/material/kn", "--kn", 0, 1e14, true, "0 < k_n <= 1e14"},
+    {"stiffness_ratio", "/material/kt_ratio", "--kt-ratio", 0, 10, false, "0 <= k_t/k_n <= 10"},
+    {"restitution", "/material/restitution", "--restitution", 0, 1, true, "0 < e_n <= 1"},
+    {"friction", "/material/friction", "--friction", 0, 10, false, "0 <= mu_p <= 10"},
+    {"tangential_damping", "/material/tangential_damping", "--tangential-damping", 0, 10, false, "0 <= eta_t/eta_n <= 10"},
+    // A time step above t_c / 5 no longer resolves a collision of the two smallest grains.
+    {"dt_fraction", "/material/dt_fraction", "--dt-fraction", 0, 0.2, true, "0 < dt/t_c <= 0.2"},
   };
-  need(stiffness > 0.0 && std::isfinite(stiffness), "kn", "k_n > 0", stiffness);
-  need(stiffness_ratio >= 0.0 && stiffness_ratio <= 10.0, "kt-ratio", "0 <= k_t/k_n <= 10",
-       stiffness_ratio);
-  need(restitution > 0.0 && restitution <= 1.0, "restitution", "0 < e_n <= 1", restitution);
-  need(friction >= 0.0 && friction <= 10.0, "friction", "0 <= mu_p <= 10", friction);
-  need(tangential_damping >= 0.0 && tangential_damping <= 10.0, "tangential-damping",
-       "0 <= eta_t/eta_n <= 10", tangential_damping);
-  // A time step above t_c / 5 no longer resolves a collision of the two smallest grains.
-  need(dt_fraction > 0.0 && dt_fraction <= 0.2, "dt-fraction", "0 < dt/t_c <= 0.2", dt_fraction);
+  // clang-format on
+  return rules;
+}
+
+void Material::validate() const {
+  const auto& rules = material_rules();
+  rule_of(rules, "stiffness").check(stiffness);
+  rule_of(rules, "stiffness_ratio").check(stiffness_ratio);
+  rule_of(rules, "restitution").check(restitution);
+  rule_of(rules, "friction").check(friction);
+  rule_of(rules, "tangential_damping").check(tangential_damping);
+  rule_of(rules, "dt_fraction").check(dt_fraction);
 }
 
 nlohmann::json material_to_json(const Material& m) {

@@ -82,7 +82,7 @@ Simulation::Simulation(Configuration config, const ContactModel& model,
                        const SimulationOptions& options)
     : model_(model), options_(options) {
   config.validate("configuration");
-  model_.material.validate("--");
+  model_.material.validate();
   kernel_ = options_.pair_kernel;
   // Measured (granflow bench engine, the kernel table): on the AMD EPYC this was tuned on
   // the scalar loop is the fastest, the split loop 0.63-0.78x and its AVX2 form 0.79-0.98x
@@ -121,9 +121,9 @@ Simulation::Simulation(Configuration config, const ContactModel& model,
     const double t_min = model_.pair_collision_time(0.5 * m_min);
     if (model_.dt > 0.2 * t_min) {
       std::ostringstream msg;
-      msg << "--dt-fraction: the time step " << model_.dt << " is too large for the stiffness: "
-          << "a collision of the two lightest grains lasts " << t_min
-          << " and needs dt <= " << 0.2 * t_min << "; lower --dt-fraction or --kn";
+      msg << rule_of(material_rules(), "dt_fraction").name() << ": the time step " << model_.dt
+          << " is too large for the stiffness: a collision of the two lightest grains lasts "
+          << t_min << " and needs dt <= " << 0.2 * t_min << "; lower dt_fraction or k_n";
       throw InputError(msg.str());
     }
   }

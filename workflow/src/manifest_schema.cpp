@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "granflow/crosscheck/crosscheck.hpp"
+#include "granflow/engine/material.hpp"
 #include "granflow/workflow/manifest.hpp"
 
 namespace granflow::workflow {
@@ -22,6 +23,7 @@ SchemaKey ranged(std::string pointer, std::string type, std::string unit, std::s
   key.doc = std::move(doc);
   return key;
 }
+const FieldRule& material(const char* field) { return rule_of(material_rules(), field); }
 const FieldRule& gas(const char* field) {
   return rule_of(crosscheck::gas_crosscheck_rules(), field);
 }
@@ -60,15 +62,15 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/state_points/steady_only/phi_G", "array", "", "", 1, 64, false, "", "", "target global packing fractions of the steady-only state points"},
     {"/state_points/steady_only/phi_G/*", "number", "", "", 0.3, 0.9, false, "", "", "one target phi_G"},
     {"/material", "object", "", "{}", -kBig, kBig, false, "", "", "the grains' material"},
-    {"/material/kn", "number", "m_p gamma_w^2", "", 0, 1e14, true, "", "", "normal stiffness k_n, the same for every state point (instead of stiffness_number; the paper: 1e10)"},
+    ranged("/material/kn", "number", "m_p gamma_w^2", "", material("stiffness"), "normal stiffness k_n, the same for every state point (instead of stiffness_number; the paper: 1e10)"),
     {"/material/stiffness_number", "number", "", "1e4", 10, 1e12, false, "", "", "k_n / (P d) at reference_pressure (default: each state point's P_e)"},
     {"/material/reference_pressure", "number", "m_p gamma_w^2", "", 0, 1e12, true, "", "", "P of the stiffness number; absent: each state point's P_e"},
-    {"/material/kt_ratio", "number", "", "0.5", 0, 10, false, "", "", "k_t / k_n"},
-    {"/material/restitution", "number", "", "0.5", 0, 1, true, "", "", "normal restitution e_n of a binary collision, clip included"},
+    ranged("/material/kt_ratio", "number", "", "0.5", material("stiffness_ratio"), "k_t / k_n"),
+    ranged("/material/restitution", "number", "", "0.5", material("restitution"), "normal restitution e_n of a binary collision, clip included"),
     {"/material/damping", "string", "", "\"restitution\"", 0, kBig, false, "restitution|lammps", "", "damping convention (docs/model.md)"},
-    {"/material/friction", "number", "", "0.4", 0, 10, false, "", "", "Coulomb friction coefficient mu_p"},
-    {"/material/tangential_damping", "number", "", "0", 0, 10, false, "", "", "eta_t / eta_n"},
-    {"/material/dt_fraction", "number", "", "0.04", 0, 0.2, true, "", "", "time step dt / t_c, t_c the collision time of two mean grains (at most 0.2)"},
+    ranged("/material/friction", "number", "", "0.4", material("friction"), "Coulomb friction coefficient mu_p"),
+    ranged("/material/tangential_damping", "number", "", "0", material("tangential_damping"), "eta_t / eta_n"),
+    ranged("/material/dt_fraction", "number", "", "0.04", material("dt_fraction"), "time step dt / t_c, t_c the collision time of two mean grains (at most 0.2)"),
     {"/protocol", "object", "", "{}", -kBig, kBig, false, "", "", "the simulation protocol"},
     {"/protocol/prepare_strain", "number", "", "30", 0, 1e6, true, "", "", "shear strain of the preparation under P_e"},
     {"/protocol/prepare_pressure", "number", "m_p gamma_w^2", "1000", 0, 1e12, true, "", "", "with /state_points/phi_G and no P_e: the compressing wall stress before the wall moves to the target gap"},

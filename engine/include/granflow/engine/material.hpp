@@ -1,6 +1,9 @@
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
+
+#include "granflow/geometry/field_rule.hpp"
 
 namespace granflow {
 
@@ -22,9 +25,14 @@ struct Material {
   double tangential_damping = 0.0;  ///< eta_t / eta_n (0: none)
   double dt_fraction = 1.0 / 25.0;  ///< dt / t_c
 
-  /// Throws InputError naming the option (\a prefix + name) of a value out of range.
-  void validate(const std::string& prefix) const;
+  /// Throws InputError naming the field of a value out of range (material_rules: with its
+  /// manifest key and command-line option).
+  void validate() const;
 };
+
+/// The validation table of Material (field_rule.hpp): Material::validate checks against it,
+/// and the manifest's /material keys take their ranges from it.
+const std::vector<FieldRule>& material_rules();
 
 /// The material as task files hold it (a task's parameters, hence its identity): kn,
 /// kt_ratio, restitution, damping, friction, tangential_damping, dt_fraction.
