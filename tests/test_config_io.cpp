@@ -1,6 +1,11 @@
 // The granflow configuration format: exact round trip, clear rejection of bad files.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/config_io.hpp"
@@ -65,10 +70,38 @@ TEST_CASE("bad configuration files are rejected with the line and the cause", "[
 }
 
 TEST_CASE("atomic writes leave the old file or the complete new one", "[io]") {
-  const std::string path = "granflow_test_atomic.txt";
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("granflow-atomic-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "a.txt").string();
+  auto temporaries = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir))
+      n += e.path().filename().string().find(".tmp.") != std::string::npos;
+    return n;
+  };
   write_file_atomic(path, "first\n");
   write_file_atomic(path, "second\n");
   CHECK(read_file(path) == "second\n");
   CHECK_THROWS_AS(write_file_atomic("/nonexistent-dir/x/y.txt", "z"), InputError);
-  std::remove(path.c_str());
+  // A write that fails half way (here: an exception unwinds before the commit) leaves the
+  // old file whole and no temporary.
+  try {
+    AtomicFileWriter w(path);
+    w.append("thi");
+    throw std::runtime_error("killed half way");
+  } catch (const std::runtime_error&) {
+  }
+  CHECK(read_file(path) == "second\n");
+  CHECK(temporaries() == 0);
+  // A commit that fails at the rename (the target is a non-empty directory) names the path,
+  // leaves the target as it was and removes its temporary.
+  const fs::path blocked = dir / "blocked";
+  fs::create_directories(blocked / "inside");
+  CHECK_THROWS_WITH(write_file_atomic(blocked.string(), "new\n"),
+                    Catch::Contains("cannot write '" + blocked.string() + "'"));
+  CHECK(fs::is_directory(blocked / "inside"));
+  CHECK(temporaries() == 0);
+  fs::remove_all(dir);
 }
