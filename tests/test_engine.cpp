@@ -2,6 +2,7 @@
 // reference path, restart bit-identity and the guards.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
 
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/protocols.hpp"
@@ -116,31 +117,52 @@ TEST_CASE("an elastic frictionless gas conserves energy and momentum", "[engine]
 }
 
 TEST_CASE("every contact obeys Newton's third law", "[engine]") {
-  // Evaluate each recorded contact from j's side with the reference path's formula and
-  // compare: the force on j is minus the force on i, and the forces sum to zero.
-  Material mat = test::material(1e4, 0.5, 0.4);
+  // The engine's own per-disk forces (not the records' numbers alone) must be what each
+  // contact gives: +F to disk i and -F to disk j. Summing the recorded contact forces that
+  // way per disk reproduces the force arrays the integrator used; a pair loop that gave j
+  // anything but -F (or dropped a contact, or counted one twice) fails this disk by disk.
+  // Soft (k_n = 100) so that a gas at 0.45 holds many contacts at once.
+  Material mat = test::material(1e2, 0.5, 0.4);
   Configuration c = elastic_gas(300, 0.45, 4);
   for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.omega[i] = 0.3 * std::sin(i);
   Simulation sim(c, ContactModel::make(mat));
   sim.run(200);
   sim.record_contacts(true);
   sim.step();
-  double fx = 0.0, fy = 0.0, scale = 0.0;
+  const Particles& p = sim.particles();
+  std::map<std::uint32_t, std::pair<double, double>> from_contacts;
+  double scale = 0.0;
   for (const ContactRecord& k : sim.contacts()) {
-    // Seen from j the normal and the tangent both flip (n_j = -n, t_j = -t) while the
-    // normal and tangential velocities, hence fn and ft, stay the same: F_j = fn n_j + ft t_j.
+    // The record itself: F = fn n + ft t with n along the branch vector, t = (-n_y, n_x).
     const double len = std::hypot(k.lx, k.ly);
-    const double nx = -k.lx / len, ny = -k.ly / len;
-    const double tx = -ny, ty = nx;
-    const double fjx = k.fn * nx + k.ft * tx, fjy = k.fn * ny + k.ft * ty;
-    CHECK(fjx == Approx(-k.fx).margin(1e-9));
-    CHECK(fjy == Approx(-k.fy).margin(1e-9));
-    scale += std::abs(k.fx);
+    const double nx = k.lx / len, ny = k.ly / len;
+    CHECK(k.fn * nx - k.ft * ny == Approx(k.fx).margin(1e-9));
+    CHECK(k.fn * ny + k.ft * nx == Approx(k.fy).margin(1e-9));
+    auto& fi = from_contacts[p.id[k.i]];
+    auto& fj = from_contacts[p.id[k.j]];
+    fi.first += k.fx;
+    fi.second += k.fy;
+    fj.first -= k.fx;
+    fj.second -= k.fy;
+    scale = std::max(scale, std::abs(k.fx) + std::abs(k.fy));
   }
-  for (double f : sim.configuration().fx) fx += f;
-  for (double f : sim.configuration().fy) fy += f;
-  CHECK(std::abs(fx) < 1e-12 * scale);
-  CHECK(std::abs(fy) < 1e-12 * scale);
+  REQUIRE(sim.contacts().size() > 30);
+  const Configuration after = sim.configuration();
+  double fx = 0.0, fy = 0.0;
+  std::size_t touched = 0;
+  for (std::size_t n = 0; n < after.particles.size(); ++n) {
+    const auto it = from_contacts.find(after.particles.id[n]);
+    const double ex = it == from_contacts.end() ? 0.0 : it->second.first;
+    const double ey = it == from_contacts.end() ? 0.0 : it->second.second;
+    touched += it != from_contacts.end();
+    CHECK(after.fx[n] == Approx(ex).margin(1e-12 * scale));
+    CHECK(after.fy[n] == Approx(ey).margin(1e-12 * scale));
+    fx += after.fx[n];
+    fy += after.fy[n];
+  }
+  CHECK(touched == from_contacts.size());
+  CHECK(std::abs(fx) < 1e-12 * scale * static_cast<double>(after.particles.size()));
+  CHECK(std::abs(fy) < 1e-12 * scale * static_cast<double>(after.particles.size()));
 }
 
 namespace {
