@@ -27,11 +27,5 @@ string(CONCAT text "// Generated at build time by cmake/build_revision.cmake.\n"
        "const char* git_revision() { return \"${revision}\"; }\n"
        "const char* git_dirty() { return \"${dirty}\"; }\n"
        "}  // namespace granflow::build\n")
-if(EXISTS ${OUT})
-  file(READ ${OUT} old)
-else()
-  set(old "")
-endif()
-if(NOT old STREQUAL text)
-  file(WRITE ${OUT} "${text}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/write_if_changed.cmake)
+write_if_changed(${OUT} "${text}")

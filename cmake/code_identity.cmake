@@ -27,11 +27,5 @@ string(CONCAT text "// Generated at build time by cmake/code_identity.cmake.\n"
        "std::string_view code_identity(std::string_view kind) {\n" "${body}"
        "  return {};\n}\n\n"
        "}  // namespace granflow::build\n")
-if(EXISTS ${OUT})
-  file(READ ${OUT} old)
-else()
-  set(old "")
-endif()
-if(NOT old STREQUAL text)
-  file(WRITE ${OUT} "${text}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/write_if_changed.cmake)
+write_if_changed(${OUT} "${text}")

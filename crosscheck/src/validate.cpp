@@ -1,7 +1,6 @@
 // The validation tables of the cross-check's specs (field_rule.hpp) and their checks.
 #include <string>
 
-#include "granflow/geometry/error.hpp"
 #include "internal.hpp"
 
 namespace granflow::crosscheck {
@@ -56,8 +55,8 @@ void validate(const CrosscheckSpec& spec) {
   rule("blocks").check(static_cast<double>(spec.blocks));
   rule("samples").check(static_cast<double>(spec.samples));
   if (spec.samples < spec.blocks)
-    throw InputError(rule("samples").name() + ": " + std::to_string(spec.samples) +
-                     " samples cannot fill " + std::to_string(spec.blocks) + " blocks");
+    rule("samples").refuse(std::to_string(spec.samples) + " samples cannot fill " +
+                           std::to_string(spec.blocks) + " blocks");
 }
 
 void validate(const ShearedCrosscheckSpec& spec, const std::vector<double>& phis) {
@@ -72,16 +71,18 @@ void validate(const ShearedCrosscheckSpec& spec, const std::vector<double>& phis
   rule("stiffness").check(spec.stiffness);
   rule("tc_stiffness").check(spec.tc_stiffness);
   if (spec.tc_stiffness > 0.0 && spec.tc_stiffness < 10.0)
-    throw InputError(rule("tc_stiffness").name() + ": " + std::to_string(spec.tc_stiffness) +
-                     " is out of range; allowed: " + std::string(rule("tc_stiffness").allowed));
+    rule("tc_stiffness")
+        .refuse(std::to_string(spec.tc_stiffness) +
+                " is out of range; allowed: " + std::string(rule("tc_stiffness").allowed));
   rule("equilibrate").check(spec.equilibrate);
   rule("strain").check(spec.strain);
   rule("discard").check(spec.discard);
   rule("sample_every").check(spec.sample_every);
   if (spec.sample_every * 2.0 > spec.strain)
-    throw InputError(rule("sample_every").name() + ": " + std::to_string(spec.sample_every) +
-                     " leaves fewer than two samples in the measured strain " +
-                     std::to_string(spec.strain));
+    rule("sample_every")
+        .refuse(std::to_string(spec.sample_every) +
+                " leaves fewer than two samples in the measured strain " +
+                std::to_string(spec.strain));
   rule("blocks").check(static_cast<double>(spec.blocks));
   rule("max_collision_rate").check(spec.max_collision_rate);
   rule("tangential_restitution").check(beta0_of(spec));

@@ -31,16 +31,15 @@ bool FieldRule::admits(double v) const {
 }
 
 void FieldRule::check(double v) const {
-  if (!admits(v))
-    throw InputError(name() + ": " + short_text(v) +
-                     " is out of range; allowed: " + std::string(allowed));
+  if (!admits(v)) refuse(short_text(v) + " is out of range; allowed: " + std::string(allowed));
 }
+
+void FieldRule::refuse(const std::string& why) const { throw InputError(name() + ": " + why); }
 
 void FieldRule::check(const std::vector<double>& values, std::size_t min_size) const {
   if (values.size() < min_size)
-    throw InputError(name() + ": needs at least " + std::to_string(min_size) +
-                     (min_size == 1 ? " value" : " values") + ", got " +
-                     std::to_string(values.size()));
+    refuse("needs at least " + std::to_string(min_size) + (min_size == 1 ? " value" : " values") +
+           ", got " + std::to_string(values.size()));
   for (double v : values) check(v);
 }
 

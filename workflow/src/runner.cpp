@@ -86,14 +86,11 @@ std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std:
         any = true;
       }
     }
-    if (!any) {
-      std::string kinds;
-      for (const TaskKind& k : task_kinds())
-        kinds += (kinds.empty() ? "" : ", ") + std::string(k.name);
-      throw InputError("target '" + target + "' matches no task; targets are kinds (" + kinds +
+    if (!any)
+      throw InputError("target '" + target + "' matches no task; targets are kinds (" +
+                       task_kind_names() +
                        "), labels or label prefixes such as H1/P_e=100 (granflow status lists "
                        "them)");
-    }
   }
   for (std::size_t i = g.tasks.size(); i-- > 0;)  // inputs come before their users
     if (want[i])
@@ -131,9 +128,8 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
           (t.contains("particle_steps") && !t["particle_steps"].is_number()))
         continue;  // damaged: make redoes it; it says nothing about speed
       const std::string kind = t["kind"].get<std::string>();
-      const auto known = std::find_if(task_kinds().begin(), task_kinds().end(),
-                                      [&](const TaskKind& k) { return k.name == kind; });
-      if (known == task_kinds().end()) continue;  // a kind of another granflow
+      const TaskKind* known = find_task_kind(kind);
+      if (known == nullptr) continue;  // a kind of another granflow
       const double steps = t.value("particle_steps", 0.0), sec = r["seconds"].get<double>();
       if (known->steps) {
         stepping[kind].first += steps;

@@ -83,13 +83,22 @@ const std::vector<TaskKind>& task_kinds() {
   return kinds;
 }
 
+const TaskKind* find_task_kind(std::string_view name) {
+  for (const TaskKind& k : task_kinds())
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
 const TaskKind& task_kind(std::string_view name) {
+  if (const TaskKind* k = find_task_kind(name)) return *k;
+  throw InputError("unknown task kind '" + std::string(name) +
+                   "'; the kinds are: " + task_kind_names());
+}
+
+std::string task_kind_names() {
   std::string names;
-  for (const TaskKind& k : task_kinds()) {
-    if (k.name == name) return k;
-    names += (names.empty() ? "" : ", ") + std::string(k.name);
-  }
-  throw InputError("unknown task kind '" + std::string(name) + "'; the kinds are: " + names);
+  for (const TaskKind& k : task_kinds()) names += (names.empty() ? "" : ", ") + std::string(k.name);
+  return names;
 }
 
 std::vector<std::string> slurm_time_keys() {

@@ -27,6 +27,8 @@ struct FieldRule {
   bool admits(double v) const;
   /// Throws InputError "<name>: <v> is out of range; allowed: <allowed>" unless admits(v).
   void check(double v) const;
+  /// Throws InputError "<name>: <why>": for a condition the range alone cannot state.
+  [[noreturn]] void refuse(const std::string& why) const;
   /// check() for every element, and at least \a min_size of them ("needs at least ...").
   void check(const std::vector<double>& values, std::size_t min_size = 1) const;
 };

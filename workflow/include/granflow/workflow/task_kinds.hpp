@@ -51,6 +51,10 @@ const std::vector<TaskKind>& task_kinds();
 
 /// The kind named \a name; throws InputError naming it and the kinds there are.
 const TaskKind& task_kind(std::string_view name);
+/// The kind named \a name, or nullptr (a record of another granflow, say).
+const TaskKind* find_task_kind(std::string_view name);
+/// "prepare, steady, ...": the kinds in table order, for messages.
+std::string task_kind_names();
 
 /// The Slurm profile's `time` keys: the kinds with their own (the long simulation kinds)
 /// and "default" (every other kind).
