@@ -19,6 +19,7 @@ add_executable(granflow_tests
   test_eddm_stiff_limit.cpp
   test_eddm_walls.cpp
   test_fit_task.cpp
+  test_fits_document.cpp
   test_engine.cpp
   test_geometry.cpp
   test_lammps_io.cpp

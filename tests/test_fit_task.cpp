@@ -12,6 +12,7 @@
 #include "fake_file_system.hpp"
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/workflow/fit_task.hpp"
+#include "granflow/workflow/fits_document.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
 #include "synthetic_relaxation.hpp"
@@ -154,6 +155,8 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
   const json f = run_fits({{"bootstrap", 100}, {"loose_points_in_mu_fit", true}}, fs);
   const json& sps = f["state_points"];
   REQUIRE(sps.size() == kInertialG.size());
+  // The typed document holds all of it: read back and written again, the same document.
+  CHECK(to_json(fits_document_from_json(f, "fits.json")) == f);
   for (std::size_t k = 0; k < sps.size(); ++k) {
     const Truth tr = truth_of(k);
     const json& sp = sps[k];
@@ -306,6 +309,7 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
   run_fit_task(task, "/w/partial/fit", fs);
   const json with = json::parse(fs.read("/w/partial/fit/fits.json"));
   REQUIRE(with["state_points"].size() == kInertialG.size() + 2);
+  CHECK(to_json(fits_document_from_json(with, "fits.json")) == with);  // steady-only entries
   for (std::size_t k = kInertialG.size(); k < kInertialG.size() + 2; ++k) {
     const json& sp = with["state_points"][k];
     CHECK(sp["steady_only"] == true);

@@ -24,13 +24,17 @@ set(GRANFLOW_CODE_steady ${_sim})
 set(GRANFLOW_CODE_reversal ${_sim})
 set(GRANFLOW_CODE_aggregate ${_sim} ${_csv} workflow/src/aggregate.cpp
                             workflow/include/granflow/workflow/aggregate.hpp)
-set(GRANFLOW_CODE_fit ${_layer_geometry} ${_layer_analysis} ${_csv} workflow/src/fit_task.cpp
-                      workflow/include/granflow/workflow/fit_task.hpp)
+set(_fits_document workflow/src/fits_document.cpp
+                   workflow/include/granflow/workflow/fits_document.hpp)
+set(GRANFLOW_CODE_fit ${_layer_geometry} ${_layer_analysis} ${_csv} ${_fits_document}
+                      workflow/src/fit_task.cpp workflow/include/granflow/workflow/fit_task.hpp)
 set(GRANFLOW_CODE_crosscheck ${_layer_geometry} ${_layer_engine} ${_layer_eddm}
                              ${_layer_crosscheck} workflow/src/crosscheck_task.cpp
                              workflow/include/granflow/workflow/crosscheck_task.hpp)
 set(GRANFLOW_CODE_report ${_layer_geometry} ${_layer_analysis} ${_layer_crosscheck} ${_csv}
-                         workflow/src/report.cpp workflow/src/report_data.cpp
+                         ${_fits_document} workflow/src/report.cpp workflow/src/report_parts.hpp
+                         workflow/src/report_tables.cpp workflow/src/report_figures.cpp
+                         workflow/src/report_data.cpp
                          workflow/src/report_html.cpp workflow/src/crosscheck_task.cpp
                          workflow/include/granflow/workflow/report.hpp
                          workflow/include/granflow/workflow/report_data.hpp
@@ -58,11 +62,14 @@ add_library(granflow_workflow
   src/csv.cpp
   src/execute.cpp
   src/fit_task.cpp
+  src/fits_document.cpp
   src/graph.cpp
   src/manifest.cpp
   src/manifest_schema.cpp
   src/report.cpp
   src/report_data.cpp
+  src/report_figures.cpp
+  src/report_tables.cpp
   src/report_html.cpp
   src/runner.cpp
   src/sha256.cpp

@@ -28,4 +28,13 @@ const char* to_string(FitStatus status) {
   return "unknown";
 }
 
+std::optional<FitStatus> fit_status_from_string(std::string_view name) {
+  for (FitStatus s : {FitStatus::kOk, FitStatus::kExactlyDetermined, FitStatus::kTooFewPoints,
+                      FitStatus::kInvalidInput, FitStatus::kDegenerate, FitStatus::kNotConverged,
+                      FitStatus::kNoMaximum, FitStatus::kNotDecaying, FitStatus::kNotExponential,
+                      FitStatus::kIllPosed})
+    if (name == to_string(s)) return s;
+  return std::nullopt;
+}
+
 }  // namespace granflow::analysis

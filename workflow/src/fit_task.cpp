@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <tuple>
+#include <utility>
 
 #include "granflow/analysis/bootstrap.hpp"
 #include "granflow/analysis/central_relaxation.hpp"
@@ -18,41 +18,13 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/workflow/csv.hpp"
+#include "granflow/workflow/fits_document.hpp"
 
 namespace granflow::workflow {
 namespace {
 
 using json = nlohmann::json;
 namespace an = granflow::analysis;
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json est(const an::Estimate& e) { return {{"value", num(e.value)}, {"error", num(e.error)}}; }
-
-json quality(const an::FitQuality& q) {
-  return {{"status", an::to_string(q.status)},
-          {"usable", q.usable()},
-          {"reason", q.reason},
-          {"points", q.points},
-          {"dof", q.dof},
-          {"r_squared", num(q.r_squared)},
-          {"rms_residual", num(q.rms_residual)},
-          {"errors_scaled", q.errors_scaled}};
-}
-
-json boot(const an::BootstrapEstimate& b) {
-  return {{"value", num(b.value)},        {"standard_error", num(b.standard_error)},
-          {"lower", num(b.lower)},        {"upper", num(b.upper)},
-          {"resamples", b.resamples},     {"failed", b.failed},
-          {"quality", quality(b.quality)}};
-}
-
-json exponential(const an::ExponentialFit& f) {
-  return {{"tau", est(f.tau)},
-          {"amplitude", est(f.amplitude)},
-          {"asymptote", est(f.offset)},
-          {"quality", quality(f.quality)}};
-}
 
 an::Estimate mean_of(const json& j) { return {j["mean"].get<double>(), j["sem"].get<double>()}; }
 
@@ -218,29 +190,22 @@ Steady steady_values(const Point& p, const json& params) {
 
 /// The steady part of a state point's entry in fits.json (a steady-only point's plateau is
 /// the empty default: no window, no half periods).
-json steady_json(const Point& p, const Steady& s) {
-  return {{"label", p.label},
-          {"phi_G", est(p.phi_g)},
-          {"phi_G_flowing", p.phi_g_flowing},
-          {"I_G", est(s.i_g)},
-          {"phi_c", est(s.phi_c)},
-          {"mu_c", est(s.mu_c)},
-          {"I_c", est(s.i_c)},
-          {"I_c_mean_normal_stress", est(s.i_c_mean)},
-          {"steady_source", s.source},
-          {"steady_run",
-           {{"phi_c", est(p.run_phi_c)},
-            {"mu_c", est(p.run_mu_c)},
-            {"I_c", est(p.run_i_c)},
-            {"I_G", est(p.run_i_g)}}},
-          {"plateau",
-           {{"from", num(s.plateau.from)},
-            {"relaxed", s.relaxed},
-            {"first_tau2", num(s.first_tau2)},
-            {"samples_per_half", s.plateau.samples},
-            {"half_periods", s.plateau.halves},
-            {"blocks", s.plateau.blocks}}},
-          {"in_phi_G_range", s.in_range}};
+StatePointFit steady_entry(const Point& p, const Steady& s) {
+  StatePointFit e;
+  e.label = p.label;
+  e.phi_g = p.phi_g;
+  e.phi_g_flowing = p.phi_g_flowing;
+  e.i_g = s.i_g;
+  e.phi_c = s.phi_c;
+  e.mu_c = s.mu_c;
+  e.i_c = s.i_c;
+  e.i_c_mean_normal_stress = s.i_c_mean;
+  e.steady_source = s.source;
+  e.steady_run = {p.run_phi_c, p.run_mu_c, p.run_i_c, p.run_i_g};
+  e.plateau = {s.plateau.from,    s.relaxed,        s.first_tau2,
+               s.plateau.samples, s.plateau.halves, s.plateau.blocks};
+  e.in_phi_g_range = s.in_range;
+  return e;
 }
 
 std::vector<double> values(const std::vector<an::Estimate>& e) {
@@ -252,10 +217,6 @@ std::vector<double> errors(const std::vector<an::Estimate>& e) {
   std::vector<double> v;
   for (const auto& x : e) v.push_back(x.error);
   return v;
-}
-
-json packing_law(const an::PackingLawFit& f, const char* star, const char* slope) {
-  return {{star, est(f.phi_max)}, {slope, est(f.slope_m)}, {"quality", quality(f.quality)}};
 }
 
 }  // namespace
@@ -311,22 +272,17 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   const an::PackingLawFit phig_fit = packing(g_i, g_v);
   const bool own_law = mu_fit.quality.usable();
   const an::MuOfI law = own_law ? mu_fit.law : an::MuOfI{};  // the paper's law if the fit failed
-  json out;
-  out["cell"] = params["cell"];
-  out["variant"] = params["variant"];
-  out["cell_name"] = params["cell_name"];
-  out["steady"] = {
-      {"mu_of_I",
-       {{"mu1", est(mu_fit.mu1)},
-        {"mu2", est(mu_fit.mu2)},
-        {"I0", est(mu_fit.i0)},
-        {"quality", quality(mu_fit.quality)}}},
-      {"phi_of_I", packing_law(phi_fit, "phi_star", "m")},
-      {"phi_of_I_mean_normal_stress", packing_law(phi_fit_mean, "phi_star", "m")},
-      {"phi_G_of_I_G", packing_law(phig_fit, "phi_star_G", "m_G")},
-      {"phi_G_range", params["phi_G_range"]},
-      {"loose_points_in_mu_fit", loose_in_mu},
-      {"delta_mu_law", own_law ? "fitted mu(I)" : "the paper's mu(I) (the fit is not usable)"}};
+  FitsDocument out;
+  out.cell = params["cell"].get<std::string>();
+  out.variant = params["variant"].get<std::string>();
+  out.cell_name = params["cell_name"].get<std::string>();
+  out.steady.mu_of_i = mu_fit;
+  out.steady.phi_of_i = phi_fit;
+  out.steady.phi_of_i_mean_normal = phi_fit_mean;
+  out.steady.phi_g_of_i_g = phig_fit;
+  out.steady.phi_g_range = {range_lo, range_hi};
+  out.steady.loose_points_in_mu_fit = loose_in_mu;
+  out.steady.delta_mu_law = own_law ? "fitted mu(I)" : "the paper's mu(I) (the fit is not usable)";
   // Per state point: the estimator over all half periods, its bootstrap, kappa(t).
   an::CollapsePoints collapse;
   std::string series =
@@ -334,7 +290,6 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       "kappa\n";
   std::string collapse_csv = "state_point,label,kappa,delta_mu,delta_mu_sem\n";
   std::vector<double> t1_phig, t1, t1e, t2_phig, t2, t2e;
-  out["state_points"] = json::array();
   an::BootstrapOptions bopt;
   bopt.resamples = params["bootstrap"].get<std::size_t>();
   bopt.seed = params["seed"].get<std::uint64_t>();
@@ -343,18 +298,13 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     const Point& p = points[k];
     const Steady& s = steady[k];
     if (p.steady_only()) {  // its steady values only: no relaxation to fit
-      an::ExponentialFit none;
-      none.quality.reason = "a steady-only state point: no reversals";
-      an::FitQuality no_peak = none.quality;
-      json sp = steady_json(p, s);
-      sp["steady_only"] = true;
-      sp["first_phase_start"] = nullptr;
-      sp["maximum"] = {{"time", nullptr}, {"value", nullptr}, {"quality", quality(no_peak)}};
-      sp["tau1"] = sp["tau2"] = exponential(none);
-      sp["tail_start"] = nullptr;
-      sp["in_laws"] = false;
-      sp["not_in_laws"] = "steady-only state point (no reversals)";
-      out["state_points"].push_back(sp);
+      StatePointFit sp = steady_entry(p, s);
+      sp.steady_only = true;
+      sp.maximum.quality.reason = "a steady-only state point: no reversals";
+      sp.tau1.fit.quality.reason = sp.tau2.fit.quality.reason = sp.maximum.quality.reason;
+      sp.in_laws = false;
+      sp.not_in_laws = "steady-only state point (no reversals)";
+      out.state_points.push_back(sp);
       continue;
     }
     an::RelaxationOptions ropt = relaxation_options(params);
@@ -370,54 +320,47 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     const std::vector<double>& t = p.times;
     const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
     const bool in_range = s.in_range;
-    json sp = steady_json(p, s);
-    sp["first_phase_start"] =
-        rel.first_phase_start < t.size() ? json(t[rel.first_phase_start]) : json(nullptr);
-    sp["maximum"] = {{"time", num(rel.fits.peak.time)},
-                     {"value", num(rel.fits.peak.value)},
-                     {"quality", quality(rel.fits.peak.quality)}};
-    sp["tau1"] = exponential(rel.fits.tau1);
-    sp["tau2"] = exponential(rel.fits.tau2);
-    sp["tail_start"] = num(rel.fits.tail_start);
+    StatePointFit sp = steady_entry(p, s);
+    sp.first_phase_start = rel.first_phase_start < t.size() ? t[rel.first_phase_start] : an::kNaN;
+    sp.maximum = rel.fits.peak;
+    sp.tau1.fit = rel.fits.tau1;
+    sp.tau2.fit = rel.fits.tau2;
+    sp.tail_start = rel.fits.tail_start;
     // The error of tau_1 and tau_2: the bootstrap's standard error over half periods when
     // there is one (the fit's own error treats the samples along t as independent, and they
     // are not: test_analysis_central.cpp measures 18 % and 57 % coverage for it), else the
     // fit's. Both are kept.
-    an::Estimate tau1 = rel.fits.tau1.tau, tau2 = rel.fits.tau2.tau;
-    sp["tau1"]["fit_error"] = num(tau1.error);
-    sp["tau2"]["fit_error"] = num(tau2.error);
-    sp["tau1"]["error_source"] = sp["tau2"]["error_source"] = "fit";
+    for (RelaxationTime* r : {&sp.tau1, &sp.tau2}) {
+      r->fit_error = r->fit.tau.error;
+      r->error_source = "fit";
+    }
     if (bopt.resamples > 0 && rel.fits.peak.quality.usable()) {
-      const an::RelaxationBootstrap b =
-          an::bootstrap_relaxation(t, p.cycles, law, p.density, ropt, bopt);
-      sp["bootstrap"] = {
-          {"tau1", boot(b.tau1)}, {"tau2", boot(b.tau2)}, {"peak_time", boot(b.peak_time)}};
-      for (auto [key, e, bs] :
-           {std::tuple<const char*, an::Estimate*, const an::BootstrapEstimate*>{"tau1", &tau1,
-                                                                                 &b.tau1},
-            {"tau2", &tau2, &b.tau2}})
+      sp.bootstrap = an::bootstrap_relaxation(t, p.cycles, law, p.density, ropt, bopt);
+      for (auto [r, bs] :
+           {std::pair<RelaxationTime*, const an::BootstrapEstimate*>{&sp.tau1, &sp.bootstrap->tau1},
+            {&sp.tau2, &sp.bootstrap->tau2}})
         if (bs->quality.usable()) {
-          e->error = bs->standard_error;
-          sp[key]["tau"]["error"] = num(e->error);
-          sp[key]["error_source"] = "bootstrap";
+          r->fit.tau.error = bs->standard_error;
+          r->error_source = "bootstrap";
         }
     }
+    const an::Estimate tau1 = sp.tau1.fit.tau, tau2 = sp.tau2.fit.tau;
     // The paper's rule: a half period longer than 10 tau_2, so each relaxation is complete
     // before the next reversal. A state point that breaks it keeps its own fits but enters
     // neither law (its next reversal starts from an unrelaxed state); so does one outside
     // the phi_G range.
     const an::ExponentialFit& tail = rel.fits.tau2;
     const bool complete = !tail.quality.usable() || 10.0 * tail.tau.value <= half;
-    sp["in_laws"] = complete && in_range;
+    sp.in_laws = complete && in_range;
     if (!complete) {
       char why[128];
       std::snprintf(why, sizeof why, "half period %g < 10 tau_2 = %.3g: relaxation incomplete",
                     half, 10.0 * tail.tau.value);
-      sp["not_in_laws"] = why;
+      sp.not_in_laws = why;
     } else if (!in_range) {
       char why[128];
       std::snprintf(why, sizeof why, "phi_G outside the fit range [%g, %g]", range_lo, range_hi);
-      sp["not_in_laws"] = why;
+      sp.not_in_laws = why;
     }
     if (complete && in_range && rel.fits.tau1.quality.usable()) {
       t1_phig.push_back(p.phi_g.value);
@@ -454,34 +397,19 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       }
       series += '\n';
     }
-    out["state_points"].push_back(sp);
+    out.state_points.push_back(sp);
   }
   // Across state points: tau_1 and tau_2 against the distance to phi*_G; the collapse.
   const double phi_star_g = phig_fit.phi_max.value;
   if (phig_fit.quality.usable()) {
-    const an::LineFit l1 = an::fit_tau1_law(t1_phig, t1, t1e, phi_star_g);
-    const an::LineFit l2 = an::fit_tau2_law(t2_phig, t2, t2e, phi_star_g);
-    out["laws"] = {{"tau1_vs_distance",
-                    {{"intercept", est(l1.intercept)},
-                     {"slope", est(l1.slope)},
-                     {"quality", quality(l1.quality)}}},
-                   {"tau2_vs_distance_3_2",
-                    {{"intercept", est(l2.intercept)},
-                     {"slope", est(l2.slope)},
-                     {"quality", quality(l2.quality)}}}};
+    out.laws.fitted = true;
+    out.laws.tau1_vs_distance = an::fit_tau1_law(t1_phig, t1, t1e, phi_star_g);
+    out.laws.tau2_vs_distance_3_2 = an::fit_tau2_law(t2_phig, t2, t2e, phi_star_g);
   } else {
-    out["laws"] = {{"reason", "phi*_G could not be fitted: " + phig_fit.quality.reason}};
+    out.laws.reason = "phi*_G could not be fitted: " + phig_fit.quality.reason;
   }
-  const an::NonlocalCollapse c = an::fit_nonlocal_collapse(collapse);
-  out["collapse"] = {{"points", collapse.kappa.size()},
-                     {"linear_slope", est(c.linear_slope)},
-                     {"linear_max_kappa", num(c.linear_max_kappa)},
-                     {"linear_quality", quality(c.linear_quality)},
-                     {"a", est(c.a)},
-                     {"b", est(c.b)},
-                     {"quality", quality(c.quality)},
-                     {"scatter", num(c.scatter)}};
-  fs.write_atomic(dir + "/fits.json", out.dump(2) + "\n");
+  out.collapse = {collapse.kappa.size(), an::fit_nonlocal_collapse(collapse)};
+  fs.write_atomic(dir + "/fits.json", to_json(out).dump(2) + "\n");
   fs.write_atomic(dir + "/series.csv", series);
   fs.write_atomic(dir + "/collapse.csv", collapse_csv);
 }

@@ -7,6 +7,7 @@
 
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/csv.hpp"
+#include "granflow/workflow/fits_document.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -20,6 +21,9 @@ std::string cell(const json& v) {
   const double x = v.get<double>();
   return std::isfinite(x) ? exact_number(x) : "nan";
 }
+
+/// A number of a fit document as CSV: NaN (not fitted) as "nan".
+std::string cell(double x) { return std::isfinite(x) ? exact_number(x) : "nan"; }
 
 /// A text field: quoted only when it must be (RFC 4180).
 std::string text(const std::string& s) {
@@ -44,32 +48,37 @@ const char* kAxisHeader =
     "variant,cell,label,N,L,W,walls,seed,P_e,target_phi_G,kn,kt_ratio,restitution,damping,"
     "friction,tangential_damping,dt_fraction,half_period,H";
 
-std::string axis_cells(const json& fits, const json& sp, const Axes& a) {
+/// The variant's name ("default" for a study without variants) and the cell's.
+std::string variant_of(const FitsDocument& fits) {
+  return fits.variant.empty() ? "default" : fits.variant;
+}
+std::string cell_of(const FitsDocument& fits) {
+  return fits.cell_name.empty() ? fits.cell : fits.cell_name;
+}
+
+std::string axis_cells(const FitsDocument& fits, const StatePointFit& sp, const Axes& a) {
   const json& c = a.prep.at("cell");
   const json& m = a.prep.at("material");
-  const std::string variant = fits.value("variant", "");
-  return text(variant.empty() ? "default" : variant) + "," +
-         text(fits.value("cell_name", fits.value("cell", ""))) + "," +
-         text(sp.at("label").get<std::string>()) + "," + cell(c.at("N")) + "," + cell(c.at("L")) +
-         "," + cell(c.at("W")) + "," + text(c.value("walls", "deposit")) + "," +
-         cell(c.value("seed", json())) + "," + cell(a.prep.at("P_e")) + "," +
-         cell(a.prep.value("target_phi_G", json())) + "," + cell(m.value("kn", json())) + "," +
-         cell(m.value("kt_ratio", json())) + "," + cell(m.value("restitution", json())) + "," +
-         text(m.value("damping", "")) + "," + cell(m.value("friction", json())) + "," +
-         cell(m.value("tangential_damping", json())) + "," + cell(m.value("dt_fraction", json())) +
-         "," + cell(a.half_period) + "," + cell(a.height);
+  return text(variant_of(fits)) + "," + text(cell_of(fits)) + "," + text(sp.label) + "," +
+         cell(c.at("N")) + "," + cell(c.at("L")) + "," + cell(c.at("W")) + "," +
+         text(c.value("walls", "deposit")) + "," + cell(c.value("seed", json())) + "," +
+         cell(a.prep.at("P_e")) + "," + cell(a.prep.value("target_phi_G", json())) + "," +
+         cell(m.value("kn", json())) + "," + cell(m.value("kt_ratio", json())) + "," +
+         cell(m.value("restitution", json())) + "," + text(m.value("damping", "")) + "," +
+         cell(m.value("friction", json())) + "," + cell(m.value("tangential_damping", json())) +
+         "," + cell(m.value("dt_fraction", json())) + "," + cell(a.half_period) + "," +
+         cell(a.height);
 }
 
-/// value and sem of an estimate {value, error}.
-std::string pair(const json& e) {
-  return cell(e.is_object() ? e.value("value", json()) : json()) + "," +
-         cell(e.is_object() ? e.value("error", json()) : json());
-}
+/// value and sem of an estimate.
+std::string pair(const analysis::Estimate& e) { return cell(e.value) + "," + cell(e.error); }
 
-json param(const json& e, const json& quality) {
-  return {{"value", e.is_object() ? e.value("value", json()) : json()},
-          {"error", e.is_object() ? e.value("error", json()) : json()},
-          {"status", quality.value("status", "")}};
+/// A fitted parameter with its fit's status, for data/fits.json.
+json param(const analysis::Estimate& e, const analysis::FitQuality& quality) {
+  auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"value", number(e.value)},
+          {"error", number(e.error)},
+          {"status", analysis::to_string(quality.status)}};
 }
 
 }  // namespace
@@ -95,9 +104,9 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                        "kappa\n";
   json params = json::array();
   for (const std::string& fdir : fit_dirs) {
-    const json fits = json::parse(fs.read(fdir + "/fits.json"));
+    const FitsDocument fits = read_fits_document(fs, fdir + "/fits.json");
     const json ftask = task_of(fdir, fs);
-    const json& sps = fits.at("state_points");
+    const std::vector<StatePointFit>& sps = fits.state_points;
     std::vector<Axes> axes;
     for (std::size_t k = 0; k < sps.size(); ++k) {
       // fit <- aggregate k <- steady <- prepare
@@ -109,18 +118,15 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
       a.height = json::parse(fs.read(agg + "/steady.json")).value("H", std::nan(""));
       a.half_period = ftask.at("params").value("half_period", json());
       axes.push_back(a);
-      const json& sp = sps[k];
-      const bool usable2 = sp.at("tau2").at("quality").value("usable", false);
-      points += axis_cells(fits, sp, a) + "," + (sp.value("steady_only", false) ? "1" : "0") + "," +
-                (sp.value("in_laws", true) ? "1" : "0") + "," +
-                text(sp.value("steady_source", "")) + "," + pair(sp.at("phi_G")) + "," +
-                cell(sp.value("phi_G_flowing", json())) + "," + pair(sp.at("I_G")) + "," +
-                pair(sp.at("phi_c")) + "," + pair(sp.at("mu_c")) + "," + pair(sp.at("I_c")) + "," +
-                cell(sp.at("maximum").value("time", json())) + "," +
-                (sp.at("tau1").at("quality").value("usable", false) ? pair(sp.at("tau1").at("tau"))
-                                                                    : "nan,nan") +
-                "," + (usable2 ? pair(sp.at("tau2").at("tau")) : "nan,nan") + "," +
-                (usable2 ? pair(sp.at("tau2").at("asymptote")) : "nan,nan") + "\n";
+      const StatePointFit& sp = sps[k];
+      const bool usable1 = sp.tau1.fit.quality.usable(), usable2 = sp.tau2.fit.quality.usable();
+      points += axis_cells(fits, sp, a) + "," + (sp.steady_only ? "1" : "0") + "," +
+                (sp.in_laws ? "1" : "0") + "," + text(sp.steady_source) + "," + pair(sp.phi_g) +
+                "," + cell(sp.phi_g_flowing) + "," + pair(sp.i_g) + "," + pair(sp.phi_c) + "," +
+                pair(sp.mu_c) + "," + pair(sp.i_c) + "," + cell(sp.maximum.time) + "," +
+                (usable1 ? pair(sp.tau1.fit.tau) : "nan,nan") + "," +
+                (usable2 ? pair(sp.tau2.fit.tau) : "nan,nan") + "," +
+                (usable2 ? pair(sp.tau2.fit.offset) : "nan,nan") + "\n";
     }
     // The fit's series: state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,
     // delta_mu,delta_mu_sem,kappa.
@@ -138,29 +144,26 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
       for (const auto& v : values) series += "," + cell(v[r]);
       series += "\n";
     }
-    const json& st = fits.at("steady");
-    const std::string variant = fits.value("variant", "");
-    json p = {{"variant", variant.empty() ? "default" : variant},
-              {"cell", fits.value("cell_name", fits.value("cell", ""))}};
-    const json& mu = st.at("mu_of_I");
-    for (const char* k : {"mu1", "mu2", "I0"}) p[k] = param(mu.at(k), mu.at("quality"));
-    p["phi_star"] = param(st.at("phi_of_I").at("phi_star"), st.at("phi_of_I").at("quality"));
-    p["m"] = param(st.at("phi_of_I").at("m"), st.at("phi_of_I").at("quality"));
-    p["phi_star_G"] =
-        param(st.at("phi_G_of_I_G").at("phi_star_G"), st.at("phi_G_of_I_G").at("quality"));
-    p["m_G"] = param(st.at("phi_G_of_I_G").at("m_G"), st.at("phi_G_of_I_G").at("quality"));
-    const json& laws = fits.at("laws");
-    for (const auto& [name, key] :
-         {std::pair{"tau1_law", "tau1_vs_distance"}, {"tau2_law", "tau2_vs_distance_3_2"}})
-      if (laws.contains(key)) {
-        p[std::string(name) + "_slope"] = param(laws[key].at("slope"), laws[key].at("quality"));
-        p[std::string(name) + "_intercept"] =
-            param(laws[key].at("intercept"), laws[key].at("quality"));
+    const SteadyLaws& st = fits.steady;
+    json p = {{"variant", variant_of(fits)}, {"cell", cell_of(fits)}};
+    p["mu1"] = param(st.mu_of_i.mu1, st.mu_of_i.quality);
+    p["mu2"] = param(st.mu_of_i.mu2, st.mu_of_i.quality);
+    p["I0"] = param(st.mu_of_i.i0, st.mu_of_i.quality);
+    p["phi_star"] = param(st.phi_of_i.phi_max, st.phi_of_i.quality);
+    p["m"] = param(st.phi_of_i.slope_m, st.phi_of_i.quality);
+    p["phi_star_G"] = param(st.phi_g_of_i_g.phi_max, st.phi_g_of_i_g.quality);
+    p["m_G"] = param(st.phi_g_of_i_g.slope_m, st.phi_g_of_i_g.quality);
+    if (fits.laws.fitted)
+      for (const auto& [name, l] : {std::pair<std::string, const analysis::LineFit*>{
+                                        "tau1_law", &fits.laws.tau1_vs_distance},
+                                    {"tau2_law", &fits.laws.tau2_vs_distance_3_2}}) {
+        p[name + "_slope"] = param(l->slope, l->quality);
+        p[name + "_intercept"] = param(l->intercept, l->quality);
       }
-    const json& c = fits.at("collapse");
-    p["chi_linear_slope"] = param(c.at("linear_slope"), c.at("linear_quality"));
-    p["chi_a"] = param(c.at("a"), c.at("quality"));
-    p["chi_b"] = param(c.at("b"), c.at("quality"));
+    const analysis::NonlocalCollapse& c = fits.collapse.fit;
+    p["chi_linear_slope"] = param(c.linear_slope, c.linear_quality);
+    p["chi_a"] = param(c.a, c.quality);
+    p["chi_b"] = param(c.b, c.quality);
     params.push_back(p);
   }
   fs.write_atomic(out_dir + "/state_points.csv", points);

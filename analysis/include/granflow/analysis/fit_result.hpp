@@ -14,7 +14,9 @@
 /// come from the data errors alone (C unscaled), or are NaN when no errors were given.
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "granflow/geometry/statistics.hpp"
 
@@ -46,6 +48,8 @@ enum class FitStatus {
 
 /// A short name of the status ("ok", "too few points", ...).
 const char* to_string(FitStatus status);
+/// The status of a name to_string gives; empty for any other text.
+std::optional<FitStatus> fit_status_from_string(std::string_view name);
 
 /// True when the parameters may be used (kOk or kExactlyDetermined).
 inline bool usable(FitStatus status) {

@@ -1,0 +1,49 @@
+#pragma once
+// The parts of the report task (report.cpp): its tables (report_tables.cpp) and figures
+// (report_figures.cpp), all read from the typed fit documents (fits_document.hpp).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "granflow/analysis/fit_result.hpp"
+#include "granflow/workflow/fits_document.hpp"
+#include "granflow/workflow/system.hpp"
+
+namespace granflow::workflow {
+
+/// A table kept as rows of cells, written as Markdown, CSV and LaTeX (booktabs).
+struct ReportTable {
+  std::string name, caption;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string markdown() const;
+  std::string csv() const;
+  std::string latex() const;
+};
+
+/// "0.277 ± 0.004" (digits + 1 significant digits, the error to two), the value alone when
+/// its error is NaN, \a missing when the value is NaN.
+std::string pm(const analysis::Estimate& e, int digits = 3, const std::string& missing = "—");
+/// pm of the estimate when its fit is usable, else "not fitted: <status>".
+std::string fit_cell(const analysis::FitQuality& fit, const analysis::Estimate& e);
+/// A number for gnuplot scripts and captions (%.9g; "NaN" when not finite).
+std::string num(double v);
+
+/// The tables of one cell: steady state per state point, the steady fits beside the
+/// paper's \a paper values, the relaxations, the laws and the collapse.
+std::vector<ReportTable> cell_tables(const FitsDocument& fits, const nlohmann::json& paper);
+/// With variants: per cell, every observable of every variant beside the default's.
+std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all);
+/// Every number and claim of the paper (data/paper-reference.json, cell \a ref_cell)
+/// beside granflow's value for \a cell and a verdict.
+ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
+                           const std::string& ref_cell);
+
+/// True when gnuplot is on the PATH.
+bool have_gnuplot();
+/// The figures of one cell (fit task directory \a fdir), like the paper's figs 1a, 2, 3, 4
+/// and 5, written under \a out/figures; returns their Markdown.
+std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,
+                         const FitsDocument& fits, const nlohmann::json& paper, FileSystem& fs);
+
+}  // namespace granflow::workflow

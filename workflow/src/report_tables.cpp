@@ -1,0 +1,415 @@
+// The report's tables, from the typed fit documents (report_parts.hpp).
+#include <cmath>
+#include <cstdio>
+
+#include "granflow/paper_reference.hpp"
+#include "granflow/workflow/report.hpp"
+#include "granflow/workflow/report_html.hpp"
+#include "report_parts.hpp"
+
+namespace granflow::workflow {
+
+using json = nlohmann::json;
+namespace an = granflow::analysis;
+
+std::string ReportTable::markdown() const {
+  std::string out = "| ";
+  for (const auto& h : header) out += markdown_text(h) + " | ";
+  out += "\n|";
+  for (std::size_t k = 0; k < header.size(); ++k) out += "---|";
+  out += "\n";
+  for (const auto& r : rows) {
+    out += "| ";
+    for (const auto& c : r) out += markdown_text(c) + " | ";
+    out += "\n";
+  }
+  return out;
+}
+std::string ReportTable::csv() const {
+  auto clean = [](std::string s) {
+    for (auto& ch : s)
+      if (ch == ',') ch = ';';
+    return s;
+  };
+  std::string out;
+  for (std::size_t k = 0; k < header.size(); ++k) out += (k ? "," : "") + clean(header[k]);
+  out += "\n";
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) out += (k ? "," : "") + clean(r[k]);
+    out += "\n";
+  }
+  return out;
+}
+std::string ReportTable::latex() const {
+  auto tex = [](std::string s) {
+    std::string o;
+    for (char ch : s) {
+      if (ch == '_' || ch == '%' || ch == '&' || ch == '#') o += '\\';
+      o += ch;
+    }
+    std::size_t at;
+    while ((at = o.find("±")) != std::string::npos)
+      o.replace(at, std::string("±").size(), "$\\pm$");
+    return o;
+  };
+  std::string out = "\\begin{table}\n\\centering\n\\caption{" + tex(caption) +
+                    "}\n\\begin{tabular}{" + std::string(header.size(), 'l') + "}\n\\toprule\n";
+  for (std::size_t k = 0; k < header.size(); ++k) out += (k ? " & " : "") + tex(header[k]);
+  out += " \\\\\n\\midrule\n";
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) out += (k ? " & " : "") + tex(r[k]);
+    out += " \\\\\n";
+  }
+  return out + "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
+}
+
+std::string pm(const an::Estimate& e, int digits, const std::string& missing) {
+  if (!std::isfinite(e.value)) return missing;
+  char buf[64];
+  if (!std::isfinite(e.error))
+    std::snprintf(buf, sizeof buf, "%.*g", digits + 1, e.value);
+  else
+    std::snprintf(buf, sizeof buf, "%.*g ± %.2g", digits + 1, e.value, e.error);
+  return buf;
+}
+
+std::string fit_cell(const an::FitQuality& fit, const an::Estimate& e) {
+  return fit.usable() ? pm(e) : "not fitted: " + std::string(an::to_string(fit.status));
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+namespace {
+
+/// A value alone, without an error.
+an::Estimate bare(double v) { return {v, an::kNaN}; }
+
+/// Where a state point's steady values come from, for the steady table.
+std::string steady_source(const StatePointFit& sp) {
+  if (sp.steady_only) return "steady run (a steady-only state point)";
+  if (sp.steady_source == "plateau")
+    return "plateau t >= " + num(sp.plateau.from) + ", " + std::to_string(sp.plateau.half_periods) +
+           " halves";
+  return sp.plateau.relaxed ? "steady run"
+                            : "steady run (tau_2 ~ " + pm(bare(sp.plateau.first_tau2), 2) +
+                                  ": still relaxing at t = " + num(sp.plateau.from) + ")";
+}
+
+}  // namespace
+
+std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper) {
+  const std::string& cell = fits.cell;
+  const SteadyLaws& st = fits.steady;
+  const std::string range_text = "[" + num(st.phi_g_range[0]) + ", " + num(st.phi_g_range[1]) + "]";
+  ReportTable steady{"steady_" + cell,
+                     "Steady state per state point, cell " + cell +
+                         " (phi_G: all disk area between the wall faces, the fits' convention; "
+                         "phi_G flowing: N <a> / (L H); source: the relaxed plateau of every "
+                         "half period or the steady run)",
+                     {"state point", "phi_G", "phi_G flowing", "I_G", "phi_c", "I_c",
+                      "I_c (P mean normal)", "mu_c", "source", "in phi_G range " + range_text},
+                     {}};
+  ReportTable relax{"relaxation_" + cell,
+                    "Relaxation after reversal, cell " + cell +
+                        " (tau errors: bootstrap over half periods; the fit's own error beside)",
+                    {"state point", "phi_G", "time of max phi_c", "tau_1", "tau_1 fit error",
+                     "tail from", "tau_2", "tau_2 fit error", "phi_c asymptote", "in the tau laws"},
+                    {}};
+  for (const StatePointFit& sp : fits.state_points) {
+    steady.rows.push_back({sp.label, pm(sp.phi_g, 4), num(sp.phi_g_flowing), pm(sp.i_g),
+                           pm(sp.phi_c, 4), pm(sp.i_c), pm(sp.i_c_mean_normal_stress), pm(sp.mu_c),
+                           steady_source(sp), sp.in_phi_g_range ? "yes" : "no"});
+    if (sp.steady_only) continue;  // no relaxation
+    auto fit_error = [](const RelaxationTime& r) {
+      return r.fit.quality.usable() && std::isfinite(r.fit_error) ? pm(bare(r.fit_error), 1)
+                                                                  : std::string("—");
+    };
+    const std::string peak = sp.maximum.quality.usable() ? pm(bare(sp.maximum.time)) : "no maximum";
+    const std::string tail = std::isfinite(sp.tail_start) ? pm(bare(sp.tail_start)) : "—";
+    const std::string in_laws = sp.in_laws ? "yes" : "no: " + sp.not_in_laws;
+    relax.rows.push_back({sp.label, pm(sp.phi_g, 4), peak,
+                          fit_cell(sp.tau1.fit.quality, sp.tau1.fit.tau), fit_error(sp.tau1), tail,
+                          fit_cell(sp.tau2.fit.quality, sp.tau2.fit.tau), fit_error(sp.tau2),
+                          fit_cell(sp.tau2.fit.quality, sp.tau2.fit.offset), in_laws});
+  }
+  ReportTable params{"fits_" + cell,
+                     "Steady-state fits beside the paper's values, cell " + cell +
+                         " (phi(I), phi_G(I_G): the state points in the phi_G range " + range_text +
+                         "; mu(I): those" +
+                         (st.loose_points_in_mu_fit ? " and the looser ones" : "") +
+                         "; P = sigma_yy unless said)",
+                     {"parameter", "granflow", "paper"},
+                     {}};
+  auto row = [&](const char* name, const an::FitQuality& fit, const an::Estimate& e,
+                 double paper_value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", paper_value);
+    params.rows.push_back({name, fit_cell(fit, e), buf});
+  };
+  const an::MuOfIFit& mu = st.mu_of_i;
+  row("mu1", mu.quality, mu.mu1, paper["mu1"]);
+  row("mu2", mu.quality, mu.mu2, paper["mu2"]);
+  row("I0", mu.quality, mu.i0, paper["I0"]);
+  row("phi*", st.phi_of_i.quality, st.phi_of_i.phi_max, paper["phi_star"]);
+  row("m", st.phi_of_i.quality, st.phi_of_i.slope_m, paper["m"]);
+  row("phi*_G", st.phi_g_of_i_g.quality, st.phi_g_of_i_g.phi_max, paper["phi_star_G"]);
+  const an::PackingLawFit& mean_p = st.phi_of_i_mean_normal;
+  row("phi* (P = mean normal stress)", mean_p.quality, mean_p.phi_max, paper["phi_star"]);
+  row("m (P = mean normal stress)", mean_p.quality, mean_p.slope_m, paper["m"]);
+  ReportTable laws{"laws_" + cell,
+                   "Relaxation-time laws and the non-local collapse, cell " + cell,
+                   {"law", "slope", "intercept", "status"},
+                   {}};
+  if (fits.laws.fitted) {
+    for (const auto& [k, l] : {std::pair<const char*, const an::LineFit*>{
+                                   "tau1_vs_distance", &fits.laws.tau1_vs_distance},
+                               {"tau2_vs_distance_3_2", &fits.laws.tau2_vs_distance_3_2}})
+      laws.rows.push_back(
+          {k, pm(l->slope), pm(l->intercept), l->quality.usable() ? "ok" : l->quality.reason});
+  } else {
+    laws.rows.push_back({"tau laws", "—", "—", fits.laws.reason});
+  }
+  const an::NonlocalCollapse& c = fits.collapse.fit;
+  laws.rows.push_back({"chi = c kappa (small kappa)", pm(c.linear_slope), "0",
+                       c.linear_quality.usable() ? "ok" : c.linear_quality.reason});
+  laws.rows.push_back({"chi = a kappa / (1 + b abs(kappa)): a, b", pm(c.a), pm(c.b),
+                       c.quality.usable() ? "ok" : c.quality.reason});
+  return {steady, params, relax, laws};
+}
+
+std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all) {
+  std::vector<ReportTable> out;
+  for (const FitsDocument& base : all) {
+    if (base.variant != "default") continue;
+    const std::string& cell = base.cell_name;
+    std::vector<const FitsDocument*> others;
+    for (const FitsDocument& f : all)
+      if (f.cell_name == cell && f.variant != "default") others.push_back(&f);
+    ReportTable t{"sensitivity_" + cell,
+                  "Sensitivity, cell " + cell +
+                      ": each variant beside the default, (shift in combined errors)",
+                  {"observable", "state point", "default"},
+                  {}};
+    for (const FitsDocument* f : others) t.header.push_back(f->variant);
+    // A variant's value with its shift from the default's in units of the combined error,
+    // (v - v_default) / sqrt(e^2 + e_default^2).
+    auto cell_text = [](const an::Estimate& e, const an::Estimate& d) {
+      std::string text = pm(e, 4);
+      const double z = (e.value - d.value) / std::hypot(e.error, d.error);
+      if (std::isfinite(z)) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, " (%+.1f)", z);
+        text += buf;
+      }
+      return text;
+    };
+    auto add_row = [&](const std::string& name, const std::string& point, auto&& get) {
+      std::vector<std::string> row{name, point, pm(get(base), 4)};
+      for (const FitsDocument* f : others) row.push_back(cell_text(get(*f), get(base)));
+      t.rows.push_back(row);
+    };
+    // State points are matched by their label after the variant's name (a variant may
+    // run a subset of them: "kn1e6/H1/phi_G=0.798" beside "default/H1/phi_G=0.798").
+    auto key = [](const StatePointFit& sp) { return sp.label.substr(sp.label.find('/') + 1); };
+    auto point_of = [&](const FitsDocument& f, const std::string& k) -> const StatePointFit* {
+      for (const StatePointFit& sp : f.state_points)
+        if (key(sp) == k) return &sp;
+      return nullptr;
+    };
+    using Observable = an::Estimate (*)(const StatePointFit&);
+    const std::pair<const char*, Observable> observables[] = {
+        {"phi_c", [](const StatePointFit& sp) { return sp.phi_c; }},
+        {"mu_c", [](const StatePointFit& sp) { return sp.mu_c; }},
+        {"I_c", [](const StatePointFit& sp) { return sp.i_c; }},
+        {"tau1",
+         [](const StatePointFit& sp) {
+           return sp.tau1.fit.quality.usable() ? sp.tau1.fit.tau : an::Estimate{};
+         }},
+        {"tau2", [](const StatePointFit& sp) {
+           return sp.tau2.fit.quality.usable() ? sp.tau2.fit.tau : an::Estimate{};
+         }}};
+    for (const auto& q : observables)
+      for (const StatePointFit& sp : base.state_points) {
+        const std::string k = key(sp);
+        add_row(q.first, k, [&](const FitsDocument& f) {
+          const StatePointFit* p = point_of(f, k);
+          return p ? q.second(*p) : an::Estimate{};
+        });
+      }
+    using Law = an::Estimate (*)(const SteadyLaws&);
+    const std::pair<const char*, Law> laws[] = {
+        {"mu1",
+         [](const SteadyLaws& s) {
+           return s.mu_of_i.quality.usable() ? s.mu_of_i.mu1 : an::Estimate{};
+         }},
+        {"phi_star",
+         [](const SteadyLaws& s) {
+           return s.phi_of_i.quality.usable() ? s.phi_of_i.phi_max : an::Estimate{};
+         }},
+        {"m",
+         [](const SteadyLaws& s) {
+           return s.phi_of_i.quality.usable() ? s.phi_of_i.slope_m : an::Estimate{};
+         }},
+        {"phi_star_G", [](const SteadyLaws& s) {
+           return s.phi_g_of_i_g.quality.usable() ? s.phi_g_of_i_g.phi_max : an::Estimate{};
+         }}};
+    for (const auto& law : laws)
+      add_row(law.first, "all", [&](const FitsDocument& f) { return law.second(f.steady); });
+    out.push_back(t);
+  }
+  return out;
+}
+
+json paper_values(const std::string& cell) {
+  // Published values (data/paper-reference.json): mu(I) and phi(I) fits of the central
+  // region, phi_G(I_G) of the cell.
+  const json ref = json::parse(kPaperReference);
+  const std::string c = cell == "H2" ? "H2" : "H1";
+  json out = json::object();
+  for (const auto& [key, v] : ref["values"].items()) out[key] = v[c];
+  return out;
+}
+
+namespace {
+
+/// How far \a value +- \a error lies from the paper's \a paper, in granflow's errors (the
+/// paper gives none).
+std::string verdict(double value, double error, double paper) {
+  if (!std::isfinite(value)) return "not measured";
+  if (!(error > 0.0) || !std::isfinite(error)) return "measured, no error to judge by";
+  const double n = std::abs(value - paper) / error;
+  char buf[64];
+  std::snprintf(buf, sizeof buf,
+                n <= 2.0 ? "agrees within 2 sigma (%.1f sigma)" : "differs by %.1f sigma", n);
+  return buf;
+}
+
+std::string number(double v, const char* format = "%g") {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
+                           const std::string& ref_cell) {
+  const json ref = json::parse(kPaperReference);
+  const json paper = paper_values(ref_cell);
+  ReportTable t{"fidelity_" + cell,
+                "Fidelity: granflow against the paper's numbers and claims, cell " + cell +
+                    " against the paper's " + ref_cell +
+                    " (the paper gives no errors: a verdict counts the difference in granflow's "
+                    "standard errors)",
+                {"claim", "paper", "granflow", "verdict"},
+                {}};
+  const SteadyLaws& st = fits.steady;
+  auto fitted = [&](const char* name, const an::FitQuality& fit, const an::Estimate& e,
+                    const char* key) {
+    const double p = paper[key].get<double>();
+    t.rows.push_back({name, number(p), fit_cell(fit, e),
+                      fit.usable() ? verdict(e.value, e.error, p) : "not measured"});
+  };
+  fitted("mu1 (mu(I))", st.mu_of_i.quality, st.mu_of_i.mu1, "mu1");
+  fitted("mu2 (mu(I))", st.mu_of_i.quality, st.mu_of_i.mu2, "mu2");
+  fitted("I0 (mu(I))", st.mu_of_i.quality, st.mu_of_i.i0, "I0");
+  fitted("phi* (phi(I))", st.phi_of_i.quality, st.phi_of_i.phi_max, "phi_star");
+  fitted("m (phi(I))", st.phi_of_i.quality, st.phi_of_i.slope_m, "m");
+  fitted("phi*_G (phi_G(I_G))", st.phi_g_of_i_g.quality, st.phi_g_of_i_g.phi_max, "phi_star_G");
+  // The relaxations: every reversal state point with both times fitted.
+  double sum_w = 0.0, sum_wr = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
+  double densest = -1.0, t_max_ratio = std::nan(""), t_max_error = std::nan("");
+  std::size_t above = 0, maxima = 0;
+  const an::Estimate& phi_star = st.phi_of_i.phi_max;
+  const bool phi_star_known = st.phi_of_i.quality.usable();
+  for (const StatePointFit& sp : fits.state_points) {
+    if (sp.steady_only) continue;
+    const an::ExponentialFit& t1 = sp.tau1.fit;
+    const an::ExponentialFit& t2 = sp.tau2.fit;
+    if (phi_star_known && sp.maximum.quality.usable()) {
+      ++maxima;
+      above += sp.maximum.value > phi_star.value + 2.0 * phi_star.error;
+    }
+    if (!t1.quality.usable()) continue;
+    const double a = t1.tau.value, ea = t1.tau.error;
+    const double phi = sp.phi_g.value;
+    if (phi > densest && sp.maximum.quality.usable()) {
+      densest = phi;
+      t_max_ratio = sp.maximum.time / a;
+      t_max_error = t_max_ratio * ea / a;
+    }
+    if (!t2.quality.usable()) continue;
+    const double b = t2.tau.value, eb = t2.tau.error;
+    const double r = b / a, er = r * std::sqrt((ea / a) * (ea / a) + (eb / b) * (eb / b));
+    if (!(er > 0.0) || !std::isfinite(r)) continue;
+    lo = std::min(lo, r);
+    hi = std::max(hi, r);
+    sum_w += 1.0 / (er * er);
+    sum_wr += r / (er * er);
+  }
+  const json& claims = ref["claims"];
+  const double ten = claims["tau2_over_tau1"]["value"].get<double>();
+  if (sum_w > 0.0) {
+    const double mean = sum_wr / sum_w, err = 1.0 / std::sqrt(sum_w);
+    t.rows.push_back({"tau_2 / tau_1", "about " + number(ten),
+                      number(lo, "%.2g") + " to " + number(hi, "%.2g") + " (weighted mean " +
+                          number(mean, "%.3g") + " ± " + number(err, "%.2g") + ")",
+                      verdict(mean, err, ten)});
+  } else {
+    t.rows.push_back({"tau_2 / tau_1", "about " + number(ten), "—", "not measured"});
+  }
+  const double three = claims["t_max_over_tau1"]["value"].get<double>();
+  t.rows.push_back({"t_max / tau_1 at the densest state point", "about " + number(three),
+                    std::isfinite(t_max_ratio)
+                        ? number(t_max_ratio, "%.3g") + " ± " + number(t_max_error, "%.2g") +
+                              " (phi_G " + number(densest, "%.4g") + ")"
+                        : "—",
+                    verdict(t_max_ratio, t_max_error, three)});
+  for (const auto& [l, name] :
+       {std::pair<const an::LineFit*, const char*>{
+            &fits.laws.tau1_vs_distance, "tau_1 linear in phi*_G - phi_G, finite at phi*_G"},
+        {&fits.laws.tau2_vs_distance_3_2,
+         "tau_2 linear in (phi*_G - phi_G)^(3/2), finite at phi*_G"}}) {
+    if (!fits.laws.fitted || !l->quality.usable()) {
+      t.rows.push_back({name, "yes", "—", "not measured"});
+      continue;
+    }
+    const double n = l->intercept.value / l->intercept.error;
+    t.rows.push_back(
+        {name, "yes",
+         "slope " + pm(l->slope) + ", intercept " + pm(l->intercept) + ", r^2 " +
+             number(l->quality.r_squared, "%.3f") + ", " + std::to_string(l->quality.points) +
+             " state points",
+         n >= 2.0 ? "agrees: finite at phi*_G (intercept " + number(n, "%.1f") + " sigma above 0)"
+                  : "intercept " + number(n, "%.1f") + " sigma from 0: finiteness not shown"});
+  }
+  t.rows.push_back(
+      {"the maximum of phi_c lies above phi* (at finite I_c)", "yes",
+       maxima ? std::to_string(above) + " of " + std::to_string(maxima) +
+                    " state points above phi* by more than 2 of its errors (I_c at the maximum "
+                    "not recorded)"
+              : "—",
+       maxima == 0       ? "not measured"
+       : above == maxima ? "agrees"
+       : above > 0 ? "partly (" + std::to_string(above) + " of " + std::to_string(maxima) + ")"
+                   : "differs"});
+  t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes",
+                    "figs. 3a, 3b", "not measured (no criterion computed)"});
+  const an::NonlocalCollapse& c = fits.collapse.fit;
+  t.rows.push_back({"Delta mu collapses on chi(kappa) in the first phase", "yes (both heights)",
+                    c.quality.usable()
+                        ? "chi = a kappa / (1 + b |kappa|) over " +
+                              std::to_string(fits.collapse.points) + " points, rms residual " +
+                              number(c.quality.rms_residual, "%.2g")
+                        : "not fitted: " + c.quality.reason,
+                    "measured for this height (no criterion in the paper); across heights not "
+                    "measured"});
+  return t;
+}
+
+}  // namespace granflow::workflow
