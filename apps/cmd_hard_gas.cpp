@@ -53,14 +53,11 @@ int cmd_hard_gas(const std::vector<std::string>& args) {
   eddm::HardGasSpec spec;
   spec.count = vm["n"].as<std::size_t>();
   spec.packing_fraction = vm["phi"].as<double>();
-  if (!(spec.packing_fraction > 0.0 && spec.packing_fraction < 0.9))
-    throw InputError("--phi must lie in (0, 0.9)");
   spec.diameters = DiameterDistribution::parse(vm["diameters"].as<std::string>(), "--diameters");
   spec.model.restitution = vm["restitution"].as<double>();
   spec.model.friction = vm["friction"].as<double>();
   spec.model.tangential_restitution = vm["tangential-restitution"].as<double>();
   spec.model.tc = vm["tc"].as<double>();
-  spec.model.validate("--");
   if (vm.count("collisions") && vm.count("collisions-per-particle"))
     throw InputError("--collisions and --collisions-per-particle exclude each other; give one");
   const double per =
@@ -69,17 +66,17 @@ int cmd_hard_gas(const std::vector<std::string>& args) {
   spec.collisions = vm.count("collisions")
                         ? vm["collisions"].as<std::uint64_t>()
                         : static_cast<std::uint64_t>(std::llround(per * spec.count));
+  // (0 is the library's default of 100 per disk, not what c N rounded to 0 asked for)
+  if (spec.collisions == 0)
+    rule_of(eddm::hard_gas_rules(), "collisions")
+        .refuse("--collisions-per-particle " + rule_number(per) + " gives no collisions");
   spec.equilibrate = vm["equilibrate"].as<double>();
-  if (!(spec.equilibrate >= 0.0)) throw InputError("--equilibrate must be >= 0");
   spec.temperature = vm["temperature"].as<double>();
-  if (!(spec.temperature > 0.0)) throw InputError("--temperature must be positive");
   spec.samples = vm["samples"].as<std::size_t>();
   spec.blocks = vm["blocks"].as<std::size_t>();
-  if (spec.collisions < spec.samples)
-    throw InputError("--collisions must be at least --samples (" + std::to_string(spec.samples) +
-                     ")");
   spec.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("trace")) spec.trace = vm["trace"].as<std::string>();
+  spec.validate();  // (hard_gas_rules, collision_rules)
   spec.progress = terminal_progress("hard-gas");
   emit_json(eddm::run_hard_gas(spec), vm.count("json") ? vm["json"].as<std::string>() : "");
   return 0;

@@ -55,8 +55,7 @@ int cmd_prepare(const std::vector<std::string>& args) {
   prep.strain = vm["strain"].as<double>();
   prep.shear_rate = vm["shear-rate"].as<double>();
   prep.wall_speed_limit = vm["wall-speed-limit"].as<double>();
-  if (!(prep.wall_speed_limit > 0.0)) throw InputError("--wall-speed-limit must be positive");
-  if (!(prep.pressure > 0.0)) throw InputError("--pressure: P_e must be positive");
+  prep.validate();  // (prepare_rules: the ranges of the library and the manifest)
   const Material material = material_from(vm, Material{}, prep.pressure);
   SimulationOptions options;
   options.skin = vm["skin"].as<double>();

@@ -61,15 +61,7 @@ int cmd_shear(const std::vector<std::string>& args) {
   const double U = vm.count("wall-speed")
                        ? vm["wall-speed"].as<double>()
                        : 0.5 * (vm.count("shear-rate") ? vm["shear-rate"].as<double>() : 1.0) * H;
-  if (!(U > 0.0) || !std::isfinite(U))
-    throw InputError("--wall-speed/--shear-rate must be positive");
-  const std::uint64_t seed = vm["seed"].as<std::uint64_t>();
-  if (seed != 0) config.rng_state = rng_to_string(perturb_velocities(config, seed, U));
-  store_material(material, config);
-  SimulationOptions options;
-  options.skin = vm["skin"].as<double>();
-  Simulation sim(std::move(config), ContactModel::make(material), options);
-  sim.set_wall_speed(U);
+  rule_of(shear_rules(), "wall_speed").check(U);
   ShearSpec spec;
   spec.strain = vm["strain"].as<double>();
   spec.discard = vm["discard"].as<double>();
@@ -78,6 +70,14 @@ int cmd_shear(const std::vector<std::string>& args) {
   spec.blocks = vm["blocks"].as<std::size_t>();
   if (vm.count("snapshots")) spec.snapshots = vm["snapshots"].as<std::string>();
   spec.snapshot_every = vm["snapshot-every"].as<double>();
+  spec.validate();  // (shear_rules: the ranges of the library and the manifest)
+  const std::uint64_t seed = vm["seed"].as<std::uint64_t>();
+  if (seed != 0) config.rng_state = rng_to_string(perturb_velocities(config, seed, U));
+  store_material(material, config);
+  SimulationOptions options;
+  options.skin = vm["skin"].as<double>();
+  Simulation sim(std::move(config), ContactModel::make(material), options);
+  sim.set_wall_speed(U);
   spec.progress = terminal_progress("shear");
   nlohmann::json result = run_shear(sim, spec);
   if (vm.count("save")) save_configuration(sim.configuration(), vm["save"].as<std::string>());

@@ -91,6 +91,16 @@ const std::set<std::string> kMaterialKeys = {
     "kn",      "stiffness_number", "kt_ratio",           "restitution",
     "damping", "friction",         "tangential_damping", "dt_fraction"};
 
+/// Runs \a check, an InputError prefixed with \a where (the function the keywords went to).
+template <typename Check>
+void checked(const std::string& where, Check check) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
 /// The material options of the CLI (docs/cli.md), as keywords.
 Material material_of(const Options& o, Material m, double pressure, const std::string& where) {
   if (o.has("kn") && o.has("stiffness_number"))
@@ -106,11 +116,7 @@ Material material_of(const Options& o, Material m, double pressure, const std::s
   m.dt_fraction = o.get<double>("dt_fraction", m.dt_fraction);
   if (!(m.stiffness > 0.0))
     throw InputError(where + ": no stiffness: give kn or stiffness_number (with pressure)");
-  try {
-    m.validate();
-  } catch (const InputError& e) {
-    throw InputError(where + ": " + e.what());
-  }
+  checked(where, [&] { m.validate(); });
   return m;
 }
 
@@ -174,7 +180,7 @@ State prepare(const py::kwargs& kw) {
   prep.shear_rate = o.get<double>("shear_rate", 1.0);
   prep.wall_speed_limit = o.get<double>("wall_speed_limit", 2.0);
   prep.target_phi = o.get<double>("target_phi", 0.0);
-  if (!(prep.pressure > 0.0)) throw InputError("prepare: pressure must be positive");
+  checked("prepare", [&] { prep.validate(); });
   const Material m = material_of(o, Material{}, prep.pressure, "prepare");
   const WallModel walls = parse_wall_model(o.get<std::string>("walls", "deposit"), "walls");
   State s;
@@ -205,6 +211,10 @@ py::dict shear(State& s, const py::kwargs& kw) {
   spec.blocks = o.get<std::size_t>("blocks", 10);
   spec.sample_every = o.get<double>("sample_every", 0.02);
   const double rate = o.get<double>("shear_rate", 1.0);
+  checked("shear", [&] {
+    spec.validate();
+    rule_of(shear_rules(), "wall_speed").check(0.5 * rate * s.config.cell.flow_height());
+  });
   json result;
   {
     py::gil_scoped_release release;
@@ -225,6 +235,7 @@ py::dict reversals(State& s, double half_period, std::size_t cycles, std::vector
   spec.cycles = cycles;
   spec.times = std::move(times);
   spec.bins = bins;
+  checked("reversals", [&] { spec.validate(); });
   std::vector<double> half, direction, time, phi, p, tau, wall_p, wall_tau, y;
   std::vector<std::vector<double>> prof_phi, prof_u;
   spec.sample = [&](const ReversalSample& r) {

@@ -24,6 +24,7 @@ add_executable(granflow_tests
   test_lammps_io.cpp
   test_report.cpp
   test_slurm.cpp
+  test_validation.cpp
   test_workflow.cpp
 )
 target_link_libraries(granflow_tests PRIVATE granflow::analysis granflow::engine granflow::eddm granflow::crosscheck granflow::workflow Catch2::Catch2)

@@ -6,16 +6,24 @@
 
 namespace granflow::eddm {
 
-void CollisionModel::validate(const std::string& prefix) const {
-  if (!(restitution >= 0.0 && restitution <= 1.0))
-    throw InputError(prefix + "restitution must lie in [0, 1], got " + std::to_string(restitution));
-  if (!(friction >= 0.0) || !std::isfinite(friction))
-    throw InputError(prefix + "friction must be finite and >= 0, got " + std::to_string(friction));
-  if (!(tangential_restitution >= -1.0 && tangential_restitution <= 1.0))
-    throw InputError(prefix + "tangential-restitution must lie in [-1, 1], got " +
-                     std::to_string(tangential_restitution));
-  if (!(tc >= 0.0) || !std::isfinite(tc))
-    throw InputError(prefix + "tc must be finite and >= 0, got " + std::to_string(tc));
+const std::vector<FieldRule>& collision_rules() {
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"restitution", "", "--restitution", 0, 1, false, "0 <= e_n <= 1"},
+    {"friction", "", "--friction", 0, 1e300, false, "mu_p >= 0, finite"},
+    {"tangential_restitution", "", "--tangential-restitution", -1, 1, false, "-1 <= beta_0 <= 1"},
+    {"tc", "", "--tc", 0, 1e300, false, "t_c >= 0, finite (0: off)"},
+  };
+  // clang-format on
+  return rules;
+}
+
+void CollisionModel::validate() const {
+  const auto& rules = collision_rules();
+  rule_of(rules, "restitution").check(restitution);
+  rule_of(rules, "friction").check(friction);
+  rule_of(rules, "tangential_restitution").check(tangential_restitution);
+  rule_of(rules, "tc").check(tc);
 }
 
 Impulse collision_impulse(const ContactKinematics& k, double e, double mu, double beta0) {

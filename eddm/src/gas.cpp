@@ -119,8 +119,46 @@ nlohmann::json equation_of_state(const Simulation& sim, double phi) {
 
 }  // namespace
 
+const std::vector<FieldRule>& hard_gas_rules() {
+  // (below 0.9: the lattice cannot hold more than pi / sqrt(12) = 0.9069)
+  static const double kDensest = std::nextafter(0.9, 0.0);
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"count", "", "--n", 2, 1e7, false, "2 <= N <= 1e7"},
+    {"packing_fraction", "", "--phi", 0, kDensest, true, "0 < phi < 0.9"},
+    {"temperature", "", "--temperature", 0, 1e300, true, "T > 0, finite"},
+    {"equilibrate", "", "--equilibrate", 0, 1e300, false, "c0 >= 0, finite"},
+    {"collisions", "", "--collisions or --collisions-per-particle", 0, 1e15, false, "samples <= C <= 1e15 (0: 100 per disk)"},
+    {"samples", "", "--samples", 2, 1e8, false, "2 <= samples <= 1e8"},
+    {"blocks", "", "--blocks", 2, 1e6, false, "2 <= blocks <= samples"},
+  };
+  // clang-format on
+  return rules;
+}
+
+void HardGasSpec::validate() const {
+  const auto& rules = hard_gas_rules();
+  auto rule = [&](const char* field) -> const FieldRule& { return rule_of(rules, field); };
+  rule("count").check(static_cast<double>(count));
+  rule("packing_fraction").check(packing_fraction);
+  rule("temperature").check(temperature);
+  rule("equilibrate").check(equilibrate);
+  rule("collisions").check(static_cast<double>(collisions));
+  rule("samples").check(static_cast<double>(samples));
+  rule("blocks").check(static_cast<double>(blocks));
+  const std::uint64_t measured = collisions ? collisions : 100 * static_cast<std::uint64_t>(count);
+  if (measured < samples)
+    rule("collisions")
+        .refuse(std::to_string(measured) + " collisions cannot fill " + std::to_string(samples) +
+                " samples");
+  if (blocks > samples)
+    rule("blocks").refuse(std::to_string(samples) + " samples cannot fill " +
+                          std::to_string(blocks) + " blocks");
+  model.validate();
+}
+
 Configuration make_hard_gas(const HardGasSpec& spec) {
-  if (spec.count < 2) throw InputError("--n: need at least 2 disks");
+  spec.validate();
   BoxSpec box;
   box.count = spec.count;
   box.packing_fraction = spec.packing_fraction;
@@ -149,9 +187,7 @@ Configuration make_hard_gas(const HardGasSpec& spec) {
 }
 
 nlohmann::json run_hard_gas(const HardGasSpec& spec) {
-  spec.model.validate("--");
-  if (spec.samples < 2 || spec.blocks < 2 || spec.blocks > spec.samples)
-    throw InputError("hard-gas: need 2 <= blocks <= samples");
+  spec.validate();
   const std::uint64_t n = spec.count;
   Simulation sim(make_hard_gas(spec), CollisionModel{});
   sim.run_collisions(static_cast<std::uint64_t>(std::llround(spec.equilibrate * n)));

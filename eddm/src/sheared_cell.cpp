@@ -44,20 +44,47 @@ nlohmann::json profile_json(const Cell& cell, const std::vector<double>& edges,
   return prof;
 }
 
+const std::vector<FieldRule>& hard_shear_rules() {
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"strain", "", "", 0, 1e6, true, "0 < strain <= 1e6"},
+    {"sample_every", "", "", 0, 1e6, true, "0 < strain between samples, at least two samples in the strain"},
+    {"bins", "", "", 0, 10000, false, "0 (comparison_bins) or a multiple of 3, at most 10000"},
+    {"blocks", "", "", 2, 1e6, false, "2 <= blocks <= 1e6"},
+    // Not a member: the walls' speed U_w = |U_top - U_bottom| / 2 the run shears at.
+    {"wall_speed", "", "", 0, 1e300, true, "U_w > 0 (the walls must move to shear)"},
+  };
+  // clang-format on
+  return rules;
+}
+
+void HardShearSpec::validate() const {
+  const auto& rules = hard_shear_rules();
+  auto rule = [&](const char* field) -> const FieldRule& { return rule_of(rules, field); };
+  rule("strain").check(strain);
+  rule("sample_every").check(sample_every);
+  const long long samples = std::llround(strain / sample_every);
+  if (samples < 2)
+    rule("sample_every")
+        .refuse(rule_number(sample_every) + " leaves " + std::to_string(samples) +
+                (samples == 1 ? " sample" : " samples") + " in the strain " + rule_number(strain) +
+                " (at least two)");
+  rule("bins").check(static_cast<double>(bins));
+  if (bins % 3 != 0)
+    rule("bins").refuse(std::to_string(bins) + " is not a multiple of 3 (the central band)");
+  rule("blocks").check(static_cast<double>(blocks));
+}
+
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
   const Cell& cell = sim.cell();
   if (cell.periodic_y) throw InputError("hard shear: the cell needs walls (not a periodic box)");
   const double H = cell.flow_height(), L = cell.length;
   const double rate = std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / H;
-  if (!(rate > 0.0)) throw InputError("--wall-speed: the walls must move to shear (U_w > 0)");
-  if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
-  if (!(spec.sample_every > 0.0 && spec.sample_every <= spec.strain))
-    throw InputError("--sample-every must lie in (0, strain]");
+  rule_of(hard_shear_rules(), "wall_speed")
+      .check(0.5 * std::abs(sim.walls().top_vx - sim.walls().bottom_vx));
+  spec.validate();
   const std::size_t bins = spec.bins ? spec.bins : comparison_bins(cell);
-  if (bins % 3 != 0 || bins < 3) throw InputError("--bins must be a positive multiple of 3");
   const auto samples = static_cast<std::size_t>(std::llround(spec.strain / spec.sample_every));
-  if (samples < 2 || spec.blocks < 2)
-    throw InputError("--strain/--sample-every leave fewer than two samples, or --blocks < 2");
   const std::size_t nb = std::min(spec.blocks, samples);
   const double s = shear_sign(sim.walls());
   const std::vector<double> edges = flow_bins(cell, bins);

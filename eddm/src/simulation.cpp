@@ -60,7 +60,7 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
       rng_state_(config.rng_state),
       epoch_(config.time) {
   config.validate("configuration");
-  model_.validate("--");
+  model_.validate();
   if (!(options_.reach_factor >= 1.0)) throw InputError("eddm: reach_factor must be >= 1");
   // Restart bookkeeping travels as properties; they are written afresh by configuration().
   std::string tc_recent;
@@ -208,7 +208,7 @@ void Simulation::scale_velocities(double factor) {
 }
 
 void Simulation::set_model(const CollisionModel& model) {
-  model.validate("--");
+  model.validate();
   model_ = model;
 }
 

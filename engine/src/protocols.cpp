@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "granflow/engine/measure.hpp"
 #include "granflow/geometry/atomic_file.hpp"
@@ -31,6 +32,100 @@ struct Series {
 };
 
 }  // namespace
+
+const std::vector<FieldRule>& shear_rules() {
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"strain", "/protocol/steady_strain or /protocol/steady_only_strain", "--strain", 0, 1e6, true, "0 < strain <= 1e6"},
+    {"discard", "", "--discard", 0, 1e6, false, "0 <= discard < strain"},
+    // Below one step's strain (0 included): a sample every step.
+    {"sample_every", "", "--sample-every", 0, 1e6, false, "0 <= strain between samples <= 1e6, at least two samples after the discard"},
+    {"bins", "/sampling/bins", "--bins", 0, 10000, false, "0 (about one per d) <= bins <= 10000"},
+    {"blocks", "", "--blocks", 1, 1e6, false, "1 <= blocks <= 1e6"},
+    {"snapshot_every", "", "--snapshot-every", 0, 1e6, false, "0 <= strain between snapshots <= 1e6"},
+    // Not a member: the walls' speed U_w = |U_top - U_bottom| / 2 the run shears at.
+    {"wall_speed", "", "--wall-speed or --shear-rate", 0, 1e300, true, "U_w > 0 (the walls must move to shear)"},
+  };
+  // clang-format on
+  return rules;
+}
+
+void ShearSpec::validate() const {
+  const auto& rules = shear_rules();
+  auto rule = [&](const char* field) -> const FieldRule& { return rule_of(rules, field); };
+  rule("strain").check(strain);
+  rule("discard").check(discard);
+  if (!(discard < strain))
+    rule("discard").refuse(rule_number(discard) + " is not below the strain " +
+                           rule_number(strain));
+  rule("sample_every").check(sample_every);
+  rule("bins").check(static_cast<double>(bins));
+  rule("blocks").check(static_cast<double>(blocks));
+  rule("snapshot_every").check(snapshot_every);
+}
+
+namespace {
+
+/// The steps of the run in ShearSpec's intervals (run_shear and sample_count share them).
+struct ShearSteps {
+  std::uint64_t total, skip, every;
+};
+ShearSteps shear_steps(const ShearSpec& spec, double rate, double dt) {
+  return {static_cast<std::uint64_t>(std::llround(spec.strain / (rate * dt))),
+          static_cast<std::uint64_t>(std::llround(spec.discard / (rate * dt))),
+          std::max<std::uint64_t>(1, std::llround(spec.sample_every / (rate * dt)))};
+}
+
+}  // namespace
+
+std::uint64_t ShearSpec::sample_count(double rate, double dt) const {
+  const ShearSteps s = shear_steps(*this, rate, dt);
+  return s.total / s.every - (std::max<std::uint64_t>(s.skip, 1) - 1) / s.every;
+}
+
+void ShearSpec::validate(double rate, double dt) const {
+  validate();
+  const std::uint64_t n = sample_count(rate, dt);
+  if (n < 2)
+    rule_of(shear_rules(), "sample_every")
+        .refuse(rule_number(sample_every) + " leaves " + std::to_string(n) +
+                (n == 1 ? " sample" : " samples") + " between the discarded strain " +
+                rule_number(discard) + " and the strain " + rule_number(strain) +
+                " (at least two)");
+}
+
+const std::vector<FieldRule>& prepare_rules() {
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"pressure", "/state_points/P_e/*, /state_points/steady_only/P_e/* or /protocol/prepare_pressure", "--pressure", 0, 1e12, true, "0 < P_e <= 1e12"},
+    {"strain", "/protocol/prepare_strain", "--strain", 0, 1e6, true, "0 < strain <= 1e6"},
+    {"shear_rate", "", "--shear-rate", 0, 1e6, true, "0 < gamma_w <= 1e6"},
+    {"wall_speed_limit", "/protocol/wall_speed_limit", "--wall-speed-limit", 0, 1e6, true, "0 < wall speed limit <= 1e6 d gamma_w"},
+    {"blocks", "", "", 1, 1e6, false, "1 <= blocks <= 1e6"},
+    // The gap phase (checked only with a target): 0 is no target.
+    {"target_phi", "/state_points/phi_G/* or /state_points/steady_only/phi_G/*", "", 0.3, 0.9, false, "0.3 <= phi_G <= 0.9 (0: no target)"},
+    {"gap_speed", "/protocol/gap_speed", "", 0, 10, true, "0 < gap speed <= 10 d gamma_w"},
+    {"phi_tolerance", "/protocol/phi_G_tolerance", "", 0, 0.01, true, "0 < tolerance <= 0.01"},
+    {"settle_strain", "", "", 0, 1e6, true, "0 < strain <= 1e6"},
+  };
+  // clang-format on
+  return rules;
+}
+
+void PrepareSpec::validate() const {
+  const auto& rules = prepare_rules();
+  auto rule = [&](const char* field) -> const FieldRule& { return rule_of(rules, field); };
+  rule("pressure").check(pressure);
+  rule("strain").check(strain);
+  rule("shear_rate").check(shear_rate);
+  rule("wall_speed_limit").check(wall_speed_limit);
+  rule("blocks").check(static_cast<double>(blocks));
+  if (target_phi == 0.0) return;
+  rule("target_phi").check(target_phi);
+  rule("gap_speed").check(gap_speed);
+  rule("phi_tolerance").check(phi_tolerance);
+  rule("settle_strain").check(settle_strain);
+}
 
 Rng perturb_velocities(Configuration& config, std::uint64_t seed, double speed) {
   Rng rng(seed);
@@ -99,14 +194,12 @@ nlohmann::json model_json(const ContactModel& model) {
 nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   const Cell& cell = sim.cell();
   const double rate = wall_shear_rate(sim);
-  if (!(rate > 0.0)) throw InputError("--wall-speed: the walls must move to shear (U_w > 0)");
-  if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
-  if (!(spec.discard >= 0.0 && spec.discard < spec.strain))
-    throw InputError("--discard must lie in [0, strain)");
+  rule_of(shear_rules(), "wall_speed")
+      .check(0.5 * std::abs(sim.walls().top_vx - sim.walls().bottom_vx));
   const double dt = sim.dt();
-  const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (rate * dt)));
-  const auto skip = static_cast<std::uint64_t>(std::llround(spec.discard / (rate * dt)));
-  const auto every = std::max<std::uint64_t>(1, std::llround(spec.sample_every / (rate * dt)));
+  spec.validate(rate, dt);  // (too few samples: refused now, not after the run)
+  const auto [total, skip, every] = shear_steps(spec, rate, dt);
+  const std::uint64_t sample_count = spec.sample_count(rate, dt);
   const auto snap_every =
       std::max<std::uint64_t>(1, std::llround(spec.snapshot_every / (rate * dt)));
   const std::size_t bins =
@@ -172,8 +265,9 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   }
   if (snapshots) snapshots->commit();
   const std::size_t samples = s.wall_p.size();
-  if (samples < 2)
-    throw InputError("--strain/--discard/--sample-every leave fewer than two samples");
+  if (samples != sample_count)
+    throw std::logic_error("run_shear: " + std::to_string(samples) + " samples, " +
+                           std::to_string(sample_count) + " expected");
   const std::size_t nb = std::min(spec.blocks, samples);
   nlohmann::json out;
   out["walls"]["P"] = to_json(block_average(s.wall_p, nb));
@@ -258,9 +352,6 @@ double packing_between_walls(const Simulation& sim) {
 /// target is A / (L target); the wall moves there while the cell shears, the packing
 /// settles, and the aim is corrected until phi_G is within the tolerance.
 nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec, double dt) {
-  if (!(spec.target_phi > 0.0 && spec.target_phi < 1.0))
-    throw InputError("target phi_G must lie in (0, 1)");
-  if (!(spec.gap_speed > 0.0)) throw InputError("the gap speed must be positive");
   const double start_phi = packing_between_walls(sim);
   double strain = 0.0, phi = start_phi;
   int aims = 0;
@@ -294,9 +385,7 @@ nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec
 }  // namespace
 
 nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
-  if (!(spec.pressure > 0.0)) throw InputError("--pressure: P_e must be positive");
-  if (!(spec.strain > 0.0)) throw InputError("--strain must be positive");
-  if (!(spec.shear_rate > 0.0)) throw InputError("--shear-rate must be positive");
+  spec.validate();  // (the gap phase's fields too: refused before the compression, not after)
   sim.set_pressure_control(true, spec.pressure, spec.wall_speed_limit);
   sim.set_shear_rate_follow(spec.shear_rate);
   const double dt = sim.dt();
@@ -407,6 +496,7 @@ Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const
 
 PreparedCell prepare_wall_cell(const WallCellSpec& cell, const Material& m, PrepareSpec prep,
                                WallModel walls, const SimulationOptions& options) {
+  prep.validate();  // before a bulk run
   nlohmann::json bulk;
   Configuration start = walls == WallModel::kBulk ? bulk_wall_start(cell, m, prep, options, bulk)
                                                   : make_wall_cell(cell);

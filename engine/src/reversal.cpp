@@ -16,15 +16,47 @@ std::vector<std::uint64_t> sample_steps(const std::vector<double>& times, double
   return steps;
 }
 
+const std::vector<FieldRule>& reversal_rules() {
+  // clang-format off
+  static const std::vector<FieldRule> rules = {
+    {"half_period", "/protocol/half_period", "", 0, 1e6, true, "0 < half period <= 1e6"},
+    {"cycles", "/protocol/cycles or /protocol/cycles_per_chunk", "", 1, 1e6, false, "1 <= cycles <= 1e6"},
+    // Each time; the manifest's times run from /sampling/first to /sampling/last.
+    {"times", "/sampling/first", "", 0, 1e6, true, "0 < t <= 1e6, the last (in steps) within the half period"},
+    {"bins", "/sampling/bins", "", 0, 10000, false, "0 (about one per d) <= bins <= 10000"},
+  };
+  // clang-format on
+  return rules;
+}
+
+void ReversalSpec::validate() const {
+  const auto& rules = reversal_rules();
+  auto rule = [&](const char* field) -> const FieldRule& { return rule_of(rules, field); };
+  rule("half_period").check(half_period);
+  rule("cycles").check(static_cast<double>(cycles));
+  rule("times").check(times, 0);
+  rule("bins").check(static_cast<double>(bins));
+}
+
+void ReversalSpec::validate(double rate, double dt) const {
+  validate();
+  const auto half_steps = static_cast<std::uint64_t>(std::llround(half_period / (rate * dt)));
+  const std::vector<std::uint64_t> at = sample_steps(times, rate, dt);
+  if (!at.empty() && at.back() > half_steps)
+    rule_of(reversal_rules(), "times")
+        .refuse("the last, " + rule_number(times.back()) + " (step " + std::to_string(at.back()) +
+                "), lies beyond the half period " + rule_number(half_period) + " (step " +
+                std::to_string(half_steps) + ")");
+}
+
 void run_reversals(Simulation& sim, const ReversalSpec& spec) {
   const double speed = std::abs(sim.walls().top_vx);
   if (!(speed > 0.0)) throw InputError("reversal cycles need moving walls (U_w > 0)");
   const double rate = 2.0 * speed / sim.cell().flow_height();
   const double dt = sim.dt();
+  spec.validate(rate, dt);
   const auto half_steps = static_cast<std::uint64_t>(std::llround(spec.half_period / (rate * dt)));
   const std::vector<std::uint64_t> at = sample_steps(spec.times, rate, dt);
-  if (!at.empty() && at.back() > half_steps)
-    throw InputError("the last sample time lies beyond the half period");
   const std::size_t bins =
       spec.bins ? spec.bins : std::max<std::size_t>(4, std::lround(sim.cell().flow_height()));
   const std::size_t halves = 2 * spec.cycles;

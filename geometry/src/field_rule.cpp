@@ -7,15 +7,12 @@
 #include "granflow/geometry/error.hpp"
 
 namespace granflow {
-namespace {
 
-std::string short_text(double v) {
+std::string rule_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
-
-}  // namespace
 
 std::string FieldRule::name() const {
   std::string out(field), also;
@@ -31,7 +28,7 @@ bool FieldRule::admits(double v) const {
 }
 
 void FieldRule::check(double v) const {
-  if (!admits(v)) refuse(short_text(v) + " is out of range; allowed: " + std::string(allowed));
+  if (!admits(v)) refuse(rule_number(v) + " is out of range; allowed: " + std::string(allowed));
 }
 
 void FieldRule::refuse(const std::string& why) const { throw InputError(name() + ": " + why); }

@@ -36,6 +36,18 @@ check "negative pressure" 2 "--pressure" -- "$gf" prepare --save x.gfc --kn 1e5 
 check "missing file named" 2 "/nonexistent.gfc" -- "$gf" shear --config /nonexistent.gfc --kn 1e5
 check "bad diameters" 2 "--diameters" -- "$gf" prepare --save x.gfc --diameters gauss:1 --kn 1e5
 check "dt too large" 2 "dt-fraction" -- "$gf" prepare --save x.gfc --kn 1e5 --dt-fraction 0.5
+# The library's validation tables (prepare_rules, shear_rules, hard_gas_rules,
+# collision_rules): the error names the field, its manifest key and its option.
+check "wall speed limit" 2 "wall_speed_limit \(manifest /protocol/wall_speed_limit, option --wall-speed-limit\): 0 is out of range" -- \
+  "$gf" prepare --save x.gfc --kn 1e5 --wall-speed-limit 0
+check "pressure beyond the range" 2 "pressure \(manifest .*option --pressure\): 2e\+12 is out of range; allowed: 0 < P_e <= 1e12" -- \
+  "$gf" prepare --save x.gfc --kn 1e5 --pressure 2e12
+check "hard-gas phi" 2 "packing_fraction \(option --phi\): 0.9 is out of range; allowed: 0 < phi < 0.9" -- \
+  "$gf" hard-gas --n 64 --phi 0.9
+check "hard-gas beta_0" 2 "tangential_restitution \(option --tangential-restitution\): 2 is out of range" -- \
+  "$gf" hard-gas --n 64 --phi 0.5 --tangential-restitution 2
+check "hard-gas samples" 2 "collisions \(option --collisions or --collisions-per-particle\): 50 collisions cannot fill 100 samples" -- \
+  "$gf" hard-gas --n 64 --phi 0.5 --collisions 50
 # Counts are parsed signed and range-checked: no wrap to 2^64 (a crash or a huge run).
 check "negative count" 2 "--n: -5 is negative" -- "$gf" prepare --save x.gfc --n -5 --kn 1e5
 check "negative bins" 2 "--bins: -1 is negative" -- "$gf" shear --config x.gfc --bins -1
@@ -76,6 +88,10 @@ ls ./*.tmp.* >/dev/null 2>&1 && { echo "FAIL: temporary files left behind"; fail
 
 check "to LAMMPS" 0 "granflow -> lammps" -- "$gf" convert sheared.gfc cell.data
 check "from LAMMPS" 0 "lammps -> granflow" -- "$gf" convert cell.data back.gfc
+check "discard beyond the strain" 2 "discard \(option --discard\): 3 is not below the strain 2" -- \
+  "$gf" shear --config cell.gfc --strain 2 --discard 3
+check "shear without moving walls" 2 "wall_speed \(option --wall-speed or --shear-rate\): 0 is out of range" -- \
+  "$gf" shear --config cell.gfc --wall-speed 0
 check "shear a LAMMPS file" 0 '"walls"' -- "$gf" shear --config cell.data --format lammps --strain 1 --discard 0.5
 check "VTK" 0 "-> vtk" -- "$gf" convert sheared.gfc cell.vtk
 grep -q "POINTS" cell.vtk || { echo "FAIL: VTK has no POINTS"; failures=$((failures + 1)); }

@@ -101,6 +101,14 @@ Configuration input_state(const json& task, const FileSystem& fs) {
 
 }  // namespace
 
+ShearSpec steady_shear_spec(double strain, std::size_t bins) {
+  ShearSpec spec;
+  spec.strain = strain;
+  spec.discard = 0.25 * spec.strain;
+  spec.bins = bins;
+  return spec;
+}
+
 void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& p = task["params"];
   const json& c = p["cell"];
@@ -138,10 +146,7 @@ void run_steady_task(const json& task, const std::string& dir, FileSystem& fs) {
   const Material m = stored_material(start, Material{});
   Simulation sim(std::move(start), ContactModel::make(m));
   sim.set_wall_speed(0.5 * p["shear_rate"].get<double>() * sim.cell().flow_height());
-  ShearSpec spec;
-  spec.strain = p["strain"].get<double>();
-  spec.discard = 0.25 * spec.strain;
-  spec.bins = p["bins"].get<std::size_t>();
+  ShearSpec spec = steady_shear_spec(p["strain"].get<double>(), p["bins"].get<std::size_t>());
   spec.progress = progress_file(dir, fs);
   const json result = run_shear(sim, spec);
   fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));

@@ -10,8 +10,11 @@
 #include <sstream>
 
 #include "granflow/engine/material.hpp"
+#include "granflow/engine/protocols.hpp"
+#include "granflow/engine/reversal.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/execute.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -355,6 +358,41 @@ Study study_of(json doc, const std::string& source) {
                number_text(last));
   if (s.sampling.first >= last)
     v.fail("/sampling/first", "must come before the last sample time " + number_text(last));
+  // What the steady and reversal tasks check against the time step of each state point
+  // (shear rate 1): refused here, not in the middle of `make`.
+  {
+    ReversalSpec reversal;
+    reversal.half_period = s.protocol.half_period;
+    reversal.times = s.sampling.times(s.protocol.half_period);
+    reversal.bins = s.sampling.bins;
+    auto check_steps = [&](double pe, bool steady_only) {
+      Material probe = s.material;
+      probe.stiffness = s.stiffness_for(pe);
+      const std::string at = " (at P_e = " + number_text(pe) + ")";
+      try {  // k_n from the stiffness number: the material's range (the prepare task's check)
+        rule_of(material_rules(), "stiffness").check(probe.stiffness);
+      } catch (const InputError& e) {
+        v.fail("/material/stiffness_number", e.what() + at);
+      }
+      const double dt = ContactModel::make(probe).dt;
+      try {
+        steady_shear_spec(steady_only ? s.protocol.steady_only_strain : s.protocol.steady_strain,
+                          s.sampling.bins)
+            .validate(1.0, dt);
+      } catch (const InputError& e) {
+        v.fail(steady_only ? "/protocol/steady_only_strain" : "/protocol/steady_strain",
+               e.what() + at);
+      }
+      if (steady_only) return;
+      try {
+        reversal.validate(1.0, dt);
+      } catch (const InputError& e) {
+        v.fail("/protocol/half_period", e.what() + at);
+      }
+    };
+    for (double pe : s.pressures) check_steps(pe, false);
+    for (double pe : s.steady_pressures) check_steps(pe, true);
+  }
   s.analysis = doc["analysis"];
   const json& range = s.analysis["phi_G_range"];
   if (!(range[0].get<double>() < range[1].get<double>()))

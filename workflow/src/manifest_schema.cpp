@@ -4,6 +4,8 @@
 
 #include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/engine/material.hpp"
+#include "granflow/engine/protocols.hpp"
+#include "granflow/engine/reversal.hpp"
 #include "granflow/workflow/manifest.hpp"
 
 namespace granflow::workflow {
@@ -24,6 +26,9 @@ SchemaKey ranged(std::string pointer, std::string type, std::string unit, std::s
   return key;
 }
 const FieldRule& material(const char* field) { return rule_of(material_rules(), field); }
+const FieldRule& prepare(const char* field) { return rule_of(prepare_rules(), field); }
+const FieldRule& shear(const char* field) { return rule_of(shear_rules(), field); }
+const FieldRule& reversal(const char* field) { return rule_of(reversal_rules(), field); }
 const FieldRule& gas(const char* field) {
   return rule_of(crosscheck::gas_crosscheck_rules(), field);
 }
@@ -53,14 +58,14 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/cells/*/initial_phi", "number", "", "0.45", 0.05, 0.5, false, "", "", "area fraction of the random start before compression (random placement jams near 0.5)"},
     {"/state_points", "object", "", "", -kBig, kBig, false, "", "", "the state points of every cell (required with /cells)"},
     {"/state_points/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "imposed wall stresses of the preparation, one state point each (1 to 64, increasing phi_G with P_e); with phi_G: the preparation pressure of each target (and the P of the stiffness number)"},
-    {"/state_points/P_e/*", "number", "m_p gamma_w^2", "", 0, 1e12, true, "", "", "one imposed wall stress P_e > 0"},
+    ranged("/state_points/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
     {"/state_points/phi_G", "array", "", "", 1, 64, false, "", "", "target global packing fractions, one state point each: the preparation compresses under P_e (or /protocol/prepare_pressure), then moves the wall to the gap of this phi_G (within /protocol/phi_G_tolerance)"},
-    {"/state_points/phi_G/*", "number", "", "", 0.3, 0.9, false, "", "", "one target phi_G"},
+    ranged("/state_points/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
     {"/state_points/steady_only", "object", "", "", -kBig, kBig, false, "", "", "more state points, prepared and sheared steadily only (no reversals): their steady values enter mu(I), phi(I) and phi_G(I_G), not the tau laws; P_e and phi_G as above"},
     {"/state_points/steady_only/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "imposed wall stresses of the steady-only state points (with phi_G: one per target)"},
-    {"/state_points/steady_only/P_e/*", "number", "m_p gamma_w^2", "", 0, 1e12, true, "", "", "one imposed wall stress P_e > 0"},
+    ranged("/state_points/steady_only/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
     {"/state_points/steady_only/phi_G", "array", "", "", 1, 64, false, "", "", "target global packing fractions of the steady-only state points"},
-    {"/state_points/steady_only/phi_G/*", "number", "", "", 0.3, 0.9, false, "", "", "one target phi_G"},
+    ranged("/state_points/steady_only/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
     {"/material", "object", "", "{}", -kBig, kBig, false, "", "", "the grains' material"},
     ranged("/material/kn", "number", "m_p gamma_w^2", "", material("stiffness"), "normal stiffness k_n, the same for every state point (instead of stiffness_number; the paper: 1e10)"),
     {"/material/stiffness_number", "number", "", "1e4", 10, 1e12, false, "", "", "k_n / (P d) at reference_pressure (default: each state point's P_e)"},
@@ -72,23 +77,23 @@ const std::vector<SchemaKey>& manifest_schema() {
     ranged("/material/tangential_damping", "number", "", "0", material("tangential_damping"), "eta_t / eta_n"),
     ranged("/material/dt_fraction", "number", "", "0.04", material("dt_fraction"), "time step dt / t_c, t_c the collision time of two mean grains (at most 0.2)"),
     {"/protocol", "object", "", "{}", -kBig, kBig, false, "", "", "the simulation protocol"},
-    {"/protocol/prepare_strain", "number", "", "30", 0, 1e6, true, "", "", "shear strain of the preparation under P_e"},
-    {"/protocol/prepare_pressure", "number", "m_p gamma_w^2", "1000", 0, 1e12, true, "", "", "with /state_points/phi_G and no P_e: the compressing wall stress before the wall moves to the target gap"},
-    {"/protocol/phi_G_tolerance", "number", "", "0.0002", 0, 0.01, true, "", "", "largest accepted |phi_G - target| of a phi_G state point after the gap phase"},
-    {"/protocol/gap_speed", "number", "d gamma_w", "0.02", 0, 10, true, "", "", "speed of the top wall moving to the gap of a target phi_G"},
-    {"/protocol/wall_speed_limit", "number", "d gamma_w", "2", 0, 1e6, true, "", "", "cap on the compressing wall's speed during preparation"},
-    {"/protocol/steady_strain", "number", "", "20", 0, 1e6, true, "", "", "constant-volume shear before the first reversal"},
-    {"/protocol/steady_only_strain", "number", "", "100", 0, 1e6, true, "", "", "constant-volume shear of a steady-only state point (its steady values: the last three quarters)"},
-    {"/protocol/half_period", "number", "", "20", 0, 1e6, true, "", "", "strain between two reversals (the paper: more than 10 tau_2)"},
-    {"/protocol/cycles", "integer", "", "10", 1, 1000000, false, "", "", "reversal cycles per state point and replica (each cycle: two half periods)"},
-    {"/protocol/cycles_per_chunk", "integer", "", "5", 1, 1000000, false, "", "", "cycles per task: the unit of parallelism and of loss on a kill"},
+    ranged("/protocol/prepare_strain", "number", "", "30", prepare("strain"), "shear strain of the preparation under P_e"),
+    ranged("/protocol/prepare_pressure", "number", "m_p gamma_w^2", "1000", prepare("pressure"), "with /state_points/phi_G and no P_e: the compressing wall stress before the wall moves to the target gap"),
+    ranged("/protocol/phi_G_tolerance", "number", "", "0.0002", prepare("phi_tolerance"), "largest accepted |phi_G - target| of a phi_G state point after the gap phase"),
+    ranged("/protocol/gap_speed", "number", "d gamma_w", "0.02", prepare("gap_speed"), "speed of the top wall moving to the gap of a target phi_G"),
+    ranged("/protocol/wall_speed_limit", "number", "d gamma_w", "2", prepare("wall_speed_limit"), "cap on the compressing wall's speed during preparation"),
+    ranged("/protocol/steady_strain", "number", "", "20", shear("strain"), "constant-volume shear before the first reversal"),
+    ranged("/protocol/steady_only_strain", "number", "", "100", shear("strain"), "constant-volume shear of a steady-only state point (its steady values: the last three quarters)"),
+    ranged("/protocol/half_period", "number", "", "20", reversal("half_period"), "strain between two reversals (the paper: more than 10 tau_2)"),
+    ranged("/protocol/cycles", "integer", "", "10", reversal("cycles"), "reversal cycles per state point and replica (each cycle: two half periods)"),
+    ranged("/protocol/cycles_per_chunk", "integer", "", "5", reversal("cycles"), "cycles per task: the unit of parallelism and of loss on a kill"),
     {"/protocol/replicas", "integer", "", "1", 1, 1024, false, "", "", "independent replicas per state point (own seeds; run in parallel)"},
     {"/sampling", "object", "", "{}", -kBig, kBig, false, "", "", "what is measured after each reversal"},
-    {"/sampling/first", "number", "", "0.01", 0, 1e6, true, "", "", "first sample time after a reversal"},
+    ranged("/sampling/first", "number", "", "0.01", reversal("times"), "first sample time after a reversal"),
     {"/sampling/last", "number", "", "0", 0, 1e6, false, "", "", "last sample time after a reversal (0: the half period)"},
     {"/sampling/count", "integer", "", "40", 2, 10000, false, "", "", "number of sample times per half period"},
     {"/sampling/spacing", "string", "", "\"log\"", 0, kBig, false, "log|linear", "", "spacing of the sample times (log: dense early, where the first phase is fast)"},
-    {"/sampling/bins", "integer", "", "0", 0, 10000, false, "", "", "y-bins of the profiles over H (0: about one per d)"},
+    ranged("/sampling/bins", "integer", "", "0", reversal("bins"), "y-bins of the profiles over H (0: about one per d)"),
     {"/analysis", "object", "", "{}", -kBig, kBig, false, "", "", "analysis options"},
     {"/analysis/bootstrap", "integer", "", "200", 0, 100000, false, "", "", "bootstrap resamples over cycles for tau_1 and tau_2 (0: none)"},
     {"/analysis/tail_delay", "number", "tau_1", "3", 0, 100, false, "", "", "start of the tau_2 fit after the maximum of phi_c, in that state point's tau_1 (the fast term must have died out; 0: at the maximum)"},

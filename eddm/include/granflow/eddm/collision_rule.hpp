@@ -4,6 +4,9 @@
 /// inelastic (normal restitution e_n), rough (Walton's rule with friction mu_p and tangential
 /// restitution beta_0), and the TC model against inelastic collapse.
 #include <string>
+#include <vector>
+
+#include "granflow/geometry/field_rule.hpp"
 
 namespace granflow::eddm {
 
@@ -37,13 +40,18 @@ struct CollisionModel {
   /// cell at phi_G = 0.72, mu_p = 0.4, e_n = 0.5 collapses with it (docs/crosscheck.md).
   bool tc_friction = true;
 
-  /// Throws InputError naming \a prefix + the option of a value out of range.
-  void validate(const std::string& prefix) const;
+  /// Throws InputError naming the field of a value out of range (collision_rules: with its
+  /// command-line option).
+  void validate() const;
   /// True if every collision conserves energy: e_n = 1 and no tangential impulse (smooth).
   bool elastic() const {
     return restitution == 1.0 && (friction == 0.0 || tangential_restitution == -1.0);
   }
 };
+
+/// The validation table of CollisionModel (field_rule.hpp): CollisionModel::validate and
+/// `granflow hard-gas` check against it (the cross-check's materials have their own table).
+const std::vector<FieldRule>& collision_rules();
 
 /// The pair at the instant of contact, as the rule needs it. n = (r_i - r_j) / |r_i - r_j|
 /// points from j to i; t = (-n_y, n_x). Velocities of the contact points include the spins:

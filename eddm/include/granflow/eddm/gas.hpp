@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "granflow/eddm/collision_rule.hpp"
 #include "granflow/geometry/configuration.hpp"
@@ -28,19 +29,27 @@ struct HardGasSpec {
   std::string trace;
   std::uint64_t trace_every = 0;  ///< collisions between trace rows (0: N / 10)
   ProgressFn progress;
+
+  /// Throws InputError naming the field of a value out of range (hard_gas_rules: with its
+  /// command-line option), the collision model's included (collision_rules).
+  void validate() const;
 };
+
+/// The validation table of HardGasSpec (field_rule.hpp): HardGasSpec::validate and
+/// `granflow hard-gas` check against it.
+const std::vector<FieldRule>& hard_gas_rules();
 
 /// A periodic box of N disks at the area fraction, no overlaps: make_periodic_box (random
 /// placement up to 0.45, a triangular lattice above), or, when the lattice cannot reach phi
 /// (polydisperse disks), random placement at 0.45 and Lubachevsky-Stillinger growth
 /// (growth.hpp). Velocities uniform in [-1, 1] per component from the configuration's random
 /// stream, zero total momentum, scaled to the temperature. Throws InputError naming the
-/// limit it hits.
+/// limit it hits (spec.validate() first).
 Configuration make_hard_gas(const HardGasSpec& spec);
 
-/// Equilibrates (elastic), then runs spec.collisions with spec.model and returns the JSON of
-/// `granflow hard-gas`: Z {mean, sem} over blocks of the samples, Z_eos (eos.hpp),
-/// with the moments of the drawn diameters (diameter_moments: <s>, <s^2>), collisions,
+/// Validates the spec, equilibrates (elastic), then runs spec.collisions with spec.model and
+/// returns the JSON of `granflow hard-gas`: Z {mean, sem} over blocks of the samples, Z_eos
+/// (eos.hpp), with the moments of the drawn diameters (diameter_moments: <s>, <s^2>), collisions,
 /// collisions_per_s, events_per_collision, collision_rate, time, T_initial, T_final, energy_drift,
 /// momentum, max_overlap, tc_elastic_fraction, N, L, phi.
 nlohmann::json run_hard_gas(const HardGasSpec& spec);

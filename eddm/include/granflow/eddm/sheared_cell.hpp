@@ -8,8 +8,10 @@
 /// collision rate, the mean free time and the TC and sliding fractions.
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "granflow/eddm/simulation.hpp"
+#include "granflow/geometry/field_rule.hpp"
 #include "granflow/geometry/progress.hpp"
 
 namespace granflow::eddm {
@@ -24,7 +26,17 @@ struct HardShearSpec {
   std::size_t bins = 0;        ///< y-bins over H (0: comparison_bins); a multiple of 3
   std::size_t blocks = 10;     ///< blocks for the standard errors
   ProgressFn progress;
+
+  /// Throws InputError naming the field of a value out of range (hard_shear_rules), a
+  /// sampling that leaves fewer than two samples, or bins not a multiple of 3.
+  void validate() const;
 };
+
+/// The validation table of HardShearSpec (field_rule.hpp): HardShearSpec::validate checks
+/// against it. The spec has no front end of its own: the cross-check fills it from its spec,
+/// whose table (crosscheck.hpp) names the manifest keys and options, with the same ranges.
+/// Its rule wall_speed is the walls' speed U_w the run shears at (not a member of the spec).
+const std::vector<FieldRule>& hard_shear_rules();
 
 /// Shears \a sim at its walls' current speed (walls of infinite mass at +-U_w, fixed in y)
 /// for spec.strain from now on and returns JSON with the keys of run_shear where they exist
@@ -38,8 +50,8 @@ struct HardShearSpec {
 ///   once), mean_free_time (time between two collisions of one flowing disk), tc_fraction
 ///   (share of collisions made elastic by the TC model), sliding_fraction (Walton's sliding
 ///   branch), collisions, strain, samples, bins, max_overlap, wall_speed, cell.{N, L, H, W}.
-/// Throws InputError on a bad spec (naming the option), RunError from the engine's guards
-/// (the inelastic-collapse guard included).
+/// Throws InputError on a bad spec (naming the field: spec.validate()), RunError from the engine's
+/// guards (the inelastic-collapse guard included).
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec);
 
 /// One sampled profile: its name and its samples per bin (samples[bin][k]).

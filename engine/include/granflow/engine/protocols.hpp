@@ -3,12 +3,15 @@
 /// The paper's building blocks on top of Simulation: preparation under an imposed wall
 /// stress, and steady shear at constant volume with time-averaged measurements.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/simulation.hpp"
+#include "granflow/geometry/field_rule.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/progress.hpp"
 #include "granflow/geometry/rng.hpp"
@@ -37,7 +40,22 @@ struct ShearSpec {
   std::string snapshots;        ///< LAMMPS dump file of snapshots ("" for none)
   double snapshot_every = 1.0;  ///< strain between snapshots
   ProgressFn progress;
+
+  /// Throws InputError naming the field of a value out of range (shear_rules: with its
+  /// manifest key and command-line option).
+  void validate() const;
+  /// validate(), and that the run at shear rate \a rate and time step \a dt takes at least
+  /// two samples after the discard (sample_count), as run_shear checks before it runs.
+  void validate(double rate, double dt) const;
+  /// The samples of the run at shear rate \a rate and time step \a dt: the steps that are
+  /// multiples of the sampling interval, from the end of the discard to the end.
+  std::uint64_t sample_count(double rate, double dt) const;
 };
+
+/// The validation table of ShearSpec (field_rule.hpp): ShearSpec::validate checks against
+/// it, `granflow shear` and the manifest's steady strains and bins take their ranges from it.
+/// Its rule wall_speed is the walls' speed U_w the run shears at (not a member of the spec).
+const std::vector<FieldRule>& shear_rules();
 
 /// Shears at the walls' current speed, returns the JSON document of `granflow shear`
 /// (keys in docs/cli.md): walls.{P,tau,mu}, central.{P,tau,mu,phi,I,shear_rate},
@@ -60,10 +78,19 @@ struct PrepareSpec {
   double phi_tolerance = 2e-4;  ///< largest accepted |phi_G - target_phi|
   double settle_strain = 2.0;   ///< strain sheared at the target gap before re-measuring
   ProgressFn progress;
+
+  /// Throws InputError naming the field of a value out of range (prepare_rules: with its
+  /// manifest key and command-line option); the gap phase's fields only with a target.
+  void validate() const;
 };
-/// Runs the preparation; returns its JSON summary (H, phi_G, walls.P, walls.mu over the
-/// last quarter, and the relative drift of H over the last half as a steadiness check;
-/// with a target phi_G also the gap phase: target, reached phi_G, its strain).
+
+/// The validation table of PrepareSpec (field_rule.hpp): PrepareSpec::validate checks
+/// against it, `granflow prepare` and the manifest's P_e, phi_G and preparation keys take
+/// their ranges from it.
+const std::vector<FieldRule>& prepare_rules();
+/// Runs the preparation (spec.validate() first); returns its JSON summary (H, phi_G, walls.P,
+/// walls.mu over the last quarter, and the relative drift of H over the last half as a steadiness
+/// check; with a target phi_G also the gap phase: target, reached phi_G, its strain).
 nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec);
 
 /// Wall models of a preparation (docs/model.md): "deposit", a closed row of touching disks

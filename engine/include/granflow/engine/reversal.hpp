@@ -36,9 +36,22 @@ struct ReversalSpec {
   /// Called after every completed cycle with the number of cycles done in this call.
   std::function<void(std::size_t cycles_done)> cycle_done;
   ProgressFn progress;
+
+  /// Throws InputError naming the field of a value out of range (reversal_rules: with its
+  /// manifest key).
+  void validate() const;
+  /// validate(), and that the last sample time, rounded to steps at shear rate \a rate and
+  /// time step \a dt (sample_steps), lies within the half period, as run_reversals checks.
+  void validate(double rate, double dt) const;
 };
 
-/// Runs the cycles from the simulation's current state (the walls must be moving).
+/// The validation table of ReversalSpec (field_rule.hpp): ReversalSpec::validate checks
+/// against it, the manifest's half period, cycles, first sample time and bins take their
+/// ranges from it.
+const std::vector<FieldRule>& reversal_rules();
+
+/// Runs the cycles from the simulation's current state (the walls must be moving;
+/// spec.validate() first).
 /// Sample times are rounded to whole steps (strictly increasing).
 void run_reversals(Simulation& sim, const ReversalSpec& spec);
 

@@ -33,6 +33,9 @@ struct FieldRule {
   void check(const std::vector<double>& values, std::size_t min_size = 1) const;
 };
 
+/// \a v as the rules' messages print values (6 significant digits), for refuse() texts.
+std::string rule_number(double v);
+
 /// The rule of \a field in \a table; throws std::logic_error if there is none (a typo in
 /// the caller, not bad input).
 const FieldRule& rule_of(const std::vector<FieldRule>& table, std::string_view field);

@@ -5,8 +5,10 @@
 /// outputs into the partial directory (long tasks checkpoint there after every cycle and
 /// resume from the last checkpoint), then writes record.json and renames the partial
 /// directory to work/<study>/tasks/<dir> in one step.
+#include <cstddef>
 #include <string>
 
+#include "granflow/engine/protocols.hpp"
 #include "granflow/workflow/system.hpp"
 
 namespace granflow::workflow {
@@ -14,5 +16,9 @@ namespace granflow::workflow {
 /// Runs the task in \a partial_dir. Throws InputError / RunError on failure; the partial
 /// directory (with its log and checkpoints) stays for the next attempt.
 void run_task(const std::string& partial_dir, FileSystem& fs);
+
+/// The steady shear of a steady task: \a strain at the default sampling, the first quarter
+/// discarded, \a bins y-bins. The manifest checks it against each state point's time step.
+ShearSpec steady_shear_spec(double strain, std::size_t bins);
 
 }  // namespace granflow::workflow
