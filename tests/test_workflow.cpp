@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "fake_file_system.hpp"
+#include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/build_info.hpp"
 #include "granflow/workflow/execute.hpp"
@@ -778,6 +780,42 @@ TEST_CASE("locks: one holder, released when it ends, however it ends", "[workflo
     b.remove_file();
     CHECK_FALSE(std::filesystem::exists(path));
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("processes: one fork and exec; output captured, discarded or logged",
+          "[workflow][system]") {
+  // run_command (the Slurm commands): argv[0] looked up on PATH, stdout and stderr apart,
+  // stdin at end of file, the exit status; a command that is not found exits 127 and says so.
+  const CommandResult ok = run_command({"sh", "-c", "echo out; echo err >&2; exit 3"});
+  CHECK(ok.status == 3);
+  CHECK(ok.out == "out\n");
+  CHECK(ok.err == "err\n");
+  CHECK(run_command({"cat"}).out.empty());
+  const CommandResult missing = run_command({"granflow-no-such-command"});
+  CHECK(missing.status == 127);
+  CHECK_THAT(missing.err, Catch::Contains("granflow-no-such-command: "));
+  CHECK(run_command({"sh", "-c", "kill -TERM $$"}).status == 128 + SIGTERM);
+
+  // run_in_directory (gnuplot): in that directory, its output discarded.
+  const std::string dir = std::filesystem::temp_directory_path() /
+                          ("granflow-process-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  CHECK(run_in_directory({"sh", "-c", "pwd > where; echo noise"}, dir) == 0);
+  CHECK(read_file(dir + "/where") == std::filesystem::canonical(dir).string() + "\n");
+  CHECK(run_in_directory({"true"}, dir + "/none") == 127);
+
+  // PosixProcessRunner (the tasks): argv[0] is a path, not looked up; output appended to the log.
+  PosixProcessRunner runner;
+  write_file_atomic(dir + "/log.txt", "before\n");
+  const int started =
+      runner.start({"/bin/sh", "-c", "echo hello; echo oops >&2; exit 4"}, dir + "/log.txt");
+  const std::pair<int, int> ended = runner.wait_any();
+  CHECK(ended.first == started);
+  CHECK(ended.second == 4);
+  CHECK(read_file(dir + "/log.txt") == "before\nhello\noops\n");
+  runner.start({"sh", "-c", "exit 0"}, dir + "/log2.txt");
+  CHECK(runner.wait_any().second == 127);
   std::filesystem::remove_all(dir);
 }
 

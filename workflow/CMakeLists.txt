@@ -67,6 +67,8 @@ add_library(granflow_workflow
   src/runner.cpp
   src/sha256.cpp
   src/slurm.cpp
+  src/slurm_profile.cpp
+  src/slurm_scheduler.cpp
   src/system.cpp
   src/task_kinds.cpp
   src/workspace.cpp

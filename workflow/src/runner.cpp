@@ -101,6 +101,18 @@ std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std:
   return out;
 }
 
+std::vector<std::size_t> tasks_to_run(const TaskGraph& g, const std::vector<std::size_t>& selected,
+                                      const std::vector<TaskStatus>& status, bool explain,
+                                      std::ostream& out) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i : selected)
+    if (!status[i].up_to_date()) todo.push_back(i);
+  if (explain)
+    for (std::size_t i : selected)
+      out << g.tasks[i].label << " [" << g.tasks[i].kind << "]: " << status[i].reason << "\n";
+  return todo;
+}
+
 double CostModel::task_seconds(const Task& t) const {
   if (task_kind(t.kind).steps) {
     const auto it = speed.find(t.kind);
@@ -280,12 +292,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
                      " has its own entry point (slurm: make_slurm)");
   const std::vector<std::size_t> selected = select_tasks(g, o.targets);
   const std::vector<TaskStatus> status = scan(g, w, fs);
-  std::vector<std::size_t> todo;
-  for (std::size_t i : selected)
-    if (!status[i].up_to_date()) todo.push_back(i);
-  if (o.explain)
-    for (std::size_t i : selected)
-      out << g.tasks[i].label << " [" << g.tasks[i].kind << "]: " << status[i].reason << "\n";
+  const std::vector<std::size_t> todo = tasks_to_run(g, selected, status, o.explain, out);
   if (o.dry_run) {
     for (std::size_t i : todo)
       out << "would run " << g.tasks[i].kind << " " << g.tasks[i].label << ": " << status[i].reason

@@ -1,182 +1,25 @@
+// The Slurm executor's planning: which tasks get a job, their batch scripts (one job array
+// for the replicas of a state point), the submission held and released as a whole, and the
+// jobs recorded for `granflow status` (slurm_scheduler.cpp talks to Slurm, slurm_profile.cpp
+// reads the cluster profile).
 #include "granflow/workflow/slurm.hpp"
-
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
-#include <sstream>
 
 #include "granflow/geometry/error.hpp"
-#include "granflow/workflow/manifest.hpp"
 #include "granflow/workflow/runner.hpp"
 #include "granflow/workflow/task_kinds.hpp"
+#include "strings.hpp"
 
 namespace granflow::workflow {
 namespace {
 
 using json = nlohmann::json;
-
-// ---------------------------------------------------------------------------------------
-// Running a command and capturing its output
-
-struct Captured {
-  int status = 0;   ///< exit code, 128 + signal if killed, 127 if it could not be started
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
-
-/// Runs argv (looked up on PATH) with stdin from /dev/null; waits for it.
-Captured run_command(const std::vector<std::string>& argv) {
-  int out_pipe[2], err_pipe[2];
-  if (::pipe(out_pipe) != 0) throw RunError(std::string("pipe: ") + std::strerror(errno));
-  if (::pipe(err_pipe) != 0) {
-    ::close(out_pipe[0]);
-    ::close(out_pipe[1]);
-    throw RunError(std::string("pipe: ") + std::strerror(errno));
-  }
-  const pid_t pid = ::fork();
-  if (pid < 0) throw RunError("cannot start " + argv[0] + ": " + std::strerror(errno));
-  if (pid == 0) {
-    ::dup2(out_pipe[1], 1);
-    ::dup2(err_pipe[1], 2);
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    ::close(out_pipe[1]);
-    ::close(err_pipe[1]);
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (null >= 0) ::dup2(null, 0);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execvp(args[0], args.data());
-    const std::string msg = argv[0] + ": " + std::strerror(errno) + "\n";
-    [[maybe_unused]] const ssize_t n = ::write(2, msg.data(), msg.size());
-    ::_exit(127);
-  }
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  Captured c;
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  std::string* sinks[2] = {&c.out, &c.err};
-  int open_fds = 2;
-  char buf[4096];
-  while (open_fds > 0) {
-    if (::poll(fds, 2, -1) < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    for (int k = 0; k < 2; ++k) {
-      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      const ssize_t n = ::read(fds[k].fd, buf, sizeof buf);
-      if (n > 0) {
-        sinks[k]->append(buf, static_cast<std::size_t>(n));
-      } else if (n == 0 || errno != EINTR) {
-        ::close(fds[k].fd);
-        fds[k].fd = -1;
-        --open_fds;
-      }
-    }
-  }
-  int st = 0;
-  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-  }
-  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return c;
-}
-
-std::string trimmed(std::string s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  std::size_t a = 0;
-  while (a < s.size() && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  return s.substr(a);
-}
-
-std::string joined(const std::vector<std::string>& v, const std::string& sep) {
-  std::string out;
-  for (const std::string& s : v) out += (out.empty() ? "" : sep) + s;
-  return out;
-}
-
-/// Fails with the command's stderr (or a hint when Slurm is not installed).
-[[noreturn]] void command_failed(const std::string& what, const Captured& c) {
-  if (c.status == 127)
-    throw RunError(what +
-                   ": not found on PATH; is Slurm installed and SLURM_CONF set? (a local "
-                   "test cluster: scripts/slurm-local/start.sh)");
-  throw RunError(what + " failed (exit " + std::to_string(c.status) + "): " + trimmed(c.err));
-}
-
-/// Calls \a f on slices of at most \a n ids (keeps command lines short).
-template <class F>
-void in_slices(const std::vector<std::string>& ids, std::size_t n, F f) {
-  for (std::size_t a = 0; a < ids.size(); a += n)
-    f(std::vector<std::string>(
-        ids.begin() + static_cast<std::ptrdiff_t>(a),
-        ids.begin() + static_cast<std::ptrdiff_t>(std::min(ids.size(), a + n))));
-}
-
-// ---------------------------------------------------------------------------------------
-// The profile
-
-[[noreturn]] void profile_error(const std::string& source, const std::string& pointer,
-                                const std::string& what) {
-  throw InputError(source + ": " + pointer + ": " + what);
-}
-
-std::string profile_string(const json& v, const std::string& source, const std::string& pointer,
-                           const std::regex& pattern, const std::string& allowed) {
-  if (!v.is_string())
-    profile_error(source, pointer, v.dump() + " has the wrong type; allowed: a string");
-  const std::string s = v.get<std::string>();
-  if (!std::regex_match(s, pattern))
-    profile_error(source, pointer, "'" + s + "' is not " + allowed);
-  return s;
-}
-
-const std::regex kTime(R"(\d+-\d+(:\d{1,2}){0,2}|\d+(:\d{1,2}){0,2})");
-const char* kTimeAllowed =
-    "a Slurm time limit; allowed: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (e.g. "
-    "2:00:00)";
-
-/// Options the executor sets itself (or that have their own key), with their short forms.
-struct Reserved {
-  const char* long_name;
-  const char* short_name;
-  const char* instead;
-};
-// clang-format off
-const Reserved kReserved[] = {
-  {"--dependency", "-d", "set by make from the task graph"},
-  {"--array", "-a", "set by make for replicas"},
-  {"--output", "-o", "the log is <partial dir>/log.txt"},
-  {"--error", "-e", "the log is <partial dir>/log.txt"},
-  {"--open-mode", nullptr, "the log is appended to"},
-  {"--chdir", "-D", "jobs run in the directory of make"},
-  {"--job-name", "-J", "set by make from the task"},
-  {"--hold", "-H", "make holds and releases its jobs itself"},
-  {"--parsable", nullptr, "set by make"},
-  {"--wrap", nullptr, "make writes the script"},
-  {"--wait", "-W", "make submits and exits"},
-  {"--kill-on-invalid-dep", nullptr, "set by make"},
-  {"--partition", "-p", "use the key /partition"},
-  {"--account", "-A", "use the key /account"},
-  {"--time", "-t", "use the key /time"},
-  {"--mem", nullptr, "use the key /mem"},
-};
-// clang-format on
-
-// ---------------------------------------------------------------------------------------
-// Batch scripts
 
 /// Quotes for the shell.
 std::string sh_quote(const std::string& s) {
@@ -241,185 +84,6 @@ std::string describe(const JobInfo& j) {
 
 // ---------------------------------------------------------------------------------------
 
-const char* to_string(JobState s) {
-  switch (s) {
-    case JobState::kQueued:
-      return "queued";
-    case JobState::kRunning:
-      return "running";
-    case JobState::kDone:
-      return "done";
-    case JobState::kFailed:
-      return "failed";
-    case JobState::kGone:
-      return "gone";
-  }
-  return "?";
-}
-
-JobState job_state_from_slurm(const std::string& word) {
-  static const std::set<std::string> queued = {"PENDING", "REQUEUED", "REQUEUE_HOLD", "REQUEUE_FED",
-                                               "RESV_DEL_HOLD"};
-  static const std::set<std::string> running = {"RUNNING",   "CONFIGURING", "COMPLETING",
-                                                "SUSPENDED", "STAGE_OUT",   "SIGNALING",
-                                                "RESIZING",  "STOPPED"};
-  if (queued.count(word)) return JobState::kQueued;
-  if (running.count(word)) return JobState::kRunning;
-  if (word == "COMPLETED") return JobState::kDone;
-  return JobState::kFailed;  // FAILED, CANCELLED, TIMEOUT, OUT_OF_MEMORY, NODE_FAIL, ...
-}
-
-std::string SlurmScheduler::submit(const Submission& s) {
-  std::vector<std::string> argv = {"sbatch", "--parsable", "--kill-on-invalid-dep=yes"};
-  if (s.hold) argv.push_back("--hold");
-  if (!s.after_ok.empty()) argv.push_back("--dependency=afterok:" + joined(s.after_ok, ":"));
-  if (!s.array.empty()) {
-    std::vector<std::string> idx;
-    for (std::size_t i : s.array) idx.push_back(std::to_string(i));
-    argv.push_back("--array=" + joined(idx, ","));
-  }
-  argv.push_back(s.script);
-  const Captured c = run_command(argv);
-  if (c.status != 0) command_failed("sbatch " + s.script, c);
-  // --parsable prints "<id>" or "<id>;<cluster>"
-  const std::string id = trimmed(c.out.substr(0, c.out.find_first_of(";\n")));
-  if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    throw RunError("sbatch " + s.script + ": unexpected output '" + trimmed(c.out) + "'");
-  return id;
-}
-
-void SlurmScheduler::release(const std::vector<std::string>& ids) {
-  in_slices(ids, 200, [](const std::vector<std::string>& slice) {
-    const Captured c = run_command({"scontrol", "release", joined(slice, ",")});
-    if (c.status != 0) command_failed("scontrol release", c);
-  });
-}
-
-std::map<std::string, JobInfo> SlurmScheduler::query(const std::vector<std::string>& ids) {
-  std::map<std::string, JobInfo> out;
-  in_slices(ids, 200, [&](const std::vector<std::string>& slice) {
-    // -r: one line per array element; --states=all: also jobs that ended (kept MinJobAge).
-    const Captured c = run_command({"squeue", "--noheader", "--array", "--states=all",
-                                    "--jobs=" + joined(slice, ","),
-                                    "--Format=JobArrayID:|,State:|,Reason:|,exit_code:|"});
-    if (c.status != 0) {
-      // squeue fails when none of the ids is known (all purged): then none is.
-      if (c.err.find("Invalid job id") != std::string::npos) return;
-      command_failed("squeue", c);
-    }
-    std::istringstream lines(c.out);
-    std::string line;
-    while (std::getline(lines, line)) {
-      std::vector<std::string> f;
-      std::string field;
-      std::istringstream cols(line);
-      while (std::getline(cols, field, '|')) f.push_back(trimmed(field));
-      if (f.size() < 3 || f[0].empty()) continue;
-      JobInfo j;
-      j.id = f[0];
-      j.slurm_state = f[1];
-      j.state = job_state_from_slurm(f[1]);
-      j.reason = f[2];
-      if (f.size() > 3 && !f[3].empty() &&
-          f[3].find_first_not_of("0123456789") == std::string::npos) {
-        const int raw = std::stoi(f[3]);  // a wait status
-        j.exit_code = (raw & 0x7f) ? 128 + (raw & 0x7f) : (raw >> 8) & 0xff;
-      }
-      out[j.id] = j;
-    }
-  });
-  return out;
-}
-
-void SlurmScheduler::cancel(const std::vector<std::string>& ids) {
-  in_slices(ids, 200, [](const std::vector<std::string>& slice) {
-    std::vector<std::string> argv = {"scancel"};
-    argv.insert(argv.end(), slice.begin(), slice.end());
-    const Captured c = run_command(argv);
-    if (c.status != 0 && c.err.find("Invalid job id") == std::string::npos)
-      command_failed("scancel", c);
-  });
-}
-
-SlurmProfile parse_profile(const std::string& text, const std::string& source) {
-  const json doc = parse_user_json(text, source);
-  if (!doc.is_object()) profile_error(source, "", "a profile is a JSON object");
-  static const std::vector<std::string> keys = {"partition", "account",     "time",
-                                                "mem",       "sbatch_args", "granflow"};
-  static const std::vector<std::string> kinds = slurm_time_keys();
-  std::string allowed_kinds;
-  for (const std::string& k : kinds) allowed_kinds += (allowed_kinds.empty() ? "" : ", ") + k;
-  SlurmProfile p;
-  for (const auto& [key, v] : doc.items()) {
-    const std::string ptr = "/" + key;
-    if (key == "partition") {
-      p.partition = profile_string(v, source, ptr, std::regex(R"([A-Za-z0-9_.,-]+)"),
-                                   "a partition name (or a comma-separated list)");
-    } else if (key == "account") {
-      p.account =
-          profile_string(v, source, ptr, std::regex(R"([A-Za-z0-9_.-]+)"), "an account name");
-    } else if (key == "mem") {
-      p.mem = profile_string(v, source, ptr, std::regex(R"(\d+[KMGT]?)"),
-                             "a Slurm memory size; allowed: an integer with an optional unit K, M, "
-                             "G or T (default M), e.g. 500M or 4G");
-    } else if (key == "time") {
-      if (v.is_string()) {
-        const std::string t = profile_string(v, source, ptr, kTime, kTimeAllowed);
-        p.time["default"] = t;
-      } else if (v.is_object()) {
-        for (const auto& [kind, t] : v.items()) {
-          if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
-            profile_error(
-                source, ptr + "/" + kind,
-                "unknown task kind; allowed in /time: " + allowed_kinds + " (every other kind)");
-          p.time[kind] = profile_string(t, source, ptr + "/" + kind, kTime, kTimeAllowed);
-        }
-      } else {
-        profile_error(source, ptr,
-                      v.dump() +
-                          " has the wrong type; allowed: a time limit for every kind, or an "
-                          "object of them by kind (prepare, steady, reversal, default)");
-      }
-    } else if (key == "sbatch_args") {
-      if (!v.is_array())
-        profile_error(source, ptr, v.dump() + " has the wrong type; allowed: an array of strings");
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        const std::string ip = ptr + "/" + std::to_string(i);
-        const std::string a = profile_string(v[i], source, ip, std::regex(R"(-\S+)"),
-                                             "one sbatch option without whitespace, e.g. "
-                                             "--qos=short or --constraint=skylake");
-        // sbatch takes any unambiguous prefix of a long option (getopt_long): --out= is
-        // --output. A name that starts a reserved one is refused (an ambiguous one would
-        // be refused by sbatch anyway).
-        const std::string name = a.substr(0, a.find('='));
-        for (const Reserved& r : kReserved) {
-          const std::string l = r.long_name;
-          const bool hit = (name.size() > 2 && name[1] == '-' && l.rfind(name, 0) == 0) ||
-                           (r.short_name && a.rfind(r.short_name, 0) == 0 && a[1] != '-');
-          if (hit) profile_error(source, ip, "'" + a + "' is not allowed here: " + r.instead);
-        }
-        p.sbatch_args.push_back(a);
-      }
-    } else if (key == "granflow") {
-      p.granflow = profile_string(v, source, ptr, std::regex(R"(/[^\s'"%\\]+)"),
-                                  "an absolute path without whitespace, quotes, '\\' or '%'");
-    } else {
-      profile_error(source, ptr, "unknown key; allowed: " + joined(keys, ", "));
-    }
-  }
-  return p;
-}
-
-SlurmProfile load_profile(const FileSystem& fs, const std::string& path) {
-  std::string text;
-  try {
-    text = fs.read(path);
-  } catch (const std::exception& e) {
-    throw InputError(std::string("--profile: ") + e.what());
-  }
-  return parse_profile(text, path);
-}
-
 std::vector<std::optional<TaskJob>> task_jobs(const TaskGraph& g, const Workspace& w,
                                               const FileSystem& fs,
                                               const std::vector<TaskStatus>& status,
@@ -452,12 +116,7 @@ int make_slurm(const TaskGraph& g, const Workspace& w, FileSystem& fs, Scheduler
   // task not done at the scan and without a live job really needs a new job.
   const std::vector<std::optional<TaskJob>> jobs = task_jobs(g, w, fs, {}, scheduler);
   const std::vector<TaskStatus> status = scan(g, w, fs);
-  std::vector<std::size_t> todo;
-  for (std::size_t i : selected)
-    if (!status[i].up_to_date()) todo.push_back(i);
-  if (o.explain)
-    for (std::size_t i : selected)
-      out << g.tasks[i].label << " [" << g.tasks[i].kind << "]: " << status[i].reason << "\n";
+  const std::vector<std::size_t> todo = tasks_to_run(g, selected, status, o.explain, out);
 
   // A live job is kept unless one of its inputs gets a new job: then it waits for a job
   // that failed (Slurm cancels it soon) or its input changes under it; it is cancelled.

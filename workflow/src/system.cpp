@@ -1,8 +1,8 @@
 #include "granflow/workflow/system.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -67,39 +67,88 @@ std::vector<std::string> RealFileSystem::list(const std::string& dir) const {
 
 std::string RealFileSystem::hash(const std::string& path) const { return sha256_file(path); }
 
-int PosixProcessRunner::start(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw RunError(std::string("cannot start a task process: ") + std::strerror(errno));
-  if (pid == 0) {
-    // A task dies with its make, however make dies (kill -9 included): no orphan keeps
-    // writing into a partial directory that the next make will use. (If make is already
-    // gone, the signal was missed: stop now.)
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() != parent) ::_exit(128 + SIGTERM);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-    }
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (null >= 0) ::dup2(null, 0);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  return static_cast<int>(pid);
-}
+// ---------------------------------------------------------------------------------------
+// Processes: one fork and exec for the task processes, the commands whose output is kept
+// (Slurm's) and those whose output is not (gnuplot).
 
 namespace {
+
+/// What a child gets between fork and exec; stdin is always /dev/null.
+struct ChildSetup {
+  int out = -1;                  ///< becomes its stdout (-1: ours)
+  int err = -1;                  ///< becomes its stderr (-1: ours)
+  const char* dir = nullptr;     ///< its working directory (nullptr: ours)
+  bool search_path = true;       ///< argv[0] looked up on PATH (execvp), else a path (execv)
+  bool die_with_parent = false;  ///< SIGTERM when this process dies, however it dies
+};
+
+/// The one fork and exec of granflow. The descriptors of \a s stay the caller's to close
+/// (open them O_CLOEXEC: dup2 clears the flag on the child's 1 and 2 only). A child that
+/// cannot change directory or exec says why on its stderr and exits 127. Returns the pid,
+/// or -1 with errno set when fork fails.
+pid_t start_child(const std::vector<std::string>& argv, const ChildSetup& s) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  if (s.die_with_parent) {
+    // If the parent is already gone, the signal was missed: stop now.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(128 + SIGTERM);
+  }
+  if (s.out >= 0) ::dup2(s.out, 1);
+  if (s.err >= 0) ::dup2(s.err, 2);
+  const int null = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (null >= 0) ::dup2(null, 0);
+  const char* failed = args[0];
+  if (s.dir && ::chdir(s.dir) != 0) {
+    failed = s.dir;
+  } else if (s.search_path) {
+    ::execvp(args[0], args.data());
+  } else {
+    ::execv(args[0], args.data());
+  }
+  // No allocation between fork and exec (the parent may have threads): the message in parts.
+  const char* why = std::strerror(errno);
+  for (const char* part : {failed, ": ", why, "\n"}) {
+    [[maybe_unused]] const ssize_t n = ::write(2, part, std::strlen(part));
+  }
+  ::_exit(127);
+}
+
 int exit_status(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 255;
 }
+
+/// Waits for the child \a pid; its exit status (127 if it cannot be waited for).
+int wait_for(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return 127;
+  return exit_status(status);
+}
+
 }  // namespace
+
+int PosixProcessRunner::start(const std::vector<std::string>& argv, const std::string& log) {
+  // A task dies with its make, however make dies (kill -9 included): no orphan keeps
+  // writing into a partial directory that the next make will use.
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  ChildSetup setup;
+  setup.out = setup.err = fd;  // if the log cannot be opened, the task writes to ours
+  setup.search_path = false;
+  setup.die_with_parent = true;
+  const pid_t pid = start_child(argv, setup);
+  const int fork_errno = errno;
+  if (fd >= 0) ::close(fd);
+  if (pid < 0)
+    throw RunError(std::string("cannot start a task process: ") + std::strerror(fork_errno));
+  return static_cast<int>(pid);
+}
 
 std::pair<int, int> PosixProcessRunner::wait_any() {
   int status = 0;
@@ -122,25 +171,66 @@ std::optional<std::pair<int, int>> PosixProcessRunner::poll(int milliseconds) {
   }
 }
 
+CommandResult run_command(const std::vector<std::string>& argv) {
+  if (argv.empty()) return {127, "", ""};
+  int out_pipe[2], err_pipe[2];
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0)
+    throw RunError(std::string("pipe: ") + std::strerror(errno));
+  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    throw RunError(std::string("pipe: ") + std::strerror(errno));
+  }
+  ChildSetup setup;
+  setup.out = out_pipe[1];
+  setup.err = err_pipe[1];
+  const pid_t pid = start_child(argv, setup);
+  const int fork_errno = errno;
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  if (pid < 0) {
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    throw RunError("cannot start " + argv[0] + ": " + std::strerror(fork_errno));
+  }
+  CommandResult c;
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  std::string* sinks[2] = {&c.out, &c.err};
+  int open_fds = 2;
+  char buf[4096];
+  while (open_fds > 0) {
+    if (::poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const ssize_t n = ::read(fds[k].fd, buf, sizeof buf);
+      if (n > 0) {
+        sinks[k]->append(buf, static_cast<std::size_t>(n));
+      } else if (n == 0 || errno != EINTR) {
+        ::close(fds[k].fd);
+        fds[k].fd = -1;
+        --open_fds;
+      }
+    }
+  }
+  for (const pollfd& f : fds)
+    if (f.fd >= 0) ::close(f.fd);
+  c.status = wait_for(pid);
+  return c;
+}
+
 int run_in_directory(const std::vector<std::string>& argv, const std::string& dir) {
   if (argv.empty()) return 127;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return 127;
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (null < 0) return 127;
+  ChildSetup setup;
+  setup.out = setup.err = null;
+  setup.dir = dir.c_str();
+  const pid_t pid = start_child(argv, setup);
+  ::close(null);
+  return pid < 0 ? 127 : wait_for(pid);
 }
 
 bool on_path(const std::string& program) {

@@ -65,6 +65,12 @@ struct MakeOptions {
 /// a target that matches nothing.
 std::vector<std::size_t> select_tasks(const TaskGraph& g, const std::vector<std::string>& targets);
 
+/// The tasks of \a selected that are not up to date in \a status, in order; with \a explain
+/// (make --explain) every selected task's state and reason to \a out first. Both executors.
+std::vector<std::size_t> tasks_to_run(const TaskGraph& g, const std::vector<std::size_t>& selected,
+                                      const std::vector<TaskStatus>& status, bool explain,
+                                      std::ostream& out);
+
 /// A cost in core-hours as text, in core-s, core-min or core-h as fits.
 std::string format_core_hours(double core_hours);
 

@@ -62,9 +62,21 @@ class PosixProcessRunner : public ProcessRunner {
   std::optional<std::pair<int, int>> poll(int milliseconds) override;
 };
 
-/// Runs \a argv (argv[0] looked up on PATH) in the working directory \a dir, without a
-/// shell, stdin from /dev/null and stdout, stderr discarded; waits for it. Returns its exit
-/// status (128 + signal if killed, 127 if it could not be started).
+// PosixProcessRunner, run_command and run_in_directory start their processes with one
+// fork and exec (system.cpp): no shell, stdin from /dev/null, exit status 128 + signal if
+// killed and 127 if it could not be started (the reason on its stderr).
+
+/// What a command printed, and its exit status.
+struct CommandResult {
+  int status = 0;   ///< exit code, 128 + signal if killed, 127 if it could not be started
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+/// Runs \a argv (argv[0] looked up on PATH) and waits for it, capturing its output (the
+/// Slurm commands). Throws RunError if it cannot be started at all (no pipe, no fork).
+CommandResult run_command(const std::vector<std::string>& argv);
+/// Runs \a argv (argv[0] looked up on PATH) in the working directory \a dir with stdout and
+/// stderr discarded; waits for it. Returns its exit status.
 int run_in_directory(const std::vector<std::string>& argv, const std::string& dir);
 /// True when \a program is an executable file in a directory of PATH.
 bool on_path(const std::string& program);

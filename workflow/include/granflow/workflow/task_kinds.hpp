@@ -4,7 +4,8 @@
 /// function that runs it, how the cost model prices it, the key of a Slurm profile's time
 /// table, and the revision of its code that enters every identity. Everything that needs to
 /// know about a kind (graph.cpp's identities, execute.cpp's dispatch, the cost model,
-/// slurm.cpp's profile and job scripts, `granflow validate`'s counts) reads it here.
+/// the Slurm profile and job scripts (slurm_profile.cpp, slurm.cpp), `granflow validate`'s
+/// counts) reads it here.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
