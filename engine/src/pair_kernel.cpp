@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "granflow/engine/contact_law.hpp"
+#include "contact_force.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -12,41 +12,6 @@
 
 namespace granflow::kernel {
 namespace {
-
-/// One pair in contact: the contact law of contact_law.hpp in its order of operations, on
-/// values only (no pointers, so nothing aliases the force arrays).
-struct Contact {
-  double fcx, fcy, torque_i, torque_j, xi;
-  bool too_deep;
-  double fn, ft, overlap;  // for a recorded contact
-};
-
-struct Constants {
-  double kn, kt, friction, eta_t_ratio, guard, dt;
-};
-
-inline Contact contact_force(double dx, double dy, double reach, double r2, double dvx, double dvy,
-                             double wi, double ri, double wj, double rj, double eta, double xi,
-                             const Constants& c) {
-  const double r = std::sqrt(r2);
-  const double nx = dx / r, ny = dy / r;
-  const double overlap = reach - r;
-  const bool too_deep = overlap > c.guard * reach;
-  const double vn = dvx * nx + dvy * ny;
-  const double fn = contact::normal_force(overlap, vn, c.kn, eta);
-  const double vt = contact::tangential_velocity(dvx, dvy, -ny, nx, wi, ri, wj, rj);
-  const double ft =
-      contact::tangential_force(xi, vt, fn, c.kt, c.eta_t_ratio * eta, c.friction, c.dt);
-  return {fn * nx - ft * ny,
-          fn * ny + ft * nx,
-          contact::torque_on(ri, ft),
-          contact::torque_on(rj, ft),
-          xi,
-          too_deep,
-          fn,
-          ft,
-          overlap};
-}
 
 // The loops take their arrays as restrict parameters: the force arrays, the springs and
 // the inputs are distinct, so nothing is reloaded after a store.
@@ -56,23 +21,14 @@ inline Contact contact_force(double dx, double dy, double reach, double r2, doub
       double *__restrict xi, const double *__restrict x, const double *__restrict y,              \
       const double *__restrict vx, const double *__restrict vy, const double *__restrict w,       \
       const double *__restrict rad, double *__restrict fx, double *__restrict fy,                 \
-      double *__restrict tq, const Constants &c
+      double *__restrict tq, const Law &c
+// (The constants are rebuilt field by field: a copy of the struct compiles to another
+// register allocation of the loops.)
 #define GRANFLOW_KERNEL_ARGS                                                                     \
   p.count, p.i, p.j, p.shift_x, p.shift_y, p.damping, p.xi, d.x, d.y, d.vx, d.vy, d.w, d.radius, \
-      d.fx, d.fy, d.torque, Constants {                                                          \
+      d.fx, d.fy, d.torque, Law {                                                                \
     law.kn, law.kt, law.friction, law.eta_t_ratio, law.guard, law.spring_dt                      \
   }
-
-/// Adds one contact's forces and torques to its two disks.
-#define GRANFLOW_ADD(cf, i, j) \
-  do {                         \
-    fx[i] += (cf).fcx;         \
-    fy[i] += (cf).fcy;         \
-    fx[j] -= (cf).fcx;         \
-    fy[j] -= (cf).fcy;         \
-    tq[i] += (cf).torque_i;    \
-    tq[j] += (cf).torque_j;    \
-  } while (false)
 
 /// The scalar loop; with kRecord every contact is also appended to \a record.
 template <bool kRecord>
@@ -91,7 +47,7 @@ bool scalar_loop(std::vector<ContactRecord>* record, GRANFLOW_KERNEL_PARAMS) {
     const Contact f = contact_force(dx, dy, reach, r2, vx[i] - vx[j], vy[i] - vy[j], w[i], rad[i],
                                     w[j], rad[j], damping[k], xi[k], c);
     xi[k] = f.xi;
-    GRANFLOW_ADD(f, i, j);
+    GRANFLOW_ADD_CONTACT(f, i, j, fx, fy, tq);
     too_deep |= f.too_deep;
     if constexpr (kRecord)
       record->push_back({i, j, dx, dy, f.fcx, f.fcy, f.fn, f.ft, f.overlap, f.xi});
@@ -137,7 +93,7 @@ inline bool split_tail(std::size_t t, std::size_t n, const std::uint32_t* __rest
     const Contact f = contact_force(dx, dy, reach, dx * dx + dy * dy, vx[i] - vx[j], vy[i] - vy[j],
                                     w[i], rad[i], w[j], rad[j], damping[k], xi[k], c);
     xi[k] = f.xi;
-    GRANFLOW_ADD(f, i, j);
+    GRANFLOW_ADD_CONTACT(f, i, j, fx, fy, tq);
     too_deep |= f.too_deep;
   }
   return too_deep;
@@ -168,7 +124,7 @@ __attribute__((target("avx2"))) bool avx2_loop(std::uint32_t* __restrict touchin
   const __m256d kn = _mm256_set1_pd(c.kn), kt = _mm256_set1_pd(c.kt);
   const __m256d neg_kt = _mm256_set1_pd(-c.kt);
   const __m256d mu = _mm256_set1_pd(c.friction), guard = _mm256_set1_pd(c.guard);
-  const __m256d ratio = _mm256_set1_pd(c.eta_t_ratio), dt = _mm256_set1_pd(c.dt);
+  const __m256d ratio = _mm256_set1_pd(c.eta_t_ratio), dt = _mm256_set1_pd(c.spring_dt);
   const bool springy = c.kt > 0.0;
   __m256d deep = zero;
   std::size_t t = 0;
@@ -220,7 +176,7 @@ __attribute__((target("avx2"))) bool avx2_loop(std::uint32_t* __restrict touchin
     for (int l = 0; l < 4; ++l) {
       xi[ks[l]] = xi_out[l];
       const Contact f4{fcx[l], fcy[l], tqi[l], tqj[l], 0.0, false, 0.0, 0.0, 0.0};
-      GRANFLOW_ADD(f4, is[l], js[l]);
+      GRANFLOW_ADD_CONTACT(f4, is[l], js[l], fx, fy, tq);
     }
   }
   const bool too_deep = _mm256_movemask_pd(deep) != 0;

@@ -3,12 +3,14 @@
 // bits: the plain scalar loop (one branch per pair on contact), a split loop (first the
 // pairs in contact, branch-free; then their forces), and the split loop with the forces of
 // four contacts at a time in AVX2 registers. Every contact's arithmetic is the same
-// sequence of IEEE operations in all three (no FMA: -ffp-contract=off), and the forces are
-// added to the disks in the order of the list in all three, so the sums are identical.
+// sequence of IEEE operations in all three (contact_force.hpp, which the reference path
+// calls too; no FMA: -ffp-contract=off), and the forces are added to the disks in the
+// order of the list in all three, so the sums are identical.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "contact_force.hpp"
 #include "granflow/engine/simulation.hpp"
 
 namespace granflow::kernel {
@@ -33,10 +35,6 @@ struct Disks {
   double* fx;
   double* fy;
   double* torque;
-};
-
-struct Law {
-  double kn, kt, friction, eta_t_ratio, guard, spring_dt;
 };
 
 /// Adds the contact forces and torques of every pair in contact; releases the spring of a

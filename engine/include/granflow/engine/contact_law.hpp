@@ -1,8 +1,9 @@
 #pragma once
 /// \file contact_law.hpp
-/// The soft-contact law as small stateless parts, called from one contact loop
-/// (simulation.cpp) and from the reference loop. Conventions: n points from grain j to
-/// grain i, t = (-n_y, n_x); forces are those on grain i (grain j gets the opposite).
+/// The soft-contact law as small stateless parts, assembled into one contact's force in
+/// one place (engine/src/contact_force.hpp) for the pair kernels and the reference loop.
+/// Conventions: n points from grain j to grain i, t = (-n_y, n_x); forces are those on
+/// grain i (grain j gets the opposite).
 #include <cmath>
 
 namespace granflow::contact {

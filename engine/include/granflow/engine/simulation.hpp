@@ -113,6 +113,9 @@ class Simulation {
   [[noreturn]] void name_too_deep_pair() const;
   void sum_wall_forces();
   void apply_wall_velocities();
+  /// The walls' velocities for a step, before its drift: the shear-rate follow, the first
+  /// half kick of a pressure-controlled top wall, the steering towards a target gap.
+  void drive_walls(double dt);
   void kick_top_wall(double half_dt);
   void index_walls();
   double reduced_mass(std::uint32_t i, std::uint32_t j) const;
