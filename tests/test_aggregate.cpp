@@ -109,3 +109,40 @@ TEST_CASE("halves.csv lists the half periods in the order they were run, with th
     CHECK(column(a.halves, "wall_tau", c)[0] == 40.0 + c);
   }
 }
+
+TEST_CASE("the band's contact fabric folds like tau: a_s = -4 direction F_xy, NaN from old samples",
+          "[aggregate][fabric]") {
+  // Two half periods of opposite directions whose band fabrics are mirror images (F_xy of
+  // opposite signs): along the drive both have a_s = 0.2 (the normals along the compression
+  // axis, F_xy < 0 for du/dy > 0), so the mean is 0.2 with no scatter.
+  std::vector<std::vector<SampleRow>> chunks(1);
+  for (int h = 0; h < 2; ++h) {
+    const double dir = h ? -1.0 : 1.0;
+    chunks[0].push_back(row(h, dir, 0, false, 0.0, 0.7, 0.0, 10.0, 4.0));
+    SampleRow band = row(h, dir, 0, true, 0.0, 0.7, 0.0, 10.0, 4.0);
+    band.fabric_xx = 0.5;
+    band.fabric_yy = 0.5;
+    band.fabric_xy = -0.05 * dir;
+    chunks[0].push_back(band);
+  }
+  const Aggregate a = aggregate_samples(chunks, 6.0, 1.0);
+  CHECK(column(a.halves, "fabric_c", 0)[0] == Approx(0.2));
+  CHECK(column(a.halves, "fabric_c", 1)[0] == Approx(0.2));
+  CHECK(column(a.central, "fabric_c", 0)[0] == Approx(0.2));
+  CHECK(column(a.central, "fabric_c_sem", 0)[0] == Approx(0.0).margin(1e-15));
+  // samples.csv: 19 columns with the fabric, 15 from an older granflow (NaN, no contacts).
+  const std::string head =
+      "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau\n";
+  const std::vector<SampleRow> now =
+      parse_samples(head + "0,1,0,0.5,band,0,0,0.7,0,10,4,1,3,10,4,0.6,-0.05,0.4,120\n", "s.csv");
+  REQUIRE(now.size() == 1);
+  CHECK(now[0].fabric_xy == -0.05);
+  CHECK(now[0].contacts == 120);
+  CHECK(now[0].fabric_shear() == Approx(0.2));
+  const std::vector<SampleRow> old =
+      parse_samples(head + "0,1,0,0.5,band,0,0,0.7,0,10,4,1,3,10,4\n", "s.csv");
+  REQUIRE(old.size() == 1);
+  CHECK(std::isnan(old[0].fabric_shear()));
+  CHECK_THROWS_WITH(parse_samples(head + "0,1,0,0.5,band,0,0,0.7,0,10,4,1,3,10,4,0.6\n", "s.csv"),
+                    "s.csv:2: expected 19 columns, found 16");
+}

@@ -6,6 +6,7 @@
 
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/protocols.hpp"
+#include "granflow/engine/reversal.hpp"
 #include "granflow/engine/simulation.hpp"
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
@@ -557,4 +558,61 @@ TEST_CASE("the contact fabric against closed forms", "[engine][fabric]") {
   CHECK(vertical.anisotropy() == Approx(2.0).epsilon(1e-12));
   CHECK(vertical.direction() == Approx(M_PI / 2.0).epsilon(1e-12));
   CHECK(contact_fabric(column, 0.0, 2.0).contacts == 2);  // midpoints at ~1.0 and ~2.0-
+}
+
+TEST_CASE("the contact fabric through a reversal: strips in one pass, the shear part flips",
+          "[engine][fabric]") {
+  // A dense cell under steady shear; the reversal samples carry the fabric of every bin and
+  // of the band.
+  Simulation sim(sheared_cell(150, 15.0, 4), ContactModel::make(test::material(1e6, 0.5, 0.4)));
+  PrepareSpec prep;
+  prep.pressure = 100.0;
+  prep.strain = 8.0;
+  run_prepare(sim, prep);
+  sim.set_wall_speed(0.5 * sim.cell().flow_height());
+  sim.run(static_cast<std::uint64_t>(4.0 / sim.dt()));  // steady shear at gamma_w = 1
+  std::vector<ReversalSample> samples;
+  ReversalSpec spec;
+  spec.half_period = 4.0;
+  spec.cycles = 1;
+  spec.times = {0.004, 3.5};
+  spec.bins = 6;
+  bool checked = false;
+  spec.sample = [&](const ReversalSample& s) {
+    samples.push_back(s);
+    if (checked) return;
+    // One pass over the contacts gives each strip what contact_fabric gives it alone (the
+    // slow reference: one pass per strip), bit for bit.
+    REQUIRE(s.bin_fabrics.size() == s.bins.size());
+    for (std::size_t k = 0; k < s.bins.size(); ++k) {
+      const Fabric one = contact_fabric(sim, s.bins.edges[k], s.bins.edges[k + 1]);
+      CHECK(s.bin_fabrics[k].contacts == one.contacts);
+      CHECK(s.bin_fabrics[k].tensor == one.tensor);
+    }
+    const Fabric band = contact_fabric(sim, s.band.edges[0], s.band.edges[1]);
+    CHECK(s.band_fabric.tensor == band.tensor);
+    CHECK(s.band_fabric.contacts > 5);
+    checked = true;
+  };
+  run_reversals(sim, spec);
+  REQUIRE(samples.size() == 4);
+  // The shear component along the new drive, a_s = -4 s F_xy over the whole flowing region
+  // (the bins' fabrics weighted by their contacts): in steady simple shear the normals
+  // gather along the compression axis (theta_a = 135 degrees for du/dy > 0, F_xy < 0;
+  // Rothenburg & Bathurst 1989), so a_s > 0 once the new direction has relaxed; just after
+  // the reversal the structure is still the old one, a_s < 0.
+  auto a_s = [](const ReversalSample& s) {
+    double xy = 0.0, n = 0.0;
+    for (const Fabric& f : s.bin_fabrics) {
+      xy += f.tensor(0, 1) * static_cast<double>(f.contacts);
+      n += static_cast<double>(f.contacts);
+    }
+    return -4.0 * s.direction * xy / n;
+  };
+  for (std::size_t h = 0; h < 2; ++h) {
+    INFO("half period " << h);
+    CHECK(samples[2 * h].direction == -samples[(2 * h + 2) % 4].direction);
+    CHECK(a_s(samples[2 * h]) < -0.05);
+    CHECK(a_s(samples[2 * h + 1]) > 0.05);
+  }
 }

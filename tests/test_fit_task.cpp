@@ -49,25 +49,37 @@ Truth truth_of(std::size_t k) {
   return t;
 }
 
-/// Writes the aggregate of state point k under /w/tasks/aggregate-k.
-void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed) {
+constexpr double kFabricSteady = 0.3, kFabricNoise = 0.05;  // a_s: from -0.3 to +0.3
+
+/// Writes the aggregate of state point k under /w/tasks/aggregate-k; with a finite
+/// \a tau_fabric its halves carry the band's fabric a_s(t) = c - 2 c exp(-t / tau_F) with
+/// correlated noise (an aggregate of a granflow that records the contact fabric).
+void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed,
+                     double tau_fabric = std::nan("")) {
   const Truth tr = truth_of(k);
   const SyntheticPoint& s = tr.s;
   const auto t = granflow::test::log_sample_times(0.01, kHalfPeriod, 80);
   Rng rng(seed);
   const analysis::CentralCycles c = granflow::test::synthetic_cycles(s, t, 48, rng);
   const std::string dir = "/w/tasks/aggregate-" + std::to_string(k);
-  std::string halves =
-      "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau\n";
-  for (std::size_t h = 0; h < c.phi_c.cycles; ++h)
+  const bool fabric = std::isfinite(tau_fabric);
+  std::string halves = std::string("sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,") +
+                       "wall_P,wall_tau" + (fabric ? ",fabric_c\n" : "\n");
+  for (std::size_t h = 0; h < c.phi_c.cycles; ++h) {
+    const std::vector<double> noise =
+        fabric ? granflow::test::correlated_noise(t, 0.2, rng) : std::vector<double>(t.size(), 0.0);
     for (std::size_t j = 0; j < t.size(); ++j) {
       const std::string chunk = std::to_string(h / 12), half = std::to_string(h % 12);
       halves += chunk + "#" + half + "," + chunk + "," + half + "," + std::to_string(j);
       for (double v : {t[j], c.phi_c.at(h, j), c.pressure.at(h, j), c.shear_stress.at(h, j),
                        c.shear_rate.at(h, j), c.wall_pressure.at(h, j), 0.0})
         halves += "," + exact_text(v);
+      if (fabric)
+        halves += "," + exact_text(kFabricSteady * (1.0 - 2.0 * std::exp(-t[j] / tau_fabric)) +
+                                   kFabricNoise * noise[j]);
       halves += "\n";
     }
+  }
   fs.write_atomic(dir + "/halves.csv", halves);
   // Mean profiles: u(y) = gamma_c sinh(q y) / q, so gamma(y) = gamma_c cosh(q y) and, at
   // constant P, kappa = d^2 I'' / I = q^2 at the centre, q^2 = kChi exp(-t / tau_1).
@@ -331,4 +343,31 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
   CHECK(error(b["phi_G_of_I_G"]["phi_star_G"]) < error(a["phi_G_of_I_G"]["phi_star_G"]));
   // The series has no rows for them.
   CHECK(fs.read("/w/partial/fit/series.csv").find("steady0.004") == std::string::npos);
+}
+
+TEST_CASE("the fabric's relaxation time: recovered from synthetic half periods, absent without",
+          "[fit][fabric]") {
+  // Each state point's band fabric relaxes from -c to +c with a known tau_F (here 0.3, 0.6,
+  // ... and noise correlated over 0.2), written as an aggregate that records the fabric.
+  FakeFileSystem fs;
+  for (std::size_t k = 0; k < kInertialG.size(); ++k)
+    write_aggregate(k, fs, 100 + k, 0.3 * static_cast<double>(k + 1));
+  const json f = run_fits({{"bootstrap", 100}}, fs);
+  CHECK(to_json(fits_document_from_json(f, "fits.json")) == f);
+  const std::string csv = fs.read("/w/partial/fit/fabric.csv");
+  CHECK(csv.rfind("state_point,label,time,fabric_c,fabric_c_sem\n", 0) == 0);
+  for (std::size_t k = 0; k < kInertialG.size(); ++k) {
+    const json& fab = f["state_points"][k]["fabric"];
+    INFO("state point " << k << ": " << fab.dump());
+    REQUIRE(fab["quality"]["usable"].get<bool>());
+    CHECK(fab["error_source"] == "bootstrap");
+    CHECK(within(fab["tau"], 0.3 * static_cast<double>(k + 1)));
+    CHECK(within(fab["asymptote"], kFabricSteady));
+    CHECK(fab["first"].get<double>() < 0.0);  // still the old orientation
+  }
+  // Without the column (an aggregate of an older granflow): no fabric, an empty table.
+  FakeFileSystem old = synthetic_work();
+  const json g = run_fits({{"bootstrap", 0}}, old);
+  for (const json& sp : g["state_points"]) CHECK_FALSE(sp.contains("fabric"));
+  CHECK(old.read("/w/partial/fit/fabric.csv") == "state_point,label,time,fabric_c,fabric_c_sem\n");
 }

@@ -85,18 +85,28 @@ StressTensor global_stress(const Simulation& sim) {
   return s;
 }
 
-Fabric contact_fabric(const Simulation& sim, double y0, double y1) {
+std::vector<Fabric> strip_fabrics(const Simulation& sim, const std::vector<double>& edges) {
   if (sim.contacts_step() != sim.steps())
     throw std::logic_error("contact_fabric: the contacts of the last step were not recorded");
+  if (edges.size() < 2) throw std::logic_error("strip_fabrics: fewer than two edges");
   const Particles& p = sim.particles();
-  FabricSum sum;
+  std::vector<FabricSum> sums(edges.size() - 1);
   for (const ContactRecord& c : sim.contacts()) {
     // Midpoint of the branch vector r_i - r_j, from disk j (minimum image), in the box.
     double y = p.y[c.j] + 0.5 * c.ly;
     if (sim.cell().periodic_y) y -= sim.cell().box_height * std::floor(y / sim.cell().box_height);
-    if (y >= y0 && y < y1) sum.add(c.lx, c.ly);
+    const auto above = std::upper_bound(edges.begin(), edges.end(), y);  // first edge > y
+    if (above == edges.begin() || above == edges.end()) continue;        // outside [e0, e_n)
+    sums[static_cast<std::size_t>(above - edges.begin()) - 1].add(c.lx, c.ly);
   }
-  return sum.result();
+  std::vector<Fabric> out;
+  out.reserve(sums.size());
+  for (const FabricSum& f : sums) out.push_back(f.result());
+  return out;
+}
+
+Fabric contact_fabric(const Simulation& sim, double y0, double y1) {
+  return strip_fabrics(sim, {y0, y1})[0];
 }
 
 double mean_coordination(const Simulation& sim) {

@@ -78,6 +78,8 @@ void run_reversals(Simulation& sim, const ReversalSpec& spec) {
       s.time = static_cast<double>(done) * dt * rate;
       s.bins = measure_strips(sim, flow_bins(sim.cell(), bins));
       s.band = measure_strips(sim, central_band(sim.cell()));
+      s.bin_fabrics = strip_fabrics(sim, s.bins.edges);
+      s.band_fabric = strip_fabrics(sim, s.band.edges)[0];
       s.walls = wall_stress(sim);
       spec.sample(s);
     }

@@ -51,8 +51,9 @@ std::vector<SampleRow> parse_samples(const std::string& text, const std::string&
     std::istringstream ls(line);
     for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
     const std::string where = source + ":" + std::to_string(n);
-    if (f.size() != 15)
-      throw InputError(where + ": expected 15 columns, found " + std::to_string(f.size()));
+    // 19 columns; 15 in samples of an older granflow, without the contact fabric.
+    if (f.size() != 19 && f.size() != 15)
+      throw InputError(where + ": expected 19 columns, found " + std::to_string(f.size()));
     SampleRow r;
     r.half = static_cast<std::size_t>(number(f[0], where));
     r.direction = number(f[1], where);
@@ -63,6 +64,12 @@ std::vector<SampleRow> parse_samples(const std::string& text, const std::string&
     r.y = number(f[6], where);
     double* values[] = {&r.phi, &r.u, &r.P, &r.tau, &r.T, &r.Z, &r.wall_P, &r.wall_tau};
     for (int k = 0; k < 8; ++k) *values[k] = number(f[7 + k], where);
+    if (f.size() == 19) {
+      r.fabric_xx = number(f[15], where);
+      r.fabric_xy = number(f[16], where);
+      r.fabric_yy = number(f[17], where);
+      r.contacts = static_cast<std::size_t>(number(f[18], where));
+    }
     rows.push_back(r);
   }
   return rows;
@@ -75,7 +82,7 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   std::map<std::pair<std::size_t, std::size_t>, double> bin_y;
   std::map<std::size_t, double> times;
   struct Central {
-    double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0;
+    double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0, fabric = std::nan("");
     std::vector<double> y, u;
   };
   // (chunk, half, time_index): half periods in the order they were run.
@@ -90,6 +97,7 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
         ce.tau = r.tau;
         ce.wall_P = r.wall_P;
         ce.wall_tau = r.wall_tau;
+        ce.fabric = r.fabric_shear();
         continue;
       }
       ce.y.push_back(r.y);
@@ -116,9 +124,11 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   }
   // Central band: per half period the band's values and its shear rate (a straight-line fit
   // of u over the bins in |y| <= H/6), then mean and standard error over half periods.
-  out.halves = "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau\n";
-  std::map<std::size_t, std::array<Series, 6>> per_time;  // phi, P, tau, gamma, wall_P, wall_tau
-  std::map<std::size_t, std::array<Series, 2>> ratios;    // mu and I per half
+  out.halves =
+      "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau,fabric_c\n";
+  // phi, P, tau, gamma, wall_P, wall_tau, the fabric's shear component a_s
+  std::map<std::size_t, std::array<Series, 7>> per_time;
+  std::map<std::size_t, std::array<Series, 2>> ratios;  // mu and I per half
   std::set<std::pair<std::size_t, std::size_t>> seen;
   for (const auto& [key, ce] : central) {
     const auto [chunk, half, time_index] = key;
@@ -129,12 +139,13 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
           std::string(",") + std::to_string(chunk), std::string(",") + std::to_string(half),
           std::string(",") + std::to_string(time_index)})
       out.halves += f;
-    for (double v : {times[time_index], ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau})
+    for (double v :
+         {times[time_index], ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau, ce.fabric})
       cell(out.halves, v);
     out.halves += '\n';
     auto& s = per_time[time_index];
-    const double v[] = {ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau};
-    for (int k = 0; k < 6; ++k) s[k].v.push_back(v[k]);
+    const double v[] = {ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau, ce.fabric};
+    for (int k = 0; k < 7; ++k) s[k].v.push_back(v[k]);
     ratios[time_index][0].v.push_back(ce.P > 0 ? ce.tau / ce.P : 0.0);
     ratios[time_index][1].v.push_back(ce.P > 0 ? gamma / std::sqrt(ce.P / density) : 0.0);
     seen.insert({chunk, half});
@@ -143,7 +154,7 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   out.central =
       "time_index,time,phi_c,phi_c_sem,P_c,P_c_sem,tau_c,tau_c_sem,mu_c,mu_c_sem,gamma_c,gamma_c_"
       "sem,I_c,I_c_sem,"
-      "wall_P,wall_tau,halves\n";
+      "wall_P,wall_tau,halves,fabric_c,fabric_c_sem\n";
   for (const auto& [t, s] : per_time) {
     const MeanSem phi = s[0].stats(), P = s[1].stats(), tau = s[2].stats(), gamma = s[3].stats();
     // mu and I from the means (ratio of means), their errors from the half-period scatter.
@@ -156,6 +167,9 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
       cell(out.central, v);
     out.central += ',';
     out.central += std::to_string(s[0].v.size());
+    const MeanSem fabric = s[6].stats();
+    cell(out.central, fabric.mean);
+    cell(out.central, fabric.sem);
     out.central += '\n';
   }
   return out;

@@ -48,10 +48,12 @@ ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
   };
 }
 
-/// The CSV rows of one reversal sample: one per bin, then one for the central band.
+/// The CSV rows of one reversal sample: one per bin, then one for the central band; the
+/// contact fabric of each in the lab frame (fabric_xx, fabric_xy, fabric_yy, contacts).
 std::string sample_rows(const ReversalSample& s, double centre) {
   std::string out;
-  auto row = [&](const char* region, std::size_t k, const StripFields& f, double y) {
+  auto row = [&](const char* region, std::size_t k, const StripFields& f, double y,
+                 const Fabric& fabric) {
     const double tau = -s.direction * f.sigma_xy(k);  // along the drive (units.hpp)
     out += std::to_string(s.half) + "," + (s.direction > 0 ? "1" : "-1") + "," +
            std::to_string(s.time_index) + "," + exact_text(s.time) + "," + region + "," +
@@ -59,11 +61,13 @@ std::string sample_rows(const ReversalSample& s, double centre) {
            exact_text(s.direction * f.u[k]) + "," + exact_text(f.sigma_yy(k)) + "," +
            exact_text(tau) + "," + exact_text(f.temperature[k]) + "," +
            exact_text(f.coordination[k]) + "," + exact_text(s.walls.pressure) + "," +
-           exact_text(s.walls.shear) + "\n";
+           exact_text(s.walls.shear) + "," + exact_text(fabric.tensor(0, 0)) + "," +
+           exact_text(fabric.tensor(0, 1)) + "," + exact_text(fabric.tensor(1, 1)) + "," +
+           std::to_string(fabric.contacts) + "\n";
   };
   for (std::size_t k = 0; k < s.bins.size(); ++k)
-    row("bin", k, s.bins, 0.5 * (s.bins.edges[k] + s.bins.edges[k + 1]) - centre);
-  row("band", 0, s.band, 0.0);
+    row("bin", k, s.bins, 0.5 * (s.bins.edges[k] + s.bins.edges[k + 1]) - centre, s.bin_fabrics[k]);
+  row("band", 0, s.band, 0.0, s.band_fabric);
   return out;
 }
 
@@ -81,7 +85,8 @@ void write_result(const std::string& dir, const std::string& name, json doc, Fil
 }
 
 const char* kSampleHeader =
-    "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau\n";
+    "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau,fabric_xx,"
+    "fabric_xy,fabric_yy,contacts\n";
 
 /// Removes a partial directory's checkpoint: checkpoint.json first, so that no moment has
 /// a checkpoint.json naming a removed file.

@@ -39,6 +39,9 @@ struct Point {
   Table profiles;
   std::vector<double> times;  ///< sample times since the reversal
   an::CentralCycles cycles;   ///< per half period, in the order they were run
+  /// The band's fabric shear component a_s per half period (no cycles: an aggregate of an
+  /// older granflow, without it).
+  an::CycleMatrix fabric;
   /// A steady-only state point (/state_points/steady_only): no half periods.
   bool steady_only() const { return cycles.phi_c.cycles == 0; }
 };
@@ -69,6 +72,16 @@ void read_halves(const Table& h, Point& p) {
     p.cycles.shear_stress.values[at] = tau[r];
     p.cycles.shear_rate.values[at] = gamma[r];
     p.cycles.wall_pressure.values[at] = wall[r];
+  }
+  if (std::find(h.header.begin(), h.header.end(), "fabric_c") != h.header.end()) {
+    const auto fabric = h.numbers("fabric_c");
+    p.fabric = empty;
+    for (std::size_t r = 0; r < ti.size(); ++r)
+      p.fabric.values[index[{chunk[r], half[r]}] * times + static_cast<std::size_t>(ti[r])] =
+          fabric[r];
+    // Samples of an older granflow within the chunks (NaN): no fabric for this point.
+    for (double v : p.fabric.values)
+      if (std::isnan(v)) p.fabric = {};
   }
   for (double v : p.cycles.phi_c.values)
     if (std::isnan(v))
@@ -219,6 +232,46 @@ std::vector<double> errors(const std::vector<an::Estimate>& e) {
   return v;
 }
 
+/// The fabric's relaxation after the reversal: the band's a_s(t) averaged over the half
+/// periods, fitted from the first sample by a_s = A exp(-t / tau_F) + c (t from the
+/// reversal: A the decaying part at the reversal, c the steady value), weighted by the
+/// half periods' standard errors; tau_F's error from a bootstrap over half periods when
+/// there is one.
+FabricRelaxation fabric_relaxation(const Point& p, const an::BootstrapOptions& bopt) {
+  an::ExponentialOptions eo;
+  eo.offset = true;
+  auto fit = [&](const std::vector<MeanSem>& m) {
+    std::vector<double> y, e;
+    bool weighted = true;
+    for (const MeanSem& v : m) {
+      y.push_back(v.mean);
+      e.push_back(v.sem);
+      weighted = weighted && v.sem > 0.0;
+    }
+    return an::fit_exponential(p.times, y, weighted ? e : std::vector<double>{}, eo);
+  };
+  const std::vector<MeanSem> means = an::cycle_means(p.fabric);
+  FabricRelaxation f;
+  f.time.fit = fit(means);
+  f.time.fit_error = f.time.fit.tau.error;
+  f.time.error_source = "fit";
+  f.first = means.empty() ? an::kNaN : means.front().mean;
+  if (bopt.resamples > 0 && p.fabric.cycles >= 2 && f.time.fit.quality.usable()) {
+    f.bootstrap = an::bootstrap_cycles(
+        {p.fabric}, 1,
+        [&](const std::vector<std::vector<MeanSem>>& m) {
+          const an::ExponentialFit r = fit(m[0]);
+          return std::vector<double>{r.quality.usable() ? r.tau.value : an::kNaN};
+        },
+        bopt)[0];
+    if (f.bootstrap->quality.usable()) {
+      f.time.fit.tau.error = f.bootstrap->standard_error;
+      f.time.error_source = "bootstrap";
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
@@ -289,6 +342,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       "state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
       "kappa\n";
   std::string collapse_csv = "state_point,label,kappa,delta_mu,delta_mu_sem\n";
+  std::string fabric_csv = "state_point,label,time,fabric_c,fabric_c_sem\n";
   std::vector<double> t1_phig, t1, t1e, t2_phig, t2, t2e;
   an::BootstrapOptions bopt;
   bopt.resamples = params["bootstrap"].get<std::size_t>();
@@ -397,6 +451,18 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       }
       series += '\n';
     }
+    if (p.fabric.cycles > 0) {
+      sp.fabric = fabric_relaxation(p, bopt);
+      const std::vector<MeanSem> m = an::cycle_means(p.fabric);
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        fabric_csv += std::to_string(k) + "," + p.label;
+        for (double v : {t[i], m[i].mean, m[i].sem}) {
+          fabric_csv += ',';
+          fabric_csv += exact_text(v);
+        }
+        fabric_csv += '\n';
+      }
+    }
     out.state_points.push_back(sp);
   }
   // Across state points: tau_1 and tau_2 against the distance to phi*_G; the collapse.
@@ -412,6 +478,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   fs.write_atomic(dir + "/fits.json", to_json(out).dump(2) + "\n");
   fs.write_atomic(dir + "/series.csv", series);
   fs.write_atomic(dir + "/collapse.csv", collapse_csv);
+  fs.write_atomic(dir + "/fabric.csv", fabric_csv);
 }
 
 }  // namespace granflow::workflow

@@ -95,6 +95,12 @@ json state_point(const StatePointFit& p) {
                       {"tau2", boot(p.bootstrap->tau2)},
                       {"peak_time", boot(p.bootstrap->peak_time)}};
   if (!p.not_in_laws.empty()) j["not_in_laws"] = p.not_in_laws;
+  if (p.fabric) {
+    json f = relaxation_time(p.fabric->time);
+    f["first"] = num(p.fabric->first);
+    if (p.fabric->bootstrap) f["bootstrap"] = boot(*p.fabric->bootstrap);
+    j["fabric"] = f;
+  }
   return j;
 }
 
@@ -238,6 +244,14 @@ StatePointFit state_point(const In& j) {
   }
   if (j.has("in_laws")) p.in_laws = j["in_laws"].boolean();
   if (j.has("not_in_laws")) p.not_in_laws = j["not_in_laws"].text();
+  if (j.has("fabric")) {
+    const In f = j["fabric"];
+    FabricRelaxation r;
+    r.time = relaxation_time(f);
+    r.first = f["first"].number();
+    if (f.has("bootstrap")) r.bootstrap = boot(f["bootstrap"]);
+    p.fabric = r;
+  }
   return p;
 }
 
@@ -246,6 +260,12 @@ StatePointFit state_point(const In& j) {
 bool FitsDocument::has_reversals() const {
   for (const StatePointFit& p : state_points)
     if (!p.steady_only) return true;
+  return false;
+}
+
+bool FitsDocument::has_fabric() const {
+  for (const StatePointFit& p : state_points)
+    if (p.fabric) return true;
   return false;
 }
 

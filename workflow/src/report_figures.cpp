@@ -298,6 +298,21 @@ void tau_figure(Figures& f) {
             num(phi_star_g) + " from this study's phi_G(I_G) fit");
 }
 
+/// The fabric through the relaxation: the central band's a_s(t) per state point against the
+/// time since the reversal (log scale), with its fit (what the paper does not show).
+void fabric_figure(Figures& f) {
+  f.fs.write_atomic(f.fig + "fabric_" + f.cell + ".csv", f.fs.read(f.fdir + "/fabric.csv"));
+  f.draw("fabric", f.common + f.labels +
+                       "set xlabel '{/Symbol g}_w t'\nset ylabel 'a_s = -4 s F_{xy}'\nset "
+                       "logscale x\nplot for [k=0:" +
+                       f.last_k + "] 'fabric_" + f.cell +
+                       ".csv' using (column(1)==k ? $3 : NaN):4:5 with yerrorlines pt 7 ps 0.5" +
+                       f.title + "\n");
+  f.add("fabric",
+        "The contact fabric of the central band after the reversal: its shear component a_s "
+        "along the new drive, from the old steady orientation (negative) to the new one");
+}
+
 }  // namespace
 
 std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,
@@ -337,6 +352,7 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   series_figure(f, "phi_c", "{/Symbol f}_c", 4,
                 "phi_c(t) in the centre: the first phase ends at its maximum");
   tau_figure(f);
+  if (fits.has_fabric()) fabric_figure(f);
   if (!f.ok)
     return "\n*gnuplot failed on some figures of cell " + f.cell + "; the tables are complete.*\n" +
            f.md;

@@ -179,7 +179,33 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
                        c.linear_quality.usable() ? "ok" : c.linear_quality.reason});
   laws.rows.push_back({"chi = a kappa / (1 + b abs(kappa)): a, b", pm(c.a), pm(c.b),
                        c.quality.usable() ? "ok" : c.quality.reason});
-  return {steady, params, relax, laws};
+  std::vector<ReportTable> out{steady, params, relax, laws};
+  if (fits.has_fabric()) {
+    ReportTable fabric{
+        "fabric_" + cell,
+        "The contact fabric of the central band through the relaxation, cell " + cell +
+            " (a_s = -4 s F_xy, the fabric's shear component along the drive s: positive in "
+            "steady shear, negative just after a reversal; a_s(t) = A exp(-t / tau_F) + c, "
+            "tau_F's error from the bootstrap over half periods)",
+        {"state point", "phi_G", "a_s at the first sample", "a_s relaxed (c)", "tau_F",
+         "tau_F / tau_1", "tau_F / tau_2"},
+        {}};
+    for (const StatePointFit& sp : fits.state_points) {
+      if (!sp.fabric) continue;
+      const an::ExponentialFit& f = sp.fabric->time.fit;
+      auto ratio = [&](const RelaxationTime& r) {
+        if (!f.quality.usable() || !r.fit.quality.usable()) return std::string("—");
+        const double q = f.tau.value / r.fit.tau.value;
+        return pm({q, q * std::hypot(f.tau.error / f.tau.value, r.fit.tau.error / r.fit.tau.value)},
+                  2);
+      };
+      fabric.rows.push_back({sp.label, pm(sp.phi_g, 4), pm(bare(sp.fabric->first)),
+                             fit_cell(f.quality, f.offset), fit_cell(f.quality, f.tau),
+                             ratio(sp.tau1), ratio(sp.tau2)});
+    }
+    out.push_back(fabric);
+  }
+  return out;
 }
 
 std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all) {

@@ -22,6 +22,9 @@ const std::vector<TaskKind>& task_kinds() {
   // report 5: md4c HTML, the sensitivity table, data/fits_<cell>.json, the steady source.
   // report 6: the tidy data (data/state_points.csv, series.csv, fits.json), steady-only rows.
   // report 7: the builds table, Markdown escaping, embedded figures, the fidelity table.
+  // aggregate 3: the central band's contact-fabric shear component (halves.csv, central.csv).
+  // fit 4: the fabric's relaxation time tau_F (fits.json "fabric", fabric.csv).
+  // report 8: the fabric table and figure.
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -52,15 +55,15 @@ const std::vector<TaskKind>& task_kinds() {
        run_aggregate_task,
        false,
        "default",
-       2,
+       3,
        "",
        "a state point's series and profiles"},
       {"fit",
-       {"collapse.csv", "fits.json", "series.csv"},
+       {"collapse.csv", "fabric.csv", "fits.json", "series.csv"},
        run_fit_task,
        false,
        "default",
-       3,
+       4,
        "",
        "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
       {"crosscheck",
@@ -76,7 +79,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       7,
+       8,
        "report",
        "the study's report"},
   };

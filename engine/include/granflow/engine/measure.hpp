@@ -34,6 +34,9 @@ double shear_rate_in(const std::vector<double>& centres, const std::vector<doubl
 /// the normal is the branch vector's direction. Needs the contacts of that step
 /// (Simulation::record_contacts(true)); throws std::logic_error otherwise.
 Fabric contact_fabric(const Simulation& sim, double y0, double y1);
+/// contact_fabric of every strip [edges[k], edges[k+1]) in one pass over the contacts
+/// (edges increasing, at least two).
+std::vector<Fabric> strip_fabrics(const Simulation& sim, const std::vector<double>& edges);
 
 /// Contacts per flowing disk over the whole cell (wall contacts count for the flowing partner).
 double mean_coordination(const Simulation& sim);

@@ -22,6 +22,10 @@ struct ReversalSample {
   double time = 0.0;           ///< strain since the reversal (exact step time), in 1/gamma_w
   StripFields bins;            ///< profiles over the flowing region
   StripFields band;            ///< the central band |y - y_c| <= H/6
+  /// The contact fabric (fabric.hpp) of every bin and of the band, from the contacts of the
+  /// sampled step (contact_fabric: by branch-vector midpoint).
+  std::vector<Fabric> bin_fabrics;
+  Fabric band_fabric;
   WallStress walls;
 };
 

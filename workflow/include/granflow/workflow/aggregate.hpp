@@ -3,6 +3,7 @@
 /// The aggregate task of a state point: all half periods of all replicas folded together
 /// (u and tau are already taken along the drive in samples.csv), averaged at equal time
 /// since reversal. Means with standard errors over half periods.
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,6 +16,14 @@ struct SampleRow {
   double direction = 1.0, time = 0.0, y = 0.0;
   bool band = false;
   double phi = 0, u = 0, P = 0, tau = 0, T = 0, Z = 0, wall_P = 0, wall_tau = 0;
+  /// The contact fabric in the lab frame, NaN in samples of an older granflow (15 columns).
+  double fabric_xx = std::nan(""), fabric_xy = std::nan(""), fabric_yy = std::nan("");
+  std::size_t contacts = 0;
+  /// The fabric's shear component along the drive, a_s = -4 direction F_xy: a sin 2 theta_a
+  /// of the Rothenburg-Bathurst distribution (fabric.hpp) measured so that it is positive in
+  /// steady shear (the normals gather along the compression axis, theta_a = 135 degrees for
+  /// du/dy > 0) and changes sign through a reversal, like tau.
+  double fabric_shear() const { return -4.0 * direction * fabric_xy; }
 };
 /// Parses samples.csv; InputError naming \a source and the line on a bad row.
 std::vector<SampleRow> parse_samples(const std::string& text, const std::string& source);

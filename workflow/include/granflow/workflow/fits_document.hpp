@@ -37,6 +37,15 @@ struct RelaxationTime {
   std::string error_source;
 };
 
+/// The contact fabric's relaxation after the reversal ("fabric"): the band's shear
+/// component a_s = -4 direction F_xy (aggregate.hpp), averaged over half periods, fitted by
+/// a_s(t) = A exp(-t / tau_F) + c from the first sample on.
+struct FabricRelaxation {
+  RelaxationTime time;            ///< tau_F ("tau"), A ("amplitude"), c ("asymptote"), errors
+  double first = analysis::kNaN;  ///< a_s at the first sample after the reversal
+  std::optional<analysis::BootstrapEstimate> bootstrap;  ///< of tau_F over half periods
+};
+
 /// The steady values of the steady run before the reversals ("steady_run").
 struct SteadyRunValues {
   analysis::Estimate phi_c, mu_c, i_c, i_g;
@@ -69,6 +78,9 @@ struct StatePointFit {
   std::optional<analysis::RelaxationBootstrap> bootstrap;  ///< over half periods, if run
   bool in_laws = true;
   std::string not_in_laws;  ///< why not (written only when not empty)
+  /// The fabric's relaxation (absent for steady-only points and in aggregates of an older
+  /// granflow, which did not record the contact fabric).
+  std::optional<FabricRelaxation> fabric;
 };
 
 /// "steady": the steady laws over the state points.
@@ -108,6 +120,8 @@ struct FitsDocument {
   CollapseFit collapse;
   /// True when a state point has reversals (a cell of steady-only points has none).
   bool has_reversals() const;
+  /// True when a state point has the fabric's relaxation.
+  bool has_fabric() const;
 };
 
 nlohmann::json to_json(const FitsDocument& doc);
