@@ -12,6 +12,7 @@ add_library(granflow_geometry
   src/particles.cpp
   src/snapshot_io.cpp
   src/statistics.cpp
+  src/steady_sampler.cpp
   src/strip.cpp
 )
 add_library(granflow::geometry ALIAS granflow_geometry)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "granflow/eddm/growth.hpp"
 #include "granflow/eddm/measure.hpp"
@@ -20,40 +21,49 @@ using eddm::Options;
 
 namespace {
 
+/// A rung's own hard reference: its JSON as written (with tc, tc_stiffness, discard and
+/// collapsed), and the result when it did not collapse.
+struct HardRung {
+  nlohmann::json json;
+  std::optional<eddm::HardShearResult> result;
+};
+
 /// One rung: the soft engine at S from the common start, k_n = S P with P the wall pressure
 /// of the single reference \a hard; compared with \a own (the eddm run at the rung's own
 /// t_c, hard_rung) when that did not collapse, else with \a hard.
 nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration& start,
-                         double friction, double S, const nlohmann::json& hard,
-                         const nlohmann::json* own) {
-  const double P = mean_of(hard["walls"]["P"]);
+                         double friction, double S, const eddm::HardShearResult& hard,
+                         const HardRung* own) {
+  const double P = hard.steady.walls.P.mean;
   const Material m = soft_material(spec, friction, S * P);
   SimulationOptions options;
   options.max_overlap = 0.5;  // S = 1e2 overlaps by ~1 % on average, far more in fast impacts
   SoftSimulation sim(start, ContactModel::make(m), options);
-  const nlohmann::json soft = soft_shear(sim, spec, hard["bins"].get<std::size_t>());
+  const SoftShearResult soft = soft_shear(sim, spec, hard.bins);
+  const nlohmann::json steady = to_json(soft.steady);
   nlohmann::json r;
   r["S"] = S;
   r["kn"] = m.stiffness;
   r["dt"] = sim.dt();
   r["collision_time"] = sim.model().collision_time;
-  r["steps"] = soft["steps"];
-  r["walls"] = soft["walls"];
-  r["central"] = soft["central"];
-  r["global"] = soft["global"];
-  r["profiles"] = soft["profiles"];
-  r["contact_duration"] = soft["contact_duration"];
-  r["overlap"] = soft["overlap"];
-  const bool matched = own != nullptr && !(*own)["collapsed"].get<bool>();
-  const nlohmann::json& ref = matched ? *own : hard;
+  r["steps"] = soft.steps;
+  r["walls"] = steady["walls"];
+  r["central"] = steady["central"];
+  r["global"] = steady["global"];
+  r["profiles"] = steady["profiles"];
+  r["contact_duration"] = soft.contact_duration;
+  r["overlap"] = {{"mean", soft.overlap_mean}, {"max", soft.overlap_max}};
+  const bool matched = own != nullptr && own->result.has_value();
+  const eddm::HardShearResult& ref = matched ? *own->result : hard;
   r["reference"] = own == nullptr ? "single" : matched ? "own_tc" : "single (own collapsed)";
-  const Comparison mine = compare(soft, ref), single = compare(soft, hard);
+  const Comparison mine = compare(soft.steady, ref.steady),
+                   single = compare(soft.steady, hard.steady);
   r["errors"] = mine.errors;
   r["errors_sem"] = mine.errors_sem;
-  r["profile_deviation"] = profile_deviation(soft, ref, ref["wall_speed"].get<double>());
-  const double free_time = mean_of(ref["mean_free_time"]);
-  r["indicators"] = {{"Z", mean_of(soft["global"]["Z"])},
-                     {"contact_over_free_time", soft["contact_duration"].get<double>() / free_time},
+  r["profile_deviation"] = profile_deviation(soft.steady, ref.steady, ref.wall_speed);
+  const double free_time = ref.mean_free_time.mean;
+  r["indicators"] = {{"Z", soft.steady.global.Z.value().mean},
+                     {"contact_over_free_time", soft.contact_duration / free_time},
                      {"collision_time_over_free_time", sim.model().collision_time / free_time}};
   // A rung whose own reference collapsed has no hard limit to agree with.
   const bool comparable = own == nullptr || matched;
@@ -62,7 +72,7 @@ nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration&
   r["errors_single"] = single.errors;
   r["errors_sem_single"] = single.errors_sem;
   r["agrees_single"] = single.agrees;
-  if (own != nullptr) r["hard_rung"] = *own;
+  if (own != nullptr) r["hard_rung"] = own->json;
   return r;
 }
 
@@ -70,9 +80,9 @@ nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration&
 /// soft collision time), run for spec.discard strain (the soft engine's, as the start was
 /// equilibrated at another t_c), then measured like the single reference. A collision rate
 /// beyond \a max_rate (20 times the single reference's) counts as collapse.
-nlohmann::json hard_rung(const ShearedCrosscheckSpec& spec, const Configuration& start,
-                         double friction, double S, double tc, const Options& options,
-                         const HardShearSpec& hs, double max_rate) {
+HardRung hard_rung(const ShearedCrosscheckSpec& spec, const Configuration& start, double friction,
+                   double S, double tc, const Options& options, const HardShearSpec& hs,
+                   double max_rate) {
   nlohmann::json out = {{"tc", tc}, {"tc_stiffness", S}, {"discard", spec.discard}};
   Options guarded = options;
   guarded.max_collision_rate =
@@ -82,14 +92,16 @@ nlohmann::json hard_rung(const ShearedCrosscheckSpec& spec, const Configuration&
     const double rate =
         std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
     if (spec.discard > 0.0) sim.advance_to(sim.time() + spec.discard / rate);
-    nlohmann::json h = eddm::run_hard_shear(sim, hs);
-    for (auto it = out.begin(); it != out.end(); ++it) h[it.key()] = it.value();
-    h["collapsed"] = false;
-    return h;
+    HardRung rung;
+    rung.result = eddm::hard_shear(sim, hs);
+    rung.json = eddm::to_json(*rung.result);
+    for (auto it = out.begin(); it != out.end(); ++it) rung.json[it.key()] = it.value();
+    rung.json["collapsed"] = false;
+    return rung;
   } catch (const RunError& e) {
     out["collapsed"] = true;
     out["message"] = e.what();
-    return out;
+    return {out, std::nullopt};
   }
 }
 
@@ -166,9 +178,11 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
                 {"L", spec.length},
                 {"min_gap", min_surface_gap(start)}};
   c["tc"] = tc;
+  eddm::HardShearResult hard;
   try {
     HardSimulation hard_sim(start, hard_model(spec, friction, tc), options);
-    c["hard"] = eddm::run_hard_shear(hard_sim, hs);
+    hard = eddm::hard_shear(hard_sim, hs);
+    c["hard"] = eddm::to_json(hard);
     c["hard"]["collapsed"] = false;
   } catch (const RunError& e) {
     return collapsed(e, start);
@@ -178,7 +192,7 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   // shrinks, the disks cluster towards inelastic collapse and the hard limit is not binary.
   {
     Options guarded = options;
-    const double rate_now = mean_of(c["hard"]["collision_rate"]);
+    const double rate_now = hard.collision_rate.mean;
     guarded.max_collision_rate = 20.0 * rate_now;  // a collapse shows as an exploding rate
     if (spec.max_collision_rate > 0.0)
       guarded.max_collision_rate = std::min(guarded.max_collision_rate, spec.max_collision_rate);
@@ -201,15 +215,15 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   }
   if (progress) progress(0.3);
   std::size_t done = 0;
-  const double p_single = mean_of(c["hard"]["walls"]["P"]);
-  const double max_rate = 20.0 * mean_of(c["hard"]["collision_rate"]);
+  const double p_single = hard.steady.walls.P.mean;
+  const double max_rate = 20.0 * hard.collision_rate.mean;
   for (double S : spec.stiffness) {
-    nlohmann::json own;
+    HardRung own;
     if (spec.match_tc_per_rung)
       own = hard_rung(spec, start, friction, S, soft_collision_time(spec, S, p_single), options, hs,
                       max_rate);
     c["ladder"].push_back(
-        soft_rung(spec, start, friction, S, c["hard"], spec.match_tc_per_rung ? &own : nullptr));
+        soft_rung(spec, start, friction, S, hard, spec.match_tc_per_rung ? &own : nullptr));
     if (progress)
       progress(0.3 +
                0.7 * static_cast<double>(++done) / static_cast<double>(spec.stiffness.size()));

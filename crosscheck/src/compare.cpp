@@ -9,36 +9,35 @@ namespace granflow::crosscheck {
 namespace {
 
 /// Relative difference (soft - hard) / hard and its standard error.
-std::pair<double, double> relative(const nlohmann::json& soft, const nlohmann::json& hard) {
-  const double h = mean_of(hard), d = (mean_of(soft) - h) / h;
-  return {d, std::hypot(sem_of(soft), sem_of(hard)) / std::abs(h)};
+std::pair<double, double> relative(const MeanSem& soft, const MeanSem& hard) {
+  const double h = hard.mean, d = (soft.mean - h) / h;
+  return {d, std::hypot(soft.sem, hard.sem) / std::abs(h)};
 }
 
 }  // namespace
 
-nlohmann::json profile_deviation(const nlohmann::json& soft, const nlohmann::json& hard,
+nlohmann::json profile_deviation(const SteadyShearResult& soft, const SteadyShearResult& hard,
                                  double wall_speed) {
-  const auto& sp = soft["profiles"];
-  const auto& hp = hard["profiles"];
+  const SteadyShearResult::Profile &s_phi = soft.profile("phi"), &h_phi = hard.profile("phi");
+  const SteadyShearResult::Profile &s_u = soft.profile("u"), &h_u = hard.profile("u");
+  const SteadyShearResult::Profile &s_t = soft.profile("T"), &h_t = hard.profile("T");
   double dphi = 0.0, du = 0.0, dt2 = 0.0;
-  const std::size_t n = hp["phi"]["mean"].size();
+  const std::size_t n = h_phi.mean.size();
   for (std::size_t k = 0; k < n; ++k) {
-    dphi = std::max(
-        dphi, std::abs(sp["phi"]["mean"][k].get<double>() - hp["phi"]["mean"][k].get<double>()));
-    du =
-        std::max(du, std::abs(sp["u"]["mean"][k].get<double>() - hp["u"]["mean"][k].get<double>()));
-    const double th = hp["T"]["mean"][k].get<double>();
-    const double rel = th > 0.0 ? sp["T"]["mean"][k].get<double>() / th - 1.0 : 0.0;
+    dphi = std::max(dphi, std::abs(s_phi.mean[k] - h_phi.mean[k]));
+    du = std::max(du, std::abs(s_u.mean[k] - h_u.mean[k]));
+    const double th = h_t.mean[k];
+    const double rel = th > 0.0 ? s_t.mean[k] / th - 1.0 : 0.0;
     dt2 += rel * rel / static_cast<double>(n);
   }
   return {{"phi", dphi}, {"u", du / std::abs(wall_speed)}, {"T", std::sqrt(dt2)}};
 }
 
-Comparison compare(const nlohmann::json& soft, const nlohmann::json& hard) {
-  const auto [eP, sP] = relative(soft["walls"]["P"], hard["walls"]["P"]);
-  const auto [eM, sM] = relative(soft["walls"]["mu"], hard["walls"]["mu"]);
-  const auto [eT, sT] = relative(soft["global"]["T"], hard["global"]["T"]);
-  const auto [eC, sC] = relative(soft["central"]["mu"], hard["central"]["mu"]);
+Comparison compare(const SteadyShearResult& soft, const SteadyShearResult& hard) {
+  const auto [eP, sP] = relative(soft.walls.P, hard.walls.P);
+  const auto [eM, sM] = relative(soft.walls.mu, hard.walls.mu);
+  const auto [eT, sT] = relative(soft.global.T, hard.global.T);
+  const auto [eC, sC] = relative(soft.central.mu, hard.central.mu);
   Comparison c;
   c.errors = {{"P", eP}, {"mu", eM}, {"T", eT}, {"mu_c", eC}};
   c.errors_sem = {{"P", sP}, {"mu", sM}, {"T", sT}, {"mu_c", sC}};

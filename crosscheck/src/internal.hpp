@@ -14,6 +14,7 @@
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/simulation.hpp"
+#include "granflow/geometry/steady_sampler.hpp"
 
 namespace granflow::crosscheck {
 
@@ -46,10 +47,19 @@ void validate(const CrosscheckSpec& spec);
 void validate(const ShearedCrosscheckSpec& spec, const std::vector<double>& phis);
 
 // soft_shear.cpp
+/// What soft_shear measures: the shared sampler's statistics (geometry/steady_sampler.hpp:
+/// walls, central, global with Z, profiles phi, u, T, tau, P on the hard run's bins) and
+/// the soft engine's own: steps, the mean contact duration, the overlaps.
+struct SoftShearResult {
+  SteadyShearResult steady;
+  std::uint64_t steps = 0;
+  double contact_duration = 0.0;  ///< by Little's law, in 1/gamma_w
+  double overlap_mean = 0.0, overlap_max = 0.0;
+};
 /// Steady shear of the soft engine measured like eddm's run_hard_shear (sheared_cell.hpp),
-/// on \a bins y-bins; JSON with its keys (walls, central, global, profiles) plus steps,
-/// contact_duration and overlap {mean, max}.
-nlohmann::json soft_shear(SoftSimulation& sim, const ShearedCrosscheckSpec& spec, std::size_t bins);
+/// on \a bins y-bins.
+SoftShearResult soft_shear(SoftSimulation& sim, const ShearedCrosscheckSpec& spec,
+                           std::size_t bins);
 
 // compare.cpp
 /// Relative errors of the soft rung \a soft against the hard run \a hard: errors, errors_sem
@@ -58,9 +68,9 @@ struct Comparison {
   nlohmann::json errors, errors_sem;
   bool agrees = false, agrees_2sem = false;
 };
-Comparison compare(const nlohmann::json& soft, const nlohmann::json& hard);
+Comparison compare(const SteadyShearResult& soft, const SteadyShearResult& hard);
 /// Largest deviations of the soft profiles from the hard ones (same bins).
-nlohmann::json profile_deviation(const nlohmann::json& soft, const nlohmann::json& hard,
+nlohmann::json profile_deviation(const SteadyShearResult& soft, const SteadyShearResult& hard,
                                  double wall_speed);
 /// Smallest S from which on every rung agrees (null if none), by the flag \a key.
 nlohmann::json smallest_agreeing(const nlohmann::json& ladder, const char* key = "agrees");

@@ -15,6 +15,7 @@
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/snapshot_io.hpp"
 #include "granflow/geometry/statistics.hpp"
+#include "granflow/geometry/steady_sampler.hpp"
 
 namespace granflow {
 namespace {
@@ -23,13 +24,6 @@ namespace {
 double wall_shear_rate(const Simulation& sim) {
   return std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
 }
-
-/// Time series of one run's samples.
-struct Series {
-  std::vector<double> wall_p, wall_tau, central_p, central_tau, central_phi, phi_g, z, temperature;
-  std::vector<std::vector<double>> phi, u, temp, sxx, sxy, syy,
-      coord;  // [field][sample * bins + k]
-};
 
 }  // namespace
 
@@ -80,7 +74,7 @@ ShearSteps shear_steps(const ShearSpec& spec, double rate, double dt) {
 
 std::uint64_t ShearSpec::sample_count(double rate, double dt) const {
   const ShearSteps s = shear_steps(*this, rate, dt);
-  return s.total / s.every - (std::max<std::uint64_t>(s.skip, 1) - 1) / s.every;
+  return SampleSchedule::multiples(s.total, s.skip, s.every).count;
 }
 
 void ShearSpec::validate(double rate, double dt) const {
@@ -198,18 +192,22 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
       .check(0.5 * std::abs(sim.walls().top_vx - sim.walls().bottom_vx));
   const double dt = sim.dt();
   spec.validate(rate, dt);  // (too few samples: refused now, not after the run)
-  const auto [total, skip, every] = shear_steps(spec, rate, dt);
-  const std::uint64_t sample_count = spec.sample_count(rate, dt);
+  const ShearSteps steps_of = shear_steps(spec, rate, dt);
+  const std::uint64_t total = steps_of.total;
+  const SampleSchedule schedule =
+      SampleSchedule::multiples(steps_of.total, steps_of.skip, steps_of.every);
   const auto snap_every =
       std::max<std::uint64_t>(1, std::llround(spec.snapshot_every / (rate * dt)));
   const std::size_t bins =
       spec.bins ? spec.bins : std::max<std::size_t>(4, std::lround(cell.flow_height()));
   const double shear_dir = shear_sign(sim.walls());
 
-  Series s;
-  std::vector<std::vector<double>>* fields[] = {&s.phi, &s.u,   &s.temp, &s.sxx,
-                                                &s.sxy, &s.syy, &s.coord};
-  for (auto* f : fields) f->assign(1, {});
+  // The profiles, in this order (the sampler's layout).
+  enum Profile : std::size_t { kPhi, kU, kT, kSigmaXX, kTau, kP, kZ };
+  SteadyLayout layout;
+  layout.bins = bins;
+  layout.profiles = {"phi", "u", "T", "sigma_xx", "tau", "P", "Z"};
+  layout.coordination = true;
   std::vector<double> centres;
   double stepping = 0.0;
   const std::uint64_t start = sim.steps();
@@ -217,82 +215,68 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   std::unique_ptr<AtomicFileWriter> snapshots;
   if (!spec.snapshots.empty()) snapshots = std::make_unique<AtomicFileWriter>(spec.snapshots);
   const LammpsTypes types;
-  while (done < total) {
-    // Run to the next sample, snapshot or the end, recording contacts only on the last step.
-    const std::uint64_t first = std::max<std::uint64_t>(skip, done + 1);
-    const std::uint64_t sample_at = (first + every - 1) / every * every;
-    const std::uint64_t snapshot_at = snapshots ? (done / snap_every + 1) * snap_every : total;
-    const std::uint64_t target = std::min({total, sample_at, snapshot_at});
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.run(target - done - 1);
-    sim.record_contacts(true);
-    sim.step();
-    sim.record_contacts(false);
-    stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    done = target;
-    if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
-    if (snapshots && done == snapshot_at)
-      snapshots->append(format_lammps_dump(sim.configuration(), types, sim.steps()));
-    if (done != sample_at) continue;
-    // One sample.
+  // Runs to step \a until, in chunks that end at each snapshot, recording contacts only on a
+  // chunk's last step.
+  auto run_to = [&](std::uint64_t until) {
+    while (done < until) {
+      const std::uint64_t snapshot_at = snapshots ? (done / snap_every + 1) * snap_every : total;
+      const std::uint64_t target = std::min({total, until, snapshot_at});
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.run(target - done - 1);
+      sim.record_contacts(true);
+      sim.step();
+      sim.record_contacts(false);
+      stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      done = target;
+      if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
+      if (snapshots && done == snapshot_at)
+        snapshots->append(format_lammps_dump(sim.configuration(), types, sim.steps()));
+    }
+  };
+  // One sample: the forces and contacts of its step.
+  auto measure = [&](SteadySample& out) {
     const std::vector<double> edges = flow_bins(sim.cell(), bins);
     const StripFields f = measure_strips(sim, edges);
     const StripFields c = measure_strips(sim, central_band(sim.cell()));
-    const WallStress w = wall_stress(sim);
-    s.wall_p.push_back(w.pressure);
-    s.wall_tau.push_back(w.shear);
-    s.central_p.push_back(c.sigma_yy(0));
-    s.central_tau.push_back(-shear_dir * c.sigma_xy(0));
-    s.central_phi.push_back(c.phi[0]);
-    double phi_sum = 0.0;
-    for (double v : f.phi) phi_sum += v;
-    s.phi_g.push_back(phi_sum / static_cast<double>(bins));
-    s.z.push_back(mean_coordination(sim));
-    double t_sum = 0.0;
-    for (double v : f.temperature) t_sum += v;
-    s.temperature.push_back(t_sum / static_cast<double>(bins));
-    centres.resize(bins);
+    out.walls = wall_stress(sim);
+    out.central_p = c.sigma_yy(0);
+    out.central_tau = -shear_dir * c.sigma_xy(0);
+    out.central_phi = c.phi[0];
+    out.phi_g = strip_mean(f.phi);
+    out.coordination = mean_coordination(sim);
+    out.temperature = strip_mean(f.temperature);
+    centres = strip_centres(edges, sim.cell().centre_y());
     for (std::size_t k = 0; k < bins; ++k) {
-      centres[k] = 0.5 * (edges[k] + edges[k + 1]) - sim.cell().centre_y();
-      s.phi[0].push_back(f.phi[k]);
-      s.u[0].push_back(f.u[k]);
-      s.temp[0].push_back(f.temperature[k]);
-      s.sxx[0].push_back(f.sigma_xx(k));
-      s.sxy[0].push_back(-shear_dir * f.sigma_xy(k));
-      s.syy[0].push_back(f.sigma_yy(k));
-      s.coord[0].push_back(f.coordination[k]);
+      out.profiles[kPhi][k] = f.phi[k];
+      out.profiles[kU][k] = f.u[k];
+      out.profiles[kT][k] = f.temperature[k];
+      out.profiles[kSigmaXX][k] = f.sigma_xx(k);
+      out.profiles[kTau][k] = -shear_dir * f.sigma_xy(k);
+      out.profiles[kP][k] = f.sigma_yy(k);
+      out.profiles[kZ][k] = f.coordination[k];
     }
-  }
+  };
+  const SteadySeries s = sample_steady(schedule, layout, run_to, measure);
+  run_to(total);  // the steps after the last sample
   if (snapshots) snapshots->commit();
-  const std::size_t samples = s.wall_p.size();
-  if (samples != sample_count)
+  const std::size_t samples = s.size();
+  if (samples != spec.sample_count(rate, dt))
     throw std::logic_error("run_shear: " + std::to_string(samples) + " samples, " +
-                           std::to_string(sample_count) + " expected");
-  const std::size_t nb = std::min(spec.blocks, samples);
-  nlohmann::json out;
-  out["walls"]["P"] = to_json(block_average(s.wall_p, nb));
-  out["walls"]["tau"] = to_json(block_average(s.wall_tau, nb));
-  out["walls"]["mu"] =
-      to_json(block_ratio(s.wall_tau, s.wall_p, nb, [](double t, double p) { return t / p; }));
-  out["central"]["P"] = to_json(block_average(s.central_p, nb));
-  out["central"]["tau"] = to_json(block_average(s.central_tau, nb));
-  out["central"]["mu"] = to_json(
-      block_ratio(s.central_tau, s.central_p, nb, [](double t, double p) { return t / p; }));
-  out["central"]["phi"] = to_json(block_average(s.central_phi, nb));
-  out["global"]["phi_G"] = to_json(block_average(s.phi_g, nb));
-  out["global"]["Z"] = to_json(block_average(s.z, nb));
-  out["global"]["T"] = to_json(block_average(s.temperature, nb));
+                           std::to_string(spec.sample_count(rate, dt)) + " expected");
+  SteadyShearResult r = steady_statistics(s, layout, spec.blocks, centres);
+  const std::size_t nb = r.blocks;
   // Inertial numbers: I = gamma d / sqrt(P / rho), block by block.
   const double density = sim.density();
   const double H = sim.cell().flow_height();
   const double band = H / 6.0;
   const std::size_t per_block = samples / nb;
+  const std::vector<std::vector<double>>& u = s.profiles[kU];
   std::vector<double> central_i, central_rate, global_i;
   for (std::size_t b = 0; b < nb; ++b) {
     std::vector<double> u_mean(bins, 0.0);
     double pc = 0.0, pw = 0.0;
     for (std::size_t t = b * per_block; t < (b + 1) * per_block; ++t) {
-      for (std::size_t k = 0; k < bins; ++k) u_mean[k] += s.u[0][t * bins + k] / per_block;
+      for (std::size_t k = 0; k < bins; ++k) u_mean[k] += u[k][t] / per_block;
       pc += s.central_p[t] / per_block;
       pw += s.wall_p[t] / per_block;
     }
@@ -301,27 +285,10 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
     central_i.push_back(pc > 0.0 ? g / std::sqrt(pc / density) : 0.0);
     global_i.push_back(pw > 0.0 ? rate / std::sqrt(pw / density) : 0.0);
   }
-  out["central"]["shear_rate"] = to_json(mean_sem(central_rate));
-  out["central"]["I"] = to_json(mean_sem(central_i));
-  out["global"]["I_G"] = to_json(mean_sem(global_i));
-  // Profiles: mean and standard error over blocks, bin by bin.
-  nlohmann::json prof;
-  prof["y"] = centres;
-  const std::pair<const char*, std::vector<double>*> named[] = {
-      {"phi", &s.phi[0]}, {"u", &s.u[0]},   {"T", &s.temp[0]}, {"sigma_xx", &s.sxx[0]},
-      {"tau", &s.sxy[0]}, {"P", &s.syy[0]}, {"Z", &s.coord[0]}};
-  for (const auto& [name, data] : named) {
-    std::vector<double> mean(bins), sem(bins);
-    for (std::size_t k = 0; k < bins; ++k) {
-      std::vector<double> series(samples);
-      for (std::size_t t = 0; t < samples; ++t) series[t] = (*data)[t * bins + k];
-      const MeanSem m = block_average(series, nb);
-      mean[k] = m.mean;
-      sem[k] = m.sem;
-    }
-    prof[name] = {{"mean", mean}, {"sem", sem}};
-  }
-  out["profiles"] = prof;
+  r.central.shear_rate = mean_sem(central_rate);
+  r.central.I = mean_sem(central_i);
+  r.global.I_G = mean_sem(global_i);
+  nlohmann::json out = to_json(r);
   const std::uint64_t steps = sim.steps() - start;
   out["steps"] = steps;
   out["strain"] = spec.strain;

@@ -14,6 +14,7 @@
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/geometry/steady_sampler.hpp"
 #include "granflow/geometry/units.hpp"
 #include "granflow/workflow/aggregate.hpp"
 #include "granflow/workflow/task_kinds.hpp"
@@ -255,6 +256,8 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
     chunks.push_back(parse_samples(fs.read(path), path));
   }
   const double height = steady["cell"]["H"].get<double>();
+  // The steady run's statistics as the typed result, written back in its one JSON form.
+  const json sections = to_json(steady_shear_result(steady));
   const Aggregate a = aggregate_samples(chunks, height, state.density);
   // The other convention of phi_G: the flowing disks' area N <a> over L H (the steady
   // task's phi_G counts all disk area between the wall faces, wall caps included).
@@ -265,15 +268,16 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
   fs.write_atomic(dir + "/profiles.csv", a.profiles);
   fs.write_atomic(dir + "/central.csv", a.central);
   fs.write_atomic(dir + "/halves.csv", a.halves);
-  json s = {
-      {"label", task["label"]},
-      {"H", height},
-      {"density", state.density},
-      {"half_periods", a.half_periods},
-      {"phi_G_flowing", flowing_area / (state.cell.length * height)},
-      {"steady",
-       {{"walls", steady["walls"]}, {"central", steady["central"]}, {"global", steady["global"]}}},
-      {"profiles", steady["profiles"]}};
+  json s = {{"label", task["label"]},
+            {"H", height},
+            {"density", state.density},
+            {"half_periods", a.half_periods},
+            {"phi_G_flowing", flowing_area / (state.cell.length * height)},
+            {"steady",
+             {{"walls", sections["walls"]},
+              {"central", sections["central"]},
+              {"global", sections["global"]}}},
+            {"profiles", sections["profiles"]}};
   fs.write_atomic(dir + "/steady.json", s.dump(2) + "\n");
 }
 

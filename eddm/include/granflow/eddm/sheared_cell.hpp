@@ -7,12 +7,14 @@
 /// y-bins and in the central band, area fraction, velocity and temperature profiles, the
 /// collision rate, the mean free time and the TC and sliding fractions.
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <vector>
 
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/geometry/field_rule.hpp"
 #include "granflow/geometry/progress.hpp"
+#include "granflow/geometry/steady_sampler.hpp"
 
 namespace granflow::eddm {
 
@@ -38,29 +40,40 @@ struct HardShearSpec {
 /// Its rule wall_speed is the walls' speed U_w the run shears at (not a member of the spec).
 const std::vector<FieldRule>& hard_shear_rules();
 
+/// What run_hard_shear measures: the steady-shear statistics of the shared sampler
+/// (geometry/steady_sampler.hpp) and eddm's own. \a steady has walls.{P, tau, mu, tau_top,
+/// tau_bottom} (tau_top/bottom: each wall's own drag, equal in steady state by momentum
+/// balance), central.{P, tau, mu, phi} (the middle third of the bins), global.{phi_G, T,
+/// sigma_xy_bulk (the strip-resolved -s sigma_xy averaged over the bins)}, profiles.{y, phi,
+/// u, T, tau, P, tau_kinetic} (y relative to y_c). Each {mean, sem} over blocks of the samples;
+/// stresses in m_p gamma_w^2, T in m_p d^2 gamma_w^2, times in 1/gamma_w.
+struct HardShearResult {
+  SteadyShearResult steady;
+  MeanSem collision_rate;    ///< collisions of any kind per flowing disk per unit time, once each
+  MeanSem mean_free_time;    ///< time between two collisions of one flowing disk
+  MeanSem tc_fraction;       ///< share of collisions made elastic by the TC model
+  MeanSem sliding_fraction;  ///< share in Walton's sliding branch
+  std::uint64_t collisions = 0;
+  double strain = 0.0;
+  std::size_t samples = 0, bins = 0;
+  double max_overlap = 0.0, wall_speed = 0.0, shear_rate = 0.0;
+  std::size_t N = 0;  ///< the cell: flowing disks, length, flow height, wall thickness
+  double L = 0.0, H = 0.0, W = 0.0;
+};
+
 /// Shears \a sim at its walls' current speed (walls of infinite mass at +-U_w, fixed in y)
-/// for spec.strain from now on and returns JSON with the keys of run_shear where they exist
-/// (each {mean, sem} over blocks of the samples; stresses in m_p gamma_w^2, T in
-/// m_p d^2 gamma_w^2, times in 1/gamma_w):
-///   walls.{P, tau, mu, tau_top, tau_bottom} (tau_top/bottom: each wall's own drag, equal in
-///   steady state by momentum balance), central.{P, tau, mu, phi},
-///   global.{phi_G, T, sigma_xy_bulk (the strip-resolved -s sigma_xy averaged over the bins)},
-///   profiles.{y, phi, u, T, tau, P} ({mean, sem} arrays; y relative to y_c),
-///   collision_rate (collisions of any kind per flowing disk per unit time, each counted
-///   once), mean_free_time (time between two collisions of one flowing disk), tc_fraction
-///   (share of collisions made elastic by the TC model), sliding_fraction (Walton's sliding
-///   branch), collisions, strain, samples, bins, max_overlap, wall_speed, cell.{N, L, H, W}.
-/// Throws InputError on a bad spec (naming the field: spec.validate()), RunError from the engine's
-/// guards (the inelastic-collapse guard included).
+/// for spec.strain from now on, sampled by the shared sampler every spec.sample_every (its
+/// clock counts sampling intervals; nothing discarded: a caller discards by advancing first).
+/// Throws InputError on a bad spec (naming the field: spec.validate()), RunError from the
+/// engine's guards (the inelastic-collapse guard included).
+HardShearResult hard_shear(Simulation& sim, const HardShearSpec& spec);
+
+/// The JSON of a hard shear, with the keys of run_shear where they exist: to_json of the
+/// steady result, then collision_rate, mean_free_time, tc_fraction, sliding_fraction,
+/// collisions, strain, samples, bins, max_overlap, wall_speed, shear_rate, cell.{N, L, H, W}.
+nlohmann::json to_json(const HardShearResult& r);
+
+/// hard_shear as JSON (to_json): what the cross-check writes of its hard references.
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec);
-
-/// One sampled profile: its name and its samples per bin (samples[bin][k]).
-using NamedProfile = std::pair<const char*, const std::vector<std::vector<double>>*>;
-
-/// Profiles as both engines' crosscheck JSON holds them: {"y": bin centres relative to the
-/// cell's centre, in d; name: {"mean": [...], "sem": [...]} per profile}, standard errors from
-/// \a blocks block averages. \a edges: the bin edges in y (bins + 1), in d.
-nlohmann::json profile_json(const Cell& cell, const std::vector<double>& edges,
-                            const std::vector<NamedProfile>& profiles, std::size_t blocks);
 
 }  // namespace granflow::eddm

@@ -59,7 +59,11 @@ const std::vector<FieldRule>& shear_rules();
 
 /// Shears at the walls' current speed, returns the JSON document of `granflow shear`
 /// (keys in docs/cli.md): walls.{P,tau,mu}, central.{P,tau,mu,phi,I,shear_rate},
-/// global.{phi_G,I_G,Z,T}, profiles, steps, particle_steps_per_s, model, cell.
+/// global.{phi_G,I_G,Z,T}, profiles, steps, particle_steps_per_s, model, cell. Sampled by the
+/// shared steady-shear sampler (geometry/steady_sampler.hpp: its clock counts time steps, the
+/// schedule SampleSchedule::multiples of sample_count); walls, central, global and profiles
+/// are its SteadyShearResult's one JSON form, with the inertial numbers and the central shear
+/// rate of this engine added from the block means of the series.
 nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec);
 
 /// Preparation: compress under the imposed stress P_e on the top wall while shearing at
