@@ -370,4 +370,23 @@ TEST_CASE("the fabric's relaxation time: recovered from synthetic half periods, 
   const json g = run_fits({{"bootstrap", 0}}, old);
   for (const json& sp : g["state_points"]) CHECK_FALSE(sp.contains("fabric"));
   CHECK(old.read("/w/partial/fit/fabric.csv") == "state_point,label,time,fabric_c,fabric_c_sem\n");
+  // The column of a new aggregate over samples of an older granflow: all NaN, no fabric
+  // either (and one NaN among numbers, chunks of both kinds, the same).
+  for (bool all : {true, false}) {
+    FakeFileSystem mixed;
+    for (std::size_t k = 0; k < kInertialG.size(); ++k) {
+      write_aggregate(k, mixed, 100 + k, 0.5);
+      const std::string path = "/w/tasks/aggregate-" + std::to_string(k) + "/halves.csv";
+      std::string h = mixed.read(path);
+      for (std::size_t at = h.find('\n'), n = 0; at != std::string::npos && at + 1 < h.size();
+           at = h.find('\n', at + 1), ++n) {
+        if (!all && n != 7) continue;
+        const std::size_t end = h.find('\n', at + 1), comma = h.rfind(',', end);
+        h.replace(comma + 1, end - comma - 1, "nan");
+      }
+      mixed.write_atomic(path, h);
+    }
+    const json m = run_fits({{"bootstrap", 0}}, mixed);
+    for (const json& sp : m["state_points"]) CHECK_FALSE(sp.contains("fabric"));
+  }
 }

@@ -80,8 +80,9 @@ void read_halves(const Table& h, Point& p) {
       p.fabric.values[index[{chunk[r], half[r]}] * times + static_cast<std::size_t>(ti[r])] =
           fabric[r];
     // Samples of an older granflow within the chunks (NaN): no fabric for this point.
-    for (double v : p.fabric.values)
-      if (std::isnan(v)) p.fabric = {};
+    if (std::any_of(p.fabric.values.begin(), p.fabric.values.end(),
+                    [](double v) { return std::isnan(v); }))
+      p.fabric = {};
   }
   for (double v : p.cycles.phi_c.values)
     if (std::isnan(v))
