@@ -236,9 +236,10 @@ std::vector<double> errors(const std::vector<an::Estimate>& e) {
 /// The fabric's relaxation after the reversal: the band's a_s(t) averaged over the half
 /// periods, fitted from the first sample by a_s = A exp(-t / tau_F) + c (t from the
 /// reversal: A the decaying part at the reversal, c the steady value), weighted by the
-/// half periods' standard errors; tau_F's error from a bootstrap over half periods when
-/// there is one.
-FabricRelaxation fabric_relaxation(const Point& p, const an::BootstrapOptions& bopt) {
+/// half periods' standard errors (\a means: cycle_means of p.fabric); tau_F's error from a
+/// bootstrap over half periods when there is one.
+FabricRelaxation fabric_relaxation(const Point& p, const std::vector<MeanSem>& means,
+                                   const an::BootstrapOptions& bopt) {
   an::ExponentialOptions eo;
   eo.offset = true;
   auto fit = [&](const std::vector<MeanSem>& m) {
@@ -251,7 +252,6 @@ FabricRelaxation fabric_relaxation(const Point& p, const an::BootstrapOptions& b
     }
     return an::fit_exponential(p.times, y, weighted ? e : std::vector<double>{}, eo);
   };
-  const std::vector<MeanSem> means = an::cycle_means(p.fabric);
   FabricRelaxation f;
   f.time.fit = fit(means);
   f.time.fit_error = f.time.fit.tau.error;
@@ -453,8 +453,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       series += '\n';
     }
     if (p.fabric.cycles > 0) {
-      sp.fabric = fabric_relaxation(p, bopt);
       const std::vector<MeanSem> m = an::cycle_means(p.fabric);
+      sp.fabric = fabric_relaxation(p, m, bopt);
       for (std::size_t i = 0; i < t.size(); ++i) {
         fabric_csv += std::to_string(k) + "," + p.label;
         for (double v : {t[i], m[i].mean, m[i].sem}) {
