@@ -95,7 +95,8 @@ std::vector<BootstrapEstimate> bootstrap_cycles(const std::vector<CycleMatrix>& 
   std::vector<std::size_t> rows(cycles);
   for (std::size_t r = 0; r < options.resamples; ++r) {
     // uniform01 < 1, so the index stays below the number of cycles.
-    for (std::size_t& row : rows) row = static_cast<std::size_t>(uniform01(rng) * cycles);
+    for (std::size_t& row : rows)
+      row = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(cycles));
     const std::vector<double> values = estimator(means_of(rows));
     for (std::size_t q = 0; q < quantities; ++q) {
       const double v = q < values.size() ? values[q] : kNaN;

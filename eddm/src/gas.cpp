@@ -101,7 +101,8 @@ Series measure(Simulation& sim, const HardGasSpec& spec, std::uint64_t total, Tr
     s.z.push_back(avg.compressibility(sim.cell().flow_area(), sim.flowing_count()));
     s.rate.push_back(avg.collision_rate);
     s.tc_share.push_back(avg.tc_elastic_fraction);
-    if (spec.progress) spec.progress(static_cast<double>(k + 1) / spec.samples);
+    if (spec.progress)
+      spec.progress(static_cast<double>(k + 1) / static_cast<double>(spec.samples));
   }
   return s;
 }
@@ -190,7 +191,8 @@ nlohmann::json run_hard_gas(const HardGasSpec& spec) {
   spec.validate();
   const std::uint64_t n = spec.count;
   Simulation sim(make_hard_gas(spec), CollisionModel{});
-  sim.run_collisions(static_cast<std::uint64_t>(std::llround(spec.equilibrate * n)));
+  sim.run_collisions(
+      static_cast<std::uint64_t>(std::llround(spec.equilibrate * static_cast<double>(n))));
   sim.set_model(spec.model);
   const double e0 = sim.kinetic_energy(), t0 = temperature(sim), time0 = sim.time();
   const std::uint64_t c0 = sim.collisions(), events0 = sim.events();

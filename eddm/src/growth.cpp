@@ -119,7 +119,8 @@ std::vector<std::array<double, 2>> place_between(const Cell& cell, double y_lo, 
   };
   auto add = [&](const Placed& d) {
     const auto [cx, cy] = bin_of(d.x, d.y);
-    bins[static_cast<std::size_t>(cy * nx + cx)].push_back(d);
+    bins[static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(cx)]
+        .push_back(d);
   };
   double r_fixed = 0.0;
   for (std::size_t i = 0; i < fixed.size(); ++i) {
@@ -134,7 +135,8 @@ std::vector<std::array<double, 2>> place_between(const Cell& cell, double y_lo, 
       if (ry < 0 || ry >= ny) continue;
       for (int ox = -1; ox <= 1; ++ox) {
         const int rx = (cx + ox + nx) % nx;
-        for (const Placed& o : bins[static_cast<std::size_t>(ry * nx + rx)]) {
+        for (const Placed& o : bins[static_cast<std::size_t>(ry) * static_cast<std::size_t>(nx) +
+                                    static_cast<std::size_t>(rx)]) {
           const double dx = cell.min_image_x(d.x - o.x), dy = d.y - o.y;
           if (dx * dx + dy * dy < (d.r + o.r) * (d.r + o.r)) return false;
         }

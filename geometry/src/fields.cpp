@@ -5,7 +5,8 @@ namespace granflow {
 std::vector<double> flow_bins(const Cell& cell, std::size_t bins) {
   std::vector<double> edges(bins + 1);
   const double y0 = cell.periodic_y ? 0.0 : cell.wall_bottom, h = cell.flow_height();
-  for (std::size_t k = 0; k <= bins; ++k) edges[k] = y0 + h * static_cast<double>(k) / bins;
+  for (std::size_t k = 0; k <= bins; ++k)
+    edges[k] = y0 + h * static_cast<double>(k) / static_cast<double>(bins);
   return edges;
 }
 

@@ -333,8 +333,10 @@ Configuration make_periodic_box(const BoxSpec& spec) {
     // Triangular lattice: rows of `cols` sites spaced a, rows spaced a sqrt(3)/2, an even
     // number of rows so the lattice is periodic in y; N of the sites filled at random. A
     // square box needs cols a = rows a sqrt(3)/2, so rows = sqrt(N / (sqrt(3)/2)).
-    int rows = 2 * std::max(1, static_cast<int>(std::round(
-                                   std::sqrt(spec.count / (0.5 * std::sqrt(3.0))) / 2.0)));
+    int rows =
+        2 * std::max(
+                1, static_cast<int>(std::round(
+                       std::sqrt(static_cast<double>(spec.count) / (0.5 * std::sqrt(3.0))) / 2.0)));
     int cols = static_cast<int>(std::ceil(static_cast<double>(spec.count) / rows));
     const double a = std::sqrt(area / (phi * cols * rows * std::sqrt(3.0) / 2.0));
     if (a < d_max)
@@ -346,7 +348,8 @@ Configuration make_periodic_box(const BoxSpec& spec) {
     std::vector<std::size_t> sites(static_cast<std::size_t>(rows) * cols);
     for (std::size_t k = 0; k < sites.size(); ++k) sites[k] = k;
     for (std::size_t k = sites.size(); k > 1; --k)  // Fisher-Yates with our own uniform01
-      std::swap(sites[k - 1], sites[static_cast<std::size_t>(uniform01(rng) * k)]);
+      std::swap(sites[k - 1],
+                sites[static_cast<std::size_t>(uniform01(rng) * static_cast<double>(k))]);
     for (std::size_t k = 0; k < spec.count; ++k) {
       const int row = static_cast<int>(sites[k] / cols), col = static_cast<int>(sites[k] % cols);
       disks.push_back({(col + 0.5 * (row % 2) + 0.25) * a, (row + 0.5) * a * std::sqrt(3.0) / 2.0,

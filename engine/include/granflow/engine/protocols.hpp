@@ -120,7 +120,7 @@ Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const
 /// run_prepare, as `granflow prepare`, the prepare task and the Python module do: the
 /// material is stored in the configuration; with bulk walls the summary has `bulk_walls`
 /// and \a prep's progress runs over the bulk run (first half) and the preparation.
-struct PreparedCell {
+struct PreparedCell {  // NOLINT(bugprone-exception-escape): json's noexcept move
   Configuration config;
   nlohmann::json summary;
 };

@@ -37,7 +37,8 @@ MeanSem block_ratio(const std::vector<double>& a, const std::vector<double>& b, 
   double sa = 0.0, sb = 0.0;
   for (double v : a) sa += v;
   for (double v : b) sb += v;
-  if (!a.empty()) out.mean = f(sa / a.size(), sb / b.size());
+  if (!a.empty())
+    out.mean = f(sa / static_cast<double>(a.size()), sb / static_cast<double>(b.size()));
   return out;
 }
 
