@@ -27,7 +27,8 @@ Configuration common_start(const CrosscheckSpec& spec, double phi) {
   g.diameters = spec.diameters;
   g.seed = spec.seed;
   HardSimulation sim(eddm::make_hard_gas(g), CollisionModel{});
-  sim.run_collisions(static_cast<std::uint64_t>(spec.equilibrate * spec.count));
+  sim.run_collisions(
+      static_cast<std::uint64_t>(spec.equilibrate * static_cast<double>(spec.count)));
   sim.synchronize();
   return sim.configuration();
 }
@@ -36,7 +37,8 @@ Configuration common_start(const CrosscheckSpec& spec, double phi) {
 MeanSem hard_z(const CrosscheckSpec& spec, const Configuration& start) {
   HardSimulation sim(start, CollisionModel{});
   const auto per = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(spec.hard_collisions * spec.count / spec.samples));
+      1, static_cast<std::uint64_t>(spec.hard_collisions * static_cast<double>(spec.count) /
+                                    static_cast<double>(spec.samples)));
   std::vector<double> z;
   for (std::size_t s = 0; s < spec.samples; ++s) {
     const eddm::CollisionTotals a = sim.totals();

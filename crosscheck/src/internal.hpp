@@ -54,7 +54,7 @@ nlohmann::json soft_shear(SoftSimulation& sim, const ShearedCrosscheckSpec& spec
 // compare.cpp
 /// Relative errors of the soft rung \a soft against the hard run \a hard: errors, errors_sem
 /// and the agreement flags (point estimates; 1 % not excluded at two standard errors).
-struct Comparison {
+struct Comparison {  // NOLINT(bugprone-exception-escape): json's noexcept move
   nlohmann::json errors, errors_sem;
   bool agrees = false, agrees_2sem = false;
 };

@@ -48,13 +48,13 @@ double crosscheck_cost(const json& params) {
   if (params["part"] == 1) {
     const json& g = params["gas"];
     for (double s : numbers(g["stiffness"]))  // k_n = S k T / d^2 with k T = 1
-      cost +=
-          g["phi"].size() * g["N"].get<double>() * g["duration"].get<double>() * steps_per_time(s);
+      cost += static_cast<double>(g["phi"].size()) * g["N"].get<double>() *
+              g["duration"].get<double>() * steps_per_time(s);
   } else {
     const json& c = params["cell"];
     const json& phis = c[params["part"] == 2 ? "phi_binary" : "phi_dense"];
     for (double s : numbers(c["stiffness"]))
-      cost += phis.size() * c["friction"].size() * c["N"].get<double>() *
+      cost += static_cast<double>(phis.size() * c["friction"].size()) * c["N"].get<double>() *
               c["strain"].get<double>() * steps_per_time(s * 30.0);
   }
   return cost;

@@ -153,7 +153,7 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                       {"bins", study.sampling.bins}},
                      {previous},
                      "",
-                     n * steps_for(m, 2.0 * pr.half_period * cycles)};
+                     static_cast<double>(n) * steps_for(m, 2.0 * pr.half_period * cycles)};
           previous = add(chunk);
           chunks.push_back(previous);
         }

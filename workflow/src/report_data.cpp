@@ -38,7 +38,7 @@ json task_of(const std::string& dir, const FileSystem& fs) {
 }
 
 /// The axes of one state point, from its preparation's parameters.
-struct Axes {
+struct Axes {  // NOLINT(bugprone-exception-escape): json's noexcept move
   json prep;  ///< the prepare task's params
   double height = std::nan("");
   json half_period;  ///< the fit's (the study's protocol)
