@@ -48,7 +48,8 @@ void check_counts(const po::parsed_options& parsed, const po::options_descriptio
       if (unsigned_value && v < 0)
         throw InputError(name + ": " + token + " is negative; allowed: an integer >= 0");
       for (const CountRange& r : kCounts)
-        if (o.string_key == r.option && (v < r.min || v > r.max)) {
+        if (o.string_key == r.option &&
+            (static_cast<double>(v) < r.min || static_cast<double>(v) > r.max)) {
           char buf[128];
           std::snprintf(buf, sizeof buf, "%s: %s is out of range; allowed: %g to %g", name.c_str(),
                         token.c_str(), r.min, r.max);

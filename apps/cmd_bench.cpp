@@ -126,8 +126,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     sim.set_wall_speed(0.5 * h1.cell.flow_height());  // gamma_w = 1
     // Calibrate the number of steps on a short run, then time about `seconds`.
     const double rough = time_steps(sim, 200, 200);
-    const auto steps =
-        static_cast<std::uint64_t>(std::max(200.0, seconds * rough / sim.flowing_count()));
+    const auto steps = static_cast<std::uint64_t>(
+        std::max(200.0, seconds * rough / static_cast<double>(sim.flowing_count())));
     const std::uint64_t rebuilds0 = sim.rebuilds();
     const double rate = time_steps(sim, 0, steps);
     if (copies == sizes.front()) base = rate;
@@ -164,8 +164,8 @@ int cmd_bench(const std::vector<std::string>& args) {
         Simulation sim(h1, model, o);
         sim.set_wall_speed(0.5 * h1.cell.flow_height());
         const double rough = time_steps(sim, 200, 200);
-        const auto steps =
-            static_cast<std::uint64_t>(std::max(200.0, per_round * rough / sim.flowing_count()));
+        const auto steps = static_cast<std::uint64_t>(
+            std::max(200.0, per_round * rough / static_cast<double>(sim.flowing_count())));
         best[k] = std::max(best[k], time_steps(sim, 0, steps));
       }
     out["kernels"] = nlohmann::json::array();

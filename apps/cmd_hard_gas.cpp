@@ -63,9 +63,10 @@ int cmd_hard_gas(const std::vector<std::string>& args) {
   const double per =
       vm.count("collisions-per-particle") ? vm["collisions-per-particle"].as<double>() : 100.0;
   if (!(per > 0.0)) throw InputError("--collisions-per-particle must be positive");
-  spec.collisions = vm.count("collisions")
-                        ? vm["collisions"].as<std::uint64_t>()
-                        : static_cast<std::uint64_t>(std::llround(per * spec.count));
+  spec.collisions =
+      vm.count("collisions")
+          ? vm["collisions"].as<std::uint64_t>()
+          : static_cast<std::uint64_t>(std::llround(per * static_cast<double>(spec.count)));
   // (0 is the library's default of 100 per disk, not what c N rounded to 0 asked for)
   if (spec.collisions == 0)
     rule_of(eddm::hard_gas_rules(), "collisions")

@@ -41,30 +41,33 @@ stopped by a guard (overlap, NaN, a grain leaving the cell; the message names th
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    std::cout << kUsage << "\n";
-    return args.empty() ? 2 : 0;
-  }
-  if (args[0] == "--version") {
-    // The first line is the version alone; then what bit-identity depends on (the same
-    // document as every task record's "build").
-    const auto build = granflow::workflow::build_info();
-    std::cout << "granflow " << granflow::kVersion << "\n";
-    std::string dirty = build["git_dirty"].is_boolean()
-                            ? (build["git_dirty"].get<bool>() ? " (uncommitted changes)" : "")
-                            : " (changes unknown)";
-    std::cout << "git revision: " << build["git_revision"].get<std::string>() << dirty << "\n"
-              << "compiler: " << build["compiler"].get<std::string>() << ", "
-              << build["build_type"].get<std::string>() << " " << build["flags"].get<std::string>()
-              << "\n";
-    for (const auto& [name, v] : build["libraries"].items())
-      std::cout << name << ": " << v.get<std::string>() << "\n";
-    return 0;
-  }
-  const std::string command = args[0];
-  args.erase(args.begin());
+  // Everything in the try: no exception leaves main (the --version block reads JSON too).
+  std::string who = "granflow";
   try {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      std::cout << kUsage << "\n";
+      return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "--version") {
+      // The first line is the version alone; then what bit-identity depends on (the same
+      // document as every task record's "build").
+      const auto build = granflow::workflow::build_info();
+      std::cout << "granflow " << granflow::kVersion << "\n";
+      std::string dirty = build["git_dirty"].is_boolean()
+                              ? (build["git_dirty"].get<bool>() ? " (uncommitted changes)" : "")
+                              : " (changes unknown)";
+      std::cout << "git revision: " << build["git_revision"].get<std::string>() << dirty << "\n"
+                << "compiler: " << build["compiler"].get<std::string>() << ", "
+                << build["build_type"].get<std::string>() << " "
+                << build["flags"].get<std::string>() << "\n";
+      for (const auto& [name, v] : build["libraries"].items())
+        std::cout << name << ": " << v.get<std::string>() << "\n";
+      return 0;
+    }
+    const std::string command = args[0];
+    who += " " + command;
+    args.erase(args.begin());
     // One table for the dispatch and for the message that lists the commands.
     using Command = int (*)(const std::vector<std::string>&);
     const std::pair<const char*, Command> commands[] = {
@@ -83,13 +86,16 @@ int main(int argc, char** argv) {
               << " (granflow --help)\n";
     return 2;
   } catch (const granflow::InputError& e) {
-    std::cerr << "granflow " << command << ": error: " << e.what() << "\n";
+    std::cerr << who << ": error: " << e.what() << "\n";
     return 2;
   } catch (const granflow::RunError& e) {
-    std::cerr << "granflow " << command << ": run stopped: " << e.what() << "\n";
+    std::cerr << who << ": run stopped: " << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {  // a bug, or a file that passed validation but is damaged
-    std::cerr << "granflow " << command << ": internal error: " << e.what() << "\n";
+    std::cerr << who << ": internal error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << who << ": internal error: an exception of unknown type\n";
     return 1;
   }
 }
