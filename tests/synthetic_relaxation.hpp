@@ -52,7 +52,8 @@ struct SyntheticPoint {
 /// Log-spaced sample times (the manifests' default spacing).
 inline std::vector<double> log_sample_times(double first, double last, std::size_t n) {
   std::vector<double> t(n);
-  for (std::size_t i = 0; i < n; ++i) t[i] = first * std::pow(last / first, i / (n - 1.0));
+  for (std::size_t i = 0; i < n; ++i)
+    t[i] = first * std::pow(last / first, static_cast<double>(i) / (static_cast<double>(n) - 1.0));
   return t;
 }
 

@@ -93,9 +93,9 @@ TEST_CASE("halves.csv lists the half periods in the order they were run, with th
   // block errors). The walls' P and tau travel with every row.
   std::vector<std::vector<SampleRow>> chunks(12);
   for (std::size_t c = 0; c < chunks.size(); ++c) {
-    SampleRow r = row(0, 1.0, 0, true, 0.0, 0.7, 0.0, 10.0 + c, 4.0);
-    r.wall_P = 100.0 + c;
-    r.wall_tau = 40.0 + c;
+    SampleRow r = row(0, 1.0, 0, true, 0.0, 0.7, 0.0, 10.0 + static_cast<double>(c), 4.0);
+    r.wall_P = 100.0 + static_cast<double>(c);
+    r.wall_tau = 40.0 + static_cast<double>(c);
     chunks[c].push_back(row(0, 1.0, 0, false, 0.0, 0.7, 0.0, 10.0, 4.0));
     chunks[c].push_back(r);
   }

@@ -18,7 +18,8 @@ namespace {
 /// Log-spaced sample times after a reversal (the manifests' default spacing), in 1/gamma_w.
 std::vector<double> log_times(double first, double last, std::size_t n) {
   std::vector<double> t(n);
-  for (std::size_t i = 0; i < n; ++i) t[i] = first * std::pow(last / first, i / (n - 1.0));
+  for (std::size_t i = 0; i < n; ++i)
+    t[i] = first * std::pow(last / first, static_cast<double>(i) / (static_cast<double>(n) - 1.0));
   return t;
 }
 
@@ -290,8 +291,8 @@ TEST_CASE("non-local collapse: chi(kappa) pooled over state points", "[analysis]
     peak.index = 30;  // first phase: samples 0..30
     add_first_phase(pts, sp, t, kappa, dm, {}, peak);
   }
-  CHECK(pts.skipped == 3 * 2);
-  CHECK(pts.kappa.size() == 3 * 29);
+  CHECK(pts.skipped == std::size_t{3} * 2);
+  CHECK(pts.kappa.size() == std::size_t{3} * 29);
   const NonlocalCollapse c = fit_nonlocal_collapse(pts);
   REQUIRE(c.quality.status == FitStatus::kOk);
   CHECK(std::abs(c.a.value - a) < 3.0 * c.a.error);

@@ -20,7 +20,8 @@ inline double gaussian(Rng& rng) {
 /// n points equally spaced on [lo, hi].
 inline std::vector<double> linspace(double lo, double hi, std::size_t n) {
   std::vector<double> x(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = lo + (hi - lo) * i / (n - 1.0);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = lo + (hi - lo) * static_cast<double>(i) / (static_cast<double>(n) - 1.0);
   return x;
 }
 

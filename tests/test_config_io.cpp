@@ -21,8 +21,8 @@ Configuration sample() {
   spec.length = 10.0;
   Configuration c = make_wall_cell(spec);
   for (std::size_t i = 0; i < c.particles.size(); ++i) {
-    c.particles.vx[i] = 0.1 * i + 1.0 / 3.0;
-    c.particles.omega[i] = -1.0 / 7.0 * i;
+    c.particles.vx[i] = 0.1 * static_cast<double>(i) + 1.0 / 3.0;
+    c.particles.omega[i] = -1.0 / 7.0 * static_cast<double>(i);
   }
   c.history.push_back({1, 2, 1e-5 / 3.0});
   c.time = 1.0 / 3.0;

@@ -3,6 +3,7 @@
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 
 #include "granflow/eddm/gas.hpp"
 #include "granflow/eddm/measure.hpp"
@@ -72,7 +73,7 @@ TEST_CASE("perfectly rough elastic disks conserve energy and equipartition into 
   sim.set_model(rough);
   const double e0 = sim.kinetic_energy();
   CHECK(rotational_energy(sim) == 0.0);
-  sim.run_collisions(100 * 500);
+  sim.run_collisions(std::uint64_t{100} * 500);
   CHECK(sim.kinetic_energy() == Approx(e0).epsilon(1e-12));
   CHECK(sim.totals().sliding == 0);
   CHECK(rotational_energy(sim) / sim.kinetic_energy() == Approx(1.0 / 3.0).epsilon(0.05));

@@ -76,7 +76,7 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed) {
   for (std::size_t j = 0; j < t.size(); ++j) {
     const double q = std::sqrt(kChi * std::exp(-t[j] / s.tau1));
     for (std::size_t b = 0; b < 18; ++b) {
-      const double y = -0.5 * kHeight + (b + 0.5) * kHeight / 18.0;
+      const double y = -0.5 * kHeight + (static_cast<double>(b) + 0.5) * kHeight / 18.0;
       prof += std::to_string(j) + "," + exact_text(t[j]) + "," + std::to_string(b) + "," +
               exact_text(y) + ",0.8,0," + exact_text(s.shear_rate() * std::sinh(q * y) / q) +
               ",0.001," + exact_text(s.pressure) + ",0,0,0,0,0,0,0\n";
@@ -87,7 +87,7 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed) {
   auto ms = [](double mean, double sem) { return json{{"mean", mean}, {"sem", sem}}; };
   std::vector<double> y, xx, yy;
   for (std::size_t b = 0; b < 18; ++b) {
-    y.push_back(-0.5 * kHeight + (b + 0.5) * kHeight / 18.0);
+    y.push_back(-0.5 * kHeight + (static_cast<double>(b) + 0.5) * kHeight / 18.0);
     xx.push_back(0.9 * s.pressure);
     yy.push_back(s.pressure);
   }

@@ -324,7 +324,8 @@ TEST_CASE("a periodic box round-trips through a LAMMPS data file", "[lammps]") {
   spec.count = 40;
   spec.packing_fraction = 0.3;
   Configuration c = make_periodic_box(spec);
-  for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.vx[i] = 0.1 * i - 1.0 / 3.0;
+  for (std::size_t i = 0; i < c.particles.size(); ++i)
+    c.particles.vx[i] = 0.1 * static_cast<double>(i) - 1.0 / 3.0;
   const std::string text = format_lammps_data(c, {});
   const auto y = words_of_line_with(text, "ylo yhi");
   REQUIRE(y.size() == 4);

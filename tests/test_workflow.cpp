@@ -532,7 +532,7 @@ TEST_CASE("steady-only state points: prepare, steady and aggregate, into the fit
   CHECK(s.steady_target_phis == std::vector<double>{0.79, 0.8});
   CHECK(s.steady_pressures == std::vector<double>{900, 2000});
   const TaskGraph g = build_graph(s);
-  CHECK(g.tasks.size() == before.tasks.size() + 2 * 3);  // no reversal chunks
+  CHECK(g.tasks.size() == before.tasks.size() + std::size_t{2} * 3);  // no reversal chunks
   auto task = [&](const std::string& kind, const std::string& label) -> const Task& {
     for (const Task& t : g.tasks)
       if (t.kind == kind && t.label == label) return t;
