@@ -134,6 +134,7 @@ nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
         phic += strips.phi[j];
       }
     }
+    // NOLINTNEXTLINE(bugprone-integer-division): bins is a multiple of 3 (validate)
     const double third = static_cast<double>(bins / 3), nbins = static_cast<double>(bins);
     f.central_p.push_back(pc / third);
     f.central_tau.push_back(tc / third);

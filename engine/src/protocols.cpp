@@ -292,9 +292,10 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
     std::vector<double> u_mean(bins, 0.0);
     double pc = 0.0, pw = 0.0;
     for (std::size_t t = b * per_block; t < (b + 1) * per_block; ++t) {
-      for (std::size_t k = 0; k < bins; ++k) u_mean[k] += s.u[0][t * bins + k] / per_block;
-      pc += s.central_p[t] / per_block;
-      pw += s.wall_p[t] / per_block;
+      for (std::size_t k = 0; k < bins; ++k)
+        u_mean[k] += s.u[0][t * bins + k] / static_cast<double>(per_block);
+      pc += s.central_p[t] / static_cast<double>(per_block);
+      pw += s.wall_p[t] / static_cast<double>(per_block);
     }
     const double g = shear_dir * shear_rate_in(centres, u_mean, -band, band);
     central_rate.push_back(g);
@@ -328,8 +329,9 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   out["discard"] = spec.discard;
   out["samples"] = samples;
   out["stepping_seconds"] = stepping;
-  out["particle_steps_per_s"] =
-      stepping > 0.0 ? static_cast<double>(sim.flowing_count()) * steps / stepping : 0.0;
+  out["particle_steps_per_s"] = stepping > 0.0 ? static_cast<double>(sim.flowing_count()) *
+                                                     static_cast<double>(steps) / stepping
+                                               : 0.0;
   out["wall_speed"] = sim.walls().top_vx;
   out["shear_rate"] = rate;
   out["cell"] = {
@@ -418,7 +420,8 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
   sim.set_shear_rate_follow(0.0);
   sim.set_wall_speed(0.5 * spec.shear_rate * sim.cell().flow_height());
   auto tail = [](const std::vector<double>& v, double fraction) {
-    return std::vector<double>(v.end() - static_cast<std::ptrdiff_t>(fraction * v.size()), v.end());
+    return std::vector<double>(
+        v.end() - static_cast<std::ptrdiff_t>(fraction * static_cast<double>(v.size())), v.end());
   };
   const std::size_t nb = spec.blocks;
   const auto h_tail = tail(height, 0.25), p_tail = tail(wall_p, 0.25),
