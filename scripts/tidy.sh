@@ -31,9 +31,10 @@ trap 'rm -f "$log"' EXIT
 status=0
 run-clang-tidy-14 -p "$build" -quiet -j "${TIDY_JOBS:-$(nproc)}" \
   -extra-arg=-Wno-unknown-warning-option "${files[@]}" >"$log" 2>&1 || status=$?
-# run-clang-tidy prints every invocation; show the findings only.
-grep -v -e '^clang-tidy-14 ' -e '^[0-9]* warnings\? \(and [0-9]* errors\? \)\?generated\.$' \
-  -e '^Suppressed [0-9]* warnings' -e '^Use -header-filter' "$log" || true
+# run-clang-tidy prints every invocation, in colour; show the findings only.
+sed 's/\x1b\[[0-9;]*m//g' "$log" |
+  grep -v -e '^clang-tidy-14 ' -e '^[0-9]* warnings\? \(and [0-9]* errors\? \)\?generated\.$' \
+    -e '^Suppressed [0-9]* warnings' -e '^Use -header-filter' || true
 if [ "$status" -ne 0 ]; then
   echo "granflow: clang-tidy found the above (checks: .clang-tidy)" >&2
   exit 1

@@ -282,7 +282,7 @@ TEST_CASE("non-local collapse: chi(kappa) pooled over state points", "[analysis]
     const auto t = log_times(0.01, 5.0, 40);
     std::vector<double> kappa, dm;
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const double k = -(0.05 + 0.05 * sp) * std::exp(-t[i] / 0.4);
+      const double k = -(0.05 + 0.05 * static_cast<double>(sp)) * std::exp(-t[i] / 0.4);
       kappa.push_back(i < 2 ? NAN : k);  // failed kappa fits at the two earliest samples
       dm.push_back(a * k / (1.0 + b * std::abs(k)) + 0.003 * gaussian(rng));
     }

@@ -153,7 +153,8 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                       {"bins", study.sampling.bins}},
                      {previous},
                      "",
-                     static_cast<double>(n) * steps_for(m, 2.0 * pr.half_period * cycles)};
+                     static_cast<double>(n) *
+                         steps_for(m, 2.0 * pr.half_period * static_cast<double>(cycles))};
           previous = add(chunk);
           chunks.push_back(previous);
         }
