@@ -119,6 +119,7 @@ HardShearResult hard_shear(Simulation& sim, const HardShearSpec& spec) {
         phic += strips.phi[j];
       }
     }
+    // NOLINTNEXTLINE(bugprone-integer-division): bins is a multiple of 3 (validate)
     const double third = static_cast<double>(bins / 3);
     out.central_p = pc / third;
     out.central_tau = tc / third;
