@@ -6,6 +6,7 @@ add_library(granflow_geometry
   src/fabric.cpp
   src/field_rule.cpp
   src/fields.cpp
+  src/json_reader.cpp
   src/lammps_io.cpp
   src/neighbour_grid.cpp
   src/packing.cpp

@@ -183,4 +183,15 @@ TEST_CASE("the steady-shear result's one JSON form reads back to the same docume
   const SteadyShearResult nan = steady_shear_result(nlohmann::json::parse(to_json(r).dump()));
   CHECK(std::isnan(nan.walls.mu.mean));
   CHECK_THROWS(steady_shear_result(nlohmann::json::object()));
+  // Strict: a missing key is an InputError naming its JSON pointer.
+  nlohmann::json damaged = j;
+  damaged["central"].erase("phi");
+  CHECK_THROWS_WITH(steady_shear_result(damaged), "steady-shear result: /central/phi is missing");
+  damaged = j;
+  damaged["profiles"]["f"]["sem"] = "none";
+  CHECK_THROWS_WITH(steady_shear_result(damaged),
+                    "steady-shear result: /profiles/f/sem is not an array");
+  // Its sections one by one are the same JSON.
+  CHECK(to_json(r.walls).dump() == to_json(r)["walls"].dump());
+  CHECK(profiles_to_json(r).dump() == to_json(r)["profiles"].dump());
 }

@@ -174,6 +174,32 @@ nlohmann::json to_json(const HardShearResult& r) {
   return out;
 }
 
+HardShearResult hard_shear_result_from_json(const JsonReader& j) {
+  HardShearResult r;
+  r.steady = steady_shear_result_from_json(j);
+  // eddm's own members of the sections, which it always writes.
+  r.steady.walls.tau_top = mean_sem_from_json(j["walls"]["tau_top"]);
+  r.steady.walls.tau_bottom = mean_sem_from_json(j["walls"]["tau_bottom"]);
+  r.steady.global.sigma_xy_bulk = mean_sem_from_json(j["global"]["sigma_xy_bulk"]);
+  r.collision_rate = mean_sem_from_json(j["collision_rate"]);
+  r.mean_free_time = mean_sem_from_json(j["mean_free_time"]);
+  r.tc_fraction = mean_sem_from_json(j["tc_fraction"]);
+  r.sliding_fraction = mean_sem_from_json(j["sliding_fraction"]);
+  r.collisions = j["collisions"].count();
+  r.strain = j["strain"].number();
+  r.samples = j["samples"].count();
+  r.bins = j["bins"].count();
+  r.max_overlap = j["max_overlap"].number();
+  r.wall_speed = j["wall_speed"].number();
+  r.shear_rate = j["shear_rate"].number();
+  const JsonReader cell = j["cell"];
+  r.N = cell["N"].count();
+  r.L = cell["L"].number();
+  r.H = cell["H"].number();
+  r.W = cell["W"].number();
+  return r;
+}
+
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec) {
   return to_json(hard_shear(sim, spec));
 }

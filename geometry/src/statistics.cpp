@@ -2,7 +2,11 @@
 
 #include <cmath>
 
+#include "granflow/geometry/json_reader.hpp"
+
 namespace granflow {
+
+MeanSem mean_sem_from_json(const JsonReader& j) { return {j["mean"].number(), j["sem"].number()}; }
 
 std::vector<double> block_means(const std::vector<double>& series, std::size_t blocks) {
   std::vector<double> means;

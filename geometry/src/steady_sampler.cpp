@@ -1,8 +1,9 @@
 #include "granflow/geometry/steady_sampler.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
+
+#include "granflow/geometry/json_reader.hpp"
 
 namespace granflow {
 
@@ -93,87 +94,116 @@ SteadyShearResult steady_statistics(const SteadySeries& series, const SteadyLayo
   return r;
 }
 
-nlohmann::json to_json(const SteadyShearResult& r) {
+nlohmann::json to_json(const SteadyShearResult::Walls& w) {
   nlohmann::json out;
-  auto optional = [](nlohmann::json& section, const char* key, const std::optional<MeanSem>& m) {
-    if (m) section[key] = to_json(*m);
-  };
-  nlohmann::json& w = out["walls"];
-  w["P"] = to_json(r.walls.P);
-  w["tau"] = to_json(r.walls.tau);
-  w["mu"] = to_json(r.walls.mu);
-  optional(w, "tau_top", r.walls.tau_top);
-  optional(w, "tau_bottom", r.walls.tau_bottom);
-  nlohmann::json& c = out["central"];
-  c["P"] = to_json(r.central.P);
-  c["tau"] = to_json(r.central.tau);
-  c["mu"] = to_json(r.central.mu);
-  c["phi"] = to_json(r.central.phi);
-  optional(c, "I", r.central.I);
-  optional(c, "shear_rate", r.central.shear_rate);
-  nlohmann::json& g = out["global"];
-  g["phi_G"] = to_json(r.global.phi_G);
-  g["T"] = to_json(r.global.T);
-  optional(g, "Z", r.global.Z);
-  optional(g, "I_G", r.global.I_G);
-  optional(g, "sigma_xy_bulk", r.global.sigma_xy_bulk);
-  nlohmann::json& prof = out["profiles"];
+  out["P"] = to_json(w.P);
+  out["tau"] = to_json(w.tau);
+  out["mu"] = to_json(w.mu);
+  if (w.tau_top) out["tau_top"] = to_json(*w.tau_top);
+  if (w.tau_bottom) out["tau_bottom"] = to_json(*w.tau_bottom);
+  return out;
+}
+
+nlohmann::json to_json(const SteadyShearResult::Central& c) {
+  nlohmann::json out;
+  out["P"] = to_json(c.P);
+  out["tau"] = to_json(c.tau);
+  out["mu"] = to_json(c.mu);
+  out["phi"] = to_json(c.phi);
+  if (c.I) out["I"] = to_json(*c.I);
+  if (c.shear_rate) out["shear_rate"] = to_json(*c.shear_rate);
+  return out;
+}
+
+nlohmann::json to_json(const SteadyShearResult::Global& g) {
+  nlohmann::json out;
+  out["phi_G"] = to_json(g.phi_G);
+  out["T"] = to_json(g.T);
+  if (g.Z) out["Z"] = to_json(*g.Z);
+  if (g.I_G) out["I_G"] = to_json(*g.I_G);
+  if (g.sigma_xy_bulk) out["sigma_xy_bulk"] = to_json(*g.sigma_xy_bulk);
+  return out;
+}
+
+nlohmann::json profiles_to_json(const SteadyShearResult& r) {
+  nlohmann::json prof;
   prof["y"] = r.y;
   for (const SteadyShearResult::Profile& p : r.profiles)
     prof[p.name] = {{"mean", p.mean}, {"sem", p.sem}};
+  return prof;
+}
+
+nlohmann::json to_json(const SteadyShearResult& r) {
+  nlohmann::json out;
+  out["walls"] = to_json(r.walls);
+  out["central"] = to_json(r.central);
+  out["global"] = to_json(r.global);
+  out["profiles"] = profiles_to_json(r);
   return out;
 }
 
 namespace {
 
-/// A number of the JSON form; null (how NaN is written) reads as NaN.
-double number(const nlohmann::json& j) {
-  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
-}
-MeanSem mean_sem_of(const nlohmann::json& j) { return {number(j.at("mean")), number(j.at("sem"))}; }
-std::optional<MeanSem> optional_of(const nlohmann::json& section, const char* key) {
-  if (!section.contains(key)) return std::nullopt;
-  return mean_sem_of(section.at(key));
-}
-std::vector<double> numbers(const nlohmann::json& j) {
-  std::vector<double> out;
-  for (const nlohmann::json& v : j) out.push_back(number(v));
-  return out;
+std::optional<MeanSem> optional_of(const JsonReader& section, const char* key) {
+  if (!section.has(key)) return std::nullopt;
+  return mean_sem_from_json(section[key]);
 }
 
 }  // namespace
 
-SteadyShearResult steady_shear_result(const nlohmann::json& sections) {
-  SteadyShearResult r;
-  const nlohmann::json& w = sections.at("walls");
-  r.walls.P = mean_sem_of(w.at("P"));
-  r.walls.tau = mean_sem_of(w.at("tau"));
-  r.walls.mu = mean_sem_of(w.at("mu"));
-  r.walls.tau_top = optional_of(w, "tau_top");
-  r.walls.tau_bottom = optional_of(w, "tau_bottom");
-  const nlohmann::json& c = sections.at("central");
-  r.central.P = mean_sem_of(c.at("P"));
-  r.central.tau = mean_sem_of(c.at("tau"));
-  r.central.mu = mean_sem_of(c.at("mu"));
-  r.central.phi = mean_sem_of(c.at("phi"));
-  r.central.I = optional_of(c, "I");
-  r.central.shear_rate = optional_of(c, "shear_rate");
-  const nlohmann::json& g = sections.at("global");
-  r.global.phi_G = mean_sem_of(g.at("phi_G"));
-  r.global.T = mean_sem_of(g.at("T"));
-  r.global.Z = optional_of(g, "Z");
-  r.global.I_G = optional_of(g, "I_G");
-  r.global.sigma_xy_bulk = optional_of(g, "sigma_xy_bulk");
-  if (sections.contains("profiles")) {
-    const nlohmann::json& prof = sections.at("profiles");
-    r.y = numbers(prof.at("y"));
-    for (auto it = prof.begin(); it != prof.end(); ++it) {
-      if (it.key() == "y") continue;
-      r.profiles.push_back(
-          {it.key(), numbers(it.value().at("mean")), numbers(it.value().at("sem"))});
-    }
-  }
+SteadyShearResult::Walls steady_walls_from_json(const JsonReader& w) {
+  SteadyShearResult::Walls r;
+  r.P = mean_sem_from_json(w["P"]);
+  r.tau = mean_sem_from_json(w["tau"]);
+  r.mu = mean_sem_from_json(w["mu"]);
+  r.tau_top = optional_of(w, "tau_top");
+  r.tau_bottom = optional_of(w, "tau_bottom");
   return r;
+}
+
+SteadyShearResult::Central steady_central_from_json(const JsonReader& c) {
+  SteadyShearResult::Central r;
+  r.P = mean_sem_from_json(c["P"]);
+  r.tau = mean_sem_from_json(c["tau"]);
+  r.mu = mean_sem_from_json(c["mu"]);
+  r.phi = mean_sem_from_json(c["phi"]);
+  r.I = optional_of(c, "I");
+  r.shear_rate = optional_of(c, "shear_rate");
+  return r;
+}
+
+SteadyShearResult::Global steady_global_from_json(const JsonReader& g) {
+  SteadyShearResult::Global r;
+  r.phi_G = mean_sem_from_json(g["phi_G"]);
+  r.T = mean_sem_from_json(g["T"]);
+  r.Z = optional_of(g, "Z");
+  r.I_G = optional_of(g, "I_G");
+  r.sigma_xy_bulk = optional_of(g, "sigma_xy_bulk");
+  return r;
+}
+
+void steady_profiles_from_json(const JsonReader& prof, SteadyShearResult& r) {
+  r.y = prof["y"].numbers();
+  r.profiles.clear();
+  for (const std::string& name : prof.keys()) {
+    if (name == "y") continue;
+    const JsonReader p = prof[name.c_str()];
+    r.profiles.push_back({name, p["mean"].numbers(), p["sem"].numbers()});
+  }
+}
+
+SteadyShearResult steady_shear_result_from_json(const JsonReader& sections) {
+  SteadyShearResult r;
+  r.walls = steady_walls_from_json(sections["walls"]);
+  r.central = steady_central_from_json(sections["central"]);
+  r.global = steady_global_from_json(sections["global"]);
+  if (sections.has("profiles")) steady_profiles_from_json(sections["profiles"], r);
+  return r;
+}
+
+SteadyShearResult steady_shear_result(const nlohmann::json& sections) {
+  const std::string source = "steady-shear result";
+  return steady_shear_result_from_json(JsonReader(sections, source));
 }
 
 }  // namespace granflow

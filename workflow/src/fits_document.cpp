@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/json_reader.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -106,52 +107,8 @@ json state_point(const StatePointFit& p) {
 
 // --- reading ---------------------------------------------------------------------------
 
-/// A value of the document with its JSON pointer, for errors that say where.
-class In {
- public:
-  In(const json& j, const std::string& source, std::string pointer)
-      : j_(j), source_(source), pointer_(std::move(pointer)) {}
-  bool has(const char* key) const { return j_.is_object() && j_.contains(key); }
-  In operator[](const char* key) const {
-    if (!has(key)) fail("is missing", std::string("/") + key);
-    return {j_.at(key), source_, pointer_ + "/" + key};
-  }
-  std::size_t size() const {
-    if (!j_.is_array()) fail("is not an array");
-    return j_.size();
-  }
-  In operator[](std::size_t i) const {
-    return {j_.at(i), source_, pointer_ + "/" + std::to_string(i)};
-  }
-  /// A number; null (a NaN when written) reads as NaN.
-  double number() const {
-    if (j_.is_null()) return an::kNaN;
-    if (!j_.is_number()) fail("is not a number");
-    return j_.get<double>();
-  }
-  std::size_t count() const {
-    if (!j_.is_number_unsigned()) fail("is not a count (an integer >= 0)");
-    return j_.get<std::size_t>();
-  }
-  bool boolean() const {
-    if (!j_.is_boolean()) fail("is not true or false");
-    return j_.get<bool>();
-  }
-  std::string text() const {
-    if (!j_.is_string()) fail("is not a string");
-    return j_.get<std::string>();
-  }
-  [[noreturn]] void fail(const std::string& what, const std::string& below = "") const {
-    const std::string where = pointer_ + below;
-    throw InputError(source_ + ": " + (where.empty() ? std::string("the document") : where) + " " +
-                     what);
-  }
-
- private:
-  const json& j_;
-  const std::string& source_;
-  std::string pointer_;
-};
+/// A value of the document with its JSON pointer (geometry/json_reader.hpp).
+using In = JsonReader;
 
 an::Estimate estimate(const In& e) { return {e["value"].number(), e["error"].number()}; }
 

@@ -13,6 +13,7 @@
 
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/geometry/field_rule.hpp"
+#include "granflow/geometry/json_reader.hpp"
 #include "granflow/geometry/progress.hpp"
 #include "granflow/geometry/steady_sampler.hpp"
 
@@ -72,6 +73,11 @@ HardShearResult hard_shear(Simulation& sim, const HardShearSpec& spec);
 /// steady result, then collision_rate, mean_free_time, tc_fraction, sliding_fraction,
 /// collisions, strain, samples, bins, max_overlap, wall_speed, shear_rate, cell.{N, L, H, W}.
 nlohmann::json to_json(const HardShearResult& r);
+/// The inverse of to_json, strict (geometry/json_reader.hpp: a missing key, eddm's tau_top,
+/// tau_bottom and sigma_xy_bulk included, is an InputError naming its JSON pointer; null
+/// reads as NaN); keys beside those of to_json are ignored (a document may add its own, as
+/// the cross-check's references do).
+HardShearResult hard_shear_result_from_json(const JsonReader& j);
 
 /// hard_shear as JSON (to_json): what the cross-check writes of its hard references.
 nlohmann::json run_hard_shear(Simulation& sim, const HardShearSpec& spec);

@@ -14,6 +14,11 @@ struct MeanSem {
 /// The one JSON form of a mean with its error: {"mean": ..., "sem": ...}.
 inline nlohmann::json to_json(const MeanSem& m) { return {{"mean", m.mean}, {"sem", m.sem}}; }
 
+class JsonReader;  // json_reader.hpp
+/// The inverse of to_json, strict (json_reader.hpp): null reads as NaN, a missing "mean" or
+/// "sem" is an InputError naming it.
+MeanSem mean_sem_from_json(const JsonReader& j);
+
 /// Means of \a blocks contiguous blocks of equal length (a trailing remainder is dropped).
 std::vector<double> block_means(const std::vector<double>& series, std::size_t blocks);
 

@@ -120,9 +120,29 @@ struct SteadyShearResult {
 /// sigma_xy_bulk]}, "profiles": {"y": [...], name: {"mean": [...], "sem": [...]}}}; the
 /// engines add their own keys beside these.
 nlohmann::json to_json(const SteadyShearResult& r);
+/// Its sections one by one, for documents that keep some of them or keep them elsewhere
+/// (the cross-check's t_c / 10 check: walls and global; an aggregate's steady.json: the
+/// profiles beside the other three): to_json(r) is {"walls": to_json(r.walls), "central":
+/// to_json(r.central), "global": to_json(r.global), "profiles": profiles_to_json(r)}.
+nlohmann::json to_json(const SteadyShearResult::Walls& w);
+nlohmann::json to_json(const SteadyShearResult::Central& c);
+nlohmann::json to_json(const SteadyShearResult::Global& g);
+nlohmann::json profiles_to_json(const SteadyShearResult& r);
+
+class JsonReader;  // json_reader.hpp
+/// The sections read back, strictly (json_reader.hpp: a missing key is an InputError naming
+/// its JSON pointer; null reads as NaN); an optional member is read when its key is there.
+SteadyShearResult::Walls steady_walls_from_json(const JsonReader& walls);
+SteadyShearResult::Central steady_central_from_json(const JsonReader& central);
+SteadyShearResult::Global steady_global_from_json(const JsonReader& global);
+/// r.y and r.profiles from a "profiles" object: every key but y is a profile, read in the
+/// object's order (by name, not the layout's order: the JSON form keeps no other).
+void steady_profiles_from_json(const JsonReader& profiles, SteadyShearResult& r);
 /// The result read back from the sections of its JSON form (walls, central, global, and
-/// profiles if present); samples, blocks and extras are not in it. A value written as null
-/// (NaN) reads as NaN. Throws nlohmann::json's errors on a missing key.
+/// profiles if present); samples, blocks and extras are not in it.
+SteadyShearResult steady_shear_result_from_json(const JsonReader& sections);
+/// steady_shear_result_from_json of a JSON value, the errors naming "steady-shear result" as
+/// their document.
 SteadyShearResult steady_shear_result(const nlohmann::json& sections);
 
 /// Block statistics of \a series: means over all samples, standard errors from
