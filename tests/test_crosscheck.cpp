@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "granflow/crosscheck/cell_result.hpp"
 #include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/field_rule.hpp"
@@ -82,27 +83,27 @@ TEST_CASE("the cross-check's Markdown keeps lines of any length", "[crosscheck][
   // The report was printf'd into a 1024-byte buffer: a longer line (here a collapsed
   // reference's message) came out cut.
   const std::string message(3000, 'm');
-  const nlohmann::json part = {{"part", 2},
-                               {"title", "t"},
-                               {"spec",
-                                {{"N", 10},
-                                 {"L", 6.0},
-                                 {"W", 1.5},
-                                 {"diameters", "mono"},
-                                 {"restitution", 0.5},
-                                 {"kt_ratio", 0.5},
-                                 {"tangential_restitution", 0.9},
-                                 {"tc_friction", true},
-                                 {"equilibrate", 1.0},
-                                 {"discard", 0.0},
-                                 {"strain", 1.0}}},
-                               {"cases",
-                                {{{"phi_target", 0.7},
-                                  {"friction", 0.4},
-                                  {"start", {{"phi_G", 0.7}, {"H", 10.0}}},
-                                  {"tc", 1e-3},
-                                  {"hard", {{"collapsed", true}, {"message", message}}},
-                                  {"ladder", nlohmann::json::array()}}}}};
-  const std::string md = crosscheck::crosscheck_markdown_parts(nlohmann::json::array({part}));
+  crosscheck::CellPart part;
+  part.title = "t";
+  part.spec.N = 10;
+  part.spec.L = 6.0;
+  part.spec.W = 1.5;
+  part.spec.diameters = "mono";
+  part.spec.restitution = 0.5;
+  part.spec.kt_ratio = 0.5;
+  part.spec.tangential_restitution = 0.9;
+  part.spec.tc_friction = true;
+  part.spec.equilibrate = 1.0;
+  part.spec.strain = 1.0;
+  crosscheck::CrosscheckCase c;
+  c.phi_target = 0.7;
+  c.friction = 0.4;
+  c.start.phi_G = 0.7;
+  c.start.H = 10.0;
+  c.tc = 1e-3;
+  c.hard.message = message;  // no result: collapsed
+  part.cases.push_back(c);
+  const std::string md =
+      crosscheck::crosscheck_markdown_parts(nlohmann::json::array({crosscheck::to_json(part)}));
   CHECK(md.find(message + "); no hard limit, no ladder.") != std::string::npos);
 }

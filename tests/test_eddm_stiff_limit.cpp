@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "granflow/crosscheck/cell_result.hpp"
 #include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/eddm/collision_rule.hpp"
 #include "granflow/eddm/gas.hpp"
@@ -282,6 +283,120 @@ TEST_CASE("a hard reference that collapses is recorded, and the case never agree
   CHECK(conclusion["text"].get<std::string>().find("collapses") != std::string::npos);
   CHECK(crosscheck::crosscheck_markdown_parts(parts).find("the reference collapsed") !=
         std::string::npos);
+}
+
+namespace {
+
+/// The refusal of \a j as a case (its message), or "accepted".
+std::string case_refusal(const nlohmann::json& j) {
+  try {
+    crosscheck::crosscheck_case_from_json(j, "part.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+/// to_json of the case read back from \a j, the bytes of its dump.
+std::string case_again(const nlohmann::json& j) {
+  return crosscheck::to_json(crosscheck::crosscheck_case_from_json(j, "case")).dump();
+}
+
+}  // namespace
+
+TEST_CASE("a part's cases read back into their types and write the same bytes",
+          "[eddm][crosscheck]") {
+  // phi_G 0.6 runs its ladder; at 0.72 the guard of 100 collisions per disk and unit time
+  // stops the single reference's equilibration (the rate there is several hundred).
+  const crosscheck::CrosscheckSpec gas;
+  crosscheck::ShearedCrosscheckSpec spec = tiny_cell();
+  spec.packing_fractions = {0.6, 0.72};
+  spec.max_collision_rate = 100.0;
+  const nlohmann::json part = crosscheck::run_crosscheck_part(2, gas, spec);
+  REQUIRE(part["cases"].size() == 2);
+  const nlohmann::json& ladder = part["cases"][0];
+  const nlohmann::json& collapsed = part["cases"][1];
+  REQUIRE_FALSE(ladder["hard"]["collapsed"].get<bool>());
+  REQUIRE(ladder["ladder"].size() == 2);
+  REQUIRE(collapsed["hard"]["collapsed"].get<bool>());
+  REQUIRE(collapsed["ladder"].empty());
+  // to_json, then from_json, then to_json: the same bytes, from the JSON in memory (NaN kept
+  // as a number) and from its text (NaN written as null).
+  for (const nlohmann::json& c : {ladder, collapsed}) {
+    CHECK(case_again(c) == c.dump());
+    CHECK(case_again(nlohmann::json::parse(c.dump())) == c.dump());
+  }
+  CHECK(crosscheck::to_json(crosscheck::cell_part_from_json(part, "part")).dump() == part.dump());
+  const crosscheck::CrosscheckCase typed = crosscheck::crosscheck_case_from_json(ladder, "case");
+  CHECK(typed.hard.result->steady.walls.P.mean == ladder["hard"]["walls"]["P"]["mean"]);
+  CHECK(typed.ladder[1].S == ladder["ladder"][1]["S"]);
+  REQUIRE(typed.ladder[0].hard_rung);
+  // Collapsed own references and a collapsed t_c / 10 check round-trip too.
+  crosscheck::CrosscheckCase worse = typed;
+  worse.hard_tc_check->collapsed = true;
+  worse.hard_tc_check->message = "guard";
+  worse.ladder[0].hard_rung->result.reset();
+  worse.ladder[0].hard_rung->message = "guard";
+  const nlohmann::json worse_json = crosscheck::to_json(worse);
+  CHECK(worse_json["hard_tc_check"].contains("message"));
+  CHECK_FALSE(worse_json["hard_tc_check"].contains("walls"));
+  CHECK(worse_json["ladder"][0]["hard_rung"]["collapsed"].get<bool>());
+  CHECK_FALSE(worse_json["ladder"][0]["hard_rung"].contains("walls"));
+  CHECK(case_again(worse_json) == worse_json.dump());
+
+  // A damaged case is refused naming the document and the key's JSON pointer.
+  nlohmann::json j = ladder;
+  j["hard"]["walls"].erase("P");
+  CHECK(case_refusal(j) == "part.json: /hard/walls/P is missing");
+  j = ladder;
+  j["ladder"][1]["errors"].erase("mu");
+  CHECK(case_refusal(j) == "part.json: /ladder/1/errors/mu is missing");
+  j = ladder;
+  j.erase("hard_tc_check");
+  CHECK(case_refusal(j) == "part.json: /hard_tc_check is missing");
+  j = ladder;
+  j["ladder"][0].erase("errors_single");  // per-rung references: each rung has it
+  CHECK(case_refusal(j) == "part.json: /ladder/0/errors_single is missing");
+  j = ladder;
+  j["ladder"][0]["hard_rung"].erase("tc");
+  CHECK(case_refusal(j) == "part.json: /ladder/0/hard_rung/tc is missing");
+  j = ladder;
+  j["start"]["N"] = -1;
+  CHECK(case_refusal(j) == "part.json: /start/N is not a count (an integer >= 0)");
+  j = collapsed;
+  j["hard"].erase("message");
+  CHECK(case_refusal(j) == "part.json: /hard/message is missing");
+  // ... also where the report and the conclusion read a set of parts.
+  nlohmann::json parts = nlohmann::json::array({part});
+  parts[0]["cases"][1]["hard"].erase("message");
+  CHECK_THROWS_WITH(crosscheck::crosscheck_markdown_parts(parts),
+                    "crosscheck parts: /0/cases/1/hard/message is missing");
+  CHECK_THROWS_WITH(crosscheck::crosscheck_conclusion(parts),
+                    "crosscheck parts: /0/cases/1/hard/message is missing");
+
+  // A case of a granflow from before the per-rung references reads with the documented
+  // defaults: compared with the single reference, no agrees_2sem (shown as "-").
+  j = ladder;
+  j.erase("match_tc_per_rung");
+  j["hard"].erase("collapsed");
+  for (nlohmann::json& r : j["ladder"])
+    for (const char* key : {"reference", "agrees_2sem", "errors_single", "errors_sem_single",
+                            "agrees_single", "hard_rung"})
+      r.erase(key);
+  const crosscheck::CrosscheckCase old = crosscheck::crosscheck_case_from_json(j, "old");
+  CHECK_FALSE(old.match_tc_per_rung);
+  CHECK_FALSE(old.hard.collapsed());
+  CHECK(old.ladder[0].reference == "single");
+  CHECK_FALSE(old.ladder[0].agrees_2sem);
+  CHECK_FALSE(old.ladder[0].single);
+  nlohmann::json old_part = part;
+  old_part["cases"] = nlohmann::json::array({j});
+  old_part["spec"].erase("match_tc_per_rung");
+  old_part["spec"].erase("tc_friction");
+  const std::string md = crosscheck::crosscheck_markdown_parts(nlohmann::json::array({old_part}));
+  CHECK(md.find("| single |") != std::string::npos);
+  CHECK(md.find(" / - |\n") != std::string::npos);
+  CHECK(md.find("TC collisions smooth") != std::string::npos);
 }
 
 TEST_CASE("part 1 runs as a part and joins the report and the conclusion", "[eddm][crosscheck]") {

@@ -21,58 +21,44 @@ using eddm::Options;
 
 namespace {
 
-/// A rung's own hard reference: its JSON as written (with tc, tc_stiffness, discard and
-/// collapsed), and the result when it did not collapse.
-struct HardRung {
-  nlohmann::json json;
-  std::optional<eddm::HardShearResult> result;
-};
-
 /// One rung: the soft engine at S from the common start, k_n = S P with P the wall pressure
 /// of the single reference \a hard; compared with \a own (the eddm run at the rung's own
 /// t_c, hard_rung) when that did not collapse, else with \a hard.
-nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration& start,
-                         double friction, double S, const eddm::HardShearResult& hard,
-                         const HardRung* own) {
+Rung soft_rung(const ShearedCrosscheckSpec& spec, const Configuration& start, double friction,
+               double S, const eddm::HardShearResult& hard, const HardRung* own) {
   const double P = hard.steady.walls.P.mean;
   const Material m = soft_material(spec, friction, S * P);
   SimulationOptions options;
   options.max_overlap = 0.5;  // S = 1e2 overlaps by ~1 % on average, far more in fast impacts
   SoftSimulation sim(start, ContactModel::make(m), options);
   const SoftShearResult soft = soft_shear(sim, spec, hard.bins);
-  const nlohmann::json steady = to_json(soft.steady);
-  nlohmann::json r;
-  r["S"] = S;
-  r["kn"] = m.stiffness;
-  r["dt"] = sim.dt();
-  r["collision_time"] = sim.model().collision_time;
-  r["steps"] = soft.steps;
-  r["walls"] = steady["walls"];
-  r["central"] = steady["central"];
-  r["global"] = steady["global"];
-  r["profiles"] = steady["profiles"];
-  r["contact_duration"] = soft.contact_duration;
-  r["overlap"] = {{"mean", soft.overlap_mean}, {"max", soft.overlap_max}};
-  const bool matched = own != nullptr && own->result.has_value();
+  Rung r;
+  r.S = S;
+  r.kn = m.stiffness;
+  r.dt = sim.dt();
+  r.collision_time = sim.model().collision_time;
+  r.steps = soft.steps;
+  r.steady = soft.steady;
+  r.contact_duration = soft.contact_duration;
+  r.overlap_mean = soft.overlap_mean;
+  r.overlap_max = soft.overlap_max;
+  const bool matched = own != nullptr && !own->collapsed();
   const eddm::HardShearResult& ref = matched ? *own->result : hard;
-  r["reference"] = own == nullptr ? "single" : matched ? "own_tc" : "single (own collapsed)";
+  r.reference = own == nullptr ? "single" : matched ? "own_tc" : "single (own collapsed)";
   const Comparison mine = compare(soft.steady, ref.steady),
                    single = compare(soft.steady, hard.steady);
-  r["errors"] = mine.errors;
-  r["errors_sem"] = mine.errors_sem;
-  r["profile_deviation"] = profile_deviation(soft.steady, ref.steady, ref.wall_speed);
+  r.errors = mine.errors;
+  r.errors_sem = mine.errors_sem;
+  r.profile_deviation = profile_deviation(soft.steady, ref.steady, ref.wall_speed);
   const double free_time = ref.mean_free_time.mean;
-  r["indicators"] = {{"Z", soft.steady.global.Z.value().mean},
-                     {"contact_over_free_time", soft.contact_duration / free_time},
-                     {"collision_time_over_free_time", sim.model().collision_time / free_time}};
+  r.indicators = {soft.steady.global.Z.value().mean, soft.contact_duration / free_time,
+                  sim.model().collision_time / free_time};
   // A rung whose own reference collapsed has no hard limit to agree with.
   const bool comparable = own == nullptr || matched;
-  r["agrees"] = comparable && mine.agrees;
-  r["agrees_2sem"] = comparable && mine.agrees_2sem;
-  r["errors_single"] = single.errors;
-  r["errors_sem_single"] = single.errors_sem;
-  r["agrees_single"] = single.agrees;
-  if (own != nullptr) r["hard_rung"] = own->json;
+  r.agrees = comparable && mine.agrees;
+  r.agrees_2sem = comparable && mine.agrees_2sem;
+  r.single = SingleComparison{single.errors, single.errors_sem, single.agrees};
+  if (own != nullptr) r.hard_rung = *own;
   return r;
 }
 
@@ -83,7 +69,10 @@ nlohmann::json soft_rung(const ShearedCrosscheckSpec& spec, const Configuration&
 HardRung hard_rung(const ShearedCrosscheckSpec& spec, const Configuration& start, double friction,
                    double S, double tc, const Options& options, const HardShearSpec& hs,
                    double max_rate) {
-  nlohmann::json out = {{"tc", tc}, {"tc_stiffness", S}, {"discard", spec.discard}};
+  HardRung rung;
+  rung.tc = tc;
+  rung.tc_stiffness = S;
+  rung.discard = spec.discard;
   Options guarded = options;
   guarded.max_collision_rate =
       options.max_collision_rate > 0.0 ? std::min(max_rate, options.max_collision_rate) : max_rate;
@@ -92,17 +81,11 @@ HardRung hard_rung(const ShearedCrosscheckSpec& spec, const Configuration& start
     const double rate =
         std::abs(sim.walls().top_vx - sim.walls().bottom_vx) / sim.cell().flow_height();
     if (spec.discard > 0.0) sim.advance_to(sim.time() + spec.discard / rate);
-    HardRung rung;
     rung.result = eddm::hard_shear(sim, hs);
-    rung.json = eddm::to_json(*rung.result);
-    for (auto it = out.begin(); it != out.end(); ++it) rung.json[it.key()] = it.value();
-    rung.json["collapsed"] = false;
-    return rung;
   } catch (const RunError& e) {
-    out["collapsed"] = true;
-    out["message"] = e.what();
-    return {out, std::nullopt};
+    rung.message = e.what();
   }
+  return rung;
 }
 
 /// The strain-averaged wall pressure of eddm over the next \a strain.
@@ -114,7 +97,11 @@ double hard_pressure(HardSimulation& sim, double strain) {
   return eddm::interval_averages(sim, a, sim.totals()).walls.pressure;
 }
 
-nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double friction,
+CaseStart start_of(const Configuration& at, double H, const ShearedCrosscheckSpec& spec) {
+  return {global_packing_fraction(at), H, spec.count, spec.length, min_surface_gap(at)};
+}
+
+CrosscheckCase run_case(const ShearedCrosscheckSpec& spec, double phi, double friction,
                         const std::function<void(double)>& progress) {
   WallCellSpec cell;
   cell.flowing = spec.count;
@@ -134,22 +121,17 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   // free time makes most collisions elastic and the sheared cell heats up without bound),
   // the second half with the t_c of its measured P.
   double tc = std::min(soft_collision_time(spec, S_tc, 1.0), 1e-3);
-  nlohmann::json c;
-  c["phi_target"] = phi;
-  c["friction"] = friction;
-  c["tc_stiffness"] = S_tc;
-  c["match_tc_per_rung"] = spec.match_tc_per_rung;
-  c["ladder"] = nlohmann::json::array();
+  CrosscheckCase c;
+  c.phi_target = phi;
+  c.friction = friction;
+  c.tc_stiffness = S_tc;
+  c.match_tc_per_rung = spec.match_tc_per_rung;
   // A hard reference that collapses (the guard's RunError) leaves the case without a ladder:
   // there is no hard limit to compare with.
   auto collapsed = [&](const RunError& e, const Configuration& at) {
-    c["start"] = {{"phi_G", global_packing_fraction(at)},
-                  {"H", H},
-                  {"N", spec.count},
-                  {"L", spec.length},
-                  {"min_gap", min_surface_gap(at)}};
-    c["tc"] = tc;
-    c["hard"] = {{"collapsed", true}, {"message", e.what()}};
+    c.start = start_of(at, H, spec);
+    c.tc = tc;
+    c.hard.message = e.what();
     if (progress) progress(1.0);
     return c;
   };
@@ -172,21 +154,15 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   hs.strain = spec.strain;
   hs.sample_every = spec.sample_every;
   hs.blocks = spec.blocks;
-  c["start"] = {{"phi_G", global_packing_fraction(start)},
-                {"H", H},
-                {"N", spec.count},
-                {"L", spec.length},
-                {"min_gap", min_surface_gap(start)}};
-  c["tc"] = tc;
-  eddm::HardShearResult hard;
+  c.start = start_of(start, H, spec);
+  c.tc = tc;
   try {
     HardSimulation hard_sim(start, hard_model(spec, friction, tc), options);
-    hard = eddm::hard_shear(hard_sim, hs);
-    c["hard"] = eddm::to_json(hard);
-    c["hard"]["collapsed"] = false;
+    c.hard.result = eddm::hard_shear(hard_sim, hs);
   } catch (const RunError& e) {
     return collapsed(e, start);
   }
+  const eddm::HardShearResult& hard = *c.hard.result;
   // How much the hard reference depends on the TC duration: the same start with t_c / 10
   // over a tenth of the strain (at least 2). Where the collision rate and P still grow as t_c
   // shrinks, the disks cluster towards inelastic collapse and the hard limit is not binary.
@@ -198,20 +174,21 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
       guarded.max_collision_rate = std::min(guarded.max_collision_rate, spec.max_collision_rate);
     HardShearSpec short_run = hs;
     short_run.strain = std::min(spec.strain, std::max(0.1 * spec.strain, 2.0));
-    nlohmann::json check = {{"tc", tc / 10.0}, {"strain", short_run.strain}};
+    TcCheck check;
+    check.tc = tc / 10.0;
+    check.strain = short_run.strain;
     try {
       HardSimulation sim(start, hard_model(spec, friction, tc / 10.0), guarded);
-      const nlohmann::json h = eddm::run_hard_shear(sim, short_run);
-      check["collapsed"] = false;
-      check["walls"] = h["walls"];
-      check["global"] = h["global"];
-      check["collision_rate"] = h["collision_rate"];
-      check["tc_fraction"] = h["tc_fraction"];
+      const eddm::HardShearResult h = eddm::hard_shear(sim, short_run);
+      check.walls = h.steady.walls;
+      check.global = h.steady.global;
+      check.collision_rate = h.collision_rate;
+      check.tc_fraction = h.tc_fraction;
     } catch (const RunError& e) {
-      check["collapsed"] = true;
-      check["message"] = e.what();
+      check.collapsed = true;
+      check.message = e.what();
     }
-    c["hard_tc_check"] = check;
+    c.hard_tc_check = check;
   }
   if (progress) progress(0.3);
   std::size_t done = 0;
@@ -222,7 +199,7 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
     if (spec.match_tc_per_rung)
       own = hard_rung(spec, start, friction, S, soft_collision_time(spec, S, p_single), options, hs,
                       max_rate);
-    c["ladder"].push_back(
+    c.ladder.push_back(
         soft_rung(spec, start, friction, S, hard, spec.match_tc_per_rung ? &own : nullptr));
     if (progress)
       progress(0.3 +
@@ -231,37 +208,37 @@ nlohmann::json run_case(const ShearedCrosscheckSpec& spec, double phi, double fr
   return c;
 }
 
-nlohmann::json run_cell_part(int part, const ShearedCrosscheckSpec& spec) {
+CellPart run_cell_part(int part, const ShearedCrosscheckSpec& spec) {
   std::vector<double> phis = spec.packing_fractions;
   if (phis.empty()) phis = part == 2 ? std::vector<double>{0.72} : std::vector<double>{0.78, 0.79};
   validate(spec, phis);
-  nlohmann::json out;
-  out["part"] = part;
-  out["title"] =
+  CellPart out;
+  out.part = part;
+  out.title =
       part == 2 ? "The sheared cell where collisions are binary" : "Towards the paper's densities";
   std::vector<double> ladder = spec.stiffness;
   std::sort(ladder.begin(), ladder.end());
-  out["spec"] = {{"N", spec.count},
-                 {"L", spec.length},
-                 {"W", spec.wall_thickness},
-                 {"diameters", spec.diameters.to_string()},
-                 {"phi_G", phis},
-                 {"restitution", spec.restitution},
-                 {"frictions", spec.frictions},
-                 {"kt_ratio", spec.kt_ratio},
-                 {"tangential_restitution", beta0_of(spec)},
-                 {"stiffness", ladder},
-                 {"match_tc_per_rung", spec.match_tc_per_rung},
-                 {"tc_friction", spec.tc_friction},
-                 {"equilibrate", spec.equilibrate},
-                 {"strain", spec.strain},
-                 {"discard", spec.discard},
-                 {"sample_every", spec.sample_every},
-                 {"blocks", spec.blocks},
-                 {"seed", spec.seed}};
+  CellPartSpec& s = out.spec;
+  s.N = spec.count;
+  s.L = spec.length;
+  s.W = spec.wall_thickness;
+  s.diameters = spec.diameters.to_string();
+  s.phi_G = phis;
+  s.restitution = spec.restitution;
+  s.frictions = spec.frictions;
+  s.kt_ratio = spec.kt_ratio;
+  s.tangential_restitution = beta0_of(spec);
+  s.stiffness = ladder;
+  s.match_tc_per_rung = spec.match_tc_per_rung;
+  s.tc_friction = spec.tc_friction;
+  s.equilibrate = spec.equilibrate;
+  s.strain = spec.strain;
+  s.discard = spec.discard;
+  s.sample_every = spec.sample_every;
+  s.blocks = spec.blocks;
+  s.seed = spec.seed;
   ShearedCrosscheckSpec sorted = spec;
   sorted.stiffness = ladder;
-  out["cases"] = nlohmann::json::array();
   const double total = static_cast<double>(phis.size() * spec.frictions.size());
   double done = 0.0;
   for (double phi : phis)
@@ -269,7 +246,7 @@ nlohmann::json run_cell_part(int part, const ShearedCrosscheckSpec& spec) {
       auto progress = [&](double f) {
         if (spec.progress) spec.progress((done + f) / total);
       };
-      out["cases"].push_back(run_case(sorted, phi, mu, progress));
+      out.cases.push_back(run_case(sorted, phi, mu, progress));
       done += 1.0;
     }
   return out;
@@ -286,7 +263,7 @@ nlohmann::json run_crosscheck_part(int part, const CrosscheckSpec& gas,
     out["gas"] = run_crosscheck(gas);
     return out;
   }
-  if (part == 2 || part == 3) return run_cell_part(part, cell);
+  if (part == 2 || part == 3) return to_json(run_cell_part(part, cell));
   throw InputError("part (manifest /crosscheck/parts/*, option --part): " + std::to_string(part) +
                    " is not a part; allowed: 1, 2, 3");
 }

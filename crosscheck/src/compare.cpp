@@ -14,10 +14,23 @@ std::pair<double, double> relative(const MeanSem& soft, const MeanSem& hard) {
   return {d, std::hypot(soft.sem, hard.sem) / std::abs(h)};
 }
 
+/// The flag \a flag of \a r; none when an older document did not record it.
+std::optional<bool> agreement(const Rung& r, Agreement flag) {
+  switch (flag) {
+    case Agreement::kPoint:
+      return r.agrees;
+    case Agreement::kTwoSem:
+      return r.agrees_2sem;
+    case Agreement::kSingle:
+      return r.single ? std::optional<bool>(r.single->agrees) : std::nullopt;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
-nlohmann::json profile_deviation(const SteadyShearResult& soft, const SteadyShearResult& hard,
-                                 double wall_speed) {
+ProfileDeviation profile_deviation(const SteadyShearResult& soft, const SteadyShearResult& hard,
+                                   double wall_speed) {
   const SteadyShearResult::Profile &s_phi = soft.profile("phi"), &h_phi = hard.profile("phi");
   const SteadyShearResult::Profile &s_u = soft.profile("u"), &h_u = hard.profile("u");
   const SteadyShearResult::Profile &s_t = soft.profile("T"), &h_t = hard.profile("T");
@@ -30,7 +43,7 @@ nlohmann::json profile_deviation(const SteadyShearResult& soft, const SteadyShea
     const double rel = th > 0.0 ? s_t.mean[k] / th - 1.0 : 0.0;
     dt2 += rel * rel / static_cast<double>(n);
   }
-  return {{"phi", dphi}, {"u", du / std::abs(wall_speed)}, {"T", std::sqrt(dt2)}};
+  return {dphi, du / std::abs(wall_speed), std::sqrt(dt2)};
 }
 
 Comparison compare(const SteadyShearResult& soft, const SteadyShearResult& hard) {
@@ -39,18 +52,18 @@ Comparison compare(const SteadyShearResult& soft, const SteadyShearResult& hard)
   const auto [eT, sT] = relative(soft.global.T, hard.global.T);
   const auto [eC, sC] = relative(soft.central.mu, hard.central.mu);
   Comparison c;
-  c.errors = {{"P", eP}, {"mu", eM}, {"T", eT}, {"mu_c", eC}};
-  c.errors_sem = {{"P", sP}, {"mu", sM}, {"T", sT}, {"mu_c", sC}};
+  c.errors = {eP, eM, eT, eC};
+  c.errors_sem = {sP, sM, sT, sC};
   c.agrees = std::abs(eP) <= kTolerance && std::abs(eM) <= kTolerance;
   c.agrees_2sem = std::abs(eP) <= kTolerance + 2.0 * sP && std::abs(eM) <= kTolerance + 2.0 * sM;
   return c;
 }
 
-nlohmann::json smallest_agreeing(const nlohmann::json& ladder, const char* key) {
-  nlohmann::json best = nullptr;
+std::optional<double> smallest_agreeing(const std::vector<Rung>& ladder, Agreement flag) {
+  std::optional<double> best;
   for (auto it = ladder.rbegin(); it != ladder.rend(); ++it) {
-    if (!it->contains(key) || !(*it)[key].get<bool>()) break;
-    best = (*it)["S"];
+    if (!agreement(*it, flag).value_or(false)) break;
+    best = it->S;
   }
   return best;
 }

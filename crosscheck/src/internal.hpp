@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "granflow/crosscheck/cell_result.hpp"
 #include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/eddm/collision_rule.hpp"
 #include "granflow/eddm/simulation.hpp"
@@ -65,15 +68,33 @@ SoftShearResult soft_shear(SoftSimulation& sim, const ShearedCrosscheckSpec& spe
 /// Relative errors of the soft rung \a soft against the hard run \a hard: errors, errors_sem
 /// and the agreement flags (point estimates; 1 % not excluded at two standard errors).
 struct Comparison {
-  nlohmann::json errors, errors_sem;
+  RelativeErrors errors, errors_sem;
   bool agrees = false, agrees_2sem = false;
 };
 Comparison compare(const SteadyShearResult& soft, const SteadyShearResult& hard);
 /// Largest deviations of the soft profiles from the hard ones (same bins).
-nlohmann::json profile_deviation(const SteadyShearResult& soft, const SteadyShearResult& hard,
-                                 double wall_speed);
-/// Smallest S from which on every rung agrees (null if none), by the flag \a key.
-nlohmann::json smallest_agreeing(const nlohmann::json& ladder, const char* key = "agrees");
+ProfileDeviation profile_deviation(const SteadyShearResult& soft, const SteadyShearResult& hard,
+                                   double wall_speed);
+/// Which agreement flag of a rung smallest_agreeing reads.
+enum class Agreement { kPoint, kTwoSem, kSingle };
+/// Smallest S from which on every rung agrees by the flag \a flag (none if the stiffest does
+/// not; a rung without the flag, from an older document, ends the run of agreeing rungs).
+std::optional<double> smallest_agreeing(const std::vector<Rung>& ladder,
+                                        Agreement flag = Agreement::kPoint);
+
+// conclusion.cpp
+/// A part as the report and the conclusion read it: part 1 keeps run_crosscheck's JSON
+/// (\a gas), parts 2 and 3 are typed (\a cell).
+struct ReadPart {
+  int part = 0;
+  const nlohmann::json* gas = nullptr;
+  std::optional<CellPart> cell;
+};
+/// Reads a JSON array of run_crosscheck_part's results (InputError naming the key, with the
+/// element's index, of a damaged part).
+std::vector<ReadPart> read_parts(const nlohmann::json& parts);
+/// crosscheck_conclusion of parts read already, in their order.
+nlohmann::json conclusion_of(const std::vector<ReadPart>& parts);
 
 // markdown.cpp
 /// printf into a string of whatever length the result has.

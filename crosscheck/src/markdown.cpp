@@ -9,10 +9,9 @@
 namespace granflow::crosscheck {
 namespace {
 
-std::string cell_markdown(const nlohmann::json& part) {
-  const auto& sp = part["spec"];
-  std::string md = format("## Part %d: %s\n\n", part["part"].get<int>(),
-                          part["title"].get<std::string>().c_str());
+std::string cell_markdown(const CellPart& part) {
+  const CellPartSpec& sp = part.spec;
+  std::string md = format("## Part %d: %s\n\n", part.part, part.title.c_str());
   md += format(
       "Walled cell N = %zu, L = %g, W = %g, diameters %s, e_n = %g, k_t/k_n = %g, Walton "
       "beta_0 = %.4f (matched: docs/crosscheck.md), eddm's TC collisions %s; constant volume, "
@@ -21,57 +20,50 @@ std::string cell_markdown(const nlohmann::json& part) {
       "soft one discarding %g strain, both measuring %g strain. S = k_n / (P d), P the hard wall "
       "pressure. Errors are (soft - hard) / hard with their standard errors; the profile columns "
       "are max |d phi|, max |d u| / U_w and the rms relative deviation of T over the bins.\n\n",
-      sp["N"].get<std::size_t>(), sp["L"].get<double>(), sp["W"].get<double>(),
-      sp["diameters"].get<std::string>().c_str(), sp["restitution"].get<double>(),
-      sp["kt_ratio"].get<double>(), sp["tangential_restitution"].get<double>(),
-      sp.value("tc_friction", false) ? "keep Walton's friction" : "smooth",
-      sp["equilibrate"].get<double>(), sp["discard"].get<double>(), sp["strain"].get<double>());
-  for (const auto& c : part["cases"]) {
-    const auto& h = c["hard"];
-    if (h.value("collapsed", false)) {
+      sp.N, sp.L, sp.W, sp.diameters.c_str(), sp.restitution, sp.kt_ratio,
+      sp.tangential_restitution, sp.tc_friction ? "keep Walton's friction" : "smooth",
+      sp.equilibrate, sp.discard, sp.strain);
+  for (const CrosscheckCase& c : part.cases) {
+    if (c.hard.collapsed()) {
       md += format(
           "### phi_G = %.4f (target %g), mu_p = %g\n\nH = %.3f d. Hard disks (eddm, TC t_c = "
           "%.3g, TC collisions %s): the reference collapsed (%s); no hard limit, no ladder.\n\n",
-          c["start"]["phi_G"].get<double>(), c["phi_target"].get<double>(),
-          c["friction"].get<double>(), c["start"]["H"].get<double>(), c["tc"].get<double>(),
-          sp.value("tc_friction", false) ? "with friction" : "smooth",
-          h["message"].get<std::string>().c_str());
+          c.start.phi_G, c.phi_target, c.friction, c.start.H, c.tc,
+          sp.tc_friction ? "with friction" : "smooth", c.hard.message.c_str());
       continue;
     }
+    const eddm::HardShearResult& h = *c.hard.result;
+    const SteadyShearResult& hs = h.steady;
     md += format(
         "### phi_G = %.4f (target %g), mu_p = %g\n\nH = %.3f d. Hard disks (eddm, TC t_c = %.3g "
         "= soft t_c at S = %g): P = %.4g +- %.2g, mu = %.4f +- %.4f, T = %.4g +- %.2g, mu_c = "
         "%.4f +- %.4f, wall tau top/bottom %.4g / %.4g, bulk sigma_xy %.4g; collision rate %.4g "
         "per disk, mean free time t_f = %.3g, TC fraction %.2e, sliding fraction %.3f.\n\n",
-        mean_of(h["global"]["phi_G"]), c["phi_target"].get<double>(), c["friction"].get<double>(),
-        c["start"]["H"].get<double>(), c["tc"].get<double>(), c["tc_stiffness"].get<double>(),
-        mean_of(h["walls"]["P"]), sem_of(h["walls"]["P"]), mean_of(h["walls"]["mu"]),
-        sem_of(h["walls"]["mu"]), mean_of(h["global"]["T"]), sem_of(h["global"]["T"]),
-        mean_of(h["central"]["mu"]), sem_of(h["central"]["mu"]), mean_of(h["walls"]["tau_top"]),
-        mean_of(h["walls"]["tau_bottom"]), mean_of(h["global"]["sigma_xy_bulk"]),
-        mean_of(h["collision_rate"]), mean_of(h["mean_free_time"]), mean_of(h["tc_fraction"]),
-        mean_of(h["sliding_fraction"]));
-    const auto& hc = c["hard_tc_check"];
-    if (hc["collapsed"].get<bool>())
+        hs.global.phi_G.mean, c.phi_target, c.friction, c.start.H, c.tc, c.tc_stiffness,
+        hs.walls.P.mean, hs.walls.P.sem, hs.walls.mu.mean, hs.walls.mu.sem, hs.global.T.mean,
+        hs.global.T.sem, hs.central.mu.mean, hs.central.mu.sem, hs.walls.tau_top.value().mean,
+        hs.walls.tau_bottom.value().mean, hs.global.sigma_xy_bulk.value().mean,
+        h.collision_rate.mean, h.mean_free_time.mean, h.tc_fraction.mean, h.sliding_fraction.mean);
+    const TcCheck& hc = c.hard_tc_check.value();
+    if (hc.collapsed)
       md += format(
           "With t_c / 10 (%.3g): collapse, the collision rate exceeded 20 times the "
           "one above (%s).\n\n",
-          hc["tc"].get<double>(), hc["message"].get<std::string>().c_str());
+          hc.tc, hc.message.c_str());
     else
       md += format(
           "With t_c / 10 (%.3g, %g strain): P = %.4g +- %.2g, mu = %.4f +- %.4f, collision rate "
           "%.4g, TC fraction %.2e.\n\n",
-          hc["tc"].get<double>(), hc["strain"].get<double>(), mean_of(hc["walls"]["P"]),
-          sem_of(hc["walls"]["P"]), mean_of(hc["walls"]["mu"]), sem_of(hc["walls"]["mu"]),
-          mean_of(hc["collision_rate"]), mean_of(hc["tc_fraction"]));
-    const bool per_rung = c.value("match_tc_per_rung", false);
+          hc.tc, hc.strain, hc.walls.P.mean, hc.walls.P.sem, hc.walls.mu.mean, hc.walls.mu.sem,
+          hc.collision_rate.mean, hc.tc_fraction.mean);
+    const bool per_rung = c.match_tc_per_rung;
     if (per_rung)
       md +=
           "Each row is compared with its own reference (column `reference`): eddm from the "
           "same start with t_c = that rung's soft collision time (k_n = S P, P the hard P "
           "above), run " +
           format("%g strain before measuring %g strain; its P, mu and TC fraction are shown. ",
-                 sp["discard"].get<double>(), sp["strain"].get<double>()) +
+                 sp.discard, sp.strain) +
           "`vs single` gives the errors against the single reference above. `within 1 %`: "
           "|err P| and |err mu| <= 1 % (point estimates) / <= 1 % + 2 sem.\n\n";
     md += per_rung
@@ -82,46 +74,38 @@ std::string cell_markdown(const nlohmann::json& part) {
               : "| S | k_n | reference | P | err P | mu | err mu | T err | mu_c err | phi / "
                 "u / T profiles | Z | t_contact / t_f | within 1 % |\n|---|---|---|---|---|"
                 "---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : c["ladder"]) {
-      const auto& e = r["errors"];
-      const auto& es = r["errors_sem"];
-      const auto& pd = r["profile_deviation"];
+    for (const Rung& r : c.ladder) {
+      const RelativeErrors& e = r.errors;
+      const RelativeErrors& es = r.errors_sem;
+      const ProfileDeviation& pd = r.profile_deviation;
       std::string ref = "single";
-      if (r.contains("hard_rung")) {
-        const auto& o = r["hard_rung"];
-        ref = o["collapsed"].get<bool>()
-                  ? format("own t_c = %.3g: guard (rate > 20x), vs single", o["tc"].get<double>())
-                  : format("own t_c = %.3g: %.4g, %.4f, %.2f", o["tc"].get<double>(),
-                           mean_of(o["walls"]["P"]), mean_of(o["walls"]["mu"]),
-                           mean_of(o["tc_fraction"]));
+      if (r.hard_rung) {
+        const HardRung& o = *r.hard_rung;
+        ref = o.collapsed()
+                  ? format("own t_c = %.3g: guard (rate > 20x), vs single", o.tc)
+                  : format("own t_c = %.3g: %.4g, %.4f, %.2f", o.tc, o.result->steady.walls.P.mean,
+                           o.result->steady.walls.mu.mean, o.result->tc_fraction.mean);
       }
-      const std::string agree =
-          std::string(r["agrees"].get<bool>() ? "yes" : "no") + " / " +
-          (r.contains("agrees_2sem") ? (r["agrees_2sem"].get<bool>() ? "yes" : "no") : "-");
+      const std::string agree = std::string(r.agrees ? "yes" : "no") + " / " +
+                                (r.agrees_2sem ? (*r.agrees_2sem ? "yes" : "no") : "-");
       std::string vs_single;
       if (per_rung)
-        vs_single = " " + percent(r["errors_single"]["P"].get<double>()) + " / " +
-                    percent(r["errors_single"]["mu"].get<double>()) + " |";
+        vs_single = " " + percent(r.single.value().errors.P) + " / " +
+                    percent(r.single.value().errors.mu) + " |";
       md += format(
           "| %.0e | %.3g | %s | %.4g | %s +- %.2f | %.4f | %s +- %.2f | %s | %s | %.3f / %.3f / "
           "%.3f | %.3f | %.3g |%s %s |\n",
-          r["S"].get<double>(), r["kn"].get<double>(), ref.c_str(), mean_of(r["walls"]["P"]),
-          percent(e["P"].get<double>()).c_str(), 100.0 * es["P"].get<double>(),
-          mean_of(r["walls"]["mu"]), percent(e["mu"].get<double>()).c_str(),
-          100.0 * es["mu"].get<double>(), percent(e["T"].get<double>()).c_str(),
-          percent(e["mu_c"].get<double>()).c_str(), pd["phi"].get<double>(), pd["u"].get<double>(),
-          pd["T"].get<double>(), r["indicators"]["Z"].get<double>(),
-          r["indicators"]["contact_over_free_time"].get<double>(), vs_single.c_str(),
-          agree.c_str());
+          r.S, r.kn, ref.c_str(), r.steady.walls.P.mean, percent(e.P).c_str(), 100.0 * es.P,
+          r.steady.walls.mu.mean, percent(e.mu).c_str(), 100.0 * es.mu, percent(e.T).c_str(),
+          percent(e.mu_c).c_str(), pd.phi, pd.u, pd.T, r.indicators.Z,
+          r.indicators.contact_over_free_time, vs_single.c_str(), agree.c_str());
     }
-    const nlohmann::json s = smallest_agreeing(c["ladder"]);
-    const nlohmann::json s2 = smallest_agreeing(c["ladder"], "agrees_2sem");
-    md += s.is_null()
-              ? "\nNo stiffness of the ladder agrees within 1 % (wall P and mu, point estimates)"
-              : format("\nWall P and mu agree within 1 %% from S = %.0e on (point estimates)",
-                       s.get<double>());
-    md += s2.is_null() ? "; none within 1 % + 2 sem.\n\n"
-                       : format("; within 1 %% + 2 sem from S = %.0e on.\n\n", s2.get<double>());
+    const std::optional<double> s = smallest_agreeing(c.ladder);
+    const std::optional<double> s2 = smallest_agreeing(c.ladder, Agreement::kTwoSem);
+    md += !s ? "\nNo stiffness of the ladder agrees within 1 % (wall P and mu, point estimates)"
+             : format("\nWall P and mu agree within 1 %% from S = %.0e on (point estimates)", *s);
+    md += !s2 ? "; none within 1 % + 2 sem.\n\n"
+              : format("; within 1 %% + 2 sem from S = %.0e on.\n\n", *s2);
   }
   return md;
 }
@@ -172,14 +156,13 @@ std::string crosscheck_markdown(const nlohmann::json& r) {
 }
 
 std::string crosscheck_markdown_parts(const nlohmann::json& parts) {
-  std::vector<nlohmann::json> sorted(parts.begin(), parts.end());
-  std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
-    return a["part"].template get<int>() < b["part"].template get<int>();
-  });
+  std::vector<ReadPart> sorted = read_parts(parts);
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const ReadPart& a, const ReadPart& b) { return a.part < b.part; });
   std::string md = "# Stiff-limit crosscheck: soft engine vs event-driven hard disks\n\n";
-  for (const auto& p : sorted) {
-    if (p["part"].get<int>() == 1) {
-      std::string gas = crosscheck_markdown(p["gas"]);
+  for (const ReadPart& p : sorted) {
+    if (p.part == 1) {
+      std::string gas = crosscheck_markdown(*p.gas);
       gas = gas.substr(gas.find('\n') + 1);  // the document title once
       std::string shifted;
       for (std::size_t at = 0; at < gas.size();) {
@@ -191,10 +174,10 @@ std::string crosscheck_markdown_parts(const nlohmann::json& parts) {
       }
       md += "## Part 1: Elastic frictionless gas\n" + shifted;
     } else {
-      md += cell_markdown(p);
+      md += cell_markdown(*p.cell);
     }
   }
-  md += crosscheck_conclusion(nlohmann::json(sorted))["text"].get<std::string>() + "\n";
+  md += conclusion_of(sorted)["text"].get<std::string>() + "\n";
   return md;
 }
 

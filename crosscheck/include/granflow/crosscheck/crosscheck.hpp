@@ -126,7 +126,8 @@ const std::vector<FieldRule>& gas_crosscheck_rules();
 const std::vector<FieldRule>& sheared_crosscheck_rules();
 
 /// Runs one part: 1 (the gas of \a gas; the JSON of run_crosscheck under "gas"), 2 or 3
-/// (the sheared cell of \a cell). JSON: {part, title, ...}; parts 2 and 3 have spec (the
+/// (the sheared cell of \a cell: to_json of the typed CellPart, cell_result.hpp, which the
+/// Markdown and the conclusion read back). JSON: {part, title, ...}; parts 2 and 3 have spec (the
 /// parameters, beta_0 and t_c used) and cases[] of {phi_target, friction, start {phi_G, H,
 /// N, L}, tc, hard (run_hard_shear's JSON, sheared_cell.hpp: the single reference at the
 /// largest rung's t_c), ladder[] of {S, kn, dt, collision_time, steps, walls {P, tau, mu},
@@ -149,6 +150,8 @@ nlohmann::json run_crosscheck_part(int part, const CrosscheckSpec& gas,
 
 /// The Markdown report of any set of part results (a JSON array of run_crosscheck_part's
 /// results, in any order): one section per part, a table per case, then the conclusion line.
+/// Parts 2 and 3 are read into their types first (cell_part_from_json): a damaged part is an
+/// InputError naming the key ("crosscheck parts: /0/cases/1/hard/message is missing").
 std::string crosscheck_markdown_parts(const nlohmann::json& parts);
 
 /// The conclusion of any set of part results: per case of parts 2 and 3 the smallest S of
@@ -163,7 +166,8 @@ std::string crosscheck_markdown_parts(const nlohmann::json& parts);
 /// the TC fraction, a collapsed reference). JSON {stiffness, stiffness_2sem,
 /// stiffness_single, tolerance, cases[] {part, phi_target, phi_G, friction, stiffness,
 /// stiffness_2sem, stiffness_single, tc_fraction, hard_P_shift_tc_over_10, reference},
-/// part1[] {phi, stiffness (Z within 1 %)}, text}; text is the one conclusion line.
+/// part1[] {phi, stiffness (Z within 1 %)}, text}; text is the one conclusion line. Reads the
+/// parts like crosscheck_markdown_parts.
 nlohmann::json crosscheck_conclusion(const nlohmann::json& parts);
 
 }  // namespace granflow::crosscheck
