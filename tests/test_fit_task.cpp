@@ -7,14 +7,18 @@
 // its errors here), and every analysis option of the manifest must change its output.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "fake_file_system.hpp"
+#include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/workflow/fit_task.hpp"
 #include "granflow/workflow/fits_document.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
+#include "granflow/workflow/steady_document.hpp"
 #include "synthetic_relaxation.hpp"
 
 using namespace granflow;
@@ -50,6 +54,24 @@ Truth truth_of(std::size_t k) {
 }
 
 constexpr double kFabricSteady = 0.3, kFabricNoise = 0.05;  // a_s: from -0.3 to +0.3
+
+/// A steady.json (steady_document.hpp) of a state point at height kHeight whose central
+/// band, global values and phi_G_flowing the caller sets: what the fit task reads besides the
+/// profiles y, sigma_xx and P given here; the walls, the central P and tau, the global T and
+/// the profiles' errors (which it does not read) zero.
+AggregateSteady steady_document(const std::string& label, double density, std::size_t half_periods,
+                                const std::vector<double>& y, const std::vector<double>& sigma_xx,
+                                const std::vector<double>& p) {
+  AggregateSteady d;
+  d.label = label;
+  d.height = kHeight;
+  d.density = density;
+  d.half_periods = half_periods;
+  d.steady.y = y;
+  const std::vector<double> zeros(y.size(), 0.0);
+  d.steady.profiles = {{"sigma_xx", sigma_xx, zeros}, {"P", p, zeros}};
+  return d;
+}
 
 /// Writes the aggregate of state point k under /w/tasks/aggregate-k; with a finite
 /// \a tau_fabric its halves carry the band's fabric a_s(t) = c - 2 c exp(-t / tau_F) with
@@ -96,28 +118,20 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed,
   }
   fs.write_atomic(dir + "/profiles.csv", prof);
   // The steady run before the reversals: off the plateau by several of its errors.
-  auto ms = [](double mean, double sem) { return json{{"mean", mean}, {"sem", sem}}; };
   std::vector<double> y, xx, yy;
   for (std::size_t b = 0; b < 18; ++b) {
     y.push_back(-0.5 * kHeight + (b + 0.5) * kHeight / 18.0);
     xx.push_back(0.9 * s.pressure);
     yy.push_back(s.pressure);
   }
-  const json steady = {
-      {"label", "H1/P_e=" + std::to_string(k)},
-      {"H", kHeight},
-      {"density", s.density},
-      {"half_periods", 48},
-      {"phi_G_flowing", tr.phi_g - 0.01},
-      {"steady",
-       {{"walls", json::object()},
-        {"central",
-         {{"phi", ms(s.phi_inf() + 0.003, 5e-4)},
-          {"mu", ms(s.mu_inf() + 0.02, 0.004)},
-          {"I", ms(s.inertial * 1.2, 1e-3)}}},
-        {"global", {{"phi_G", ms(tr.phi_g, 1e-5)}, {"I_G", ms(tr.i_g * 1.2, 1e-4)}}}}},
-      {"profiles", {{"y", y}, {"sigma_xx", {{"mean", xx}}}, {"P", {{"mean", yy}}}}}};
-  fs.write_atomic(dir + "/steady.json", steady.dump());
+  AggregateSteady steady = steady_document("H1/P_e=" + std::to_string(k), s.density, 48, y, xx, yy);
+  steady.phi_g_flowing = tr.phi_g - 0.01;
+  steady.steady.central.phi = {s.phi_inf() + 0.003, 5e-4};
+  steady.steady.central.mu = {s.mu_inf() + 0.02, 0.004};
+  steady.steady.central.I = MeanSem{s.inertial * 1.2, 1e-3};
+  steady.steady.global.phi_G = {tr.phi_g, 1e-5};
+  steady.steady.global.I_G = MeanSem{tr.i_g * 1.2, 1e-4};
+  fs.write_atomic(dir + "/steady.json", to_json(steady).dump());
 }
 
 /// The fit task's parameters as the graph derives them from a manifest with \a analysis.
@@ -292,7 +306,6 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
     task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "aggregate-" + std::to_string(k)}});
   run_fit_task(task, "/w/partial/fit", fs);
   const json without = json::parse(fs.read("/w/partial/fit/fits.json"));
-  auto ms = [](double mean, double sem) { return json{{"mean", mean}, {"sem", sem}}; };
   for (double i_g : {0.004, 0.008}) {
     const double i_c = 0.8 * i_g, phi_g = kPhiStarG - kMG * i_g;
     const std::string dir = "/w/tasks/steady-" + exact_text(i_g);
@@ -301,21 +314,15 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
     fs.write_atomic(
         dir + "/profiles.csv",
         "time_index,time,bin,y,phi,phi_sem,u,u_sem,P,P_sem,tau,tau_sem,T,T_sem,Z,Z_sem\n");
-    const json steady = {
-        {"label", "H1/P_e=steady" + exact_text(i_g)},
-        {"H", kHeight},
-        {"density", law.density},
-        {"half_periods", 0},
-        {"phi_G_flowing", phi_g - 0.01},
-        {"steady",
-         {{"walls", json::object()},
-          {"central",
-           {{"phi", ms(law.phi_star - law.m * i_c, 2e-4)},
-            {"mu", ms(analysis::mu_of_i(analysis::kPaperMuOfI, i_c), 0.002)},
-            {"I", ms(i_c, 1e-5)}}},
-          {"global", {{"phi_G", ms(phi_g, 1e-5)}, {"I_G", ms(i_g, 1e-5)}}}}},
-        {"profiles", {{"y", {0.0}}, {"sigma_xx", {{"mean", {0.9}}}}, {"P", {{"mean", {1.0}}}}}}};
-    fs.write_atomic(dir + "/steady.json", steady.dump());
+    AggregateSteady steady =
+        steady_document("H1/P_e=steady" + exact_text(i_g), law.density, 0, {0.0}, {0.9}, {1.0});
+    steady.phi_g_flowing = phi_g - 0.01;
+    steady.steady.central.phi = {law.phi_star - law.m * i_c, 2e-4};
+    steady.steady.central.mu = {analysis::mu_of_i(analysis::kPaperMuOfI, i_c), 0.002};
+    steady.steady.central.I = MeanSem{i_c, 1e-5};
+    steady.steady.global.phi_G = {phi_g, 1e-5};
+    steady.steady.global.I_G = MeanSem{i_g, 1e-5};
+    fs.write_atomic(dir + "/steady.json", to_json(steady).dump());
     task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "steady-" + exact_text(i_g)}});
   }
   run_fit_task(task, "/w/partial/fit", fs);
@@ -389,4 +396,62 @@ TEST_CASE("the fabric's relaxation time: recovered from synthetic half periods, 
     const json m = run_fits({{"bootstrap", 0}}, mixed);
     for (const json& sp : m["state_points"]) CHECK_FALSE(sp.contains("fabric"));
   }
+}
+
+TEST_CASE("steady.json as a type: the smoke study's documents read back byte for byte",
+          "[fit][aggregate]") {
+  // The report fixture's steady.json are the smoke study's aggregate documents.
+  FakeFileSystem disk;
+  for (const char* dir : {"aggregate-S_P_e_20-7bbe3d500ad3", "aggregate-S_P_e_60-dce44624737d",
+                          "aggregate-S_P_e_180-303f43a56338"}) {
+    const std::string file =
+        GRANFLOW_SOURCE_DIR "/tests/data/report/study/tasks/" + std::string(dir) + "/steady.json";
+    std::ifstream in(file);
+    std::stringstream text;
+    text << in.rdbuf();
+    disk.write_atomic("/a/steady.json", text.str());
+    const AggregateSteady s = read_aggregate_steady(disk, "/a/steady.json");
+    CHECK(to_json(s).dump(2) + "\n" == text.str());  // what the aggregate task writes
+    CHECK(s.label.rfind("S/P_e=", 0) == 0);
+    CHECK(s.half_periods == 8);
+    CHECK(s.steady.central.I.has_value());
+    CHECK(s.steady.global.I_G.has_value());
+    CHECK(s.steady.profile("sigma_xx").mean.size() == s.steady.y.size());
+  }
+  const json good = json::parse(disk.read("/a/steady.json"));
+  auto refusal = [&](const json& j) {
+    try {
+      aggregate_steady_from_json(j, "a/steady.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  json j = good;
+  j["steady"]["central"].erase("mu");
+  CHECK(refusal(j) == "a/steady.json: /steady/central/mu is missing");
+  j = good;
+  j["profiles"]["P"].erase("sem");
+  CHECK(refusal(j) == "a/steady.json: /profiles/P/sem is missing");
+  j = good;
+  j.erase("H");
+  CHECK(refusal(j) == "a/steady.json: /H is missing");
+  j = good;
+  j["half_periods"] = 1.5;
+  CHECK(refusal(j) == "a/steady.json: /half_periods is not a count (an integer >= 0)");
+  // A document from before phi_G_flowing was written reads it as NaN (not measured).
+  j = good;
+  j.erase("phi_G_flowing");
+  CHECK(std::isnan(aggregate_steady_from_json(j, "old").phi_g_flowing));
+  // The fit task needs what the type keeps optional: refused naming the file and the key.
+  FakeFileSystem fs = synthetic_work();
+  json task = {{"kind", "fit"}, {"work", "/w"}, {"params", fit_params({{"bootstrap", 0}})}};
+  task["inputs"] = json::array();
+  for (std::size_t k = 0; k < kInertialG.size(); ++k)
+    task["inputs"].push_back({{"kind", "aggregate"}, {"dir", "aggregate-" + std::to_string(k)}});
+  json without_i = json::parse(fs.read("/w/tasks/aggregate-2/steady.json"));
+  without_i["steady"]["central"].erase("I");
+  fs.write_atomic("/w/tasks/aggregate-2/steady.json", without_i.dump());
+  CHECK_THROWS_WITH(run_fit_task(task, "/w/partial/fit", fs),
+                    "/w/tasks/aggregate-2/steady.json: /steady/central/I is missing");
 }

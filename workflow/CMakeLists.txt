@@ -22,17 +22,21 @@ set(_csv workflow/src/csv.cpp workflow/include/granflow/workflow/csv.hpp)
 set(GRANFLOW_CODE_prepare ${_sim})
 set(GRANFLOW_CODE_steady ${_sim})
 set(GRANFLOW_CODE_reversal ${_sim})
-set(GRANFLOW_CODE_aggregate ${_sim} ${_csv} workflow/src/aggregate.cpp
+# steady.json's type: written by the aggregate task, read by the fit and report tasks.
+set(_steady_document workflow/src/steady_document.cpp
+                     workflow/include/granflow/workflow/steady_document.hpp)
+set(GRANFLOW_CODE_aggregate ${_sim} ${_csv} ${_steady_document} workflow/src/aggregate.cpp
                             workflow/include/granflow/workflow/aggregate.hpp)
 set(_fits_document workflow/src/fits_document.cpp
                    workflow/include/granflow/workflow/fits_document.hpp)
 set(GRANFLOW_CODE_fit ${_layer_geometry} ${_layer_analysis} ${_csv} ${_fits_document}
-                      workflow/src/fit_task.cpp workflow/include/granflow/workflow/fit_task.hpp)
+                      ${_steady_document} workflow/src/fit_task.cpp
+                      workflow/include/granflow/workflow/fit_task.hpp)
 set(GRANFLOW_CODE_crosscheck ${_layer_geometry} ${_layer_engine} ${_layer_eddm}
                              ${_layer_crosscheck} workflow/src/crosscheck_task.cpp
                              workflow/include/granflow/workflow/crosscheck_task.hpp)
 set(GRANFLOW_CODE_report ${_layer_geometry} ${_layer_analysis} ${_layer_crosscheck} ${_csv}
-                         ${_fits_document} workflow/src/report.cpp workflow/src/report_parts.hpp
+                         ${_fits_document} ${_steady_document} workflow/src/report.cpp workflow/src/report_parts.hpp
                          workflow/src/report_tables.cpp workflow/src/report_figures.cpp
                          workflow/src/report_data.cpp
                          workflow/src/report_html.cpp workflow/src/crosscheck_task.cpp
@@ -76,6 +80,7 @@ add_library(granflow_workflow
   src/slurm.cpp
   src/slurm_profile.cpp
   src/slurm_scheduler.cpp
+  src/steady_document.cpp
   src/system.cpp
   src/task_kinds.cpp
   src/workspace.cpp

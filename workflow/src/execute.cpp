@@ -12,11 +12,13 @@
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
+#include "granflow/geometry/json_reader.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/geometry/steady_sampler.hpp"
 #include "granflow/geometry/units.hpp"
 #include "granflow/workflow/aggregate.hpp"
+#include "granflow/workflow/steady_document.hpp"
 #include "granflow/workflow/task_kinds.hpp"
 #include "granflow/workflow/workspace.hpp"
 #include "simulation_tasks.hpp"
@@ -251,7 +253,8 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
   const std::string work = task["work"].get<std::string>();
   const json& inputs = task["inputs"];
   const std::string steady_dir = work + "/tasks/" + inputs[0]["dir"].get<std::string>();
-  const json steady = json::parse(fs.read(steady_dir + "/shear.json"));
+  const std::string shear_path = steady_dir + "/shear.json";
+  const json steady = json::parse(fs.read(shear_path));
   const Configuration state =
       parse_configuration(fs.read(steady_dir + "/state.gfc"), steady_dir + "/state.gfc");
   std::vector<std::vector<SampleRow>> chunks;
@@ -260,9 +263,13 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
         work + "/tasks/" + inputs[k]["dir"].get<std::string>() + "/samples.csv";
     chunks.push_back(parse_samples(fs.read(path), path));
   }
-  const double height = steady["cell"]["H"].get<double>();
+  AggregateSteady out;
+  out.label = task["label"].get<std::string>();
+  out.height = steady["cell"]["H"].get<double>();
+  out.density = state.density;
   // The steady run's statistics as the typed result, written back in its one JSON form.
-  const json sections = to_json(steady_shear_result(steady));
+  out.steady = steady_shear_result_from_json(JsonReader(steady, shear_path));
+  const double height = out.height;
   const Aggregate a = aggregate_samples(chunks, height, state.density);
   // The other convention of phi_G: the flowing disks' area N <a> over L H (the steady
   // task's phi_G counts all disk area between the wall faces, wall caps included).
@@ -273,17 +280,9 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
   fs.write_atomic(dir + "/profiles.csv", a.profiles);
   fs.write_atomic(dir + "/central.csv", a.central);
   fs.write_atomic(dir + "/halves.csv", a.halves);
-  json s = {{"label", task["label"]},
-            {"H", height},
-            {"density", state.density},
-            {"half_periods", a.half_periods},
-            {"phi_G_flowing", flowing_area / (state.cell.length * height)},
-            {"steady",
-             {{"walls", sections["walls"]},
-              {"central", sections["central"]},
-              {"global", sections["global"]}}},
-            {"profiles", sections["profiles"]}};
-  fs.write_atomic(dir + "/steady.json", s.dump(2) + "\n");
+  out.half_periods = a.half_periods;
+  out.phi_g_flowing = flowing_area / (state.cell.length * height);
+  fs.write_atomic(dir + "/steady.json", to_json(out).dump(2) + "\n");
 }
 
 void run_task(const std::string& partial_dir, FileSystem& fs) {

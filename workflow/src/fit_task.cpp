@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <utility>
 
 #include "granflow/analysis/bootstrap.hpp"
@@ -19,6 +20,7 @@
 #include "granflow/geometry/exact_text.hpp"
 #include "granflow/workflow/csv.hpp"
 #include "granflow/workflow/fits_document.hpp"
+#include "granflow/workflow/steady_document.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -26,7 +28,7 @@ namespace {
 using json = nlohmann::json;
 namespace an = granflow::analysis;
 
-an::Estimate mean_of(const json& j) { return {j["mean"].get<double>(), j["sem"].get<double>()}; }
+an::Estimate estimate_of(const MeanSem& m) { return {m.mean, m.sem}; }
 
 /// One state point's aggregate, read back.
 struct Point {
@@ -91,12 +93,30 @@ void read_halves(const Table& h, Point& p) {
                        "incomplete (rerun its task)");
 }
 
+/// A member of steady.json that the fit needs and its type keeps optional (a steady run of
+/// the soft engine always writes it); \a pointer names it in the error.
+const MeanSem& needed(const std::optional<MeanSem>& m, const std::string& path,
+                      const char* pointer) {
+  if (!m) throw InputError(path + ": " + pointer + " is missing");
+  return *m;
+}
+const std::vector<double>& needed_profile(const SteadyShearResult& s, const std::string& name,
+                                          const std::string& path) {
+  for (const SteadyShearResult::Profile& p : s.profiles)
+    if (p.name == name) {
+      if (p.mean.size() != s.y.size())
+        throw InputError(path + ": /profiles/" + name + "/mean has not one value per y");
+      return p.mean;
+    }
+  throw InputError(path + ": /profiles/" + name + " is missing");
+}
+
 /// sigma_yy / P_mean over the bins of the central band |y| <= H/6, P_mean = (xx + yy) / 2,
 /// from the steady run's profiles: what changes I_c when P is the mean normal stress.
-double band_normal_ratio(const json& profiles, double height) {
-  const auto y = profiles["y"].get<std::vector<double>>();
-  const auto xx = profiles["sigma_xx"]["mean"].get<std::vector<double>>();
-  const auto yy = profiles["P"]["mean"].get<std::vector<double>>();
+double band_normal_ratio(const SteadyShearResult& s, double height, const std::string& path) {
+  const std::vector<double>& y = s.y;
+  const std::vector<double>& xx = needed_profile(s, "sigma_xx", path);
+  const std::vector<double>& yy = needed_profile(s, "P", path);
   double sxx = 0.0, syy = 0.0;
   for (std::size_t k = 0; k < y.size(); ++k)
     if (std::abs(y[k]) <= height / 6.0) {
@@ -133,17 +153,18 @@ std::vector<double> kappa_series(const Point& p, double band) {
 }
 
 Point read_point(const std::string& d, FileSystem& fs) {
-  const json s = json::parse(fs.read(d + "/steady.json"));
+  const std::string path = d + "/steady.json";
+  const AggregateSteady s = read_aggregate_steady(fs, path);
   Point p;
-  p.label = s["label"].get<std::string>();
-  p.density = s["density"].get<double>();
-  p.phi_g = mean_of(s["steady"]["global"]["phi_G"]);
-  p.phi_g_flowing = s["phi_G_flowing"].get<double>();
-  p.normal_ratio = band_normal_ratio(s["profiles"], s["H"].get<double>());
-  p.run_i_g = mean_of(s["steady"]["global"]["I_G"]);
-  p.run_phi_c = mean_of(s["steady"]["central"]["phi"]);
-  p.run_mu_c = mean_of(s["steady"]["central"]["mu"]);
-  p.run_i_c = mean_of(s["steady"]["central"]["I"]);
+  p.label = s.label;
+  p.density = s.density;
+  p.phi_g = estimate_of(s.steady.global.phi_G);
+  p.phi_g_flowing = s.phi_g_flowing;
+  p.normal_ratio = band_normal_ratio(s.steady, s.height, path);
+  p.run_i_g = estimate_of(needed(s.steady.global.I_G, path, "/steady/global/I_G"));
+  p.run_phi_c = estimate_of(s.steady.central.phi);
+  p.run_mu_c = estimate_of(s.steady.central.mu);
+  p.run_i_c = estimate_of(needed(s.steady.central.I, path, "/steady/central/I"));
   p.profiles = parse_csv(fs.read(d + "/profiles.csv"), d + "/profiles.csv");
   read_halves(parse_csv(fs.read(d + "/halves.csv"), d + "/halves.csv"), p);
   return p;

@@ -8,6 +8,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/csv.hpp"
 #include "granflow/workflow/fits_document.hpp"
+#include "granflow/workflow/steady_document.hpp"
 
 namespace granflow::workflow {
 namespace {
@@ -115,7 +116,7 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
       const std::string prep = input_dir_at(work, steady, "prepare", 0, fs);
       Axes a;
       a.prep = task_of(prep, fs).at("params");
-      a.height = json::parse(fs.read(agg + "/steady.json")).value("H", std::nan(""));
+      a.height = read_aggregate_steady(fs, agg + "/steady.json").height;
       a.half_period = ftask.at("params").value("half_period", json());
       axes.push_back(a);
       const StatePointFit& sp = sps[k];
