@@ -115,8 +115,11 @@ int cmd_make(const std::vector<std::string>& args) {
           "its interrupted tasks resume from their checkpoints.\n"
           "--executor slurm submits every task as an sbatch job depending on its inputs'\n"
           "jobs and exits; `granflow status` follows the jobs; a later make resubmits only\n"
-          "tasks whose job failed or is gone."))
+          "tasks whose job failed or is gone.\n"
+          "Steady runs checkpoint every GRANFLOW_CHECKPOINT_SECONDS of wall time (default\n"
+          "600; reversal chunks after every cycle); a kill loses at most that much."))
     return 0;
+  (void)wf::steady_checkpoint_seconds();  // a bad value is refused before anything runs
   Loaded l = load(vm);
   wf::MakeOptions opt;
   opt.jobs = vm["jobs"].as<int>();

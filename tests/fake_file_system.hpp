@@ -59,10 +59,14 @@ class FakeFileSystem : public FileSystem {
     dirs.erase(p);
   }
   std::vector<std::string> list(const std::string& dir) const override {
+    // Files and directories, like RealFileSystem::list (directory_iterator), sorted.
     std::set<std::string> names;
-    for (const std::string& d : dirs)
-      if (d.rfind(dir + "/", 0) == 0 && d.find('/', dir.size() + 1) == std::string::npos)
-        names.insert(d.substr(dir.size() + 1));
+    auto child = [&](const std::string& p) {
+      if (p.rfind(dir + "/", 0) == 0 && p.find('/', dir.size() + 1) == std::string::npos)
+        names.insert(p.substr(dir.size() + 1));
+    };
+    for (const std::string& d : dirs) child(d);
+    for (const auto& f : files) child(f.first);
     return {names.begin(), names.end()};
   }
   std::string hash(const std::string& p) const override { return workflow::sha256_hex(read(p)); }

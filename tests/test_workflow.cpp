@@ -5,9 +5,11 @@
 
 #include <catch2/catch.hpp>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -706,6 +708,116 @@ TEST_CASE("a damaged checkpoint is detected and the chunk redone to the same res
     CHECK(fs.read(done) == reference);
     for (const std::string& name : fs.list(w.done_dir(g.tasks[chunk])))
       CHECK((name.rfind("checkpoint", 0) != 0 && name.rfind("samples-", 0) != 0));
+  }
+}
+
+namespace {
+
+/// Sets an environment variable for one scope, restoring what it was.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* v = std::getenv(name)) old_ = v;
+    if (value != nullptr)
+      setenv(name, value, 1);
+    else
+      unsetenv(name);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+}  // namespace
+
+TEST_CASE("a steady task killed after a checkpoint resumes to the same result",
+          "[workflow][reliability]") {
+  json j = smoke();
+  j["cells"][0] = {{"name", "S"}, {"N", 60}, {"L", 10}};
+  j["state_points"]["P_e"] = {50};
+  j["protocol"] = {{"prepare_strain", 20},
+                   {"steady_strain", 4},
+                   {"half_period", 1},
+                   {"cycles", 1},
+                   {"cycles_per_chunk", 1}};
+  j["sampling"] = {{"first", 0.05}, {"count", 4}, {"bins", 4}};
+  const TaskGraph g = build_graph(study_of(j));
+  std::size_t steady = g.tasks.size();
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    if (g.tasks[i].kind == "steady") steady = i;
+  REQUIRE(steady < g.tasks.size());
+  DyingFileSystem base;
+  for (std::size_t i = 0; i < steady; ++i) run_in(g, i, base);
+  const Workspace w("/w", "/r");
+  const std::string out = w.done_dir(g.tasks[steady]);
+  const std::string partial = w.partial_dir(g.tasks[steady]);
+  // The reference: uninterrupted, with the default interval (no checkpoint in so short a run).
+  DyingFileSystem whole = base;
+  whole.name = "checkpoint.json";
+  run_in(g, steady, whole);
+  const std::string shear = whole.read(out + "/shear.json");
+  const std::string state = whole.read(out + "/state.gfc");
+
+  const ScopedEnv every_chance(kCheckpointSecondsVariable, "0");
+  for (const char* damage : {"none", "series", "state", "pointer", "missing"}) {
+    INFO("damage: " << damage);
+    DyingFileSystem fs = base;
+    fs.name = "checkpoint.json";
+    fs.after = 3;
+    CHECK_THROWS_WITH(run_in(g, steady, fs), "killed");
+    fs.name.clear();
+    const json cp = json::parse(fs.read(partial + "/checkpoint.json"));
+    REQUIRE(cp["steps_done"].get<std::uint64_t>() > 0);
+    const std::string series = partial + "/" + cp["series"].get<std::string>();
+    const std::string saved = partial + "/" + cp["state"].get<std::string>();
+    // The pointer, its two files and the two of the checkpoint before (the kill fell between
+    // the pointer and their removal); the first checkpoint's files are gone.
+    std::size_t files = 0;
+    for (const std::string& name : fs.list(partial)) files += name.rfind("checkpoint", 0) == 0;
+    CHECK(files == 5);
+    const std::string d = damage;
+    if (d == "series")
+      fs.files[series].erase(fs.files[series].size() / 2);
+    else if (d == "state")
+      fs.files[saved].replace(fs.files[saved].size() / 2, 3, "x!x");
+    else if (d == "pointer")
+      fs.files[partial + "/checkpoint.json"] = "{\"steps_done\": ";
+    else if (d == "missing")
+      fs.remove_all(series);
+    const std::string reuse = fs.read(partial + "/task.json");
+    fs.remove_all(partial + "/task.json");  // run_in writes it again
+    fs.write_atomic(partial + "/task.json", reuse);
+    run_in(g, steady, fs);
+    CHECK(fs.read(out + "/shear.json") == shear);
+    CHECK(fs.read(out + "/state.gfc") == state);
+    for (const std::string& name : fs.list(out)) CHECK(name.rfind("checkpoint", 0) != 0);
+  }
+}
+
+TEST_CASE("GRANFLOW_CHECKPOINT_SECONDS: a number of seconds or refused naming it",
+          "[workflow][reliability]") {
+  {
+    const ScopedEnv unset(kCheckpointSecondsVariable, nullptr);
+    CHECK(steady_checkpoint_seconds() == 600.0);
+  }
+  {
+    const ScopedEnv set(kCheckpointSecondsVariable, "90.5");
+    CHECK(steady_checkpoint_seconds() == 90.5);
+  }
+  for (const char* bad : {"", "ten", "-1", "60s", "nan", "1e10"}) {
+    const ScopedEnv set(kCheckpointSecondsVariable, bad);
+    CHECK_THROWS_WITH(steady_checkpoint_seconds(),
+                      Catch::Contains("GRANFLOW_CHECKPOINT_SECONDS='" + std::string(bad) + "'") &&
+                          Catch::Contains("0 <= seconds <= 1e9"));
   }
 }
 

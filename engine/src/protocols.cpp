@@ -60,6 +60,9 @@ void ShearSpec::validate() const {
 
 namespace {
 
+/// The most steps run_shear takes between two chances of a checkpoint.
+constexpr std::uint64_t kCheckpointPiece = 1000;
+
 /// The steps of the run in ShearSpec's intervals (run_shear and sample_count share them).
 struct ShearSteps {
   std::uint64_t total, skip, every;
@@ -208,28 +211,72 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   layout.bins = bins;
   layout.profiles = {"phi", "u", "T", "sigma_xx", "tau", "P", "Z"};
   layout.coordination = true;
-  std::vector<double> centres;
-  double stepping = 0.0;
-  const std::uint64_t start = sim.steps();
-  std::uint64_t done = 0;
+  std::vector<double> centres = strip_centres(flow_bins(cell, bins), cell.centre_y());
+  // How far the run has come: a new run from nothing, a resumed one from its checkpoint.
+  ShearProgress p;
+  if (spec.resume != nullptr) {
+    p = *spec.resume;
+    const std::size_t k = p.series.size();
+    if (!spec.snapshots.empty())
+      throw InputError("run_shear: a resumed run cannot write snapshots (they are not kept)");
+    if (k > schedule.count || p.steps_done >= total || p.steps_done > sim.steps() ||
+        (k > 0 && p.steps_done < schedule.at(k - 1)) ||
+        (k < schedule.count && p.steps_done >= schedule.at(k)))
+      throw InputError("run_shear: the checkpoint (" + std::to_string(k) + " samples after " +
+                       std::to_string(p.steps_done) + " steps) does not belong to this run (" +
+                       std::to_string(schedule.count) + " samples in " + std::to_string(total) +
+                       " steps)");
+  }
+  const std::uint64_t start = sim.steps() - p.steps_done;
+  // The list builds of the run as an uninterrupted run counts them (Simulation::rebuilds
+  // since its construction): a resumed run's construction build stands for none.
+  const std::uint64_t rebuilds_at_start = sim.rebuilds();
+  const std::uint64_t rebuilds_before = spec.resume != nullptr ? p.rebuilds : rebuilds_at_start;
+  auto rebuilds = [&] { return rebuilds_before + (sim.rebuilds() - rebuilds_at_start); };
   std::unique_ptr<AtomicFileWriter> snapshots;
   if (!spec.snapshots.empty()) snapshots = std::make_unique<AtomicFileWriter>(spec.snapshots);
   const LammpsTypes types;
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  Clock::time_point last_checkpoint = Clock::now();
+  // A checkpoint between two steps, once checkpoint_seconds have passed since the last.
+  auto maybe_checkpoint = [&] {
+    if (!spec.checkpoint || seconds_since(last_checkpoint) < spec.checkpoint_seconds) return;
+    p.rebuilds = rebuilds();
+    spec.checkpoint(p);
+    last_checkpoint = Clock::now();
+  };
   // Runs to step \a until, in chunks that end at each snapshot, recording contacts only on a
-  // chunk's last step.
+  // chunk's last step; a chunk's other steps go in pieces of at most kCheckpointPiece steps,
+  // between which a checkpoint may be taken (Simulation::run is step() repeated, so the
+  // pieces change nothing).
   auto run_to = [&](std::uint64_t until) {
-    while (done < until) {
-      const std::uint64_t snapshot_at = snapshots ? (done / snap_every + 1) * snap_every : total;
+    while (p.steps_done < until) {
+      const std::uint64_t snapshot_at =
+          snapshots ? (p.steps_done / snap_every + 1) * snap_every : total;
       const std::uint64_t target = std::min({total, until, snapshot_at});
-      const auto t0 = std::chrono::steady_clock::now();
-      sim.run(target - done - 1);
+      maybe_checkpoint();
+      while (p.steps_done + 1 < target) {
+        const std::uint64_t piece = std::min(kCheckpointPiece, target - 1 - p.steps_done);
+        const Clock::time_point t0 = Clock::now();
+        sim.run(piece);
+        p.stepping_seconds += seconds_since(t0);
+        p.steps_done += piece;
+        if (spec.progress)
+          spec.progress(static_cast<double>(p.steps_done) / static_cast<double>(total));
+        maybe_checkpoint();
+      }
+      const Clock::time_point t0 = Clock::now();
       sim.record_contacts(true);
       sim.step();
       sim.record_contacts(false);
-      stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      done = target;
-      if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
-      if (snapshots && done == snapshot_at)
+      p.stepping_seconds += seconds_since(t0);
+      p.steps_done = target;
+      if (spec.progress)
+        spec.progress(static_cast<double>(p.steps_done) / static_cast<double>(total));
+      if (snapshots && p.steps_done == snapshot_at)
         snapshots->append(format_lammps_dump(sim.configuration(), types, sim.steps()));
     }
   };
@@ -256,8 +303,9 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
       out.profiles[kZ][k] = f.coordination[k];
     }
   };
-  const SteadySeries s = sample_steady(schedule, layout, run_to, measure);
+  sample_steady(schedule, layout, p.series, run_to, measure);
   run_to(total);  // the steps after the last sample
+  const SteadySeries& s = p.series;
   if (snapshots) snapshots->commit();
   const std::size_t samples = s.size();
   if (samples != spec.sample_count(rate, dt))
@@ -294,16 +342,17 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   out["strain"] = spec.strain;
   out["discard"] = spec.discard;
   out["samples"] = samples;
-  out["stepping_seconds"] = stepping;
-  out["particle_steps_per_s"] = stepping > 0.0 ? static_cast<double>(sim.flowing_count()) *
-                                                     static_cast<double>(steps) / stepping
-                                               : 0.0;
+  out["stepping_seconds"] = p.stepping_seconds;
+  out["particle_steps_per_s"] = p.stepping_seconds > 0.0
+                                    ? static_cast<double>(sim.flowing_count()) *
+                                          static_cast<double>(steps) / p.stepping_seconds
+                                    : 0.0;
   out["wall_speed"] = sim.walls().top_vx;
   out["shear_rate"] = rate;
   out["cell"] = {
       {"N", sim.flowing_count()}, {"L", cell.length}, {"H", H}, {"W", cell.wall_thickness}};
   out["model"] = model_json(sim.model());
-  out["rebuilds"] = sim.rebuilds();
+  out["rebuilds"] = rebuilds();
   return out;
 }
 

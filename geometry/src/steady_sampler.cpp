@@ -1,8 +1,12 @@
 #include "granflow/geometry/steady_sampler.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 
+#include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/json_reader.hpp"
 
 namespace granflow {
@@ -204,6 +208,102 @@ SteadyShearResult steady_shear_result_from_json(const JsonReader& sections) {
 SteadyShearResult steady_shear_result(const nlohmann::json& sections) {
   const std::string source = "steady-shear result";
   return steady_shear_result_from_json(JsonReader(sections, source));
+}
+
+namespace {
+
+constexpr const char* kSeriesHeader = "granflow steady series 1";
+
+void append_values(std::string& out, const char* name, const std::vector<double>& v) {
+  out += name;
+  for (const double x : v) {
+    out += ' ';
+    append_exact(out, x);
+  }
+  out += '\n';
+}
+
+}  // namespace
+
+std::string format_steady_series(const SteadySeries& s) {
+  const std::size_t bins = s.profiles.empty() ? 0 : s.profiles[0].size();
+  std::string out = std::string(kSeriesHeader) + "\n";
+  out += "samples " + std::to_string(s.size()) + " profiles " + std::to_string(s.profiles.size()) +
+         " bins " + std::to_string(bins) + " extras " + std::to_string(s.extras.size()) +
+         " coordination " + std::to_string(s.coordination.empty() ? 0 : 1) + "\n";
+  append_values(out, "wall_p", s.wall_p);
+  append_values(out, "wall_tau", s.wall_tau);
+  append_values(out, "central_p", s.central_p);
+  append_values(out, "central_tau", s.central_tau);
+  append_values(out, "central_phi", s.central_phi);
+  append_values(out, "phi_g", s.phi_g);
+  append_values(out, "temperature", s.temperature);
+  append_values(out, "coordination", s.coordination);
+  for (const auto& profile : s.profiles)
+    for (const auto& strip : profile) append_values(out, "profile", strip);
+  for (const auto& extra : s.extras) append_values(out, "extra", extra);
+  out += "end\n";
+  return out;
+}
+
+SteadySeries parse_steady_series(const std::string& text, const std::string& where) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t number = 0;
+  auto fail = [&](const std::string& what) -> InputError {
+    return InputError(where + ":" + std::to_string(number) + ": " + what);
+  };
+  auto next = [&]() -> std::istringstream {
+    if (!std::getline(in, line)) throw fail("ends early (truncated?)");
+    ++number;
+    return std::istringstream(line);
+  };
+  if (next().str() != kSeriesHeader)
+    throw fail("not a steady-shear series (expected '" + std::string(kSeriesHeader) + "')");
+  std::size_t samples = 0, profiles = 0, bins = 0, extras = 0, coordination = 0;
+  {
+    std::istringstream h = next();
+    std::string k1, k2, k3, k4, k5;
+    if (!(h >> k1 >> samples >> k2 >> profiles >> k3 >> bins >> k4 >> extras >> k5 >>
+          coordination) ||
+        k1 != "samples" || k2 != "profiles" || k3 != "bins" || k4 != "extras" ||
+        k5 != "coordination" || coordination > 1 || profiles * bins > 1000000 || extras > 1000)
+      throw fail("malformed counts line '" + line + "'");
+  }
+  // One named line of exactly n values (strtod: exact_text's digits, nan and inf).
+  auto values = [&](const char* name, std::size_t n) {
+    std::istringstream l = next();
+    std::string key, token;
+    if (!(l >> key) || key != name) throw fail(std::string("expected the series '") + name + "'");
+    std::vector<double> v;
+    v.reserve(n);
+    while (l >> token) {
+      char* end = nullptr;
+      const double x = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size()) throw fail("'" + token + "' is not a number");
+      v.push_back(x);
+    }
+    if (v.size() != n)
+      throw fail(std::string(name) + " has " + std::to_string(v.size()) + " values, " +
+                 std::to_string(n) + " expected");
+    return v;
+  };
+  SteadySeries s;
+  s.wall_p = values("wall_p", samples);
+  s.wall_tau = values("wall_tau", samples);
+  s.central_p = values("central_p", samples);
+  s.central_tau = values("central_tau", samples);
+  s.central_phi = values("central_phi", samples);
+  s.phi_g = values("phi_g", samples);
+  s.temperature = values("temperature", samples);
+  s.coordination = values("coordination", coordination * samples);
+  s.profiles.assign(profiles, std::vector<std::vector<double>>(bins));
+  for (auto& profile : s.profiles)
+    for (auto& strip : profile) strip = values("profile", samples);
+  s.extras.assign(extras, {});
+  for (auto& extra : s.extras) extra = values("extra", samples);
+  if (next().str() != "end") throw fail("expected 'end'");
+  return s;
 }
 
 }  // namespace granflow

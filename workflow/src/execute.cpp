@@ -1,10 +1,15 @@
 #include "granflow/workflow/execute.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "granflow/engine/protocols.hpp"
@@ -100,6 +105,74 @@ void remove_checkpoints(const std::string& dir, FileSystem& fs) {
       fs.remove_all(dir + "/" + name);
 }
 
+/// One file of a checkpoint: the key checkpoint.json names it under (with its hash under
+/// key + "_sha256"), its name in the partial directory and its contents.
+struct CheckpointFile {
+  std::string key, name, contents;
+};
+
+/// Writes a checkpoint: its files under names of their own, then checkpoint.json, which
+/// names them with their hashes beside \a info (written last, so it only ever names
+/// complete files; removed first, remove_checkpoints); then the files of the checkpoint
+/// before, which nothing names any more.
+void write_checkpoint(const std::string& dir, FileSystem& fs, json info,
+                      const std::vector<CheckpointFile>& files) {
+  std::vector<std::string> before;
+  if (fs.exists(dir + "/checkpoint.json")) {
+    try {
+      const json old = json::parse(fs.read(dir + "/checkpoint.json"));
+      for (const CheckpointFile& f : files)
+        if (old.contains(f.key) && old[f.key].is_string()) before.push_back(old[f.key]);
+    } catch (const json::exception&) {  // (a damaged pointer names nothing to keep)
+    }
+  }
+  for (const CheckpointFile& f : files) {
+    fs.write_atomic(dir + "/" + f.name, f.contents);
+    info[f.key] = f.name;
+    info[f.key + "_sha256"] = fs.hash(dir + "/" + f.name);
+  }
+  fs.write_atomic(dir + "/checkpoint.json", info.dump() + "\n");
+  for (const std::string& name : before)
+    if (std::none_of(files.begin(), files.end(),
+                     [&](const CheckpointFile& f) { return f.name == name; }))
+      fs.remove_all(dir + "/" + name);
+}
+
+/// A checkpoint read back: checkpoint.json's fields and the contents of its files by key.
+struct Checkpoint {
+  json info;
+  std::map<std::string, std::string> files;
+};
+
+/// The partial directory's checkpoint, if it has one whose files (under \a keys) all have
+/// the hashes it recorded; std::nullopt if it has none. Damage (truncated, garbled,
+/// missing, malformed; or \a check refusing what it reads) is said on stderr and the
+/// checkpoint removed: the task starts over from its input, which gives the same result
+/// (runs are deterministic).
+std::optional<Checkpoint> read_checkpoint(const std::string& dir, FileSystem& fs,
+                                          const std::vector<std::string>& keys,
+                                          const std::function<void(const Checkpoint&)>& check) {
+  if (!fs.exists(dir + "/checkpoint.json")) return std::nullopt;
+  try {
+    Checkpoint cp;
+    cp.info = json::parse(fs.read(dir + "/checkpoint.json"));
+    for (const std::string& key : keys) {
+      const std::string file = cp.info.at(key).get<std::string>();
+      if (file.find('/') != std::string::npos || !fs.exists(dir + "/" + file) ||
+          fs.hash(dir + "/" + file) != cp.info.at(key + "_sha256"))
+        throw InputError(file + " is missing or does not match its hash");
+      cp.files[key] = fs.read(dir + "/" + file);
+    }
+    check(cp);
+    return cp;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granflow task: the checkpoint in %s is damaged (%s); starting over\n",
+                 dir.c_str(), e.what());
+    remove_checkpoints(dir, fs);
+    return std::nullopt;
+  }
+}
+
 /// The final state of the task's first input, read through \a fs like every other file.
 Configuration input_state(const json& task, const FileSystem& fs) {
   const std::string path = task["work"].get<std::string>() + "/tasks/" +
@@ -108,6 +181,17 @@ Configuration input_state(const json& task, const FileSystem& fs) {
 }
 
 }  // namespace
+
+double steady_checkpoint_seconds() {
+  const char* v = std::getenv(kCheckpointSecondsVariable);
+  if (v == nullptr) return 600.0;
+  char* end = nullptr;
+  const double s = std::strtod(v, &end);
+  if (*v == '\0' || *end != '\0' || !(s >= 0.0 && s <= 1e9))
+    throw InputError(std::string(kCheckpointSecondsVariable) + "='" + v +
+                     "': allowed is a number of seconds, 0 <= seconds <= 1e9 (unset: 600)");
+  return s;
+}
 
 ShearSpec steady_shear_spec(double strain, std::size_t bins) {
   ShearSpec spec;
@@ -150,12 +234,40 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
 
 void run_steady_task(const json& task, const std::string& dir, FileSystem& fs) {
   const json& p = task["params"];
-  Configuration start = input_state(task, fs);
+  // Resume from the last checkpoint (the state, the samples so far), or start from the
+  // input's final state.
+  ShearProgress resume;
+  Configuration start;
+  const std::optional<Checkpoint> cp =
+      read_checkpoint(dir, fs, {"state", "series"}, [&](const Checkpoint& c) {
+        start = parse_configuration(c.files.at("state"),
+                                    dir + "/" + c.info["state"].get<std::string>());
+        resume.series = parse_steady_series(c.files.at("series"),
+                                            dir + "/" + c.info["series"].get<std::string>());
+        resume.steps_done = c.info.at("steps_done").get<std::uint64_t>();
+        resume.stepping_seconds = c.info.at("stepping_seconds").get<double>();
+        resume.rebuilds = c.info.at("rebuilds").get<std::uint64_t>();
+      });
+  if (!cp) {
+    resume = ShearProgress{};
+    start = input_state(task, fs);
+  }
   const Material m = stored_material(start, Material{});
   Simulation sim(std::move(start), ContactModel::make(m));
   sim.set_wall_speed(0.5 * p["shear_rate"].get<double>() * sim.cell().flow_height());
   ShearSpec spec = steady_shear_spec(p["strain"].get<double>(), p["bins"].get<std::size_t>());
   spec.progress = progress_file(dir, fs);
+  spec.resume = cp ? &resume : nullptr;
+  spec.checkpoint_seconds = steady_checkpoint_seconds();
+  spec.checkpoint = [&](const ShearProgress& at) {
+    const std::string name = "checkpoint-" + std::to_string(at.steps_done);
+    write_checkpoint(dir, fs,
+                     {{"steps_done", at.steps_done},
+                      {"stepping_seconds", at.stepping_seconds},
+                      {"rebuilds", at.rebuilds}},
+                     {{"state", name + ".gfc", format_configuration(sim.configuration())},
+                      {"series", name + "-series.txt", format_steady_series(at.series)}});
+  };
   const json result = run_shear(sim, spec);
   fs.write_atomic(dir + "/state.gfc", format_configuration(sim.configuration()));
   write_result(dir, "shear.json", result, fs);
@@ -169,32 +281,18 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
   std::size_t done = 0;
   std::string rows = kSampleHeader;
   Configuration start;
-  bool resumed = false;
-  if (fs.exists(dir + "/checkpoint.json")) {
-    // A checkpoint counts only if every file it names has the hash it recorded; anything
-    // else (truncated, garbled, missing, malformed) is damage: the chunk starts over from
-    // its input, which gives the same result (runs are deterministic).
-    try {
-      const json cp = json::parse(fs.read(dir + "/checkpoint.json"));
-      const std::string state = cp.at("state").get<std::string>(),
-                        samples = cp.at("samples").get<std::string>();
-      for (const auto& [file, key] :
-           {std::pair{state, "state_sha256"}, {samples, "samples_sha256"}})
-        if (!fs.exists(dir + "/" + file) || fs.hash(dir + "/" + file) != cp.at(key))
-          throw InputError(file + " is missing or does not match its hash");
-      start = parse_configuration(fs.read(dir + "/" + state), dir + "/" + state);
-      rows = fs.read(dir + "/" + samples);
-      done = cp.at("cycles_done").get<std::size_t>();
-      if (done > cycles) throw InputError("it claims more cycles than the chunk has");
-      resumed = true;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "granflow task: the checkpoint in %s is damaged (%s); starting over\n",
-                   dir.c_str(), e.what());
-      remove_checkpoints(dir, fs);
-      done = 0;
-      rows = kSampleHeader;
-    }
-  }
+  const std::optional<Checkpoint> cp =
+      read_checkpoint(dir, fs, {"state", "samples"}, [&](const Checkpoint& c) {
+        start = parse_configuration(c.files.at("state"),
+                                    dir + "/" + c.info["state"].get<std::string>());
+        done = c.info.at("cycles_done").get<std::size_t>();
+        if (done > cycles) throw InputError("it claims more cycles than the chunk has");
+      });
+  const bool resumed = cp.has_value();
+  if (resumed)
+    rows = cp->files.at("samples");
+  else
+    done = 0;
   if (!resumed) {
     start = input_state(task, fs);
     const std::uint64_t seed = p["replica_seed"].get<std::uint64_t>();
@@ -218,25 +316,11 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
     };
     const std::size_t resumed_at = done;
     spec.cycle_done = [&](std::size_t k) {
-      // A checkpoint: samples and state under names of their own, then the pointer to them.
       const std::size_t total = resumed_at + k;
-      const std::string state = "checkpoint-" + std::to_string(total) + ".gfc";
-      const std::string samples = "samples-" + std::to_string(total) + ".csv";
-      fs.write_atomic(dir + "/" + samples, rows);
-      fs.write_atomic(dir + "/" + state, format_configuration(sim.configuration()));
-      // Written last (the files it names are complete), removed first (remove_checkpoints).
-      fs.write_atomic(dir + "/checkpoint.json",
-                      json({{"cycles_done", total},
-                            {"state", state},
-                            {"state_sha256", fs.hash(dir + "/" + state)},
-                            {"samples", samples},
-                            {"samples_sha256", fs.hash(dir + "/" + samples)}})
-                              .dump() +
-                          "\n");
-      if (total > 1) {
-        fs.remove_all(dir + "/checkpoint-" + std::to_string(total - 1) + ".gfc");
-        fs.remove_all(dir + "/samples-" + std::to_string(total - 1) + ".csv");
-      }
+      write_checkpoint(dir, fs, {{"cycles_done", total}},
+                       {{"state", "checkpoint-" + std::to_string(total) + ".gfc",
+                         format_configuration(sim.configuration())},
+                        {"samples", "samples-" + std::to_string(total) + ".csv", rows}});
     };
     run_reversals(sim, spec);
   }

@@ -15,6 +15,7 @@
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/progress.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/geometry/steady_sampler.hpp"
 
 namespace granflow {
 
@@ -30,6 +31,16 @@ bool has_stored_material(const Configuration& config);
 /// disk order). Returns the generator after the draws.
 Rng perturb_velocities(Configuration& config, std::uint64_t seed, double speed);
 
+/// How far a steady shear has come: with the simulation's configuration at that moment,
+/// enough to continue the run to the result an uninterrupted run gives, bit for bit (the
+/// pipeline's steady task keeps it as its checkpoint).
+struct ShearProgress {
+  std::uint64_t steps_done = 0;   ///< time steps of the run taken
+  SteadySeries series;            ///< the samples taken so far
+  double stepping_seconds = 0.0;  ///< wall time spent stepping so far (timing only)
+  std::uint64_t rebuilds = 0;     ///< neighbour-list builds so far (Simulation::rebuilds)
+};
+
 /// Steady shear at constant volume with sampling.
 struct ShearSpec {
   double strain = 10.0;         ///< total strain of the run, gamma_w t
@@ -40,6 +51,15 @@ struct ShearSpec {
   std::string snapshots;        ///< LAMMPS dump file of snapshots ("" for none)
   double snapshot_every = 1.0;  ///< strain between snapshots
   ProgressFn progress;
+  /// Called between two time steps (never inside one, at most every 1000 steps) once
+  /// checkpoint_seconds of wall time have passed since the run began or since the last
+  /// call, with how far the run has come; the simulation's configuration is then the state
+  /// to resume from. When it is called does not change the result.
+  std::function<void(const ShearProgress&)> checkpoint;
+  double checkpoint_seconds = 600.0;
+  /// A run to continue (nullptr: a new one): the simulation is the configuration saved
+  /// with it. InputError if it cannot be a point of this run, or with snapshots.
+  const ShearProgress* resume = nullptr;
 
   /// Throws InputError naming the field of a value out of range (shear_rules: with its
   /// manifest key and command-line option).

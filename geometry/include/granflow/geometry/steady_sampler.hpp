@@ -151,22 +151,38 @@ SteadyShearResult steady_shear_result(const nlohmann::json& sections);
 SteadyShearResult steady_statistics(const SteadySeries& series, const SteadyLayout& layout,
                                     std::size_t blocks, std::vector<double> y);
 
-/// Runs the schedule: for each sample k, advance(schedule.at(k)), then measure(sample) and
-/// the sample appended to the series. The engine's stepping and measurement are its own;
-/// the sampler decides only when and what is kept.
+/// Runs the schedule from sample series.size() on: for each sample k, advance(schedule.at(k)),
+/// then measure(sample) and the sample appended to \a series. A new run starts from an
+/// empty series; a resumed one (a checkpoint of run_shear) from the samples it had taken.
+/// The engine's stepping and measurement are its own; the sampler decides only when and
+/// what is kept.
 template <typename Advance, typename Measure>
-SteadySeries sample_steady(const SampleSchedule& schedule, const SteadyLayout& layout,
-                           Advance&& advance, Measure&& measure) {
-  SteadySeries series;
+void sample_steady(const SampleSchedule& schedule, const SteadyLayout& layout, SteadySeries& series,
+                   Advance&& advance, Measure&& measure) {
   SteadySample sample;
   sample.profiles.assign(layout.profiles.size(), std::vector<double>(layout.bins, 0.0));
   sample.extras.assign(layout.extras, 0.0);
-  for (std::size_t k = 0; k < schedule.count; ++k) {
+  for (std::size_t k = series.size(); k < schedule.count; ++k) {
     advance(schedule.at(k));
     measure(sample);
     series.append(sample, layout);
   }
+}
+
+/// The whole schedule from its first sample, returning the series.
+template <typename Advance, typename Measure>
+SteadySeries sample_steady(const SampleSchedule& schedule, const SteadyLayout& layout,
+                           Advance&& advance, Measure&& measure) {
+  SteadySeries series;
+  sample_steady(schedule, layout, series, advance, measure);
   return series;
 }
+
+/// The series as text that reads back to the same bits (every value exact_text, NaN and
+/// infinities included): the samples of a steady-shear checkpoint.
+std::string format_steady_series(const SteadySeries& series);
+/// The series of format_steady_series; InputError naming \a where and the line if the text
+/// is not one (truncated, garbled, series of different lengths).
+SteadySeries parse_steady_series(const std::string& text, const std::string& where);
 
 }  // namespace granflow
