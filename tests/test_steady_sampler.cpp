@@ -47,7 +47,8 @@ struct FakeEngine {
     s.central_p = 2.0 * t;
     s.central_tau = t;
     s.central_phi = 0.5;
-    for (std::size_t j = 0; j < s.profiles[0].size(); ++j) s.profiles[0][j] = t + j;
+    for (std::size_t j = 0; j < s.profiles[0].size(); ++j)
+      s.profiles[0][j] = t + static_cast<double>(j);
     s.phi_g = strip_mean(s.profiles[0]);
     s.temperature = t;
     s.coordination = 4.0;
@@ -145,7 +146,7 @@ TEST_CASE("the fake engine's checks see a schedule off by one") {
   SampleSchedule schedule = SampleSchedule::multiples(20, 5, 3);
   for (int shift : {-1, 1}) {
     SampleSchedule off = schedule;
-    off.first = static_cast<std::uint64_t>(static_cast<int>(off.first) + shift);
+    off.first = shift > 0 ? off.first + 1 : off.first - 1;
     FakeEngine engine;
     const SteadyShearResult r = run_fake(off, 2, engine);
     CHECK(engine.sampled != std::vector<std::uint64_t>{6, 9, 12, 15, 18});
@@ -155,7 +156,7 @@ TEST_CASE("the fake engine's checks see a schedule off by one") {
   // One sample too many or too few changes the count and the mean.
   for (int more : {-1, 1}) {
     SampleSchedule off = schedule;
-    off.count = static_cast<std::size_t>(static_cast<int>(off.count) + more);
+    off.count = more > 0 ? off.count + 1 : off.count - 1;
     FakeEngine engine;
     const SteadyShearResult r = run_fake(off, 2, engine);
     CHECK(r.samples != 5);

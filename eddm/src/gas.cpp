@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "granflow/eddm/eos.hpp"
 #include "granflow/eddm/growth.hpp"
@@ -11,6 +12,7 @@
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/geometry/exact_text.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/geometry/statistics.hpp"
@@ -58,10 +60,11 @@ class Trace {
   }
   bool on() const { return file_ != nullptr; }
   void row() {
-    char line[96];
-    std::snprintf(line, sizeof line, "%llu,%.17g,%.17g\n",
-                  static_cast<unsigned long long>(sim_.collisions() - c0_), sim_.time() - t0_,
-                  temperature(sim_));
+    std::string line = std::to_string(sim_.collisions() - c0_) + ",";
+    append_exact(line, sim_.time() - t0_);
+    line += ',';
+    append_exact(line, temperature(sim_));
+    line += '\n';
     file_->append(line);
   }
   void commit() {

@@ -139,7 +139,7 @@ void write_checkpoint(const std::string& dir, FileSystem& fs, json info,
 }
 
 /// A checkpoint read back: checkpoint.json's fields and the contents of its files by key.
-struct Checkpoint {
+struct Checkpoint {  // NOLINT(bugprone-exception-escape): json's noexcept move
   json info;
   std::map<std::string, std::string> files;
 };
