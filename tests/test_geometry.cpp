@@ -200,8 +200,25 @@ TEST_CASE("walls cut from a packing: N flowing in the middle, every centre withi
   const Configuration cut = cut_walls(c, 200, 1.5);
   const Particles& p = cut.particles;
   CHECK(p.count(Body::kFlowing) == 200);
-  CHECK(p.count(Body::kBottomWall) == 30);
-  CHECK(p.count(Body::kTopWall) == 30);
+  // Each wall: its slab of 30 (three rows of 10 within W of the face), then its closed row of
+  // ceil(L / <D>) = ceil(10 / 0.4) = 25 on the outer face.
+  CHECK(p.count(Body::kBottomWall) == 30 + 25);
+  CHECK(p.count(Body::kTopWall) == 30 + 25);
+  for (const Body wall : {Body::kBottomWall, Body::kTopWall}) {
+    const double outer = wall == Body::kBottomWall ? 0.0 : cut.cell.wall_top + 1.5;
+    std::vector<double> xs;
+    for (std::size_t n = 0; n < p.size(); ++n)
+      if (p.body[n] == wall && p.y[n] == outer) {
+        CHECK(p.radius[n] == 0.2);
+        xs.push_back(p.x[n]);
+      }
+    REQUIRE(xs.size() == 25);
+    // Closed: every neighbour (the last and the first across x = L too) within one diameter,
+    // so the centre of no disk can pass between them.
+    std::sort(xs.begin(), xs.end());
+    xs.push_back(xs.front() + 10.0);
+    for (std::size_t k = 0; k + 1 < xs.size(); ++k) CHECK(xs[k + 1] - xs[k] <= 0.4 + 1e-12);
+  }
   CHECK(cut.cell.wall_bottom == 1.5);
   CHECK(cut.cell.wall_top - cut.cell.wall_bottom == Approx(10.0).epsilon(1e-12));
   const double shift = 5.0045 - 1.5;
@@ -215,7 +232,7 @@ TEST_CASE("walls cut from a packing: N flowing in the middle, every centre withi
     } else {
       CHECK(p.vx[n] == 0.0);
       const double face = p.body[n] == Body::kBottomWall ? cut.cell.wall_bottom : cut.cell.wall_top;
-      CHECK(std::abs(p.y[n] - face) <= 1.5);
+      CHECK(std::abs(p.y[n] - face) <= 1.5 + 1e-12);
     }
   }
   REQUIRE(cut.history.size() == 2);

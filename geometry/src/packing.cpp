@@ -256,7 +256,20 @@ Configuration cut_walls(const Configuration& packing, std::size_t flowing, doubl
   std::vector<std::int64_t> new_id(p.size(), -1);
   std::uint32_t next = 0;
   const Body bodies[] = {Body::kFlowing, Body::kBottomWall, Body::kTopWall};
-  for (int b = 1; b <= 3; ++b)
+  // Behind each slab a closed row: disks of the mean diameter centred on the wall's outer
+  // face, n = ceil(L / d) of them L / n apart (neighbours touch or overlap), so no grain can
+  // leave the cell through a channel of the slab (a cut packing has them; wall-wall pairs
+  // exert no force).
+  const double d_row = packing.diameters.mean();
+  const auto n_row = static_cast<std::size_t>(std::ceil(packing.cell.length / d_row));
+  auto add_row = [&](Body body, double y) {
+    for (std::size_t j = 0; j < n_row; ++j)
+      out.particles.add(next++, body,
+                        packing.cell.length * static_cast<double>(j) / static_cast<double>(n_row),
+                        y, 0.5 * d_row, out.density);
+  };
+  for (int b = 1; b <= 3; ++b) {
+    if (b == 3) add_row(Body::kBottomWall, 0.0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (role[i] != b) continue;
       const bool moving = b == 1;
@@ -274,6 +287,8 @@ Configuration cut_walls(const Configuration& packing, std::size_t flowing, doubl
       q.body.push_back(bodies[b - 1]);
       new_id[i] = next++;
     }
+  }
+  add_row(Body::kTopWall, out.cell.wall_top + W);
   // Springs by old id: the index of each old id, then the pairs that survive with a flowing
   // disk in them (wall-wall pairs exert no force).
   std::vector<std::size_t> index_of_id;

@@ -36,13 +36,16 @@ Configuration make_wall_cell(const WallCellSpec& spec);
 /// the \a flowing middle ones by centre height stay flowing; each face lies halfway between
 /// the outermost flowing centre and the next disk's centre; every other flowing disk whose
 /// centre lies within \a wall_thickness of a face, on the outer side, becomes a disk of that
-/// wall; everything else (the old walls included) is dropped. y is shifted so the new
+/// wall; everything else (the old walls included) is dropped. Behind each slab a closed row
+/// of disks of the mean diameter, ceil(L / <D>) of them evenly spaced with their centres on
+/// the wall's outer face, closes the channels a cut slab has. y is shifted so the new
 /// bottom wall's outer face is at 0. Positions and velocities of the flowing disks, and
 /// the tangential springs of the contacts that remain, are kept (a spring whose pair
 /// changes order under the new ids changes sign with the tangent); wall disks are at rest;
 /// forces and the neighbour-list positions are cleared. Ids: flowing 0..N-1 in their old
-/// order, then the bottom wall, then the top wall. Throws InputError when the packing has
-/// too few flowing disks for N plus a layer of thickness W on each side.
+/// order, then the bottom wall (its slab, then its row), then the top wall (slab, row). Throws
+/// InputError when the packing has too few flowing disks for N plus a layer of thickness W on each
+/// side.
 Configuration cut_walls(const Configuration& packing, std::size_t flowing, double wall_thickness);
 
 /// A periodic box of flowing disks (no walls), for gas tests.
