@@ -1,8 +1,11 @@
 // Soft-contact engine: closed-form mechanics, conservation laws, the fast path against the
 // reference path, restart bit-identity and the guards.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "granflow/engine/measure.hpp"
 #include "granflow/engine/protocols.hpp"
@@ -615,4 +618,54 @@ TEST_CASE("the contact fabric through a reversal: strips in one pass, the shear 
     CHECK(a_s(samples[2 * h]) < -0.05);
     CHECK(a_s(samples[2 * h + 1]) > 0.05);
   }
+}
+
+TEST_CASE("one Material table: its JSON form, the configuration's properties and the model",
+          "[engine][material]") {
+  // Every field a value of its own (none the default), so a field a form drops or swaps
+  // shows.
+  Material m;
+  m.stiffness = 1234.5;
+  m.stiffness_ratio = 0.25;
+  m.restitution = 0.3;
+  m.damping = DampingConvention::kLammps;
+  m.friction = 0.7;
+  m.tangential_damping = 0.45;
+  m.dt_fraction = 0.03;
+  auto same = [](const Material& a, const Material& b) {
+    CHECK(a.stiffness == b.stiffness);
+    CHECK(a.stiffness_ratio == b.stiffness_ratio);
+    CHECK(a.restitution == b.restitution);
+    CHECK(a.damping == b.damping);
+    CHECK(a.friction == b.friction);
+    CHECK(a.tangential_damping == b.tangential_damping);
+    CHECK(a.dt_fraction == b.dt_fraction);
+  };
+  const nlohmann::json j = material_to_json(m);
+  CHECK(j.size() == material_fields().size());
+  same(material_from_json(nlohmann::json::parse(j.dump()), "t"), m);
+  // The configuration keeps the table's order (a .gfc's bytes depend on it).
+  Configuration c = test::empty_wall_cell(10.0, 5.0);
+  store_material(m, c);
+  std::vector<std::string> keys;
+  for (const auto& kv : c.properties)
+    if (kv.first.rfind("material.", 0) == 0) keys.push_back(kv.first);
+  CHECK(keys == std::vector<std::string>{"material.kn", "material.kt_ratio", "material.restitution",
+                                         "material.damping", "material.friction",
+                                         "material.tangential_damping", "material.dt_fraction"});
+  same(stored_material(parse_configuration(format_configuration(c), "c"), Material{}), m);
+  // A missing property keeps the fallback's value; a bad one is refused naming it.
+  c.properties.erase(std::find_if(c.properties.begin(), c.properties.end(),
+                                  [](const auto& kv) { return kv.first == "material.kt_ratio"; }));
+  CHECK(stored_material(c, Material{}).stiffness_ratio == Material{}.stiffness_ratio);
+  c.set_property("material.friction", "rough");
+  CHECK_THROWS_WITH(stored_material(c, Material{}),
+                    "configuration property material.friction: 'rough' is not a number");
+  // The model document: k_t itself, not its ratio, beside the derived constants.
+  const nlohmann::json model = model_json(ContactModel::make(m));
+  CHECK(model["kt"].get<double>() == 1234.5 * 0.25);
+  CHECK_FALSE(model.contains("kt_ratio"));
+  CHECK(model["damping"] == "lammps");
+  CHECK(model.contains("zeta"));
+  CHECK(model.contains("dt"));
 }

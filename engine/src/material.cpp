@@ -43,25 +43,38 @@ void Material::validate() const {
   rule_of(rules, "dt_fraction").check(dt_fraction);
 }
 
+const std::vector<MaterialField>& material_fields() {
+  static const std::vector<MaterialField> fields = {
+      {"kn", &Material::stiffness},
+      {"kt_ratio", &Material::stiffness_ratio},
+      {"restitution", &Material::restitution},
+      {"damping", nullptr},
+      {"friction", &Material::friction},
+      {"tangential_damping", &Material::tangential_damping},
+      {"dt_fraction", &Material::dt_fraction},
+  };
+  return fields;
+}
+
 nlohmann::json material_to_json(const Material& m) {
-  return {{"kn", m.stiffness},
-          {"kt_ratio", m.stiffness_ratio},
-          {"restitution", m.restitution},
-          {"damping", to_string(m.damping)},
-          {"friction", m.friction},
-          {"tangential_damping", m.tangential_damping},
-          {"dt_fraction", m.dt_fraction}};
+  nlohmann::json out = nlohmann::json::object();
+  for (const MaterialField& f : material_fields()) {
+    if (f.number != nullptr)
+      out[f.key] = m.*f.number;
+    else
+      out[f.key] = to_string(m.damping);
+  }
+  return out;
 }
 
 Material material_from_json(const nlohmann::json& j, const std::string& where) {
   Material out;
-  out.stiffness = j.at("kn").get<double>();
-  out.stiffness_ratio = j.at("kt_ratio").get<double>();
-  out.restitution = j.at("restitution").get<double>();
-  out.damping = parse_damping(j.at("damping").get<std::string>(), where + ".damping");
-  out.friction = j.at("friction").get<double>();
-  out.tangential_damping = j.at("tangential_damping").get<double>();
-  out.dt_fraction = j.at("dt_fraction").get<double>();
+  for (const MaterialField& f : material_fields()) {
+    if (f.number != nullptr)
+      out.*f.number = j.at(f.key).get<double>();
+    else
+      out.damping = parse_damping(j.at(f.key).get<std::string>(), where + "." + std::string(f.key));
+  }
   return out;
 }
 

@@ -136,13 +136,9 @@ Rng perturb_velocities(Configuration& config, std::uint64_t seed, double speed) 
 }
 
 void store_material(const Material& m, Configuration& config) {
-  config.set_property("material.kn", exact_text(m.stiffness));
-  config.set_property("material.kt_ratio", exact_text(m.stiffness_ratio));
-  config.set_property("material.restitution", exact_text(m.restitution));
-  config.set_property("material.damping", to_string(m.damping));
-  config.set_property("material.friction", exact_text(m.friction));
-  config.set_property("material.tangential_damping", exact_text(m.tangential_damping));
-  config.set_property("material.dt_fraction", exact_text(m.dt_fraction));
+  for (const MaterialField& f : material_fields())
+    config.set_property(std::string("material.") + f.key,
+                        f.number != nullptr ? exact_text(m.*f.number) : to_string(m.damping));
 }
 
 bool has_stored_material(const Configuration& config) {
@@ -151,41 +147,34 @@ bool has_stored_material(const Configuration& config) {
 
 Material stored_material(const Configuration& config, const Material& fallback) {
   Material m = fallback;
-  auto read = [&](const char* key, double& target) {
+  for (const MaterialField& f : material_fields()) {
+    const std::string key = std::string("material.") + f.key;
     const std::string v = config.property(key);
-    if (v.empty()) return;
-    try {
-      target = std::stod(v);
-    } catch (const std::exception&) {
-      throw InputError(std::string("configuration property ") + key + ": '" + v +
-                       "' is not a number");
+    if (v.empty()) continue;  // (the fallback's value)
+    if (f.number == nullptr) {
+      m.damping = parse_damping(v, "configuration property " + key);
+      continue;
     }
-  };
-  read("material.kn", m.stiffness);
-  read("material.kt_ratio", m.stiffness_ratio);
-  read("material.restitution", m.restitution);
-  read("material.friction", m.friction);
-  read("material.tangential_damping", m.tangential_damping);
-  read("material.dt_fraction", m.dt_fraction);
-  const std::string damping = config.property("material.damping");
-  if (!damping.empty())
-    m.damping = parse_damping(damping, "configuration property material.damping");
+    try {
+      m.*f.number = std::stod(v);
+    } catch (const std::exception&) {
+      throw InputError("configuration property " + key + ": '" + v + "' is not a number");
+    }
+  }
   return m;
 }
 
 nlohmann::json model_json(const ContactModel& model) {
+  // The material's one form with k_t itself in place of its ratio, and the model's values.
   const Material& m = model.material;
-  return {{"kn", m.stiffness},
-          {"kt", m.stiffness * m.stiffness_ratio},
-          {"restitution", m.restitution},
-          {"damping", to_string(m.damping)},
-          {"friction", m.friction},
-          {"tangential_damping", m.tangential_damping},
-          {"zeta", model.zeta},
-          {"gamma_n", model.gamma_n},
-          {"collision_time", model.collision_time},
-          {"dt_fraction", m.dt_fraction},
-          {"dt", model.dt}};
+  nlohmann::json out = material_to_json(m);
+  out.erase("kt_ratio");
+  out["kt"] = m.stiffness * m.stiffness_ratio;
+  out["zeta"] = model.zeta;
+  out["gamma_n"] = model.gamma_n;
+  out["collision_time"] = model.collision_time;
+  out["dt"] = model.dt;
+  return out;
 }
 
 nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {

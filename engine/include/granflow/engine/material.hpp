@@ -36,6 +36,18 @@ const std::vector<FieldRule>& material_rules();
 
 /// The material as task files hold it (a task's parameters, hence its identity): kn,
 /// kt_ratio, restitution, damping, friction, tangential_damping, dt_fraction.
+/// One field of Material in its one serial form: \a key is its JSON key and, prefixed
+/// "material.", its configuration property; \a number the member it holds (nullptr for the
+/// damping convention, a word: to_string / parse_damping).
+struct MaterialField {
+  const char* key;
+  double Material::*number;
+};
+/// Every field, in the order a configuration stores them (kn, kt_ratio, restitution,
+/// damping, friction, tangential_damping, dt_fraction): the table that material_to_json,
+/// material_from_json, store_material and stored_material (protocols.hpp) all iterate.
+const std::vector<MaterialField>& material_fields();
+
 nlohmann::json material_to_json(const Material& m);
 /// The inverse of material_to_json; \a where names the document in errors.
 Material material_from_json(const nlohmann::json& j, const std::string& where);
