@@ -200,7 +200,8 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   layout.bins = bins;
   layout.profiles = {"phi", "u", "T", "sigma_xx", "tau", "P", "Z"};
   layout.coordination = true;
-  std::vector<double> centres = strip_centres(flow_bins(cell, bins), cell.centre_y());
+  // The strips' centres: the walls do not move in y in a steady shear at constant volume.
+  const std::vector<double> centres = strip_centres(flow_bins(cell, bins), cell.centre_y());
   // How far the run has come: a new run from nothing, a resumed one from its checkpoint.
   ShearProgress p;
   if (spec.resume != nullptr) {
@@ -281,7 +282,6 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
     out.phi_g = strip_mean(f.phi);
     out.coordination = mean_coordination(sim);
     out.temperature = strip_mean(f.temperature);
-    centres = strip_centres(edges, sim.cell().centre_y());
     for (std::size_t k = 0; k < bins; ++k) {
       out.profiles[kPhi][k] = f.phi[k];
       out.profiles[kU][k] = f.u[k];
