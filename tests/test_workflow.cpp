@@ -314,6 +314,7 @@ class FakeRunner : public ProcessRunner {
  public:
   explicit FakeRunner(granflow::test::FakeFileSystem& fs) : fs_(fs) {}
   std::set<std::string> failing;
+  std::map<std::string, int> attempts;
   std::vector<std::string> order;
   int most_at_once = 0;
 
@@ -332,7 +333,12 @@ class FakeRunner : public ProcessRunner {
     const std::string name =
         task["kind"].get<std::string>() + " " + task["label"].get<std::string>();
     order.push_back(name);
-    if (failing.count(name)) return std::make_pair(h, 3);
+    if (failing.count(name)) {  // a failing task logs a line per attempt, as granflow task does
+      const std::string log = dir + "/log.txt";
+      const std::string before = fs_.exists(log) ? fs_.read(log) : "";
+      fs_.write_atomic(log, before + "error in attempt " + std::to_string(++attempts[name]) + "\n");
+      return std::make_pair(h, 3);
+    }
     fs_.write_atomic(dir + "/out.txt", task["id"].get<std::string>());
     json record = task;
     record["outputs"] = {{"out.txt",
@@ -419,6 +425,29 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
     CHECK(runner.order.size() == 1 + 2 * 5);  // the other two state points ran through
     for (const std::string& label : runner.order)
       CHECK((label == "prepare S/P_e=180" || label.find("S/P_e=180") == std::string::npos));
+  }
+  {  // A failed task is reported as failed (not "interrupted"), and a retry's failure shows
+     // the lines of its own attempt, not the earlier attempt's again.
+    granflow::test::FakeFileSystem fs;
+    FakeRunner runner(fs);
+    runner.failing = {"prepare S/P_e=180"};
+    const std::size_t prep = g.find("S/P_e=180");
+    std::ostringstream first;
+    CHECK(make(g, w, fs, runner, o, first) == 1);
+    CHECK_THAT(first.str(), Catch::Contains("| error in attempt 1"));
+    const TaskStatus st = scan(g, w, fs)[prep];
+    CHECK(st.state == TaskState::kIncomplete);
+    CHECK_THAT(st.reason, Catch::StartsWith("failed (exit 3 at "));
+    CHECK_THAT(st.reason, Catch::Contains("runs again from its start"));
+    std::ostringstream second;
+    CHECK(make(g, w, fs, runner, o, second) == 1);
+    CHECK_THAT(second.str(), Catch::Contains("| error in attempt 2"));
+    CHECK_THAT(second.str(), !Catch::Contains("attempt 1"));
+    // Once it succeeds, nothing says failed any more.
+    runner.failing.clear();
+    std::ostringstream third;
+    CHECK(make(g, w, fs, runner, o, third) == 0);
+    CHECK(scan(g, w, fs)[prep].up_to_date());
   }
   CHECK_THROWS_WITH(select_tasks(g, {"H9"}), Catch::Contains("target 'H9' matches no task"));
   CHECK(select_tasks(g, {"S/P_e=60/r0/c1"}).size() == 4);  // the chunk and its inputs

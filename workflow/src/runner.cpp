@@ -49,13 +49,18 @@ std::string format_duration(double seconds) {
 
 namespace {
 
-std::string tail_of(const FileSystem& fs, const std::string& path, std::size_t lines) {
+/// The last \a lines lines of the log written since byte \a from (the log is appended to by
+/// every attempt of a task; a failure shows its own attempt's lines only).
+std::string tail_of(const FileSystem& fs, const std::string& path, std::size_t lines,
+                    std::uint64_t from) {
   std::string text;
   try {
     text = fs.read(path);
   } catch (const std::exception&) {
     return "  (no log)\n";
   }
+  text.erase(0, std::min<std::size_t>(from, text.size()));
+  if (text.empty()) return "  (nothing in the log from this attempt)\n";
   std::size_t pos = text.size(), found = 0;
   while (pos > 0 && found <= lines) {
     pos = text.rfind('\n', pos - 1);
@@ -324,6 +329,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
   for (std::size_t i : todo) state[i] = Run::kWaiting;
   std::map<int, std::size_t> running;  // process handle -> task
   std::map<std::size_t, Clock::time_point> started;
+  std::map<std::size_t, std::uint64_t> log_start;  // the log's size when the attempt started
   bool stop = false;
   int failures = 0;
   const auto t0 = Clock::now();
@@ -359,6 +365,9 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
       const std::string dir = w.partial_dir(t);
       fs.make_dirs(dir);
       fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump(2) + "\n");
+      if (fs.exists(dir + "/failed.json")) fs.remove_all(dir + "/failed.json");
+      const std::optional<FileStat> log = fs.stat(dir + "/log.txt");
+      log_start[i] = log ? log->size : 0;
       const int h = runner.start({exe, "task", dir}, dir + "/log.txt");
       running[h] = i;
       started[i] = Clock::now();
@@ -405,9 +414,12 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
     } else {
       state[i] = Run::kFailed;
       ++failures;
+      if (fs.exists(w.partial_dir(t)))  // for status and the next make: failed, not interrupted
+        fs.write_atomic(w.partial_dir(t) + "/failed.json",
+                        json{{"exit", code}, {"at", now_iso8601()}, {"seconds", el}}.dump() + "\n");
       out << "FAILED   " << t.kind << " " << t.label << " (exit " << code
           << "); log: " << w.partial_dir(t) << "/log.txt\n"
-          << tail_of(fs, w.partial_dir(t) + "/log.txt", 6);
+          << tail_of(fs, w.partial_dir(t) + "/log.txt", 6, log_start[i]);
       if (!o.keep_going) stop = true;
     }
     out << std::flush;

@@ -140,10 +140,22 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
       std::istringstream holder(lock_holder(w.partial_dir(t) + ".lock"));
       std::string pid, host;
       holder >> pid >> host;
-      s = {TaskState::kIncomplete, !pid.empty() ? "running (pid " + pid + " on " + host + ")"
-                                   : checkpoint
-                                       ? "incomplete: interrupted, resumes from its checkpoint"
-                                       : "incomplete: interrupted before its first checkpoint"};
+      // A task that failed says so (make writes failed.json when its process exits non-zero);
+      // only a task that was stopped from outside was "interrupted".
+      std::string failed;
+      if (fs.exists(w.partial_dir(t) + "/failed.json")) try {
+          const json f = json::parse(fs.read(w.partial_dir(t) + "/failed.json"));
+          failed = "failed (exit " + std::to_string(f.value("exit", -1)) + " at " +
+                   f.value("at", std::string("?")) + "; log: " + w.partial_dir(t) + "/log.txt)";
+        } catch (const std::exception&) {
+          failed = "failed (log: " + w.partial_dir(t) + "/log.txt)";
+        }
+      s = {TaskState::kIncomplete,
+           !pid.empty()      ? "running (pid " + pid + " on " + host + ")"
+           : !failed.empty() ? failed + (checkpoint ? ", resumes from its checkpoint"
+                                                    : ", runs again from its start")
+           : checkpoint      ? "incomplete: interrupted, resumes from its checkpoint"
+                             : "incomplete: interrupted before its first checkpoint"};
       continue;
     }
     // Not run in this form: find an earlier run of the same label to say what changed.
