@@ -117,6 +117,47 @@ TEST_CASE("mu(I) fits recover the paper's law, with honest error bars", "[analys
   }
 }
 
+TEST_CASE("the steady laws over state points: which point enters which law", "[analysis]") {
+  // Synthetic state points on known laws (mu(I): the paper's; phi_c = 0.813 - 0.28 I_c;
+  // phi_G = 0.805 - 0.5 I_G), with small errors, plus points that must be left out.
+  std::vector<SteadyLawPoint> pts;
+  for (double i : linspace(0.005, 0.08, 7)) {
+    const double ig = 0.5 * i;
+    pts.push_back({{i, 1e-4},
+                   {mu_of_i(kPaperMuOfI, i), 1e-4},
+                   {0.813 - 0.28 * i, 1e-5},
+                   {i, 1e-4},
+                   {ig, 1e-4},
+                   {0.805 - 0.5 * ig, 1e-5},
+                   true,
+                   false});
+  }
+  SteadyLawPoint loose = pts.back();  // a loose point on mu(I), off the packing laws
+  loose.i_c = {0.3, 1e-4};
+  loose.mu_c = {mu_of_i(kPaperMuOfI, 0.3), 1e-4};
+  loose.phi_c = loose.phi_g = {0.5, 1e-5};
+  loose.in_range = false;
+  loose.mu_only = true;
+  SteadyLawPoint outside = loose;  // outside the range and not in mu(I): in no law
+  outside.mu_c = {5.0, 1e-4};
+  outside.mu_only = false;
+  pts.push_back(loose);
+  pts.push_back(outside);
+  const SteadyLawFits f = fit_steady_laws(pts);
+  REQUIRE(f.mu_of_i.quality.usable());
+  CHECK(f.mu_of_i.mu1.value == Approx(kPaperMuOfI.mu1).epsilon(1e-6));
+  CHECK(f.mu_of_i.mu2.value == Approx(kPaperMuOfI.mu2).epsilon(1e-6));
+  CHECK(f.mu_of_i.i0.value == Approx(kPaperMuOfI.i0).epsilon(1e-6));
+  CHECK(f.phi_of_i.phi_max.value == Approx(0.813).epsilon(1e-9));
+  CHECK(f.phi_of_i.slope_m.value == Approx(0.28).epsilon(1e-9));
+  CHECK(f.phi_of_i_mean_normal.slope_m.value == Approx(0.28).epsilon(1e-9));
+  CHECK(f.phi_g_of_i_g.phi_max.value == Approx(0.805).epsilon(1e-9));
+  CHECK(f.phi_g_of_i_g.slope_m.value == Approx(0.5).epsilon(1e-9));
+  // Taken as a point in range, the loose point would pull phi(I) off its law.
+  pts[pts.size() - 2].in_range = true;
+  CHECK(fit_steady_laws(pts).phi_of_i.phi_max.value != Approx(0.813).epsilon(1e-6));
+}
+
 TEST_CASE("mu(I) with 3 points is exactly determined, fewer are refused", "[analysis]") {
   const std::vector<double> i = {0.02, 0.1, 0.5};
   const std::vector<double> mu = mu_points(i, kPaperMuOfI);

@@ -9,6 +9,7 @@
 
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/workflow/build_info.hpp"
+#include "granflow/workflow/fits_document.hpp"
 #include "granflow/workflow/report.hpp"
 #include "granflow/workflow/report_html.hpp"
 
@@ -280,6 +281,104 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   const std::string rows = read_file((tmp / "reports" / "data" / "series.csv").string());
   CHECK(rows.find("\ndense,S,dense/S/P_e=180,") != std::string::npos);
   CHECK(rows.find("\ndense,S,dense/S/P_e=20,") == std::string::npos);
+  fs::remove_all(tmp);
+}
+
+TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its name",
+          "[report]") {
+  // The fixture's fits as cell H1, and as cell H2 with every phi_c 0.01 higher and the same
+  // collapse points. Closed forms: H2's phi* is H1's + 0.01 and m the same; the line fitted
+  // to both (equal weights) is the mean line, phi* + 0.005; the collapse fitted to the same
+  // points twice has the same a and b, and its errors (scaled by chi^2 / dof) shrink by
+  // sqrt((n - 2) / (2 n - 2)) for its n = 9 points and 2 parameters.
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-two-cells-test-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  const std::string fixture = data + "/study/tasks/fit-S-fixture";
+  nlohmann::json h1 = nlohmann::json::parse(read_file(fixture + "/fits.json"));
+  nlohmann::json h2 = h1;
+  for (auto& sp : h2["state_points"])
+    sp["phi_c"]["value"] = sp["phi_c"]["value"].get<double>() + 0.01;
+  nlohmann::json& h2_phi = h2["steady"]["phi_of_I"]["phi_star"];  // its fit, as the fit task
+  h2_phi["value"] = h2_phi["value"].get<double>() + 0.01;         // would have found it
+  fs::create_directories(tmp / "work");
+  fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+  for (auto [name, doc] : {std::pair<std::string, nlohmann::json*>{"H1", &h1}, {"H2", &h2}}) {
+    (*doc)["cell"] = name;
+    (*doc)["cell_name"] = name;
+    const fs::path fdir = tmp / "work" / "tasks" / ("fit-" + name);
+    fs::create_directories(fdir);
+    write_file_atomic((fdir / "fits.json").string(), doc->dump());
+    for (const char* f : {"task.json", "series.csv", "collapse.csv"})
+      fs::copy_file(fixture + "/" + f, fdir / f);
+  }
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  nlohmann::json task = {{"id", "fixture"},
+                         {"kind", "report"},
+                         {"work", (tmp / "work").string()},
+                         {"reports", (tmp / "reports").string()},
+                         {"inputs",
+                          {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-H1"}},
+                           {{"id", "0123456789abcdef0124"}, {"kind", "fit"}, {"dir", "fit-H2"}}}},
+                         {"identity", {{"engine", "granflow 0.1.0"}}},
+                         {"params",
+                          {{"study", "two"},
+                           {"title", ""},
+                           {"report", {{"figures", gnuplot}, {"paper_reference", "by_cell"}}},
+                           {"manifest", nlohmann::json::object()},
+                           {"manifest_sha256", "fixture"}}}};
+  fs::create_directories(tmp / "task");
+  RealFileSystem files;
+  run_report_task(task, (tmp / "task").string(), files);
+  const fs::path out = tmp / "reports";
+  const std::string csv = read_file((out / "tables" / "joint_cells.csv").string());
+  INFO(csv);
+  CHECK(csv.rfind("quantity,H1,H2,all cells,cells apart (sigma)\n", 0) == 0);
+  auto line = [&](const std::string& name) {
+    const auto at = csv.find("\n" + name + ",");
+    REQUIRE(at != std::string::npos);
+    return csv.substr(at + 1, csv.find('\n', at + 1) - at - 1);
+  };
+  const double phi = h1["steady"]["phi_of_I"]["phi_star"]["value"].get<double>();
+  const double phi_e = h1["steady"]["phi_of_I"]["phi_star"]["error"].get<double>();
+  char apart[32];
+  std::snprintf(apart, sizeof apart, ",%.1f", 0.01 / std::hypot(phi_e, phi_e));
+  const std::string phi_row = line("phi*");
+  CHECK(phi_row.substr(phi_row.rfind(',')) == apart);
+  // The pooled values, from the typed fits of the section (the table rounds them).
+  std::vector<FitsDocument> docs{
+      read_fits_document(files, (tmp / "work/tasks/fit-H1/fits.json").string()),
+      read_fits_document(files, (tmp / "work/tasks/fit-H2/fits.json").string())};
+  CHECK(docs[1].steady.phi_of_i.phi_max.value == Approx(phi + 0.01).epsilon(1e-12));
+  const analysis::SteadyLawFits pooled = pooled_steady_laws({&docs[0], &docs[1]});
+  CHECK(pooled.phi_of_i.phi_max.value == Approx(phi + 0.005).epsilon(1e-9));
+  CHECK(pooled.phi_of_i.slope_m.value ==
+        Approx(h1["steady"]["phi_of_I"]["m"]["value"].get<double>()).epsilon(1e-9));
+  const analysis::NonlocalCollapse c = pooled_collapse_fit(
+      {(tmp / "work/tasks/fit-H1").string(), (tmp / "work/tasks/fit-H2").string()}, files);
+  const nlohmann::json& one = h1["collapse"];
+  CHECK(c.a.value == Approx(one["a"]["value"].get<double>()).epsilon(1e-6));
+  CHECK(c.b.value == Approx(one["b"]["value"].get<double>()).epsilon(1e-6));
+  CHECK(c.a.error == Approx(one["a"]["error"].get<double>() * std::sqrt(7.0 / 16.0)).epsilon(1e-4));
+  // Each cell against the paper's cell of its name: phi*_G 0.805 (H1), 0.813 (H2).
+  CHECK(
+      read_file((out / "tables" / "fidelity_H1.csv").string()).find("phi*_G (phi_G(I_G)),0.805,") !=
+      std::string::npos);
+  CHECK(
+      read_file((out / "tables" / "fidelity_H2.csv").string()).find("phi*_G (phi_G(I_G)),0.813,") !=
+      std::string::npos);
+  if (gnuplot) {
+    for (const char* f : {"tau_cells", "collapse_cells", "steady_cells"}) {
+      INFO(f);
+      CHECK(read_file((out / "figures" / (std::string(f) + ".svg")).string()).find("<svg") !=
+            std::string::npos);
+      const std::string gp = read_file((out / "figures" / (std::string(f) + ".svg.gp")).string());
+      CHECK(gp.find("_H1.csv'") != std::string::npos);
+      CHECK(gp.find("_H2.csv'") != std::string::npos);
+    }
+    CHECK(read_file((out / "report.md").string()).find("gnuplot failed") == std::string::npos);
+  }
   fs::remove_all(tmp);
 }
 

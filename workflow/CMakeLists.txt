@@ -38,6 +38,7 @@ set(GRANFLOW_CODE_crosscheck ${_layer_geometry} ${_layer_engine} ${_layer_eddm}
 set(GRANFLOW_CODE_report ${_layer_geometry} ${_layer_analysis} ${_layer_crosscheck} ${_csv}
                          ${_fits_document} ${_steady_document} workflow/src/report.cpp workflow/src/report_parts.hpp
                          workflow/src/report_tables.cpp workflow/src/report_figures.cpp
+                         workflow/src/report_joint.cpp
                          workflow/src/report_data.cpp
                          workflow/src/report_html.cpp workflow/src/crosscheck_task.cpp
                          workflow/include/granflow/workflow/report.hpp
@@ -73,6 +74,7 @@ add_library(granflow_workflow
   src/report.cpp
   src/report_data.cpp
   src/report_figures.cpp
+  src/report_joint.cpp
   src/report_tables.cpp
   src/report_html.cpp
   src/runner.cpp

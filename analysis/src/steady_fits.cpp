@@ -113,4 +113,58 @@ PackingLawFit fit_packing_law(const std::vector<double>& inertial_number,
   return out;
 }
 
+namespace {
+
+std::vector<double> values_of(const std::vector<Estimate>& e) {
+  std::vector<double> v;
+  for (const auto& x : e) v.push_back(x.value);
+  return v;
+}
+std::vector<double> errors_of(const std::vector<Estimate>& e) {
+  std::vector<double> v;
+  for (const auto& x : e) v.push_back(x.error);
+  return v;
+}
+
+PackingLawFit packing_with_x_errors(const std::vector<Estimate>& x,
+                                    const std::vector<Estimate>& y) {
+  PackingLawFit f = fit_packing_law(values_of(x), values_of(y), errors_of(y));
+  if (!f.quality.usable()) return f;
+  std::vector<double> e;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    e.push_back(std::hypot(y[i].error, f.slope_m.value * x[i].error));
+  return fit_packing_law(values_of(x), values_of(y), e);
+}
+
+}  // namespace
+
+SteadyLawFits fit_steady_laws(const std::vector<SteadyLawPoint>& points) {
+  std::vector<Estimate> mu_i, mu_v, phi_i, phi_v, phi_i_mean, g_i, g_v;
+  for (const SteadyLawPoint& p : points) {
+    if (p.in_range || p.mu_only) {
+      mu_i.push_back(p.i_c);
+      mu_v.push_back(p.mu_c);
+    }
+    if (!p.in_range) continue;
+    phi_i.push_back(p.i_c);
+    phi_v.push_back(p.phi_c);
+    phi_i_mean.push_back(p.i_c_mean_normal);
+    g_i.push_back(p.i_g);
+    g_v.push_back(p.phi_g);
+  }
+  SteadyLawFits out;
+  out.mu_of_i = fit_mu_of_i(values_of(mu_i), values_of(mu_v), errors_of(mu_v));
+  if (out.mu_of_i.quality.usable()) {
+    std::vector<double> e;
+    for (std::size_t i = 0; i < mu_i.size(); ++i)
+      e.push_back(
+          std::hypot(mu_v[i].error, mu_of_i_slope(out.mu_of_i.law, mu_i[i].value) * mu_i[i].error));
+    out.mu_of_i = fit_mu_of_i(values_of(mu_i), values_of(mu_v), e);
+  }
+  out.phi_of_i = packing_with_x_errors(phi_i, phi_v);
+  out.phi_of_i_mean_normal = packing_with_x_errors(phi_i_mean, phi_v);
+  out.phi_g_of_i_g = packing_with_x_errors(g_i, g_v);
+  return out;
+}
+
 }  // namespace granflow::analysis

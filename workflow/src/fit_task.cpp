@@ -243,17 +243,6 @@ StatePointFit steady_entry(const Point& p, const Steady& s) {
   return e;
 }
 
-std::vector<double> values(const std::vector<an::Estimate>& e) {
-  std::vector<double> v;
-  for (const auto& x : e) v.push_back(x.value);
-  return v;
-}
-std::vector<double> errors(const std::vector<an::Estimate>& e) {
-  std::vector<double> v;
-  for (const auto& x : e) v.push_back(x.error);
-  return v;
-}
-
 /// The fabric's relaxation after the reversal: the band's a_s(t) averaged over the half
 /// periods, fitted from the first sample by a_s = A exp(-t / tau_F) + c (t from the
 /// reversal: A the decaying part at the reversal, c the steady value), weighted by the
@@ -308,43 +297,18 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   // Steady state over the state points: mu(I), phi_c(I_c), phi_G(I_G), from the points in the
   // phi_G range (and, if asked, the looser ones in mu(I) only).
   std::vector<Steady> steady;
-  std::vector<an::Estimate> mu_i, mu_v, phi_i, phi_v, phi_i_mean, g_i, g_v;
+  std::vector<an::SteadyLawPoint> law_points;
   for (const Point& p : points) {
     steady.push_back(steady_values(p, params));
     const Steady& s = steady.back();
-    if (s.in_range || (loose_in_mu && p.phi_g.value < range_lo)) {
-      mu_i.push_back(s.i_c);
-      mu_v.push_back(s.mu_c);
-    }
-    if (!s.in_range) continue;
-    phi_i.push_back(s.i_c);
-    phi_v.push_back(s.phi_c);
-    phi_i_mean.push_back(s.i_c_mean);
-    g_i.push_back(s.i_g);
-    g_v.push_back(p.phi_g);
+    law_points.push_back({s.i_c, s.mu_c, s.phi_c, s.i_c_mean, s.i_g, p.phi_g, s.in_range,
+                          !s.in_range && loose_in_mu && p.phi_g.value < range_lo});
   }
-  // The errors of I enter as effective variances, sigma^2 = sigma_y^2 + (dy/dI sigma_I)^2
-  // at the slope of a first fit (Orear, Am. J. Phys. 50, 912 (1982)): I_c and I_G come
-  // from the same noisy half periods and their errors are not small against phi's.
-  auto packing = [](const std::vector<an::Estimate>& x, const std::vector<an::Estimate>& y) {
-    an::PackingLawFit f = an::fit_packing_law(values(x), values(y), errors(y));
-    if (!f.quality.usable()) return f;
-    std::vector<double> e;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      e.push_back(std::hypot(y[i].error, f.slope_m.value * x[i].error));
-    return an::fit_packing_law(values(x), values(y), e);
-  };
-  an::MuOfIFit mu_fit = an::fit_mu_of_i(values(mu_i), values(mu_v), errors(mu_v));
-  if (mu_fit.quality.usable()) {
-    std::vector<double> e;
-    for (std::size_t i = 0; i < mu_i.size(); ++i)
-      e.push_back(
-          std::hypot(mu_v[i].error, an::mu_of_i_slope(mu_fit.law, mu_i[i].value) * mu_i[i].error));
-    mu_fit = an::fit_mu_of_i(values(mu_i), values(mu_v), e);
-  }
-  const an::PackingLawFit phi_fit = packing(phi_i, phi_v);
-  const an::PackingLawFit phi_fit_mean = packing(phi_i_mean, phi_v);
-  const an::PackingLawFit phig_fit = packing(g_i, g_v);
+  const an::SteadyLawFits laws = an::fit_steady_laws(law_points);
+  const an::MuOfIFit& mu_fit = laws.mu_of_i;
+  const an::PackingLawFit& phi_fit = laws.phi_of_i;
+  const an::PackingLawFit& phi_fit_mean = laws.phi_of_i_mean_normal;
+  const an::PackingLawFit& phig_fit = laws.phi_g_of_i_g;
   const bool own_law = mu_fit.quality.usable();
   const an::MuOfI law = own_law ? mu_fit.law : an::MuOfI{};  // the paper's law if the fit failed
   FitsDocument out;

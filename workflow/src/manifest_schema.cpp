@@ -142,7 +142,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/report", "object", "", "{}", -kBig, kBig, false, "", "", "report options (do not affect any simulation)"},
     {"/report/figures", "boolean", "", "true", -kBig, kBig, false, "", "", "draw figures with gnuplot (the report says so if gnuplot is missing)"},
     {"/report/discussion", "string", "", "\"\"", 0, kBig, false, "", "", "Markdown file (relative to the manifest) whose text closes the report: a discussion of the results; enters only the report task"},
-    {"/report/paper_reference", "string", "", "\"H1\"", 0, kBig, false, "H1|H2|none", "", "which of the paper's values to print beside the fits"},
+    {"/report/paper_reference", "string", "", "\"H1\"", 0, kBig, false, "H1|H2|none|by_cell", "", "which of the paper's values to print beside the fits: one cell of the paper for every cell, none, or by_cell: each cell named H1 or H2 against the paper's cell of that name (other names: none)"},
   };
   // clang-format on
   return schema;

@@ -93,16 +93,24 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     const FitsDocument fits = read_fits_document(fs, fdir + "/fits.json");
     all_fits.push_back(fits);
     const std::string& cell = fits.cell;
-    const json paper = paper_values(p["report"]["paper_reference"] == "H2" ? "H2" : "H1");
+    // The paper's cell this one is compared with: the study's choice, or with "by_cell" the
+    // paper's cell of the same name (H1, H2; any other name: none).
+    std::string reference = p["report"]["paper_reference"].get<std::string>();
+    if (reference == "by_cell")
+      reference = fits.cell_name == "H1" || fits.cell_name == "H2" ? fits.cell_name : "none";
+    const json paper = paper_values(reference == "H2" ? "H2" : "H1");
     for (ReportTable& t : cell_tables(fits, paper)) tables.push_back(std::move(t));
-    if (p["report"]["paper_reference"] != "none" && fits.has_reversals())
-      tables.push_back(fidelity_table(fits, cell, p["report"]["paper_reference"]));
+    if (reference != "none" && fits.has_reversals())
+      tables.push_back(fidelity_table(fits, cell, reference));
     if (figures && fits.has_reversals())
       figure_md += cell_figures(out, work, fdir, fits, paper, fs);
     // The fit document itself, for analyses outside granflow (docs/report.md).
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }
   for (ReportTable& t : sensitivity_tables(all_fits)) tables.insert(tables.begin(), t);
+  // Two or more cells: side by side and pooled (after the cells' figures, whose data the
+  // joint figures read).
+  const std::string joint_md = joint_cells_section(all_fits, fit_dirs, out, figures, fs, tables);
   if (!fit_dirs.empty()) write_tidy_data(fit_dirs, work, out + "/data", fs);
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
@@ -122,7 +130,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   }
   if (fit_count > 0)  // figures belong to the cells; a cross-check-only study has none
     md += "\n## Figures\n" +
-          (figures ? figure_md
+          (figures ? figure_md + joint_md
                    : std::string(p["report"]["figures"].get<bool>()
                                      ? "\n*gnuplot is not installed: no figures (apt-get "
                                        "install gnuplot-nox).*\n"

@@ -17,12 +17,8 @@ namespace an = granflow::analysis;
 
 bool have_gnuplot() { return on_path("gnuplot"); }
 
-namespace {
-
-/// Runs a gnuplot script once for SVG and once for PNG; false if gnuplot failed. \a width
-/// and \a height: the SVG's size in pixels (the PNG is 1.25 times larger).
-bool plot(const std::string& dir, const std::string& name, const std::string& body, FileSystem& fs,
-          int width, int height) {
+bool plot_figure(const std::string& dir, const std::string& name, const std::string& body,
+                 FileSystem& fs, int width, int height) {
   bool ok = true;
   for (const char* kind : {"svg", "png"}) {
     const bool svg = std::string(kind) == "svg";
@@ -39,6 +35,8 @@ bool plot(const std::string& dir, const std::string& name, const std::string& bo
   }
   return ok;
 }
+
+namespace {
 
 /// What the figures of one cell share: where they go, the gnuplot preamble and the state
 /// points' labels; and the Markdown and success collected so far.
@@ -61,7 +59,7 @@ struct Figures {
 
   /// Draws \a name_<cell> (a failed figure is noted, the others still drawn).
   void draw(const std::string& name, const std::string& body, int width = 720, int height = 480) {
-    ok = plot(out, name + "_" + cell, body, fs, width, height) && ok;
+    ok = plot_figure(out, name + "_" + cell, body, fs, width, height) && ok;
   }
   void add(const std::string& name, const std::string& caption) {
     md += "![" + markdown_text(caption) + "](figures/" + name + "_" + cell + ".svg)\n\n*" +

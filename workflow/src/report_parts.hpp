@@ -41,6 +41,20 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
 
 /// True when gnuplot is on the PATH.
 bool have_gnuplot();
+/// Runs a gnuplot script (\a body, after the terminal and output lines) once for SVG and
+/// once for PNG into \a dir/figures/\a name.{svg,png}, the scripts beside them; false if
+/// gnuplot failed. \a width, \a height: the SVG's size in pixels (the PNG 1.25 times it).
+bool plot_figure(const std::string& dir, const std::string& name, const std::string& body,
+                 FileSystem& fs, int width, int height);
+/// With two or more cells (of the default variant, with reversals): the table joint_cells
+/// (each cell's steady laws, collapse and tau laws beside the fits over the pooled state
+/// points, and for two cells how far apart they lie in sigma), appended to \a tables, and
+/// with \a figures fig. 5, fig. 4c and the steady laws of all cells on common axes (read from
+/// the cells' figure data, so after cell_figures). Returns the section's Markdown, "" for
+/// fewer than two cells. \a fit_dirs: the fit task directory of each of \a all.
+std::string joint_cells_section(const std::vector<FitsDocument>& all,
+                                const std::vector<std::string>& fit_dirs, const std::string& out,
+                                bool figures, FileSystem& fs, std::vector<ReportTable>& tables);
 /// The figures of one cell (fit task directory \a fdir), like the paper's figs 1a, 2, 3, 4
 /// and 5, written under \a out/figures; returns their Markdown.
 std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,

@@ -54,4 +54,25 @@ PackingLawFit fit_packing_law(const std::vector<double>& inertial_number,
                               const std::vector<double>& phi,
                               const std::vector<double>& phi_error = {});
 
+/// One state point's steady values, as the steady laws take them.
+struct SteadyLawPoint {
+  Estimate i_c, mu_c, phi_c;  ///< central band
+  Estimate i_c_mean_normal;   ///< I_c with P the band's mean normal stress
+  Estimate i_g, phi_g;        ///< global (between the walls)
+  bool in_range = false;      ///< phi_G in the fits' phi_G range: enters every law
+  bool mu_only = false;       ///< below the range, taken into mu(I) only
+};
+
+/// The steady laws over state points.
+struct SteadyLawFits {
+  MuOfIFit mu_of_i;
+  PackingLawFit phi_of_i, phi_of_i_mean_normal, phi_g_of_i_g;
+};
+
+/// mu(I) over the points in range and those marked mu_only, phi_c(I_c), phi_c(I_c with the
+/// mean normal stress) and phi_G(I_G) over the points in range. The errors of I enter as effective variances,
+/// sigma^2 = sigma_y^2 + (dy/dI sigma_I)^2 at the slope of a first fit (Orear, Am. J. Phys.
+/// 50, 912 (1982)): I_c and I_G come from the same noisy half periods as y.
+SteadyLawFits fit_steady_laws(const std::vector<SteadyLawPoint>& points);
+
 }  // namespace granflow::analysis

@@ -7,7 +7,11 @@
 /// reports/<study>/: copied aside, the old one renamed away, the new one renamed into place.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "granflow/analysis/scaling.hpp"
+#include "granflow/analysis/steady_fits.hpp"
+#include "granflow/workflow/fits_document.hpp"
 #include "granflow/workflow/system.hpp"
 
 namespace granflow::workflow {
@@ -22,5 +26,14 @@ bool report_published(const std::string& built, const std::string& target, const
 
 /// The paper's values, for the tables (H1 or H2): mu1, mu2, I0, phi_star, m, phi_star_G.
 nlohmann::json paper_values(const std::string& cell);
+
+/// The steady laws over the pooled state points of several cells (the report's joint
+/// section), each point selected for each law as its own cell's fit selected it (its phi_G
+/// range, loose points in mu(I)).
+analysis::SteadyLawFits pooled_steady_laws(const std::vector<const FitsDocument*>& cells);
+/// chi(kappa) fitted to the first-phase points of several cells' fits (each fit task
+/// directory's collapse.csv), pooled.
+analysis::NonlocalCollapse pooled_collapse_fit(const std::vector<std::string>& fit_dirs,
+                                               const FileSystem& fs);
 
 }  // namespace granflow::workflow

@@ -1,0 +1,313 @@
+// The cells of a study side by side (the paper's two heights, report_parts.hpp): the steady
+// laws per cell and over all cells, the non-local collapse per cell and pooled, the tau laws
+// per cell, and the figures that put the cells on the same axes (the paper's fig. 5 with
+// both heights; fig. 3's laws and fig. 4c's collapse across heights).
+#include <cmath>
+#include <cstdio>
+
+#include "granflow/analysis/scaling.hpp"
+#include "granflow/workflow/csv.hpp"
+#include "granflow/workflow/report.hpp"
+#include "granflow/workflow/report_data.hpp"
+#include "granflow/workflow/report_html.hpp"
+#include "report_parts.hpp"
+
+namespace granflow::workflow {
+
+using json = nlohmann::json;
+namespace an = granflow::analysis;
+
+namespace {
+
+/// |a - b| in their combined error, "—" when either is missing.
+std::string apart(const an::Estimate& a, const an::Estimate& b) {
+  const double z = std::abs(a.value - b.value) / std::hypot(a.error, b.error);
+  if (!std::isfinite(z)) return "—";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", z);
+  return buf;
+}
+
+}  // namespace
+
+an::SteadyLawFits pooled_steady_laws(const std::vector<const FitsDocument*>& cells) {
+  std::vector<an::SteadyLawPoint> points;
+  for (const FitsDocument* f : cells)
+    for (const StatePointFit& sp : f->state_points)
+      points.push_back({sp.i_c, sp.mu_c, sp.phi_c, sp.i_c_mean_normal_stress, sp.i_g, sp.phi_g,
+                        sp.in_phi_g_range,
+                        !sp.in_phi_g_range && f->steady.loose_points_in_mu_fit &&
+                            sp.phi_g.value < f->steady.phi_g_range[0]});
+  return an::fit_steady_laws(points);
+}
+
+an::NonlocalCollapse pooled_collapse_fit(const std::vector<std::string>& fit_dirs,
+                                         const FileSystem& fs) {
+  // State points numbered across the cells.
+  an::CollapsePoints out;
+  std::size_t offset = 0;
+  for (const std::string& dir : fit_dirs) {
+    const std::string path = dir + "/collapse.csv";
+    const Table t = parse_csv(fs.read(path), path);
+    const auto sp = t.numbers("state_point"), kappa = t.numbers("kappa"),
+               dmu = t.numbers("delta_mu"), sem = t.numbers("delta_mu_sem");
+    std::size_t most = 0;
+    for (std::size_t r = 0; r < kappa.size(); ++r) {
+      out.kappa.push_back(kappa[r]);
+      out.delta_mu.push_back(dmu[r]);
+      out.delta_mu_error.push_back(sem[r]);
+      out.state_point.push_back(offset + static_cast<std::size_t>(sp[r]));
+      most = std::max(most, static_cast<std::size_t>(sp[r]) + 1);
+    }
+    offset += most;
+  }
+  // The fit takes errors only when every point has one.
+  for (double e : out.delta_mu_error)
+    if (!std::isfinite(e)) {
+      out.delta_mu_error.clear();
+      break;
+    }
+  return an::fit_nonlocal_collapse(out);
+}
+
+std::string joint_cells_section(const std::vector<FitsDocument>& all,
+                                const std::vector<std::string>& all_dirs, const std::string& out,
+                                bool figures, FileSystem& fs, std::vector<ReportTable>& tables) {
+  std::vector<const FitsDocument*> cells;
+  std::vector<std::string> dirs;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if ((all[k].variant.empty() || all[k].variant == "default") && all[k].has_reversals()) {
+      cells.push_back(&all[k]);
+      dirs.push_back(all_dirs[k]);
+    }
+  if (cells.size() < 2) return "";
+  const an::SteadyLawFits pooled = pooled_steady_laws(cells);
+  const an::NonlocalCollapse collapse = pooled_collapse_fit(dirs, fs);
+  const bool pair = cells.size() == 2;
+  ReportTable t{"joint_cells",
+                "The cells together: each cell's fits, the fit over the pooled state points of "
+                "all cells (for the laws the paper takes as common to both heights), and" +
+                    std::string(pair ? " how far the two cells' values lie apart in their "
+                                       "combined errors"
+                                     : ""),
+                {"quantity"},
+                {}};
+  for (const FitsDocument* f : cells) t.header.push_back(f->cell);
+  t.header.push_back("all cells");
+  if (pair) t.header.push_back("cells apart (sigma)");
+  auto row = [&](const std::string& name, auto&& get, const std::string& pooled_text) {
+    std::vector<std::string> r{name};
+    std::vector<an::Estimate> v;
+    for (const FitsDocument* f : cells) {
+      v.push_back(get(*f));
+      r.push_back(pm(v.back(), 4));
+    }
+    r.push_back(pooled_text);
+    if (pair) r.push_back(apart(v[0], v[1]));
+    t.rows.push_back(r);
+  };
+  auto usable = [](const an::FitQuality& q, const an::Estimate& e) {
+    return q.usable() ? e : an::Estimate{};
+  };
+  const an::MuOfIFit& mu = pooled.mu_of_i;
+  row(
+      "mu1",
+      [&](const FitsDocument& f) { return usable(f.steady.mu_of_i.quality, f.steady.mu_of_i.mu1); },
+      fit_cell(mu.quality, mu.mu1));
+  row(
+      "mu2",
+      [&](const FitsDocument& f) { return usable(f.steady.mu_of_i.quality, f.steady.mu_of_i.mu2); },
+      fit_cell(mu.quality, mu.mu2));
+  row(
+      "I0",
+      [&](const FitsDocument& f) { return usable(f.steady.mu_of_i.quality, f.steady.mu_of_i.i0); },
+      fit_cell(mu.quality, mu.i0));
+  const an::PackingLawFit& phi = pooled.phi_of_i;
+  row(
+      "phi*",
+      [&](const FitsDocument& f) {
+        return usable(f.steady.phi_of_i.quality, f.steady.phi_of_i.phi_max);
+      },
+      fit_cell(phi.quality, phi.phi_max));
+  row(
+      "m",
+      [&](const FitsDocument& f) {
+        return usable(f.steady.phi_of_i.quality, f.steady.phi_of_i.slope_m);
+      },
+      fit_cell(phi.quality, phi.slope_m));
+  // The global law depends on the height (the paper gives phi*_G per height): per cell only.
+  row(
+      "phi*_G",
+      [&](const FitsDocument& f) {
+        return usable(f.steady.phi_g_of_i_g.quality, f.steady.phi_g_of_i_g.phi_max);
+      },
+      "per cell");
+  row(
+      "chi = c kappa: c",
+      [&](const FitsDocument& f) {
+        return usable(f.collapse.fit.linear_quality, f.collapse.fit.linear_slope);
+      },
+      fit_cell(collapse.linear_quality, collapse.linear_slope));
+  row(
+      "chi = a kappa / (1 + b abs(kappa)): a",
+      [&](const FitsDocument& f) { return usable(f.collapse.fit.quality, f.collapse.fit.a); },
+      fit_cell(collapse.quality, collapse.a));
+  row(
+      "chi: b",
+      [&](const FitsDocument& f) { return usable(f.collapse.fit.quality, f.collapse.fit.b); },
+      fit_cell(collapse.quality, collapse.b));
+  // The tau laws are measured from each cell's own phi*_G: per cell.
+  auto law = [&](const an::LineFit TauLaws::*which, bool slope) {
+    return [which, slope](const FitsDocument& f) {
+      const an::LineFit& l = f.laws.*which;
+      return f.laws.fitted && l.quality.usable() ? (slope ? l.slope : l.intercept) : an::Estimate{};
+    };
+  };
+  row("tau_1 = A + B (phi*_G - phi_G): B", law(&TauLaws::tau1_vs_distance, true), "per cell");
+  row("tau_1: A", law(&TauLaws::tau1_vs_distance, false), "per cell");
+  row("tau_2 = A + B (phi*_G - phi_G)^(3/2): B", law(&TauLaws::tau2_vs_distance_3_2, true),
+      "per cell");
+  row("tau_2: A", law(&TauLaws::tau2_vs_distance_3_2, false), "per cell");
+  {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4f", collapse.scatter);
+    std::vector<std::string> r{"collapse scatter (rms of Delta mu - chi)"};
+    for (const FitsDocument* f : cells) {
+      char b2[64];
+      std::snprintf(b2, sizeof b2, "%.4f", f->collapse.fit.scatter);
+      r.push_back(std::isfinite(f->collapse.fit.scatter) ? b2 : "—");
+    }
+    r.push_back(std::isfinite(collapse.scatter) ? buf : "—");
+    if (pair) r.push_back("");
+    t.rows.push_back(r);
+  }
+  tables.push_back(t);
+  std::string md =
+      "\n### The cells together\n\nEach cell's fits beside those over the pooled state points "
+      "(table *" +
+      markdown_text(t.caption.substr(0, t.caption.find(':'))) +
+      "*): a law common to the heights has pooled values within the cells' errors and a "
+      "collapse scatter over the pooled points no larger than each cell's.\n\n";
+  if (!figures) return md;
+  // The figures read the cells' own data files (steady_<cell>.csv, collapse_<cell>.csv),
+  // written beside them by the cells' figures.
+  const std::string common = "set datafile separator ','\nset key outside right\nset grid\n";
+  const char* points[] = {"pt 7", "pt 9", "pt 5", "pt 11", "pt 13", "pt 3"};
+  auto each = [&](const std::string& file, const std::string& cols, const std::string& style) {
+    std::string p;
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      p += (k ? ", " : "") + std::string("'") + file + "_" + cells[k]->cell + ".csv' using " +
+           cols + " " + style + " " + points[k % 6] + " lc " + std::to_string(k + 1) + " title '" +
+           cells[k]->cell + "'";
+    return p;
+  };
+  bool ok = true;
+  auto draw = [&](const std::string& name, const std::string& body, int w, int h) {
+    ok = plot_figure(out, name, body, fs, w, h) && ok;
+  };
+  std::string tau1_lines, tau2_lines;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const TauLaws& l = cells[k]->laws;
+    if (l.fitted && l.tau1_vs_distance.quality.usable())
+      tau1_lines += ", " + num(l.tau1_vs_distance.intercept.value) + " + " +
+                    num(l.tau1_vs_distance.slope.value) + "*x with lines lc " +
+                    std::to_string(k + 1) + " notitle";
+    if (l.fitted && l.tau2_vs_distance_3_2.quality.usable())
+      tau2_lines += ", " + num(l.tau2_vs_distance_3_2.intercept.value) + " + " +
+                    num(l.tau2_vs_distance_3_2.slope.value) + "*x with lines lc " +
+                    std::to_string(k + 1) + " notitle";
+  }
+  // A panel needs one point to plot (gnuplot stops on a plot without one): the cells'
+  // steady_<cell>.csv hold a tau where it is usable and enters the laws.
+  auto any_tau = [&](const RelaxationTime StatePointFit::*tau) {
+    for (const FitsDocument* f : cells)
+      for (const StatePointFit& sp : f->state_points)
+        if (sp.in_laws && (sp.*tau).fit.quality.usable() && std::isfinite((sp.*tau).fit.tau.value))
+          return true;
+    return false;
+  };
+  auto panel = [&](bool any, const std::string& cols, const std::string& lines,
+                   const std::string& name) {
+    return any ? "set xrange [0:*]\nset yrange [0:*]\nplot " +
+                     each("steady", cols, "with yerrorbars") + lines + "\n"
+               : "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no usable " + name +
+                     "' at graph 0.5,0.5 center\nplot -1 notitle\nunset label 1\n";
+  };
+  draw("tau_cells",
+       common +
+           "set multiplot layout 1,2\nset key top left\nset xlabel '{/Symbol f}*_G - {/Symbol "
+           "f}_G'\nset ylabel '{/Symbol t}_1 {/Symbol g}_w'\n" +
+           panel(any_tau(&StatePointFit::tau1), "5:6:7", tau1_lines, "{/Symbol t}_1") +
+           "set xlabel '({/Symbol f}*_G - {/Symbol f}_G)^{3/2}'\nset ylabel '{/Symbol t}_2 "
+           "{/Symbol g}_w'\n" +
+           panel(any_tau(&StatePointFit::tau2), "($5**1.5):8:9", tau2_lines, "{/Symbol t}_2") +
+           "unset multiplot\n",
+       960, 420);
+  md += "![Fig. 5, all cells](figures/tau_cells.svg)\n\n*" +
+        markdown_text(
+            "Fig. 5 with every cell: tau_1 against phi*_G - phi_G and tau_2 against "
+            "(phi*_G - phi_G)^(3/2), each cell from its own phi*_G, with its linear "
+            "fits") +
+        "*\n\n";
+  std::string chi;
+  if (collapse.quality.usable())
+    chi = ", " + num(collapse.a.value) + "*x/(1+" + num(collapse.b.value) +
+          "*abs(x)) with lines lw 2 lc 'black' title 'pooled {/Symbol c}({/Symbol k})'";
+  std::size_t collapse_points = 0;
+  for (const FitsDocument* f : cells) collapse_points += f->collapse.points;
+  draw("collapse_cells",
+       common + "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\nset samples 400\n" +
+           (collapse_points > 0
+                ? "plot " + each("collapse", "3:4", "with points ps 0.6") + chi + "\n"
+                : "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no first-phase points' at "
+                  "graph 0.5,0.5 center\nplot -1 notitle\n"),
+       720, 480);
+  md += "![Fig. 4c, all cells](figures/collapse_cells.svg)\n\n*" +
+        markdown_text(
+            "Fig. 4c with every cell: Delta mu against kappa in the first phase, one "
+            "colour per cell, and chi(kappa) fitted to the pooled points") +
+        "*\n\n";
+  const json paper = paper_values("H1");
+  std::string mu_lines = ", " + num(paper["mu1"].get<double>()) + " + (" +
+                         num(paper["mu2"].get<double>()) + "-" + num(paper["mu1"].get<double>()) +
+                         ")/(1+" + num(paper["I0"].get<double>()) +
+                         "/x) with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'";
+  if (mu.quality.usable())
+    mu_lines += ", " + num(mu.mu1.value) + " + (" + num(mu.mu2.value) + "-" + num(mu.mu1.value) +
+                ")/(1+" + num(mu.i0.value) + "/x) with lines lw 2 dt 2 lc 'red' title 'pooled fit'";
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const an::MuOfIFit& m = cells[k]->steady.mu_of_i;
+    if (m.quality.usable())
+      mu_lines += ", " + num(m.mu1.value) + " + (" + num(m.mu2.value) + "-" + num(m.mu1.value) +
+                  ")/(1+" + num(m.i0.value) + "/x) with lines lc " + std::to_string(k + 1) +
+                  " notitle";
+  }
+  std::string phi_lines;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const an::PackingLawFit& p = cells[k]->steady.phi_of_i;
+    if (p.quality.usable())
+      phi_lines += ", " + num(p.phi_max.value) + " - " + num(p.slope_m.value) +
+                   "*x with lines lc " + std::to_string(k + 1) + " notitle";
+  }
+  if (phi.quality.usable())
+    phi_lines += ", " + num(phi.phi_max.value) + " - " + num(phi.slope_m.value) +
+                 "*x with lines lw 2 dt 2 lc 'red' title 'pooled fit'";
+  draw("steady_cells",
+       common +
+           "set multiplot layout 1,2\nset key bottom right\nset xrange [0:*]\nset xlabel "
+           "'I_c'\nset ylabel '{/Symbol m}_c'\nplot " +
+           each("steady", "1:2", "with points ps 1.2") + mu_lines +
+           "\nset key top right\nset ylabel '{/Symbol f}_c'\nplot " +
+           each("steady", "1:3", "with points ps 1.2") + phi_lines + "\nunset multiplot\n",
+       960, 420);
+  md += "![Steady laws, all cells](figures/steady_cells.svg)\n\n*" +
+        markdown_text(
+            "The steady mu(I) and phi(I) of every cell (one colour per cell, each "
+            "cell's fits in its colour) with the fits over the pooled points "
+            "(red, dashed) and the paper's mu(I) (black)") +
+        "*\n\n";
+  if (!ok) md += "*gnuplot failed on some of these figures; the table is complete.*\n\n";
+  return md;
+}
+
+}  // namespace granflow::workflow
