@@ -361,6 +361,17 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   CHECK(c.a.value == Approx(one["a"]["value"].get<double>()).epsilon(1e-6));
   CHECK(c.b.value == Approx(one["b"]["value"].get<double>()).epsilon(1e-6));
   CHECK(c.a.error == Approx(one["a"]["error"].get<double>() * std::sqrt(7.0 / 16.0)).epsilon(1e-4));
+  // The paper's claims across heights: phi* rises by 0.005 from H1 to H2 (here by 0.01, in
+  // sqrt(2) e); identical collapse points in both cells collapse.
+  const std::string across = read_file((out / "tables" / "fidelity_cells.csv").string());
+  INFO(across);
+  char rise[96];
+  std::snprintf(rise, sizeof rise, "phi*(H2) - phi*(H1),+0.005,0.01 ± %.2g,",
+                std::hypot(phi_e, phi_e));
+  CHECK(across.find(rise) != std::string::npos);
+  CHECK(across.find("Delta mu collapses on one chi(kappa) across heights,yes,a; b of the heights "
+                    "0.0 sigma apart at most") != std::string::npos);
+  CHECK(across.find("one mu(I) for both heights,yes,—,not measured") != std::string::npos);
   // Each cell against the paper's cell of its name: phi*_G 0.805 (H1), 0.813 (H2).
   CHECK(
       read_file((out / "tables" / "fidelity_H1.csv").string()).find("phi*_G (phi_G(I_G)),0.805,") !=

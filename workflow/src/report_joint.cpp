@@ -4,6 +4,8 @@
 // both heights; fig. 3's laws and fig. 4c's collapse across heights).
 #include <cmath>
 #include <cstdio>
+#include <tuple>
+#include <utility>
 
 #include "granflow/analysis/scaling.hpp"
 #include "granflow/workflow/csv.hpp"
@@ -26,6 +28,99 @@ std::string apart(const an::Estimate& a, const an::Estimate& b) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", z);
   return buf;
+}
+
+/// The paper's claims across heights (data/paper-reference.json), for cells named H1 and
+/// H2: one mu(I) and one m for both, phi* and phi*_G higher in the taller cell by the paper's
+/// differences, the collapse across heights, tau laws that depend on H.
+ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
+                           const an::SteadyLawFits& pooled, const an::NonlocalCollapse& collapse) {
+  const json p1 = paper_values("H1"), p2 = paper_values("H2");
+  ReportTable t{"fidelity_cells",
+                "Fidelity across heights: the paper's claims about H1 and H2 together (its "
+                "values carry no errors: a verdict counts granflow's standard errors)",
+                {"claim", "paper", "granflow", "verdict"},
+                {}};
+  auto fmt = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  const an::MuOfIFit& mu = pooled.mu_of_i;
+  for (const auto& [name, e, key] : {std::tuple<const char*, an::Estimate, const char*>{
+                                         "mu1, both heights pooled", mu.mu1, "mu1"},
+                                     {"mu2, both heights pooled", mu.mu2, "mu2"},
+                                     {"I0, both heights pooled", mu.i0, "I0"}})
+    t.rows.push_back(
+        {name, fmt(p1[key].get<double>()), fit_cell(mu.quality, e),
+         mu.quality.usable() ? verdict(e.value, e.error, p1[key].get<double>()) : "not measured"});
+  // The same law in both cells: their fits' parameters apart in sigma (the largest).
+  {
+    const an::MuOfIFit &a = h1.steady.mu_of_i, &b = h2.steady.mu_of_i;
+    double worst = an::kNaN;
+    if (a.quality.usable() && b.quality.usable())
+      for (const auto& [x, y] : {std::pair{a.mu1, b.mu1}, {a.mu2, b.mu2}, {a.i0, b.i0}}) {
+        const double z = std::abs(x.value - y.value) / std::hypot(x.error, y.error);
+        worst = std::isnan(worst) ? z : std::max(worst, z);
+      }
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "largest difference of mu1, mu2, I0: %.1f sigma", worst);
+    t.rows.push_back({"one mu(I) for both heights", "yes", std::isfinite(worst) ? buf : "—",
+                      !std::isfinite(worst) ? "not measured"
+                      : worst <= 2.0        ? "agrees (within 2 sigma)"
+                                            : "differs"});
+  }
+  const an::PackingLawFit& phi = pooled.phi_of_i;
+  t.rows.push_back(
+      {"m, both heights pooled", fmt(p1["m"].get<double>()), fit_cell(phi.quality, phi.slope_m),
+       phi.quality.usable() ? verdict(phi.slope_m.value, phi.slope_m.error, p1["m"].get<double>())
+                            : "not measured"});
+  auto rise = [&](const char* name, const an::PackingLawFit& a, const an::PackingLawFit& b,
+                  const char* key) {
+    const double paper = p2[key].get<double>() - p1[key].get<double>();
+    if (!a.quality.usable() || !b.quality.usable()) {
+      t.rows.push_back({name, "+" + fmt(paper), "—", "not measured"});
+      return;
+    }
+    const an::Estimate d{b.phi_max.value - a.phi_max.value,
+                         std::hypot(a.phi_max.error, b.phi_max.error)};
+    t.rows.push_back({name, "+" + fmt(paper), pm(d, 4), verdict(d.value, d.error, paper)});
+  };
+  rise("phi*(H2) - phi*(H1)", h1.steady.phi_of_i, h2.steady.phi_of_i, "phi_star");
+  rise("phi*_G(H2) - phi*_G(H1)", h1.steady.phi_g_of_i_g, h2.steady.phi_g_of_i_g, "phi_star_G");
+  {
+    const an::NonlocalCollapse &a = h1.collapse.fit, &b = h2.collapse.fit;
+    std::string text = "—", v = "not measured";
+    if (a.quality.usable() && b.quality.usable() && collapse.quality.usable()) {
+      double worst = 0.0;
+      for (const auto& [x, y] : {std::pair{a.a, b.a}, {a.b, b.b}})
+        worst = std::max(worst, std::abs(x.value - y.value) / std::hypot(x.error, y.error));
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "a, b of the heights %.1f sigma apart at most; rms scatter %.3g (H1), %.3g "
+                    "(H2), %.3g pooled",
+                    worst, a.scatter, b.scatter, collapse.scatter);
+      text = buf;
+      v = worst <= 2.0 ? "agrees (the heights' chi within 2 sigma)" : "differs";
+    }
+    t.rows.push_back({"Delta mu collapses on one chi(kappa) across heights", "yes", text, v});
+  }
+  {
+    std::string text = "—";
+    const TauLaws &a = h1.laws, &b = h2.laws;
+    if (a.fitted && b.fitted && a.tau2_vs_distance_3_2.quality.usable() &&
+        b.tau2_vs_distance_3_2.quality.usable() && a.tau1_vs_distance.quality.usable() &&
+        b.tau1_vs_distance.quality.usable()) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "slopes %s apart (tau_1), %s apart (tau_2) in sigma",
+                    apart(a.tau1_vs_distance.slope, b.tau1_vs_distance.slope).c_str(),
+                    apart(a.tau2_vs_distance_3_2.slope, b.tau2_vs_distance_3_2.slope).c_str());
+      text = buf;
+    }
+    t.rows.push_back({"the tau laws depend on H", "yes (\"generally\")", text,
+                      text == "—" ? "not measured" : "measured (no criterion in the paper)"});
+  }
+  return t;
 }
 
 }  // namespace
@@ -182,6 +277,12 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
     t.rows.push_back(r);
   }
   tables.push_back(t);
+  const FitsDocument *h1 = nullptr, *h2 = nullptr;
+  for (const FitsDocument* f : cells) {
+    if (f->cell_name == "H1" || (f->cell_name.empty() && f->cell == "H1")) h1 = f;
+    if (f->cell_name == "H2" || (f->cell_name.empty() && f->cell == "H2")) h2 = f;
+  }
+  if (h1 && h2) tables.push_back(fidelity_cells(*h1, *h2, pooled, collapse));
   std::string md =
       "\n### The cells together\n\nEach cell's fits beside those over the pooled state points "
       "(table *" +

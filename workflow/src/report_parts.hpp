@@ -39,6 +39,11 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all
 ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
                            const std::string& ref_cell);
 
+/// How far \a value +- \a error lies from the paper's \a paper, in granflow's errors (the
+/// paper gives none): "agrees within 2 sigma (x sigma)", "differs by x sigma", "not measured"
+/// (value not finite) or "measured, no error to judge by".
+std::string verdict(double value, double error, double paper);
+
 /// True when gnuplot is on the PATH.
 bool have_gnuplot();
 /// Runs a gnuplot script (\a body, after the terminal and output lines) once for SVG and

@@ -301,10 +301,6 @@ json paper_values(const std::string& cell) {
   return out;
 }
 
-namespace {
-
-/// How far \a value +- \a error lies from the paper's \a paper, in granflow's errors (the
-/// paper gives none).
 std::string verdict(double value, double error, double paper) {
   if (!std::isfinite(value)) return "not measured";
   if (!(error > 0.0) || !std::isfinite(error)) return "measured, no error to judge by";
@@ -314,6 +310,8 @@ std::string verdict(double value, double error, double paper) {
                 n <= 2.0 ? "agrees within 2 sigma (%.1f sigma)" : "differs by %.1f sigma", n);
   return buf;
 }
+
+namespace {
 
 std::string number(double v, const char* format = "%g") {
   char buf[48];
