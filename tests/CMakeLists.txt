@@ -26,6 +26,7 @@ add_executable(granflow_tests
   test_report.cpp
   test_slurm.cpp
   test_steady_checkpoint.cpp
+  test_prepare_checkpoint.cpp
   test_steady_sampler.cpp
   test_validation.cpp
   test_workflow.cpp

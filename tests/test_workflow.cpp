@@ -832,6 +832,63 @@ TEST_CASE("a steady task killed after a checkpoint resumes to the same result",
   }
 }
 
+TEST_CASE("a prepare task killed after a checkpoint resumes to the same result",
+          "[workflow][reliability]") {
+  // A preparation to a target phi_G: the compression, then the gap phase. (Bulk walls go
+  // through the same task code, their bulk run a stage of the checkpoint: the engine's
+  // tests resume them at every stage.)
+  json j = smoke();
+  j["cells"][0] = {{"name", "S"}, {"N", 60}, {"L", 10}};
+  j["state_points"] = {{"phi_G", {0.6}}, {"P_e", {40}}};
+  j["protocol"] = {
+      {"prepare_strain", 3},   {"steady_strain", 2}, {"half_period", 1},       {"cycles", 1},
+      {"cycles_per_chunk", 1}, {"gap_speed", 0.2},   {"phi_G_tolerance", 1e-3}};
+  j["sampling"] = {{"first", 0.05}, {"count", 4}, {"bins", 4}};
+  const TaskGraph g = build_graph(study_of(j));
+  std::size_t prep = g.tasks.size();
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    if (g.tasks[i].kind == "prepare") prep = i;
+  REQUIRE(prep < g.tasks.size());
+  const Workspace w("/w", "/r");
+  const std::string out = w.done_dir(g.tasks[prep]);
+  const std::string partial = w.partial_dir(g.tasks[prep]);
+  // The reference: uninterrupted, with the default interval (no checkpoint in so short a run).
+  DyingFileSystem whole;
+  whole.name = "checkpoint.json";
+  run_in(g, prep, whole);
+  const std::string state = whole.read(out + "/state.gfc");
+  const std::string summary = whole.read(out + "/summary.json");
+  const ScopedEnv every_chance(kCheckpointSecondsVariable, "0");
+  // Killed early (in the compression) and late (in the gap phase), there also with its
+  // checkpoint damaged.
+  for (const int after : {3, 830}) {
+    for (const char* damage : {"none", "progress", "state"}) {
+      if (after == 3 && std::string(damage) != "none") continue;
+      INFO("killed after checkpoint " << after << ", damage: " << damage);
+      DyingFileSystem fs;
+      fs.name = "checkpoint.json";
+      fs.after = after;
+      CHECK_THROWS_WITH(run_in(g, prep, fs), "killed");
+      fs.name.clear();
+      const json cp = json::parse(fs.read(partial + "/checkpoint.json"));
+      CHECK(cp["stage"].get<int>() == 1);
+      const std::string d = damage;
+      const std::string progress = partial + "/" + cp["progress"].get<std::string>();
+      const std::string saved = partial + "/" + cp["state"].get<std::string>();
+      if (after == 830) CHECK_THAT(fs.read(progress), Catch::Contains("\"gap\":true"));
+      if (d == "progress")
+        fs.files[progress].erase(fs.files[progress].size() / 2);
+      else if (d == "state")
+        fs.files[saved].replace(fs.files[saved].size() / 2, 3, "x!x");
+      fs.remove_all(partial + "/task.json");  // run_in writes it again
+      run_in(g, prep, fs);
+      CHECK(fs.read(out + "/state.gfc") == state);
+      CHECK(fs.read(out + "/summary.json") == summary);
+      for (const std::string& name : fs.list(out)) CHECK(name.rfind("checkpoint", 0) != 0);
+    }
+  }
+}
+
 TEST_CASE("GRANFLOW_CHECKPOINT_SECONDS: a number of seconds or refused naming it",
           "[workflow][reliability]") {
   {

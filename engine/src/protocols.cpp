@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,6 +64,11 @@ namespace {
 
 /// The most steps run_shear takes between two chances of a checkpoint.
 constexpr std::uint64_t kCheckpointPiece = 1000;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 /// The steps of the run in ShearSpec's intervals (run_shear and sample_count share them).
 struct ShearSteps {
@@ -226,10 +233,6 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
   std::unique_ptr<AtomicFileWriter> snapshots;
   if (!spec.snapshots.empty()) snapshots = std::make_unique<AtomicFileWriter>(spec.snapshots);
   const LammpsTypes types;
-  using Clock = std::chrono::steady_clock;
-  auto seconds_since = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
   Clock::time_point last_checkpoint = Clock::now();
   // A checkpoint between two steps, once checkpoint_seconds have passed since the last.
   auto maybe_checkpoint = [&] {
@@ -353,38 +356,60 @@ double packing_between_walls(const Simulation& sim) {
   return measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top}).phi[0];
 }
 
+/// Runs \a steps time steps in pieces of at most kCheckpointPiece (Simulation::run is step()
+/// repeated, so the pieces change nothing), with a chance of a checkpoint after each;
+/// \a done counts the steps taken.
+template <class Chance>
+void run_in_pieces(Simulation& sim, std::uint64_t steps, std::uint64_t& done, Chance&& chance) {
+  const std::uint64_t end = done + steps;
+  while (done < end) {
+    const std::uint64_t piece = std::min<std::uint64_t>(kCheckpointPiece, end - done);
+    sim.run(piece);
+    done += piece;
+    chance();
+  }
+}
+
 /// The gap phase of a preparation with a target phi_G: the disk area between the faces is
 /// A = phi H L, nearly independent of H (wall disks move with the wall), so the gap for the
 /// target is A / (L target); the wall moves there while the cell shears, the packing
-/// settles, and the aim is corrected until phi_G is within the tolerance.
-nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec, double dt) {
-  const double start_phi = packing_between_walls(sim);
-  double strain = 0.0, phi = start_phi;
-  int aims = 0;
-  for (; aims < 8 && std::abs(phi - spec.target_phi) > spec.phi_tolerance; ++aims) {
-    const double h = sim.cell().flow_height();
-    const double target_top = sim.cell().wall_bottom + h * phi / spec.target_phi;
-    sim.set_gap_control(true, target_top, spec.gap_speed);
-    const double travel = std::abs(target_top - sim.cell().wall_top) / spec.gap_speed;
-    const auto steps =
-        static_cast<std::uint64_t>(std::ceil((travel + spec.settle_strain / spec.shear_rate) / dt));
-    sim.run(steps - 1);
+/// settles, and the aim is corrected until phi_G is within the tolerance. Each aim is one
+/// run of steps; \a p keeps the aims done and the one under way.
+template <class Chance>
+nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec, double dt,
+                                        PrepareRunProgress& p, Chance&& chance) {
+  for (; p.aiming || (p.aims < 8 && std::abs(p.gap_phi - spec.target_phi) > spec.phi_tolerance);) {
+    if (!p.aiming) {
+      const double h = sim.cell().flow_height();
+      p.aim_top = sim.cell().wall_bottom + h * p.gap_phi / spec.target_phi;
+      const double travel = std::abs(p.aim_top - sim.cell().wall_top) / spec.gap_speed;
+      p.aim_steps = static_cast<std::uint64_t>(
+          std::ceil((travel + spec.settle_strain / spec.shear_rate) / dt));
+      p.aim_done = 0;
+      p.aiming = true;
+    }
+    sim.set_gap_control(true, p.aim_top, spec.gap_speed);
+    if (p.aim_done + 1 < p.aim_steps)
+      run_in_pieces(sim, p.aim_steps - 1 - p.aim_done, p.aim_done, chance);
     sim.record_contacts(true);  // measure_strips reads the contacts of the last step
     sim.step();
     sim.record_contacts(false);
-    strain += static_cast<double>(steps) * dt * spec.shear_rate;
+    p.gap_strain += static_cast<double>(p.aim_steps) * dt * spec.shear_rate;
     sim.set_gap_control(false);
-    phi = packing_between_walls(sim);
+    p.gap_phi = packing_between_walls(sim);
+    p.aiming = false;
+    ++p.aims;
+    chance();
   }
-  if (std::abs(phi - spec.target_phi) > spec.phi_tolerance)
+  if (std::abs(p.gap_phi - spec.target_phi) > spec.phi_tolerance)
     throw RunError("the preparation could not reach phi_G = " + std::to_string(spec.target_phi) +
                    " within " + std::to_string(spec.phi_tolerance) + " (reached " +
-                   std::to_string(phi) + " after " + std::to_string(aims) + " aims)");
+                   std::to_string(p.gap_phi) + " after " + std::to_string(p.aims) + " aims)");
   return {{"target_phi_G", spec.target_phi},
-          {"start_phi_G", start_phi},
-          {"phi_G", phi},
-          {"aims", aims},
-          {"strain", strain},
+          {"start_phi_G", p.start_phi},
+          {"phi_G", p.gap_phi},
+          {"aims", p.aims},
+          {"strain", p.gap_strain},
           {"H", sim.cell().flow_height()}};
 }
 
@@ -392,37 +417,79 @@ nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec
 
 nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
   spec.validate();  // (the gap phase's fields too: refused before the compression, not after)
-  sim.set_pressure_control(true, spec.pressure, spec.wall_speed_limit);
-  sim.set_shear_rate_follow(spec.shear_rate);
   const double dt = sim.dt();
   const auto total = static_cast<std::uint64_t>(std::llround(spec.strain / (spec.shear_rate * dt)));
   const auto every = std::max<std::uint64_t>(1, total / 400);
-  std::vector<double> t, height, phi, wall_p, wall_tau;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (std::uint64_t done = 0; done < total;) {
-    const std::uint64_t target = std::min(total, done + every);
-    sim.run(target - done - 1);
-    sim.record_contacts(true);
-    sim.step();
-    sim.record_contacts(false);
-    done = target;
-    if (spec.progress) spec.progress(static_cast<double>(done) / static_cast<double>(total));
-    const StripFields f = measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top});
-    const WallStress w = wall_stress(sim);
-    t.push_back(static_cast<double>(done) * dt * spec.shear_rate);
-    height.push_back(sim.cell().flow_height());
-    phi.push_back(f.phi[0]);
-    wall_p.push_back(w.pressure);
-    wall_tau.push_back(w.shear);
+  PrepareRunProgress p = spec.resume ? *spec.resume : PrepareRunProgress{};
+  if (spec.resume) {
+    const std::size_t n = p.t.size();
+    const std::uint64_t samples =
+        p.steps_done == total ? (total + every - 1) / every : p.steps_done / every;
+    const bool consistent = p.steps_done <= total && n == samples && p.height.size() == n &&
+                            p.phi.size() == n && p.wall_p.size() == n && p.wall_tau.size() == n &&
+                            (!p.gap || (p.steps_done == total && spec.target_phi > 0.0)) &&
+                            (!p.aiming || (p.gap && p.aim_done < p.aim_steps));
+    if (!consistent)
+      throw InputError("run_prepare: the checkpoint (" + std::to_string(p.steps_done) + " steps, " +
+                       std::to_string(n) + " samples) does not belong to this run (" +
+                       std::to_string(total) + " steps, a sample every " + std::to_string(every) +
+                       ")");
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Clock::time_point last_checkpoint = Clock::now();
+  auto chance = [&] {
+    if (!spec.checkpoint || seconds_since(last_checkpoint) < spec.checkpoint_seconds) return;
+    spec.checkpoint(sim, p);
+    last_checkpoint = Clock::now();
+  };
+  if (!p.gap) {
+    sim.set_pressure_control(true, spec.pressure, spec.wall_speed_limit);
+    sim.set_shear_rate_follow(spec.shear_rate);
+    while (p.steps_done < total) {
+      const Clock::time_point t0 = Clock::now();
+      const std::uint64_t target = std::min(total, (p.steps_done / every + 1) * every);
+      if (p.steps_done + 1 < target) {
+        std::uint64_t done = p.steps_done;
+        // The seconds of each piece are counted before a checkpoint can save them.
+        Clock::time_point piece_start = t0;
+        run_in_pieces(sim, target - 1 - p.steps_done, done, [&] {
+          p.seconds += seconds_since(piece_start);
+          p.steps_done = done;
+          chance();
+          piece_start = Clock::now();
+        });
+      }
+      const Clock::time_point last = Clock::now();
+      sim.record_contacts(true);
+      sim.step();
+      sim.record_contacts(false);
+      p.steps_done = target;
+      if (spec.progress)
+        spec.progress(static_cast<double>(p.steps_done) / static_cast<double>(total));
+      const StripFields f = measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top});
+      const WallStress w = wall_stress(sim);
+      p.t.push_back(static_cast<double>(p.steps_done) * dt * spec.shear_rate);
+      p.height.push_back(sim.cell().flow_height());
+      p.phi.push_back(f.phi[0]);
+      p.wall_p.push_back(w.pressure);
+      p.wall_tau.push_back(w.shear);
+      p.seconds += seconds_since(last);
+      // The gap phase starts from phi_G here (measured on the contacts of this step).
+      if (p.steps_done == total && spec.target_phi > 0.0) {
+        p.gap = true;
+        p.start_phi = p.gap_phi = packing_between_walls(sim);
+      }
+      chance();
+    }
+  } else {
+    sim.set_shear_rate_follow(spec.shear_rate);  // the gap phase shears as the compression
+  }
   // Freeze the walls in y: from here on the volume is constant.
   sim.set_pressure_control(false);
   nlohmann::json gap;
-  if (spec.target_phi > 0.0) gap = move_to_packing_fraction(sim, spec, dt);
+  if (spec.target_phi > 0.0) gap = move_to_packing_fraction(sim, spec, dt, p, chance);
   sim.set_shear_rate_follow(0.0);
   sim.set_wall_speed(0.5 * spec.shear_rate * sim.cell().flow_height());
+  const std::vector<double>&t = p.t, &height = p.height, &wall_p = p.wall_p, &wall_tau = p.wall_tau;
   auto tail = [](const std::vector<double>& v, double fraction) {
     return std::vector<double>(
         v.end() - static_cast<std::ptrdiff_t>(fraction * static_cast<double>(v.size())), v.end());
@@ -449,7 +516,7 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
   out["pressure"] = spec.pressure;
   out["strain"] = spec.strain;
   out["steps"] = total;
-  out["seconds"] = seconds;
+  out["seconds"] = p.seconds;
   out["wall_speed"] = sim.walls().top_vx;
   out["cell"] = {{"N", sim.flowing_count()},
                  {"L", sim.cell().length},
@@ -472,18 +539,26 @@ std::size_t bulk_wall_disks(const WallCellSpec& cell) {
                                                            cell.diameters.mean_area()));
 }
 
-Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,
-                              const SimulationOptions& options, nlohmann::json& summary) {
+namespace {
+
+/// The bulk run that bulk walls are cut from (stage 0 of prepare_wall_cell), continued from
+/// \a resume (with \a resume_state) if given; its summary in \a run.
+Configuration bulk_run(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,
+                       const SimulationOptions& options, nlohmann::json& run,
+                       const std::function<void(const Simulation&, const PrepareRunProgress&)>& cp,
+                       const PrepareRunProgress* resume, const Configuration* resume_state) {
   WallCellSpec big = cell;
   big.height = 0.0;  // from the initial packing fraction, with the extra disks
   big.flowing = bulk_wall_disks(cell);
-  Configuration start = make_wall_cell(big);
+  Configuration start = resume_state ? *resume_state : make_wall_cell(big);
   store_material(m, start);
   Simulation bulk(std::move(start), ContactModel::make(m), options);
   PrepareSpec spec = prep;
   spec.target_phi = 0.0;
   if (prep.progress) spec.progress = [&prep](double f) { prep.progress(0.5 * f); };
-  const nlohmann::json run = run_prepare(bulk, spec);
+  spec.checkpoint = cp;
+  spec.resume = resume;
+  run = run_prepare(bulk, spec);
   // A cut from a packing still compressing has holes that let grains through the walls.
   if (run["H_relative_drift"].get<double>() < -0.02)
     throw RunError(
@@ -494,28 +569,146 @@ Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const
         " % over its second half); raise the preparation strain");
   Configuration cut = cut_walls(bulk.configuration(), cell.flowing, cell.wall_thickness);
   store_material(m, cut);
-  summary["bulk_walls"] = {{"N", big.flowing},         {"H", run["H"]},
-                           {"phi_G", run["phi_G"]},    {"walls", run["walls"]},
-                           {"strain", run["strain"]},  {"steps", run["steps"]},
-                           {"margin", kBulkWallMargin}};
+  run = {{"N", big.flowing},         {"H", run["H"]},           {"phi_G", run["phi_G"]},
+         {"walls", run["walls"]},    {"strain", run["strain"]}, {"steps", run["steps"]},
+         {"margin", kBulkWallMargin}};
   return cut;
 }
 
-PreparedCell prepare_wall_cell(const WallCellSpec& cell, const Material& m, PrepareSpec prep,
-                               WallModel walls, const SimulationOptions& options) {
+}  // namespace
+
+std::string format_prepare_progress(const PrepareProgress& p) {
+  auto num = [](double v) { return exact_text(v); };
+  auto list = [&](const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(num(x));
+    return a;
+  };
+  const PrepareRunProgress& r = p.run;
+  const nlohmann::json run = {{"steps_done", r.steps_done},
+                              {"t", list(r.t)},
+                              {"height", list(r.height)},
+                              {"phi", list(r.phi)},
+                              {"wall_p", list(r.wall_p)},
+                              {"wall_tau", list(r.wall_tau)},
+                              {"seconds", num(r.seconds)},
+                              {"gap", r.gap},
+                              {"aims", r.aims},
+                              {"gap_strain", num(r.gap_strain)},
+                              {"start_phi", num(r.start_phi)},
+                              {"gap_phi", num(r.gap_phi)},
+                              {"aiming", r.aiming},
+                              {"aim_top", num(r.aim_top)},
+                              {"aim_steps", r.aim_steps},
+                              {"aim_done", r.aim_done}};
+  return nlohmann::json{{"stage", p.stage}, {"bulk", p.bulk}, {"run", run}}.dump() + "\n";
+}
+
+PrepareProgress parse_prepare_progress(const std::string& text, const std::string& source) {
+  std::string key = "(document)";
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    auto num = [&](const nlohmann::json& v, const std::string& k) {
+      key = k;
+      const std::string t = v.get<std::string>();
+      char* end = nullptr;
+      const double x = std::strtod(t.c_str(), &end);
+      if (t.empty() || end != t.c_str() + t.size()) throw InputError("not a number: '" + t + "'");
+      return x;
+    };
+    auto list = [&](const char* k) {
+      std::vector<double> v;
+      for (const nlohmann::json& x : j.at("run").at(k)) v.push_back(num(x, k));
+      return v;
+    };
+    PrepareProgress p;
+    key = "stage";
+    p.stage = j.at("stage").get<int>();
+    p.bulk = j.at("bulk");
+    const nlohmann::json& r = j.at("run");
+    PrepareRunProgress& q = p.run;
+    key = "steps_done";
+    q.steps_done = r.at("steps_done").get<std::uint64_t>();
+    q.t = list("t");
+    q.height = list("height");
+    q.phi = list("phi");
+    q.wall_p = list("wall_p");
+    q.wall_tau = list("wall_tau");
+    q.seconds = num(r.at("seconds"), "seconds");
+    key = "gap";
+    q.gap = r.at("gap").get<bool>();
+    key = "aims";
+    q.aims = r.at("aims").get<int>();
+    q.gap_strain = num(r.at("gap_strain"), "gap_strain");
+    q.start_phi = num(r.at("start_phi"), "start_phi");
+    q.gap_phi = num(r.at("gap_phi"), "gap_phi");
+    key = "aiming";
+    q.aiming = r.at("aiming").get<bool>();
+    q.aim_top = num(r.at("aim_top"), "aim_top");
+    key = "aim_steps";
+    q.aim_steps = r.at("aim_steps").get<std::uint64_t>();
+    key = "aim_done";
+    q.aim_done = r.at("aim_done").get<std::uint64_t>();
+    return p;
+  } catch (const std::exception& e) {
+    throw InputError(source + ": not a preparation checkpoint (at " + key + ": " + e.what() + ")");
+  }
+}
+
+Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,
+                              const SimulationOptions& options, nlohmann::json& summary) {
+  nlohmann::json run;
+  Configuration cut = bulk_run(cell, m, prep, options, run, {}, nullptr, nullptr);
+  summary["bulk_walls"] = run;
+  return cut;
+}
+
+PreparedCell prepare_wall_cell(
+    const WallCellSpec& cell, const Material& m, PrepareSpec prep, WallModel walls,
+    const SimulationOptions& options,
+    const std::function<void(const Simulation&, const PrepareProgress&)>& checkpoint,
+    const PrepareProgress* resume, const Configuration* resume_state) {
   prep.validate();  // before a bulk run
+  prep.checkpoint = {};
+  prep.resume = nullptr;
+  if (resume && !resume_state)
+    throw InputError("prepare_wall_cell: a checkpoint to resume needs its configuration");
+  if (resume && (resume->stage < 0 || resume->stage > 1 ||
+                 (resume->stage == 0 && walls != WallModel::kBulk) ||
+                 (resume->stage == 1 && walls == WallModel::kBulk && !resume->bulk.is_object())))
+    throw InputError("prepare_wall_cell: the checkpoint (stage " + std::to_string(resume->stage) +
+                     ") does not belong to this preparation");
+  // Stage 0: the bulk run of bulk walls (skipped when resuming at stage 1).
   nlohmann::json bulk;
-  Configuration start = walls == WallModel::kBulk ? bulk_wall_start(cell, m, prep, options, bulk)
-                                                  : make_wall_cell(cell);
-  store_material(m, start);
-  Simulation sim(std::move(start), ContactModel::make(m), options);
+  std::optional<Configuration> start;
+  const bool at_cell = resume && resume->stage == 1;
+  if (walls == WallModel::kBulk && !at_cell) {
+    auto cp = [&](const Simulation& sim, const PrepareRunProgress& p) {
+      if (checkpoint) checkpoint(sim, PrepareProgress{0, nlohmann::json(), p});
+    };
+    start = bulk_run(cell, m, prep, options, bulk, cp, resume ? &resume->run : nullptr,
+                     resume ? resume_state : nullptr);
+  } else if (at_cell) {
+    start = *resume_state;
+    bulk = resume->bulk;
+  } else {
+    start = make_wall_cell(cell);
+  }
+  store_material(m, *start);
+  Simulation sim(std::move(*start), ContactModel::make(m), options);
   if (walls == WallModel::kBulk && prep.progress) {
     const ProgressFn whole = prep.progress;
     prep.progress = [whole](double f) { whole(0.5 + 0.5 * f); };
   }
+  // Stage 1: the cell's own preparation.
+  if (checkpoint)
+    prep.checkpoint = [&](const Simulation& s, const PrepareRunProgress& p) {
+      checkpoint(s, PrepareProgress{1, bulk, p});
+    };
+  if (at_cell) prep.resume = &resume->run;
   PreparedCell out;
   out.summary = run_prepare(sim, prep);
-  if (walls == WallModel::kBulk) out.summary["bulk_walls"] = bulk["bulk_walls"];
+  if (walls == WallModel::kBulk) out.summary["bulk_walls"] = bulk;
   out.config = sim.configuration();
   return out;
 }

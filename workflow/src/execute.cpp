@@ -226,7 +226,28 @@ void run_prepare_task(const json& task, const std::string& dir, FileSystem& fs) 
     prep.gap_speed = p["gap_speed"].get<double>();
   }
   prep.progress = progress_file(dir, fs);
-  const PreparedCell prepared = prepare_wall_cell(spec, m, prep, walls);
+  prep.checkpoint_seconds = steady_checkpoint_seconds();
+  // Resume from the last checkpoint (the stage's state and its progress), or start anew.
+  PrepareProgress resume;
+  Configuration state;
+  const std::optional<Checkpoint> cp =
+      read_checkpoint(dir, fs, {"state", "progress"}, [&](const Checkpoint& c) {
+        state = parse_configuration(c.files.at("state"),
+                                    dir + "/" + c.info["state"].get<std::string>());
+        resume = parse_prepare_progress(c.files.at("progress"),
+                                        dir + "/" + c.info["progress"].get<std::string>());
+      });
+  const auto checkpoint = [&](const Simulation& sim, const PrepareProgress& at) {
+    // (stage, compression steps, aims, steps of the aim) names one point of the run.
+    const std::string name = "checkpoint-s" + std::to_string(at.stage) + "-" +
+                             std::to_string(at.run.steps_done) + "-" + std::to_string(at.run.aims) +
+                             "-" + std::to_string(at.run.aim_done);
+    write_checkpoint(dir, fs, {{"stage", at.stage}, {"steps_done", at.run.steps_done}},
+                     {{"state", name + ".gfc", format_configuration(sim.configuration())},
+                      {"progress", name + "-progress.json", format_prepare_progress(at)}});
+  };
+  const PreparedCell prepared = prepare_wall_cell(spec, m, prep, walls, {}, checkpoint,
+                                                  cp ? &resume : nullptr, cp ? &state : nullptr);
   fs.write_atomic(dir + "/state.gfc", format_configuration(prepared.config));
   const json& summary = prepared.summary;
   write_result(dir, "summary.json", summary, fs);

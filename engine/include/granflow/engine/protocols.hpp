@@ -86,6 +86,36 @@ const std::vector<FieldRule>& shear_rules();
 /// rate of this engine added from the block means of the series.
 nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec);
 
+/// How far one preparation run (run_prepare) has come: with the simulation's configuration
+/// at that moment, enough to continue it to the result of an uninterrupted run, bit for bit.
+struct PrepareRunProgress {
+  std::uint64_t steps_done = 0;                          ///< time steps of the compression taken
+  std::vector<double> t, height, phi, wall_p, wall_tau;  ///< its samples so far
+  double seconds = 0.0;  ///< wall time of the compression so far (timing only)
+  // The gap phase (after the compression, with a target phi_G):
+  bool gap = false;                       ///< the compression is over and the walls frozen in y
+  int aims = 0;                           ///< aims of the gap phase completed
+  double gap_strain = 0.0;                ///< strain of the aims completed
+  double start_phi = 0.0, gap_phi = 0.0;  ///< phi_G at the start of the gap phase, and now
+  bool aiming = false;  ///< inside an aim: its target wall position, steps and steps taken
+  double aim_top = 0.0;
+  std::uint64_t aim_steps = 0, aim_done = 0;
+};
+
+/// How far prepare_wall_cell has come: the stage (the bulk run that bulk walls are cut
+/// from, or the cell's own preparation) and that run's progress.
+struct PrepareProgress {  // NOLINT(bugprone-exception-escape): json's noexcept move
+  int stage = 1;          ///< 0: the bulk run (bulk walls only); 1: the cell
+  nlohmann::json bulk;    ///< at stage 1 of bulk walls: the bulk run's summary (bulk_walls)
+  PrepareRunProgress run;
+};
+
+/// PrepareProgress as text (JSON, every number as its exact text, NaN and infinities
+/// included), and back: the same bits. InputError naming \a source and the key of a
+/// malformed document.
+std::string format_prepare_progress(const PrepareProgress& p);
+PrepareProgress parse_prepare_progress(const std::string& text, const std::string& source);
+
 /// Preparation: compress under the imposed stress P_e on the top wall while shearing at
 /// rate gamma_w (U_w follows H), then freeze the walls in y.
 struct PrepareSpec {
@@ -102,6 +132,15 @@ struct PrepareSpec {
   double phi_tolerance = 2e-4;  ///< largest accepted |phi_G - target_phi|
   double settle_strain = 2.0;   ///< strain sheared at the target gap before re-measuring
   ProgressFn progress;
+  /// Called between two time steps (at most every 1000 steps) once checkpoint_seconds of
+  /// wall time have passed since the run began or since the last call, with the simulation
+  /// and how far the run has come: its configuration and the progress are the state to
+  /// resume from. When it is called does not change the result.
+  std::function<void(const Simulation&, const PrepareRunProgress&)> checkpoint;
+  double checkpoint_seconds = 600.0;
+  /// A run to continue (nullptr: a new one): the simulation is the configuration saved with
+  /// it. InputError if it cannot be a point of this run.
+  const PrepareRunProgress* resume = nullptr;
 
   /// Throws InputError naming the field of a value out of range (prepare_rules: with its
   /// manifest key and command-line option); the gap phase's fields only with a target.
@@ -148,8 +187,14 @@ struct PreparedCell {  // NOLINT(bugprone-exception-escape): json's noexcept mov
   Configuration config;
   nlohmann::json summary;
 };
-PreparedCell prepare_wall_cell(const WallCellSpec& cell, const Material& m, PrepareSpec prep,
-                               WallModel walls, const SimulationOptions& options = {});
+/// With \a checkpoint, prep's checkpoints carry the stage (prep.checkpoint and prep.resume
+/// are ignored); with \a resume (the progress and the configuration \a resume_state saved
+/// with it) the preparation continues from there to the result an uninterrupted one gives.
+PreparedCell prepare_wall_cell(
+    const WallCellSpec& cell, const Material& m, PrepareSpec prep, WallModel walls,
+    const SimulationOptions& options = {},
+    const std::function<void(const Simulation&, const PrepareProgress&)>& checkpoint = {},
+    const PrepareProgress* resume = nullptr, const Configuration* resume_state = nullptr);
 
 /// The model's constants as JSON (kn, kt, restitution, damping, friction, zeta, gamma_n,
 /// collision_time, dt).
