@@ -202,7 +202,7 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
 TEST_CASE("with variants the report opens with a sensitivity table, state points by label",
           "[report]") {
   // The fixture's fits as the default variant and as a variant that ran only its densest
-  // state point with every phi_c 0.01 higher.
+  // state point with every phi_c 0.03 higher.
   const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
   const fs::path tmp =
       fs::temp_directory_path() / ("granflow-sensitivity-test-" + std::to_string(::getpid()));
@@ -217,7 +217,7 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   other["cell"] = "dense.S";
   other["state_points"] = nlohmann::json::array({base["state_points"].back()});
   nlohmann::json& phi = other["state_points"][0]["phi_c"];
-  phi["value"] = phi["value"].get<double>() + 0.01;
+  phi["value"] = phi["value"].get<double>() + 0.03;
   for (auto* f : {&base, &other})
     for (auto& sp : (*f)["state_points"])
       sp["label"] = (*f)["variant"].get<std::string>() + "/" + sp["label"].get<std::string>();
@@ -274,6 +274,14 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   REQUIRE(r0 != std::string::npos);
   const std::string first_line = csv.substr(r0, csv.find('\n', r0) - r0);
   CHECK(first_line.substr(first_line.rfind(',')) == ",—");
+  // What each variant moves, in words: the dense variant shifts phi_c at its state point
+  // (0.03 in combined errors of 0.0055: +5.4) and nothing else it measured.
+  const std::string md = read_file((tmp / "reports" / "report.md").string());
+  const auto said = md.find("- **dense**: moves phi_c at " + label + " by +5.4;");
+  REQUIRE(said != std::string::npos);
+  const std::string sentence = md.substr(said, md.find('\n', said) - said);
+  CHECK(sentence.find("mu_c") == std::string::npos);
+  CHECK(sentence.find("not measured in both") != std::string::npos);  // the other points
   // The tidy data: one row per variant x state point, the variant a column.
   const std::string points = read_file((tmp / "reports" / "data" / "state_points.csv").string());
   CHECK(std::count(points.begin(), points.end(), '\n') == 1 + 3 + 1);

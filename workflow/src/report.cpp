@@ -112,6 +112,11 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   // joint figures read).
   const std::string joint_md = joint_cells_section(all_fits, fit_dirs, out, figures, fs, tables);
   if (!fit_dirs.empty()) write_tidy_data(fit_dirs, work, out + "/data", fs);
+  // With variants: what each one moves, in words, before the tables (the sensitivity table
+  // first among them).
+  const std::string moved = sensitivity_summary(
+      all_fits, p["manifest"].is_object() ? p["manifest"].value("variants", json()) : json());
+  if (!moved.empty()) md += "\n## Sensitivity\n" + moved;
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
     md += "\n### " + markdown_text(t.caption) + "\n\n" + t.markdown();

@@ -34,6 +34,12 @@ std::string num(double v);
 std::vector<ReportTable> cell_tables(const FitsDocument& fits, const nlohmann::json& paper);
 /// With variants: per cell, every observable of every variant beside the default's.
 std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all);
+/// With variants: per cell, one line per variant naming what it sets (from the manifest's
+/// \a variants) and the observables of the sensitivity table it shifts by more than two
+/// combined errors, largest first, and how many agree within two. Markdown; "" without
+/// variants.
+std::string sensitivity_summary(const std::vector<FitsDocument>& all,
+                                const nlohmann::json& variants);
 /// Every number and claim of the paper (data/paper-reference.json, cell \a ref_cell)
 /// beside granflow's value for \a cell and a verdict.
 ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,

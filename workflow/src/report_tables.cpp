@@ -1,4 +1,5 @@
 // The report's tables, from the typed fit documents (report_parts.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -208,36 +209,43 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
   return out;
 }
 
-std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all) {
-  std::vector<ReportTable> out;
+namespace {
+
+/// One observable at one state point (or "all": a law over the state points), the
+/// default's value and each variant's.
+struct SensitivityRow {
+  std::string observable, point;
+  an::Estimate base;
+  std::vector<an::Estimate> variants;
+};
+/// A cell's sensitivity: its variants (beside the default) and the rows.
+struct Sensitivity {
+  std::string cell;
+  std::vector<std::string> variants;
+  std::vector<SensitivityRow> rows;
+};
+
+/// (v - v_default) / sqrt(e^2 + e_default^2): NaN when either is missing.
+double shift_of(const an::Estimate& e, const an::Estimate& d) {
+  return (e.value - d.value) / std::hypot(e.error, d.error);
+}
+
+std::vector<Sensitivity> sensitivity_rows(const std::vector<FitsDocument>& all) {
+  std::vector<Sensitivity> out;
   for (const FitsDocument& base : all) {
     if (base.variant != "default") continue;
-    const std::string& cell = base.cell_name;
+    Sensitivity sens;
+    sens.cell = base.cell_name;
     std::vector<const FitsDocument*> others;
     for (const FitsDocument& f : all)
-      if (f.cell_name == cell && f.variant != "default") others.push_back(&f);
-    ReportTable t{"sensitivity_" + cell,
-                  "Sensitivity, cell " + cell +
-                      ": each variant beside the default, (shift in combined errors)",
-                  {"observable", "state point", "default"},
-                  {}};
-    for (const FitsDocument* f : others) t.header.push_back(f->variant);
-    // A variant's value with its shift from the default's in units of the combined error,
-    // (v - v_default) / sqrt(e^2 + e_default^2).
-    auto cell_text = [](const an::Estimate& e, const an::Estimate& d) {
-      std::string text = pm(e, 4);
-      const double z = (e.value - d.value) / std::hypot(e.error, d.error);
-      if (std::isfinite(z)) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, " (%+.1f)", z);
-        text += buf;
+      if (f.cell_name == sens.cell && f.variant != "default") {
+        others.push_back(&f);
+        sens.variants.push_back(f.variant);
       }
-      return text;
-    };
     auto add_row = [&](const std::string& name, const std::string& point, auto&& get) {
-      std::vector<std::string> row{name, point, pm(get(base), 4)};
-      for (const FitsDocument* f : others) row.push_back(cell_text(get(*f), get(base)));
-      t.rows.push_back(row);
+      SensitivityRow r{name, point, get(base), {}};
+      for (const FitsDocument* f : others) r.variants.push_back(get(*f));
+      sens.rows.push_back(r);
     };
     // State points are matched by their label after the variant's name (a variant may
     // run a subset of them: "kn1e6/H1/phi_G=0.798" beside "default/H1/phi_G=0.798").
@@ -286,9 +294,82 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all
          }}};
     for (const auto& law : laws)
       add_row(law.first, "all", [&](const FitsDocument& f) { return law.second(f.steady); });
+    out.push_back(sens);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all) {
+  std::vector<ReportTable> out;
+  for (const Sensitivity& sens : sensitivity_rows(all)) {
+    ReportTable t{"sensitivity_" + sens.cell,
+                  "Sensitivity, cell " + sens.cell +
+                      ": each variant beside the default, (shift in combined errors)",
+                  {"observable", "state point", "default"},
+                  {}};
+    for (const std::string& v : sens.variants) t.header.push_back(v);
+    for (const SensitivityRow& r : sens.rows) {
+      std::vector<std::string> row{r.observable, r.point, pm(r.base, 4)};
+      for (const an::Estimate& e : r.variants) {
+        std::string text = pm(e, 4);
+        const double z = shift_of(e, r.base);
+        if (std::isfinite(z)) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, " (%+.1f)", z);
+          text += buf;
+        }
+        row.push_back(text);
+      }
+      t.rows.push_back(row);
+    }
     out.push_back(t);
   }
   return out;
+}
+
+std::string sensitivity_summary(const std::vector<FitsDocument>& all, const json& variants) {
+  std::string md;
+  for (const Sensitivity& sens : sensitivity_rows(all)) {
+    md += "\n### What each variant moves, cell " + markdown_text(sens.cell) +
+          "\n\nFrom the sensitivity table: the observables a variant shifts by more than two "
+          "combined errors from the default's, largest first; the others agree within two.\n\n";
+    for (std::size_t v = 0; v < sens.variants.size(); ++v) {
+      std::string set;
+      if (variants.is_array())
+        for (const json& var : variants)
+          if (var.value("name", "") == sens.variants[v] && var.contains("set"))
+            for (const auto& [k, value] : var["set"].items())
+              set += (set.empty() ? "" : ", ") + k + " = " + value.dump();
+      std::vector<std::pair<double, std::string>> moved;
+      std::size_t within = 0, missing = 0;
+      for (const SensitivityRow& r : sens.rows) {
+        const double z = shift_of(r.variants[v], r.base);
+        if (!std::isfinite(z)) {
+          ++missing;
+        } else if (std::abs(z) > 2.0) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " by %+.1f", z);
+          moved.push_back(
+              {std::abs(z), r.observable + (r.point == "all" ? "" : " at " + r.point) + buf});
+        } else {
+          ++within;
+        }
+      }
+      std::stable_sort(moved.begin(), moved.end(),
+                       [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::string text;
+      for (const auto& [z, what] : moved) text += (text.empty() ? "" : "; ") + what;
+      md += "- **" + markdown_text(sens.variants[v]) + "**" +
+            (set.empty() ? "" : " (" + markdown_text(set) + ")") + ": " +
+            (moved.empty() ? std::string("moves nothing beyond two combined errors")
+                           : "moves " + markdown_text(text)) +
+            "; " + std::to_string(within) + " within two" +
+            (missing ? ", " + std::to_string(missing) + " not measured in both" : "") + ".\n";
+    }
+  }
+  return md;
 }
 
 json paper_values(const std::string& cell) {
