@@ -116,8 +116,9 @@ int cmd_make(const std::vector<std::string>& args) {
           "--executor slurm submits every task as an sbatch job depending on its inputs'\n"
           "jobs and exits; `granflow status` follows the jobs; a later make resubmits only\n"
           "tasks whose job failed or is gone.\n"
-          "Steady runs checkpoint every GRANFLOW_CHECKPOINT_SECONDS of wall time (default\n"
-          "600; reversal chunks after every cycle); a kill loses at most that much."))
+          "Steady runs and preparations checkpoint every GRANFLOW_CHECKPOINT_SECONDS of wall\n"
+          "time (default 600; reversal chunks after every cycle); a kill loses at most that\n"
+          "much."))
     return 0;
   (void)wf::steady_checkpoint_seconds();  // a bad value is refused before anything runs
   Loaded l = load(vm);

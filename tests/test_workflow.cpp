@@ -828,6 +828,12 @@ TEST_CASE("a steady task killed after a checkpoint resumes to the same result",
     run_in(g, steady, fs);
     CHECK(fs.read(out + "/shear.json") == shear);
     CHECK(fs.read(out + "/state.gfc") == state);
+    // The record prices the whole work: the CPU time up to the checkpoint it resumed from,
+    // and its own.
+    const json record = json::parse(fs.read(out + "/record.json"));
+    REQUIRE(record.contains("cpu_seconds"));
+    if (d == "none") CHECK(record["cpu_seconds"].get<double>() >= cp["cpu_seconds"].get<double>());
+    CHECK(record["cpu_seconds"].get<double>() > 0.0);
     for (const std::string& name : fs.list(out)) CHECK(name.rfind("checkpoint", 0) != 0);
   }
 }
@@ -1100,6 +1106,18 @@ TEST_CASE("the cost model: recorded speed per kind, --speed, the benchmark as fa
   CHECK(benchmarks == 1);
   CHECK(b.task_seconds(rev) == Approx(300.0));
   CHECK_THAT(b.source, Catch::Contains("micro-benchmark"));
+  CHECK_THAT(c.source, Catch::Contains("wall time: records without CPU time"));
+  // A record with its CPU time is priced by it (a task resumed after a kill, or run on a
+  // loaded machine, took more wall time than its work costs); the others by their wall.
+  finished("cpu", "r4", "reversal", 1e8, R"({"seconds": 50, "cpu_seconds": 10})");
+  finished("cpu", "r5", "reversal", 1e8, R"({"seconds": 20, "cpu_seconds": 10})");
+  const CostModel u = cost_model({"cpu"}, fs, 0.0, bench);
+  CHECK(u.speed.at("reversal") == Approx(1e7));
+  CHECK_THAT(u.source, Catch::Contains("(CPU time)"));
+  finished("cpu", "r6", "reversal", 1e8, R"({"seconds": 10})");
+  const CostModel mixed = cost_model({"cpu"}, fs, 0.0, bench);
+  CHECK(mixed.speed.at("reversal") == Approx(3e8 / 30.0));
+  CHECK_THAT(mixed.source, Catch::Contains("wall time where a record has none"));
 }
 
 TEST_CASE("the plan: total, critical path, and the list schedule's wall time", "[workflow][cost]") {

@@ -105,6 +105,17 @@ void remove_checkpoints(const std::string& dir, FileSystem& fs) {
       fs.remove_all(dir + "/" + name);
 }
 
+/// The CPU time of the task being run: what the work its checkpoint holds cost (over the
+/// attempts before this one, up to that checkpoint), and this attempt's clock at its start.
+/// The work a kill lost and that was redone is not counted twice. (One task per process:
+/// `granflow task`; the tests run tasks one after the other.)
+struct TaskCpu {
+  double before = 0.0;  ///< of the work in the checkpoint this attempt resumed from
+  double start = 0.0;   ///< process_cpu_seconds() when this attempt began
+  double now() const { return before + (process_cpu_seconds() - start); }
+};
+TaskCpu task_cpu;
+
 /// One file of a checkpoint: the key checkpoint.json names it under (with its hash under
 /// key + "_sha256"), its name in the partial directory and its contents.
 struct CheckpointFile {
@@ -131,6 +142,7 @@ void write_checkpoint(const std::string& dir, FileSystem& fs, json info,
     info[f.key] = f.name;
     info[f.key + "_sha256"] = fs.hash(dir + "/" + f.name);
   }
+  info["cpu_seconds"] = task_cpu.now();
   fs.write_atomic(dir + "/checkpoint.json", info.dump() + "\n");
   for (const std::string& name : before)
     if (std::none_of(files.begin(), files.end(),
@@ -164,6 +176,8 @@ std::optional<Checkpoint> read_checkpoint(const std::string& dir, FileSystem& fs
       cp.files[key] = fs.read(dir + "/" + file);
     }
     check(cp);
+    const double cpu = cp.info.value("cpu_seconds", 0.0);  // (none in an older checkpoint)
+    task_cpu.before = std::isfinite(cpu) && cpu > 0.0 ? cpu : 0.0;
     return cp;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granflow task: the checkpoint in %s is damaged (%s); starting over\n",
@@ -407,10 +421,11 @@ void run_task(const std::string& partial_dir, FileSystem& fs) {
   if (!k.fresh_dir.empty()) fs.remove_all(partial_dir + "/" + std::string(k.fresh_dir));
   const std::string start = now_iso8601();
   const auto t0 = std::chrono::steady_clock::now();
+  task_cpu = {0.0, process_cpu_seconds()};  // (a checkpoint read by the task adds its own)
   k.run(task, partial_dir, fs);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const json record = make_record(task, k.outputs, partial_dir, fs, start, seconds);
+  const json record = make_record(task, k.outputs, partial_dir, fs, start, seconds, task_cpu.now());
   // Checkpoints are no longer needed once the outputs are complete.
   remove_checkpoints(partial_dir, fs);
   fs.write_atomic(partial_dir + "/record.json", record.dump(2) + "\n");

@@ -132,6 +132,7 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
   std::map<std::string, std::pair<double, double>> stepping;  // kind -> steps, seconds
   std::map<std::string, std::pair<double, int>> other;        // kind -> seconds, tasks
   std::map<std::string, int> count;
+  int cpu_based = 0;  // records priced by their CPU time
   for (const std::string& dir : dirs) {
     const std::string tasks = dir + "/tasks";
     if (!fs.exists(tasks)) continue;
@@ -147,7 +148,14 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
       const std::string kind = t["kind"].get<std::string>();
       const TaskKind* known = find_task_kind(kind);
       if (known == nullptr) continue;  // a kind of another granflow
-      const double steps = t.value("particle_steps", 0.0), sec = r["seconds"].get<double>();
+      // The CPU time of the work the task rests on (over its attempts: a task resumed from a
+      // checkpoint took more wall time than its last attempt's, and on a loaded machine
+      // more than it cost); records of an older granflow have only the last attempt's wall.
+      const bool cpu = r.contains("cpu_seconds") && r["cpu_seconds"].is_number() &&
+                       r["cpu_seconds"].get<double>() > 0.0;
+      cpu_based += cpu;
+      const double steps = t.value("particle_steps", 0.0),
+                   sec = cpu ? r["cpu_seconds"].get<double>() : r["seconds"].get<double>();
       if (known->steps) {
         stepping[kind].first += steps;
         stepping[kind].second += sec;
@@ -181,12 +189,18 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
   } else if (all_seconds > 0.0) {
     // A stepping kind with nothing recorded yet goes at the pooled speed of the others.
     c.default_speed = all_steps / all_seconds;
-    c.source = "the recorded speed of finished tasks, particle-steps/s per core: " + recorded;
+    int tasks = 0;
+    for (const auto& [kind, n] : count) tasks += n;
+    c.source = "the recorded speed of finished tasks, particle-steps/s per core (" +
+               std::string(cpu_based == tasks ? "CPU time"
+                           : cpu_based == 0   ? "wall time: records without CPU time"
+                                              : "CPU time, wall time where a record has none") +
+               "): " + recorded;
   } else {
     c.default_speed = benchmark();
     std::snprintf(buf, sizeof buf,
-                  "a 1-s micro-benchmark on this machine now (no finished task that steps; "
-                  "--speed sets it): %.3g particle-steps/s per core",
+                  "a 1-s micro-benchmark on this machine now, by its CPU time (no finished "
+                  "task that steps; --speed sets it): %.3g particle-steps/s per core",
                   c.default_speed);
     c.source = buf;
   }
@@ -280,14 +294,16 @@ double benchmark_engine_speed() {
   Simulation sim(std::move(c), ContactModel::make(stiff));
   sim.set_wall_speed(0.5 * sim.cell().flow_height());
   sim.run(500);
-  const auto t0 = Clock::now();
+  // Timed by the thread's CPU time: on a loaded machine the wall clock would price the
+  // whole study by the share of a core the benchmark got.
+  const double t0 = thread_cpu_seconds();
   std::uint64_t n = 0;
-  while (std::chrono::duration<double>(Clock::now() - t0).count() < 0.3) {
+  while (thread_cpu_seconds() - t0 < 0.3) {
     sim.run(500);
     n += 500;
   }
   return static_cast<double>(sim.flowing_count()) * static_cast<double>(n) /
-         std::chrono::duration<double>(Clock::now() - t0).count();
+         (thread_cpu_seconds() - t0);
 }
 
 int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& runner,

@@ -257,6 +257,17 @@ std::string host_name() {
   return buf;
 }
 
+namespace {
+double cpu_clock(clockid_t id) {
+  timespec ts{};
+  if (::clock_gettime(id, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+double process_cpu_seconds() { return cpu_clock(CLOCK_PROCESS_CPUTIME_ID); }
+double thread_cpu_seconds() { return cpu_clock(CLOCK_THREAD_CPUTIME_ID); }
+
 std::string now_iso8601() {
   const std::time_t t = std::time(nullptr);
   char buf[32];

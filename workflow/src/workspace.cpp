@@ -280,7 +280,8 @@ json task_json(const TaskGraph& g, std::size_t index, const Workspace& w) {
 }
 
 json make_record(const json& task, const std::vector<std::string>& outputs, const std::string& dir,
-                 const FileSystem& fs, const std::string& start, double seconds) {
+                 const FileSystem& fs, const std::string& start, double seconds,
+                 double cpu_seconds) {
   json out = json::object();
   for (const std::string& name : outputs) {
     const auto st = fs.stat(dir + "/" + name);
@@ -288,21 +289,23 @@ json make_record(const json& task, const std::vector<std::string>& outputs, cons
     out[name] = {
         {"size", st->size}, {"mtime_ns", st->mtime_ns}, {"sha256", fs.hash(dir + "/" + name)}};
   }
-  return {{"format", 1},
-          {"id", task["id"]},
-          {"kind", task["kind"]},
-          {"label", task["label"]},
-          {"identity", task["identity"]},
-          {"inputs", task["inputs"]},
-          {"outputs", out},
-          {"code_version", task["identity"]["engine"]},
-          {"build", build_info()},
-          {"host", host_name()},
-          {"pid", static_cast<long>(::getpid())},
-          {"start", start},
-          {"end", now_iso8601()},
-          {"seconds", seconds},
-          {"exit_status", 0}};
+  json record = {{"format", 1},
+                 {"id", task["id"]},
+                 {"kind", task["kind"]},
+                 {"label", task["label"]},
+                 {"identity", task["identity"]},
+                 {"inputs", task["inputs"]},
+                 {"outputs", out},
+                 {"code_version", task["identity"]["engine"]},
+                 {"build", build_info()},
+                 {"host", host_name()},
+                 {"pid", static_cast<long>(::getpid())},
+                 {"start", start},
+                 {"end", now_iso8601()},
+                 {"seconds", seconds},
+                 {"exit_status", 0}};
+  if (cpu_seconds >= 0.0) record["cpu_seconds"] = cpu_seconds;
+  return record;
 }
 
 namespace {

@@ -81,6 +81,11 @@ int run_in_directory(const std::vector<std::string>& argv, const std::string& di
 /// True when \a program is an executable file in a directory of PATH.
 bool on_path(const std::string& program);
 
+/// CPU time (user + system) of this process, and of the calling thread, in seconds: what
+/// a task or a benchmark costs whatever else the machine runs (clock_gettime).
+double process_cpu_seconds();
+double thread_cpu_seconds();
+
 /// Path of the running executable (for launching `granflow task`).
 std::string self_executable();
 /// This machine's host name.

@@ -66,10 +66,13 @@ std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem
 /// The task description a task process reads from its partial directory.
 nlohmann::json task_json(const TaskGraph& g, std::size_t index, const Workspace& w);
 
-/// The record of a finished task (written last, into the partial directory, before the rename).
+/// The record of a finished task (written last, into the partial directory, before the
+/// rename). \a seconds: the wall time of the attempt that finished it; \a cpu_seconds (if not
+/// negative): the CPU time of the work it rests on, over every attempt, up to each one's last
+/// checkpoint (what the cost model prices a task by).
 nlohmann::json make_record(const nlohmann::json& task, const std::vector<std::string>& outputs,
                            const std::string& dir, const FileSystem& fs, const std::string& start,
-                           double seconds);
+                           double seconds, double cpu_seconds = -1.0);
 
 /// An exclusive lock on a work directory. A lock left by a killed run on this host is taken
 /// over; a live one is refused with InputError naming its pid, host and start.
