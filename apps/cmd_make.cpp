@@ -99,7 +99,7 @@ int cmd_make(const std::vector<std::string>& args) {
     ("keep-going", po::bool_switch(), "after a failure, run every task that does not depend on it")
     ("executor", po::value<std::string>()->default_value("local"), "local | slurm (submit every task as an sbatch job and exit; docs/slurm.md)")
     ("profile", po::value<std::string>(), "Slurm cluster profile (JSON: partition, account, time, mem, sbatch_args, granflow; docs/slurm.md)")
-    ("speed", po::value<double>(), "engine speed for the cost estimate, particle-steps/s per core (default: the recorded speed of finished tasks, else a 1-s micro-benchmark)")
+    ("speed", po::value<double>(), "engine speed for the cost estimate, particle-steps/s per core (default: the recorded speed of finished tasks, else a 2-s micro-benchmark of the H1 cell)")
     ("speed-from", po::value<std::vector<std::string>>(), "also take recorded speeds from the finished tasks of this work directory (repeatable): plan a study from a smaller one")
     ("target", po::value<std::vector<std::string>>(), "kinds, labels or label prefixes (default: all)");
   // clang-format on

@@ -199,7 +199,7 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
   } else {
     c.default_speed = benchmark();
     std::snprintf(buf, sizeof buf,
-                  "a 1-s micro-benchmark on this machine now, by its CPU time (no finished "
+                  "a 2-s micro-benchmark of the H1 cell on this machine now, by its CPU time (no finished "
                   "task that steps; --speed sets it): %.3g particle-steps/s per core",
                   c.default_speed);
     c.source = buf;
@@ -277,11 +277,13 @@ Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostMo
 }
 
 double benchmark_engine_speed() {
-  // No history: what the tasks simulate, small: a wall cell compressed under P_e = 100 at
-  // k_n / P = 1e4, then timed in steady shear for about 0.3 s (about a second in all).
+  // No history: what the tasks simulate, the paper's H1 cell (N = 800, L = 45 d; a smaller
+  // cell runs faster per particle-step: N = 300, L = 15 d priced the quick study at 34.8
+  // core-min against the 45.2 its tasks took), compressed under P_e = 100 at k_n / P =
+  // 1e4, then timed in steady shear for 0.3 s of CPU time (about 2 s in all).
   WallCellSpec spec;
-  spec.flowing = 300;
-  spec.length = 15.0;
+  spec.flowing = 800;
+  spec.length = 45.0;
   Material stiff;
   stiff.stiffness = 1e6;
   Simulation pre(make_wall_cell(spec), ContactModel::make(stiff));
