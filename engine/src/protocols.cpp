@@ -15,6 +15,7 @@
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
+#include "granflow/geometry/json_reader.hpp"
 #include "granflow/geometry/snapshot_io.hpp"
 #include "granflow/geometry/statistics.hpp"
 #include "granflow/geometry/steady_sampler.hpp"
@@ -68,6 +69,23 @@ constexpr std::uint64_t kCheckpointPiece = 1000;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// Runs \a steps time steps in pieces of at most kCheckpointPiece (Simulation::run is step()
+/// repeated, so the pieces change nothing), with a chance of a checkpoint after each:
+/// \a done counts the steps taken and \a seconds the wall time spent stepping.
+template <class Chance>
+void run_in_pieces(Simulation& sim, std::uint64_t steps, std::uint64_t& done, double& seconds,
+                   Chance&& chance) {
+  const std::uint64_t end = done + steps;
+  while (done < end) {
+    const std::uint64_t piece = std::min(kCheckpointPiece, end - done);
+    const Clock::time_point t0 = Clock::now();
+    sim.run(piece);
+    seconds += seconds_since(t0);
+    done += piece;
+    chance();
+  }
 }
 
 /// The steps of the run in ShearSpec's intervals (run_shear and sample_count share them).
@@ -251,16 +269,12 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec) {
           snapshots ? (p.steps_done / snap_every + 1) * snap_every : total;
       const std::uint64_t target = std::min({total, until, snapshot_at});
       maybe_checkpoint();
-      while (p.steps_done + 1 < target) {
-        const std::uint64_t piece = std::min(kCheckpointPiece, target - 1 - p.steps_done);
-        const Clock::time_point t0 = Clock::now();
-        sim.run(piece);
-        p.stepping_seconds += seconds_since(t0);
-        p.steps_done += piece;
-        if (spec.progress)
-          spec.progress(static_cast<double>(p.steps_done) / static_cast<double>(total));
-        maybe_checkpoint();
-      }
+      if (p.steps_done + 1 < target)
+        run_in_pieces(sim, target - 1 - p.steps_done, p.steps_done, p.stepping_seconds, [&] {
+          if (spec.progress)
+            spec.progress(static_cast<double>(p.steps_done) / static_cast<double>(total));
+          maybe_checkpoint();
+        });
       const Clock::time_point t0 = Clock::now();
       sim.record_contacts(true);
       sim.step();
@@ -356,20 +370,6 @@ double packing_between_walls(const Simulation& sim) {
   return measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top}).phi[0];
 }
 
-/// Runs \a steps time steps in pieces of at most kCheckpointPiece (Simulation::run is step()
-/// repeated, so the pieces change nothing), with a chance of a checkpoint after each;
-/// \a done counts the steps taken.
-template <class Chance>
-void run_in_pieces(Simulation& sim, std::uint64_t steps, std::uint64_t& done, Chance&& chance) {
-  const std::uint64_t end = done + steps;
-  while (done < end) {
-    const std::uint64_t piece = std::min<std::uint64_t>(kCheckpointPiece, end - done);
-    sim.run(piece);
-    done += piece;
-    chance();
-  }
-}
-
 /// The gap phase of a preparation with a target phi_G: the disk area between the faces is
 /// A = phi H L, nearly independent of H (wall disks move with the wall), so the gap for the
 /// target is A / (L target); the wall moves there while the cell shears, the packing
@@ -389,8 +389,9 @@ nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec
       p.aiming = true;
     }
     sim.set_gap_control(true, p.aim_top, spec.gap_speed);
+    double stepping = 0.0;  // (the summary's seconds are the compression's)
     if (p.aim_done + 1 < p.aim_steps)
-      run_in_pieces(sim, p.aim_steps - 1 - p.aim_done, p.aim_done, chance);
+      run_in_pieces(sim, p.aim_steps - 1 - p.aim_done, p.aim_done, stepping, chance);
     sim.record_contacts(true);  // measure_strips reads the contacts of the last step
     sim.step();
     sim.record_contacts(false);
@@ -445,19 +446,9 @@ nlohmann::json run_prepare(Simulation& sim, const PrepareSpec& spec) {
     sim.set_pressure_control(true, spec.pressure, spec.wall_speed_limit);
     sim.set_shear_rate_follow(spec.shear_rate);
     while (p.steps_done < total) {
-      const Clock::time_point t0 = Clock::now();
       const std::uint64_t target = std::min(total, (p.steps_done / every + 1) * every);
-      if (p.steps_done + 1 < target) {
-        std::uint64_t done = p.steps_done;
-        // The seconds of each piece are counted before a checkpoint can save them.
-        Clock::time_point piece_start = t0;
-        run_in_pieces(sim, target - 1 - p.steps_done, done, [&] {
-          p.seconds += seconds_since(piece_start);
-          p.steps_done = done;
-          chance();
-          piece_start = Clock::now();
-        });
-      }
+      if (p.steps_done + 1 < target)
+        run_in_pieces(sim, target - 1 - p.steps_done, p.steps_done, p.seconds, chance);
       const Clock::time_point last = Clock::now();
       sim.record_contacts(true);
       sim.step();
@@ -605,54 +596,49 @@ std::string format_prepare_progress(const PrepareProgress& p) {
 }
 
 PrepareProgress parse_prepare_progress(const std::string& text, const std::string& source) {
-  std::string key = "(document)";
+  nlohmann::json j;
   try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    auto num = [&](const nlohmann::json& v, const std::string& k) {
-      key = k;
-      const std::string t = v.get<std::string>();
-      char* end = nullptr;
-      const double x = std::strtod(t.c_str(), &end);
-      if (t.empty() || end != t.c_str() + t.size()) throw InputError("not a number: '" + t + "'");
-      return x;
-    };
-    auto list = [&](const char* k) {
-      std::vector<double> v;
-      for (const nlohmann::json& x : j.at("run").at(k)) v.push_back(num(x, k));
-      return v;
-    };
-    PrepareProgress p;
-    key = "stage";
-    p.stage = j.at("stage").get<int>();
-    p.bulk = j.at("bulk");
-    const nlohmann::json& r = j.at("run");
-    PrepareRunProgress& q = p.run;
-    key = "steps_done";
-    q.steps_done = r.at("steps_done").get<std::uint64_t>();
-    q.t = list("t");
-    q.height = list("height");
-    q.phi = list("phi");
-    q.wall_p = list("wall_p");
-    q.wall_tau = list("wall_tau");
-    q.seconds = num(r.at("seconds"), "seconds");
-    key = "gap";
-    q.gap = r.at("gap").get<bool>();
-    key = "aims";
-    q.aims = r.at("aims").get<int>();
-    q.gap_strain = num(r.at("gap_strain"), "gap_strain");
-    q.start_phi = num(r.at("start_phi"), "start_phi");
-    q.gap_phi = num(r.at("gap_phi"), "gap_phi");
-    key = "aiming";
-    q.aiming = r.at("aiming").get<bool>();
-    q.aim_top = num(r.at("aim_top"), "aim_top");
-    key = "aim_steps";
-    q.aim_steps = r.at("aim_steps").get<std::uint64_t>();
-    key = "aim_done";
-    q.aim_done = r.at("aim_done").get<std::uint64_t>();
-    return p;
-  } catch (const std::exception& e) {
-    throw InputError(source + ": not a preparation checkpoint (at " + key + ": " + e.what() + ")");
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": not a preparation checkpoint (" + e.what() + ")");
   }
+  const JsonReader d(j, source);
+  // Numbers are kept as their exact text (NaN and infinities included).
+  auto num = [](const JsonReader& v) {
+    const std::string t = v.text();
+    char* end = nullptr;
+    const double x = std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str() + t.size()) v.fail("is not a number ('" + t + "')");
+    return x;
+  };
+  const JsonReader r = d["run"];
+  auto list = [&](const char* key) {
+    const JsonReader a = r[key];
+    std::vector<double> v(a.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = num(a[i]);
+    return v;
+  };
+  PrepareProgress p;
+  p.stage = static_cast<int>(d["stage"].integer());
+  p.bulk = d["bulk"].value();
+  PrepareRunProgress& q = p.run;
+  q.steps_done = r["steps_done"].count();
+  q.t = list("t");
+  q.height = list("height");
+  q.phi = list("phi");
+  q.wall_p = list("wall_p");
+  q.wall_tau = list("wall_tau");
+  q.seconds = num(r["seconds"]);
+  q.gap = r["gap"].boolean();
+  q.aims = static_cast<int>(r["aims"].count());
+  q.gap_strain = num(r["gap_strain"]);
+  q.start_phi = num(r["start_phi"]);
+  q.gap_phi = num(r["gap_phi"]);
+  q.aiming = r["aiming"].boolean();
+  q.aim_top = num(r["aim_top"]);
+  q.aim_steps = r["aim_steps"].count();
+  q.aim_done = r["aim_done"].count();
+  return p;
 }
 
 Configuration bulk_wall_start(const WallCellSpec& cell, const Material& m, const PrepareSpec& prep,

@@ -96,8 +96,10 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     // The paper's cell this one is compared with: the study's choice, or with "by_cell" the
     // paper's cell of the same name (H1, H2; any other name: none).
     std::string reference = p["report"]["paper_reference"].get<std::string>();
-    if (reference == "by_cell")
-      reference = fits.cell_name == "H1" || fits.cell_name == "H2" ? fits.cell_name : "none";
+    if (reference == "by_cell") {
+      const std::string name = fits.manifest_cell();
+      reference = name == "H1" || name == "H2" ? name : "none";
+    }
     const json paper = paper_values(reference == "H2" ? "H2" : "H1");
     for (ReportTable& t : cell_tables(fits, paper)) tables.push_back(std::move(t));
     if (reference != "none" && fits.has_reversals())

@@ -49,18 +49,10 @@ const char* kAxisHeader =
     "variant,cell,label,N,L,W,walls,seed,P_e,target_phi_G,kn,kt_ratio,restitution,damping,"
     "friction,tangential_damping,dt_fraction,half_period,H";
 
-/// The variant's name ("default" for a study without variants) and the cell's.
-std::string variant_of(const FitsDocument& fits) {
-  return fits.variant.empty() ? "default" : fits.variant;
-}
-std::string cell_of(const FitsDocument& fits) {
-  return fits.cell_name.empty() ? fits.cell : fits.cell_name;
-}
-
 std::string axis_cells(const FitsDocument& fits, const StatePointFit& sp, const Axes& a) {
   const json& c = a.prep.at("cell");
   const json& m = a.prep.at("material");
-  return text(variant_of(fits)) + "," + text(cell_of(fits)) + "," + text(sp.label) + "," +
+  return text(fits.variant_name()) + "," + text(fits.manifest_cell()) + "," + text(sp.label) + "," +
          cell(c.at("N")) + "," + cell(c.at("L")) + "," + cell(c.at("W")) + "," +
          text(c.value("walls", "deposit")) + "," + cell(c.value("seed", json())) + "," +
          cell(a.prep.at("P_e")) + "," + cell(a.prep.value("target_phi_G", json())) + "," +
@@ -146,7 +138,7 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
       series += "\n";
     }
     const SteadyLaws& st = fits.steady;
-    json p = {{"variant", variant_of(fits)}, {"cell", cell_of(fits)}};
+    json p = {{"variant", fits.variant_name()}, {"cell", fits.manifest_cell()}};
     p["mu1"] = param(st.mu_of_i.mu1, st.mu_of_i.quality);
     p["mu2"] = param(st.mu_of_i.mu2, st.mu_of_i.quality);
     p["I0"] = param(st.mu_of_i.i0, st.mu_of_i.quality);

@@ -17,6 +17,16 @@ namespace an = granflow::analysis;
 
 bool have_gnuplot() { return on_path("gnuplot"); }
 
+std::string figure_markdown(const std::string& file, const std::string& caption) {
+  return "![" + markdown_text(caption) + "](figures/" + file + ".svg)\n\n*" +
+         markdown_text(caption) + "*\n\n";
+}
+
+std::string placeholder_plot(const std::string& what) {
+  return "set xrange [0:1]\nset yrange [0:1]\nset label 1 '" + what +
+         "' at graph 0.5,0.5 center\nplot -1 notitle\nunset label 1\n";
+}
+
 bool plot_figure(const std::string& dir, const std::string& name, const std::string& body,
                  FileSystem& fs, int width, int height) {
   bool ok = true;
@@ -62,8 +72,7 @@ struct Figures {
     ok = plot_figure(out, name + "_" + cell, body, fs, width, height) && ok;
   }
   void add(const std::string& name, const std::string& caption) {
-    md += "![" + markdown_text(caption) + "](figures/" + name + "_" + cell + ".svg)\n\n*" +
-          markdown_text(caption) + "*\n\n";
+    md += figure_markdown(name + "_" + cell, caption);
   }
 };
 
@@ -276,8 +285,7 @@ void tau_figure(Figures& f) {
                    const std::string& fit) {
     return any ? "set xrange [0:*]\nset yrange [0:*]\nplot " + f.sp_file + " using " + columns +
                      " with yerrorbars pt 7 lc 'black' title '" + name + "'" + fit + "\n"
-               : "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no usable " + name +
-                     "' at graph 0.5,0.5 center\nplot -1 notitle\nunset label 1\n";
+               : placeholder_plot("no usable " + name);
   };
   f.draw("tau",
          f.common +

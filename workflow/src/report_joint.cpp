@@ -23,7 +23,7 @@ namespace {
 
 /// |a - b| in their combined error, "—" when either is missing.
 std::string apart(const an::Estimate& a, const an::Estimate& b) {
-  const double z = std::abs(a.value - b.value) / std::hypot(a.error, b.error);
+  const double z = std::abs(shift_in_errors(a, b));
   if (!std::isfinite(z)) return "—";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", z);
@@ -60,7 +60,7 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
     double worst = an::kNaN;
     if (a.quality.usable() && b.quality.usable())
       for (const auto& [x, y] : {std::pair{a.mu1, b.mu1}, {a.mu2, b.mu2}, {a.i0, b.i0}}) {
-        const double z = std::abs(x.value - y.value) / std::hypot(x.error, y.error);
+        const double z = std::abs(shift_in_errors(x, y));
         worst = std::isnan(worst) ? z : std::max(worst, z);
       }
     char buf[96];
@@ -94,7 +94,7 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
     if (a.quality.usable() && b.quality.usable() && collapse.quality.usable()) {
       double worst = 0.0;
       for (const auto& [x, y] : {std::pair{a.a, b.a}, {a.b, b.b}})
-        worst = std::max(worst, std::abs(x.value - y.value) / std::hypot(x.error, y.error));
+        worst = std::max(worst, std::abs(shift_in_errors(x, y)));
       char buf[200];
       std::snprintf(buf, sizeof buf,
                     "a, b of the heights %.1f sigma apart at most; rms scatter %.3g (H1), %.3g "
@@ -171,7 +171,7 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
   std::vector<const FitsDocument*> cells;
   std::vector<std::string> dirs;
   for (std::size_t k = 0; k < all.size(); ++k)
-    if ((all[k].variant.empty() || all[k].variant == "default") && all[k].has_reversals()) {
+    if (all[k].variant_name() == "default" && all[k].has_reversals()) {
       cells.push_back(&all[k]);
       dirs.push_back(all_dirs[k]);
     }
@@ -279,8 +279,8 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
   tables.push_back(t);
   const FitsDocument *h1 = nullptr, *h2 = nullptr;
   for (const FitsDocument* f : cells) {
-    if (f->cell_name == "H1" || (f->cell_name.empty() && f->cell == "H1")) h1 = f;
-    if (f->cell_name == "H2" || (f->cell_name.empty() && f->cell == "H2")) h2 = f;
+    if (f->manifest_cell() == "H1") h1 = f;
+    if (f->manifest_cell() == "H2") h2 = f;
   }
   if (h1 && h2) tables.push_back(fidelity_cells(*h1, *h2, pooled, collapse));
   std::string md =
@@ -306,20 +306,32 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
   auto draw = [&](const std::string& name, const std::string& body, int w, int h) {
     ok = plot_figure(out, name, body, fs, w, h) && ok;
   };
-  std::string tau1_lines, tau2_lines;
+  // The fitted curves as gnuplot expressions in x, and a cell's curve in the cell's colour.
+  auto mu_curve = [](double mu1, double mu2, double i0) {
+    return num(mu1) + " + (" + num(mu2) + "-" + num(mu1) + ")/(1+" + num(i0) + "/x)";
+  };
+  auto line_curve = [](double intercept, double slope) {
+    return num(intercept) + " + " + num(slope) + "*x";
+  };
+  auto in_colour = [](std::size_t k, const std::string& curve) {
+    return ", " + curve + " with lines lc " + std::to_string(k + 1) + " notitle";
+  };
+  std::string tau1_lines, tau2_lines, mu_lines, phi_lines;
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    const TauLaws& l = cells[k]->laws;
-    if (l.fitted && l.tau1_vs_distance.quality.usable())
-      tau1_lines += ", " + num(l.tau1_vs_distance.intercept.value) + " + " +
-                    num(l.tau1_vs_distance.slope.value) + "*x with lines lc " +
-                    std::to_string(k + 1) + " notitle";
-    if (l.fitted && l.tau2_vs_distance_3_2.quality.usable())
-      tau2_lines += ", " + num(l.tau2_vs_distance_3_2.intercept.value) + " + " +
-                    num(l.tau2_vs_distance_3_2.slope.value) + "*x with lines lc " +
-                    std::to_string(k + 1) + " notitle";
+    const FitsDocument& c = *cells[k];
+    for (const auto& [l, lines] : {std::pair{&c.laws.tau1_vs_distance, &tau1_lines},
+                                   {&c.laws.tau2_vs_distance_3_2, &tau2_lines}})
+      if (c.laws.fitted && l->quality.usable())
+        *lines += in_colour(k, line_curve(l->intercept.value, l->slope.value));
+    const an::MuOfIFit& m = c.steady.mu_of_i;
+    if (m.quality.usable())
+      mu_lines += in_colour(k, mu_curve(m.mu1.value, m.mu2.value, m.i0.value));
+    const an::PackingLawFit& p = c.steady.phi_of_i;
+    if (p.quality.usable())
+      phi_lines += in_colour(k, line_curve(p.phi_max.value, -p.slope_m.value));
   }
-  // A panel needs one point to plot (gnuplot stops on a plot without one): the cells'
-  // steady_<cell>.csv hold a tau where it is usable and enters the laws.
+  // A panel needs one point to plot: the cells' steady_<cell>.csv hold a tau where it is
+  // usable and enters the laws.
   auto any_tau = [&](const RelaxationTime StatePointFit::*tau) {
     for (const FitsDocument* f : cells)
       for (const StatePointFit& sp : f->state_points)
@@ -331,8 +343,7 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
                    const std::string& name) {
     return any ? "set xrange [0:*]\nset yrange [0:*]\nplot " +
                      each("steady", cols, "with yerrorbars") + lines + "\n"
-               : "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no usable " + name +
-                     "' at graph 0.5,0.5 center\nplot -1 notitle\nunset label 1\n";
+               : placeholder_plot("no usable " + name);
   };
   draw("tau_cells",
        common +
@@ -344,12 +355,10 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
            panel(any_tau(&StatePointFit::tau2), "($5**1.5):8:9", tau2_lines, "{/Symbol t}_2") +
            "unset multiplot\n",
        960, 420);
-  md += "![Fig. 5, all cells](figures/tau_cells.svg)\n\n*" +
-        markdown_text(
-            "Fig. 5 with every cell: tau_1 against phi*_G - phi_G and tau_2 against "
-            "(phi*_G - phi_G)^(3/2), each cell from its own phi*_G, with its linear "
-            "fits") +
-        "*\n\n";
+  md += figure_markdown("tau_cells",
+                        "Fig. 5 with every cell: tau_1 against phi*_G - phi_G and tau_2 against "
+                        "(phi*_G - phi_G)^(3/2), each cell from its own phi*_G, with its linear "
+                        "fits");
   std::string chi;
   if (collapse.quality.usable())
     chi = ", " + num(collapse.a.value) + "*x/(1+" + num(collapse.b.value) +
@@ -360,39 +369,23 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
        common + "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\nset samples 400\n" +
            (collapse_points > 0
                 ? "plot " + each("collapse", "3:4", "with points ps 0.6") + chi + "\n"
-                : "set xrange [0:1]\nset yrange [0:1]\nset label 1 'no first-phase points' at "
-                  "graph 0.5,0.5 center\nplot -1 notitle\n"),
+                : placeholder_plot("no first-phase points")),
        720, 480);
-  md += "![Fig. 4c, all cells](figures/collapse_cells.svg)\n\n*" +
-        markdown_text(
-            "Fig. 4c with every cell: Delta mu against kappa in the first phase, one "
-            "colour per cell, and chi(kappa) fitted to the pooled points") +
-        "*\n\n";
+  md += figure_markdown("collapse_cells",
+                        "Fig. 4c with every cell: Delta mu against kappa in the first phase, one "
+                        "colour per cell, and chi(kappa) fitted to the pooled points");
   const json paper = paper_values("H1");
-  std::string mu_lines = ", " + num(paper["mu1"].get<double>()) + " + (" +
-                         num(paper["mu2"].get<double>()) + "-" + num(paper["mu1"].get<double>()) +
-                         ")/(1+" + num(paper["I0"].get<double>()) +
-                         "/x) with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'";
-  if (mu.quality.usable())
-    mu_lines += ", " + num(mu.mu1.value) + " + (" + num(mu.mu2.value) + "-" + num(mu.mu1.value) +
-                ")/(1+" + num(mu.i0.value) + "/x) with lines lw 2 dt 2 lc 'red' title 'pooled fit'";
-  for (std::size_t k = 0; k < cells.size(); ++k) {
-    const an::MuOfIFit& m = cells[k]->steady.mu_of_i;
-    if (m.quality.usable())
-      mu_lines += ", " + num(m.mu1.value) + " + (" + num(m.mu2.value) + "-" + num(m.mu1.value) +
-                  ")/(1+" + num(m.i0.value) + "/x) with lines lc " + std::to_string(k + 1) +
-                  " notitle";
-  }
-  std::string phi_lines;
-  for (std::size_t k = 0; k < cells.size(); ++k) {
-    const an::PackingLawFit& p = cells[k]->steady.phi_of_i;
-    if (p.quality.usable())
-      phi_lines += ", " + num(p.phi_max.value) + " - " + num(p.slope_m.value) +
-                   "*x with lines lc " + std::to_string(k + 1) + " notitle";
-  }
+  mu_lines =
+      ", " +
+      mu_curve(paper["mu1"].get<double>(), paper["mu2"].get<double>(), paper["I0"].get<double>()) +
+      " with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'" +
+      (mu.quality.usable() ? ", " + mu_curve(mu.mu1.value, mu.mu2.value, mu.i0.value) +
+                                 " with lines lw 2 dt 2 lc 'red' title 'pooled fit'"
+                           : std::string()) +
+      mu_lines;
   if (phi.quality.usable())
-    phi_lines += ", " + num(phi.phi_max.value) + " - " + num(phi.slope_m.value) +
-                 "*x with lines lw 2 dt 2 lc 'red' title 'pooled fit'";
+    phi_lines += ", " + line_curve(phi.phi_max.value, -phi.slope_m.value) +
+                 " with lines lw 2 dt 2 lc 'red' title 'pooled fit'";
   draw("steady_cells",
        common +
            "set multiplot layout 1,2\nset key bottom right\nset xrange [0:*]\nset xlabel "
@@ -401,12 +394,10 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
            "\nset key top right\nset ylabel '{/Symbol f}_c'\nplot " +
            each("steady", "1:3", "with points ps 1.2") + phi_lines + "\nunset multiplot\n",
        960, 420);
-  md += "![Steady laws, all cells](figures/steady_cells.svg)\n\n*" +
-        markdown_text(
-            "The steady mu(I) and phi(I) of every cell (one colour per cell, each "
-            "cell's fits in its colour) with the fits over the pooled points "
-            "(red, dashed) and the paper's mu(I) (black)") +
-        "*\n\n";
+  md += figure_markdown("steady_cells",
+                        "The steady mu(I) and phi(I) of every cell (one colour per cell, each "
+                        "cell's fits in its colour) with the fits over the pooled points "
+                        "(red, dashed) and the paper's mu(I) (black)");
   if (!ok) md += "*gnuplot failed on some of these figures; the table is complete.*\n\n";
   return md;
 }

@@ -45,6 +45,10 @@ std::string sensitivity_summary(const std::vector<FitsDocument>& all,
 ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
                            const std::string& ref_cell);
 
+/// (v - ref) / sqrt(e_v^2 + e_ref^2): how far \a v lies from \a ref in their combined errors,
+/// signed; NaN when either value or error is missing.
+double shift_in_errors(const analysis::Estimate& v, const analysis::Estimate& ref);
+
 /// How far \a value +- \a error lies from the paper's \a paper, in granflow's errors (the
 /// paper gives none): "agrees within 2 sigma (x sigma)", "differs by x sigma", "not measured"
 /// (value not finite) or "measured, no error to judge by".
@@ -52,6 +56,12 @@ std::string verdict(double value, double error, double paper);
 
 /// True when gnuplot is on the PATH.
 bool have_gnuplot();
+/// The Markdown of figure \a file (figures/<file>.svg) under its caption, which is also its
+/// alt text.
+std::string figure_markdown(const std::string& file, const std::string& caption);
+/// A gnuplot panel that says \a what in its middle instead of plotting (gnuplot stops on a
+/// plot without a single defined point).
+std::string placeholder_plot(const std::string& what);
 /// Runs a gnuplot script (\a body, after the terminal and output lines) once for SVG and
 /// once for PNG into \a dir/figures/\a name.{svg,png}, the scripts beside them; false if
 /// gnuplot failed. \a width, \a height: the SVG's size in pixels (the PNG 1.25 times it).

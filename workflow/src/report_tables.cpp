@@ -225,11 +225,6 @@ struct Sensitivity {
   std::vector<SensitivityRow> rows;
 };
 
-/// (v - v_default) / sqrt(e^2 + e_default^2): NaN when either is missing.
-double shift_of(const an::Estimate& e, const an::Estimate& d) {
-  return (e.value - d.value) / std::hypot(e.error, d.error);
-}
-
 std::vector<Sensitivity> sensitivity_rows(const std::vector<FitsDocument>& all) {
   std::vector<Sensitivity> out;
   for (const FitsDocument& base : all) {
@@ -314,7 +309,7 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all
       std::vector<std::string> row{r.observable, r.point, pm(r.base, 4)};
       for (const an::Estimate& e : r.variants) {
         std::string text = pm(e, 4);
-        const double z = shift_of(e, r.base);
+        const double z = shift_in_errors(e, r.base);
         if (std::isfinite(z)) {
           char buf[32];
           std::snprintf(buf, sizeof buf, " (%+.1f)", z);
@@ -345,7 +340,7 @@ std::string sensitivity_summary(const std::vector<FitsDocument>& all, const json
       std::vector<std::pair<double, std::string>> moved;
       std::size_t within = 0, missing = 0;
       for (const SensitivityRow& r : sens.rows) {
-        const double z = shift_of(r.variants[v], r.base);
+        const double z = shift_in_errors(r.variants[v], r.base);
         if (!std::isfinite(z)) {
           ++missing;
         } else if (std::abs(z) > 2.0) {
@@ -380,6 +375,10 @@ json paper_values(const std::string& cell) {
   json out = json::object();
   for (const auto& [key, v] : ref["values"].items()) out[key] = v[c];
   return out;
+}
+
+double shift_in_errors(const an::Estimate& v, const an::Estimate& ref) {
+  return (v.value - ref.value) / std::hypot(v.error, ref.error);
 }
 
 std::string verdict(double value, double error, double paper) {

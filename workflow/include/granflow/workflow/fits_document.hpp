@@ -122,6 +122,10 @@ struct FitsDocument {
   bool has_reversals() const;
   /// True when a state point has the fabric's relaxation.
   bool has_fabric() const;
+  /// The variant's name, "default" for a study without variants.
+  std::string variant_name() const { return variant.empty() ? "default" : variant; }
+  /// The manifest cell's name (the cell's own in a document that predates cell_name).
+  std::string manifest_cell() const { return cell_name.empty() ? cell : cell_name; }
 };
 
 nlohmann::json to_json(const FitsDocument& doc);
