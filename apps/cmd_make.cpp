@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -335,14 +336,34 @@ int cmd_clean(const std::vector<std::string>& args) {
         "does not guess which)");
   po::options_description o("granflow clean");
   o.add_options()("partial-only", po::bool_switch(),
-                  "remove only interrupted tasks' partial directories");
+                  "remove only interrupted tasks' partial directories")(
+      "intermediates", po::bool_switch(),
+      "keep every result, remove only the configurations and sample files of finished "
+      "simulation tasks whose readers are all finished (make reruns one only if a task that "
+      "needs it runs)");
   po::variables_map vm;
-  if (!parse_study_command(args, o, vm,
-                           "Usage: granflow clean [MANIFEST] [--partial-only] [--work DIR]\n\n"
-                           "Removes the study's work directory (finished tasks, partial tasks)."))
+  if (!parse_study_command(
+          args, o, vm,
+          "Usage: granflow clean [MANIFEST] [--partial-only | --intermediates] [--work DIR]\n\n"
+          "Removes the study's work directory (finished tasks, partial tasks)."))
     return 0;
+  if (vm["partial-only"].as<bool>() && vm["intermediates"].as<bool>())
+    throw InputError("--partial-only and --intermediates: give one of them");
   Loaded l = load(vm);
   wf::RealFileSystem fs;
+  if (vm["intermediates"].as<bool>()) {
+    if (!fs.exists(l.work.marker()))
+      throw InputError(l.work.root + " is not a work directory of granflow make (it has no " +
+                       ".granflow-work); nothing to prune");
+    wf::WorkLock lock(l.work.lock());
+    const wf::PruneResult r = wf::prune_intermediates(l.graph, l.work, fs);
+    std::cout << "granflow clean: pruned the intermediate outputs of " << r.tasks
+              << " finished tasks (" << std::fixed << std::setprecision(1)
+              << static_cast<double>(r.bytes) / 1e6 << " MB) in " << l.work.root
+              << "; every result and record stays, and make reruns a pruned task only if a "
+                 "task that needs its outputs runs\n";
+    return 0;
+  }
   if (!fs.exists(l.work.root)) {
     std::cout << "granflow clean: nothing to remove (" << l.work.root << " does not exist)\n";
     return 0;

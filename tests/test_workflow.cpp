@@ -339,12 +339,18 @@ class FakeRunner : public ProcessRunner {
       fs_.write_atomic(log, before + "error in attempt " + std::to_string(++attempts[name]) + "\n");
       return std::make_pair(h, 3);
     }
-    fs_.write_atomic(dir + "/out.txt", task["id"].get<std::string>());
+    // out.txt, and the files its kind declares intermediate (what clean --intermediates
+    // removes), each holding the task's id.
     json record = task;
-    record["outputs"] = {{"out.txt",
-                          {{"size", 64},
-                           {"mtime_ns", fs_.mtimes[dir + "/out.txt"]},
-                           {"sha256", fs_.hash(dir + "/out.txt")}}}};
+    record["outputs"] = json::object();
+    std::vector<std::string> names = task_kind(task["kind"].get<std::string>()).intermediates;
+    names.push_back("out.txt");
+    for (const std::string& name : names) {
+      fs_.write_atomic(dir + "/" + name, task["id"].get<std::string>());
+      record["outputs"][name] = {{"size", 64},
+                                 {"mtime_ns", fs_.mtimes[dir + "/" + name]},
+                                 {"sha256", fs_.hash(dir + "/" + name)}};
+    }
     fs_.write_atomic(dir + "/record.json", record.dump());
     fs_.make_dirs(task["work"].get<std::string>() + "/tasks");
     fs_.rename(dir, task["work"].get<std::string>() + "/tasks/" + task["dir"].get<std::string>());
@@ -398,6 +404,107 @@ TEST_CASE("make runs what is out of date, in dependency order, and says why",
   runner.order.clear();
   CHECK(make(g, w, fs, runner, o, out) == 0);
   CHECK(runner.order == std::vector<std::string>{"prepare S/P_e=60"});
+}
+
+TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when it is needed",
+          "[workflow][reliability]") {
+  granflow::test::FakeFileSystem fs;
+  FakeRunner runner(fs);
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  REQUIRE(make(g, w, fs, runner, o, out) == 0);
+  std::map<std::string, std::string> before;  // every output as it was written
+  for (const Task& t : g.tasks) before[t.dir()] = fs.read(w.done_dir(t) + "/out.txt");
+  // Only the outputs the kinds declare intermediate go (the preparations' configurations,
+  // the reversal chunks' samples and configurations), of tasks all of whose readers are
+  // done; every other output and every record stays.
+  const PruneResult r = prune_intermediates(g, w, fs);
+  std::size_t pruned = 0, files = 0;
+  for (const Task& t : g.tasks) {
+    const auto& intermediates = task_kind(t.kind).intermediates;
+    pruned += !intermediates.empty();
+    files += intermediates.size();
+    INFO(t.kind << " " << t.label);
+    for (const std::string& name : intermediates) CHECK(!fs.exists(w.done_dir(t) + "/" + name));
+    CHECK(fs.exists(w.done_dir(t) + "/out.txt"));
+    CHECK(fs.exists(w.done_dir(t) + "/record.json"));
+    CHECK(fs.exists(w.done_dir(t) + "/" + kPrunedFile) == !intermediates.empty());
+  }
+  CHECK(pruned == 3 * (1 + 2));  // a preparation and two reversal chunks per state point
+  CHECK(files == 3 * (1 + 2 * 2));
+  CHECK(r.tasks == pruned);
+  CHECK(r.bytes == files * 64);  // the fake's outputs: a 64-character id each
+  const auto status = scan(g, w, fs);
+  for (std::size_t i = 0; i < g.tasks.size(); ++i) {
+    CHECK(status[i].up_to_date());
+    CHECK((status[i].reason.find("pruned") != std::string::npos) ==
+          !task_kind(g.tasks[i].kind).intermediates.empty());
+  }
+  runner.order.clear();
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order.empty());
+  CHECK(prune_intermediates(g, w, fs).tasks == 0);  // nothing left to prune
+  // A damaged aggregate needs its state point's samples: its chain reruns from the
+  // preparation (each link needs the one before), to the same outputs; nothing else runs.
+  const std::size_t agg = [&] {
+    for (std::size_t i = 0; i < g.tasks.size(); ++i)
+      if (g.tasks[i].kind == "aggregate" && g.tasks[i].label == "S/P_e=60") return i;
+    return g.tasks.size();
+  }();
+  REQUIRE(agg < g.tasks.size());
+  fs.write_atomic(w.done_dir(g.tasks[agg]) + "/out.txt", "damaged");
+  const auto damaged = scan(g, w, fs);
+  CHECK(damaged[agg].state == TaskState::kCorrupt);
+  std::set<std::string> pruned_needed;
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    if (damaged[i].state == TaskState::kPruned) {
+      pruned_needed.insert(g.tasks[i].kind + " " + g.tasks[i].label);
+      CHECK_THAT(damaged[i].reason, Catch::Contains("needs them"));
+    }
+  // (The steady run keeps its configuration, so the chain starts there.)
+  CHECK(pruned_needed ==
+        std::set<std::string>{"reversal S/P_e=60/r0/c0", "reversal S/P_e=60/r0/c1"});
+  runner.order.clear();
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order == std::vector<std::string>{"reversal S/P_e=60/r0/c0",
+                                                 "reversal S/P_e=60/r0/c1", "aggregate S/P_e=60"});
+  // A damaged steady run needs its preparation's configuration, pruned: it runs first.
+  const Task& st = g.tasks[g.find("S/P_e=180")];
+  REQUIRE(st.kind == "prepare");
+  const std::size_t steady180 = [&] {
+    for (std::size_t i = 0; i < g.tasks.size(); ++i)
+      if (g.tasks[i].kind == "steady" && g.tasks[i].label == "S/P_e=180") return i;
+    return g.tasks.size();
+  }();
+  REQUIRE(steady180 < g.tasks.size());
+  fs.write_atomic(w.done_dir(g.tasks[steady180]) + "/out.txt", "damaged");
+  CHECK(scan(g, w, fs)[g.find("S/P_e=180")].state == TaskState::kPruned);
+  runner.order.clear();
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order == std::vector<std::string>{"prepare S/P_e=180", "steady S/P_e=180"});
+  for (const Task& t : g.tasks) {
+    const std::string dir = w.done_dir(t);
+    if (fs.exists(dir + "/out.txt")) CHECK(fs.read(dir + "/out.txt") == before[t.dir()]);
+  }
+  for (const TaskStatus& s : scan(g, w, fs)) CHECK(s.up_to_date());
+  // A prune stopped between its list and the removal: the listed output still there is
+  // checked as before (up to date while intact, damage when changed).
+  const Task& prep = g.tasks[g.find("S/P_e=20")];
+  REQUIRE(prep.kind == "prepare");
+  fs.write_atomic(w.done_dir(prep) + "/state.gfc", before[prep.dir()]);
+  fs.mtimes[w.done_dir(prep) + "/state.gfc"] = 0;  // a restored file: checked by its hash
+  CHECK(scan(g, w, fs)[g.find("S/P_e=20")].up_to_date());
+  fs.write_atomic(w.done_dir(prep) + "/state.gfc", "changed");
+  CHECK(scan(g, w, fs)[g.find("S/P_e=20")].state == TaskState::kCorrupt);
+  // A malformed list is damage: the task is redone, never trusted.
+  for (const char* list : {"{", "[]", "{\"outputs\": 3}", "{\"outputs\": [1]}"}) {
+    INFO(list);
+    fs.write_atomic(w.done_dir(prep) + "/" + kPrunedFile, list);
+    CHECK(scan(g, w, fs)[g.find("S/P_e=20")].state == TaskState::kCorrupt);
+  }
 }
 
 TEST_CASE("a failing task stops make, or with --keep-going only its dependents",

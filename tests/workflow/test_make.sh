@@ -120,6 +120,45 @@ rm "$(ls -d cut/tasks/steady-S_P_e_180-* | head -1)/record.json"
 "$gf" make study.json --work "$work/cut" >redo.log 2>&1
 grep -qE "[0-9]+ run" redo.log && cmp -s saved.csv "$chunk/samples.csv" && ok || bad "damaged tasks not redone identically: $(tail -1 redo.log)"
 
+# clean --intermediates: the preparations' configurations and the reversal chunks' samples
+# and configurations go, every result stays; make has nothing to do, the report
+# regenerates to the same bytes, and a damaged aggregate reruns its pruned chunks to the
+# same bytes as the uninterrupted run.
+cp -a ref pruned
+"$gf" clean study.json --work "$work/pruned" --intermediates >prune.log 2>&1 &&
+  grep -q "pruned the intermediate outputs of 10 finished tasks" prune.log && ok ||
+  bad "clean --intermediates: $(cat prune.log)"
+[ -z "$(find pruned/tasks -name samples.csv)" ] && [ -z "$(find pruned/tasks/prepare-* -name state.gfc)" ] &&
+  [ "$(find pruned/tasks/steady-* -name state.gfc | wc -l)" = 4 ] &&
+  [ "$(find pruned/tasks -name steady.json | wc -l)" = 4 ] && [ -s "$(ls pruned/tasks/fit-*/fits.json)" ] &&
+  ok || bad "clean --intermediates left configurations or removed results"
+[ "$(du -s pruned | cut -f1)" -lt "$(du -s ref | cut -f1)" ] && ok || bad "pruning freed nothing"
+"$gf" make study.json --work "$work/pruned" --reports pruned-reports >again.log 2>&1
+grep -q "nothing to do" again.log && ok || bad "make after pruning ran something: $(cat again.log)"
+"$gf" status study.json --work "$work/pruned" | grep -q "intermediate outputs pruned" && ok ||
+  bad "status does not say which tasks are pruned"
+rm -rf pruned-reports
+"$gf" report study.json --work "$work/pruned" --reports pruned-reports >/dev/null 2>&1 &&
+  cmp -s reports/smoke/report.md pruned-reports/report.md && ok ||
+  bad "the report from a pruned work directory differs"
+agg=$(ls -d pruned/tasks/aggregate-S_P_e_60-* | head -1)
+echo "garbage" >> "$agg/central.csv"
+"$gf" status study.json --work "$work/pruned" | grep -c "pruned: its intermediate" | grep -qx 2 && ok ||
+  bad "a damaged aggregate does not mark its pruned chain as needed"
+"$gf" make study.json --work "$work/pruned" >redo.log 2>&1 && grep -q "3 run" redo.log && ok ||
+  bad "the pruned chain was not rerun: $(tail -2 redo.log)"
+redone=0
+for d in ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-*; do
+  for f in "$d"/*; do
+    case "$f" in */record.json|*/timing.json|*/log.txt|*/task.json|*/progress) continue ;; esac
+    cmp -s "$f" "pruned/tasks/$(basename "$d")/$(basename "$f")" || { redone=1; echo "  differs: $f"; }
+  done
+done
+[ $redone = 0 ] && ok || bad "a pruned chain rerun differs from the uninterrupted run"
+"$gf" clean study.json --work "$work/pruned" --intermediates --partial-only >/dev/null 2>err.txt
+[ $? = 2 ] && grep -q -- "--partial-only and --intermediates" err.txt && ok ||
+  bad "--partial-only with --intermediates is not refused"
+
 # A second make on a busy work directory is refused; a dead run's lock is taken over.
 "$gf" make study.json --work "$work/busy" >/dev/null 2>&1 &
 first=$!

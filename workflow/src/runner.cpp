@@ -198,10 +198,11 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
                "): " + recorded;
   } else {
     c.default_speed = benchmark();
-    std::snprintf(buf, sizeof buf,
-                  "a 2-s micro-benchmark of the H1 cell on this machine now, by its CPU time (no finished "
-                  "task that steps; --speed sets it): %.3g particle-steps/s per core",
-                  c.default_speed);
+    std::snprintf(
+        buf, sizeof buf,
+        "a 2-s micro-benchmark of the H1 cell on this machine now, by its CPU time (no finished "
+        "task that steps; --speed sets it): %.3g particle-steps/s per core",
+        c.default_speed);
     c.source = buf;
   }
   return c;
@@ -379,7 +380,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
           !input_ready(i))
         continue;
       const Task& t = g.tasks[i];
-      if (status[i].state == TaskState::kCorrupt) fs.remove_all(w.done_dir(t));
+      if (status[i].replaces_done_dir()) fs.remove_all(w.done_dir(t));
       const std::string dir = w.partial_dir(t);
       fs.make_dirs(dir);
       fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump(2) + "\n");

@@ -191,7 +191,7 @@ int make_slurm(const TaskGraph& g, const Workspace& w, FileSystem& fs, Scheduler
   std::vector<std::string> created;    // partial directories created by this make
   auto prepare_dir = [&](std::size_t i) {
     const Task& t = g.tasks[i];
-    if (status[i].state == TaskState::kCorrupt) fs.remove_all(w.done_dir(t));
+    if (status[i].replaces_done_dir()) fs.remove_all(w.done_dir(t));
     const std::string dir = w.partial_dir(t);
     if (!fs.exists(dir)) created.push_back(dir);
     fs.make_dirs(dir);

@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -50,8 +51,21 @@ std::string differences(const json& before, const json& now, const std::string& 
   return out;
 }
 
+/// The outputs a `clean --intermediates` removed from a finished task's directory (empty if
+/// none). Throws json::exception if its pruned.json is malformed (damage: the task is redone).
+std::set<std::string> pruned_outputs(const std::string& dir, const FileSystem& fs) {
+  std::set<std::string> out;
+  if (!fs.exists(dir + "/" + kPrunedFile)) return out;
+  const json p = json::parse(fs.read(dir + "/" + kPrunedFile));
+  for (const json& name : p.at("outputs")) out.insert(name.get<std::string>());
+  return out;
+}
+
+/// True if every output the record names is as it was written, or was pruned (then it may
+/// be gone; one a prune listed but did not get to remove yet is still checked).
 bool outputs_intact(const json& record, const std::string& dir, const FileSystem& fs,
                     std::string& why) {
+  const std::set<std::string> pruned = pruned_outputs(dir, fs);
   if (!record.contains("outputs") || !record["outputs"].is_object()) {
     why = "record has no outputs";
     return false;
@@ -64,6 +78,7 @@ bool outputs_intact(const json& record, const std::string& dir, const FileSystem
       return false;
     }
     const auto st = fs.stat(dir + "/" + name);
+    if (!st && pruned.count(name)) continue;
     if (!st) {
       why = "output " + name + " is missing";
       return false;
@@ -99,12 +114,15 @@ const char* to_string(TaskState s) {
       return "incomplete";
     case TaskState::kCorrupt:
       return "corrupt";
+    case TaskState::kPruned:
+      return "pruned";
   }
   return "?";
 }
 
 std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileSystem& fs) {
   std::vector<TaskStatus> out(g.tasks.size());
+  std::vector<bool> pruned(g.tasks.size(), false);
   const std::vector<std::string> done = fs.list(w.tasks());
   for (std::size_t i = 0; i < g.tasks.size(); ++i) {
     const Task& t = g.tasks[i];
@@ -124,14 +142,16 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
           s = {TaskState::kCorrupt, "corrupt: record is of another task"};
         else if (!outputs_intact(record, dir, fs, why))
           s = {TaskState::kCorrupt, "corrupt: " + why};
-        else
+        else {
+          pruned[i] = fs.exists(dir + "/" + kPrunedFile);
           s = {TaskState::kDone,
-               !g.accepted_code.count(i)
-                   ? "up to date"
-                   : "up to date (result of older " + t.kind +
-                         " code accepted: " + g.accepted_code.at(i).substr(0, 12) + ")"};
+               std::string("up to date") + (pruned[i] ? " (intermediate outputs pruned)" : "") +
+                   (!g.accepted_code.count(i) ? ""
+                                              : " (result of older " + t.kind + " code accepted: " +
+                                                    g.accepted_code.at(i).substr(0, 12) + ")")};
+        }
       } catch (const json::exception&) {
-        s = {TaskState::kCorrupt, "corrupt: record.json is malformed"};
+        s = {TaskState::kCorrupt, "corrupt: record.json or pruned.json is malformed"};
       }
       continue;
     }
@@ -193,7 +213,54 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
       break;
     }
   }
+  // A task that runs needs its inputs' outputs: pruned ones run again first (users come
+  // after their inputs, so one pass from the end reaches a whole pruned chain).
+  for (std::size_t i = g.tasks.size(); i-- > 0;) {
+    if (out[i].up_to_date()) continue;
+    for (std::size_t in : g.tasks[i].inputs)
+      if (pruned[in] && out[in].up_to_date())
+        out[in] = {TaskState::kPruned, "pruned: its intermediate outputs were removed and " +
+                                           g.tasks[i].kind + " " + g.tasks[i].label +
+                                           " needs them; runs again (to the same bytes)"};
+  }
   return out;
+}
+
+PruneResult prune_intermediates(const TaskGraph& g, const Workspace& w, FileSystem& fs) {
+  const std::vector<TaskStatus> status = scan(g, w, fs);
+  std::vector<std::vector<std::size_t>> readers(g.tasks.size());
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    for (std::size_t in : g.tasks[i].inputs) readers[in].push_back(i);
+  PruneResult r;
+  for (std::size_t i = 0; i < g.tasks.size(); ++i) {
+    const Task& t = g.tasks[i];
+    const std::vector<std::string>& intermediates = task_kind(t.kind).intermediates;
+    if (intermediates.empty() || !status[i].up_to_date() || readers[i].empty()) continue;
+    if (!std::all_of(readers[i].begin(), readers[i].end(),
+                     [&](std::size_t k) { return status[k].up_to_date(); }))
+      continue;
+    const std::string dir = w.done_dir(t);
+    const json record = json::parse(fs.read(dir + "/record.json"));
+    std::set<std::string> names = pruned_outputs(dir, fs);
+    std::vector<std::string> remove;
+    for (const std::string& name : intermediates)
+      if (record.at("outputs").contains(name) && fs.exists(dir + "/" + name)) {
+        names.insert(name);
+        remove.push_back(name);
+      }
+    if (remove.empty()) continue;
+    // The list first: a prune stopped half way leaves outputs listed and still there (they
+    // are checked as before), never one gone and not listed (damage).
+    fs.write_atomic(
+        dir + "/" + kPrunedFile,
+        json({{"format", 1}, {"outputs", names}, {"at", now_iso8601()}}).dump(2) + "\n");
+    for (const std::string& name : remove) {
+      if (const auto st = fs.stat(dir + "/" + name)) r.bytes += st->size;
+      fs.remove_all(dir + "/" + name);
+    }
+    ++r.tasks;
+  }
+  return r;
 }
 
 std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem& fs,

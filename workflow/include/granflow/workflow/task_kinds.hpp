@@ -45,6 +45,10 @@ struct TaskKind {
   /// task keeps none of its files from the attempt before.
   std::string_view fresh_dir;
   std::string_view summary;  ///< one line for `granflow validate`, help and errors
+  /// The outputs only its readers need (Snakemake's temp()): `clean --intermediates` removes
+  /// them once every reader is finished. Not what the report reads itself (the steady
+  /// configuration it draws) nor a summary.
+  std::vector<std::string> intermediates = {};
 };
 
 /// Every kind, in the order a study runs them.

@@ -40,6 +40,7 @@ enum class TaskState {
   kCodeChanged,    ///< ... with another engine version, kind revision or code identity
   kIncomplete,     ///< started and interrupted (resumes from its checkpoint)
   kCorrupt,        ///< its directory is damaged (record missing, an output changed)
+  kPruned,         ///< finished, its outputs pruned, and a task that needs them will run
 };
 const char* to_string(TaskState s);
 
@@ -47,10 +48,38 @@ struct TaskStatus {
   TaskState state = TaskState::kNew;
   std::string reason;  ///< one line, e.g. "parameters changed: material.restitution 0.5 -> 0.6"
   bool up_to_date() const { return state == TaskState::kDone; }
+  /// Its finished directory stays in the way of the run that redoes it (damaged or pruned).
+  bool replaces_done_dir() const {
+    return state == TaskState::kCorrupt || state == TaskState::kPruned;
+  }
 };
 
-/// The status of every task of the graph, from the files alone.
+/// `pruned.json` in a finished task's directory: the outputs `clean --intermediates` removed.
+/// The record keeps their sizes and SHA-256, so a rerun can be checked against it.
+constexpr const char* kPrunedFile = "pruned.json";
+
+/// The status of every task of the graph, from the files alone. A finished task whose
+/// outputs were pruned is up to date while every task that reads them is; when one of those
+/// has to run, the pruned task is kPruned (it runs again first, to the same bytes), and so,
+/// in turn, are the pruned tasks it reads.
 std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileSystem& fs);
+
+/// What `granflow clean --intermediates` removed.
+struct PruneResult {
+  std::size_t tasks = 0;    ///< finished tasks whose intermediate outputs went
+  std::uint64_t bytes = 0;  ///< bytes removed
+};
+
+/// `granflow clean MANIFEST --intermediates` (Snakemake's temp() outputs, GNU make's
+/// intermediate files): in every finished task all of whose readers are finished and up to
+/// date, removes the outputs its kind declares intermediate (TaskKind::intermediates: the
+/// preparations' configurations, the reversal chunks' samples and configurations), writing
+/// kPrunedFile first. What the fits and the report read (aggregates, fits, the steady runs'
+/// configurations and summaries) stays; so does every record. The work
+/// directory then holds a study's results in a fraction of the space, to be carried to
+/// another machine or kept in a repository, and `make` goes on from it. Call with the work
+/// directory's lock held.
+PruneResult prune_intermediates(const TaskGraph& g, const Workspace& w, FileSystem& fs);
 
 /// `--accept-code KINDS` (Snakemake's rerun triggers without "code", for some kinds): keeps
 /// the finished results of older code. In dependency order, each task of those kinds (or of
