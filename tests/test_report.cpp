@@ -289,6 +289,38 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   const std::string rows = read_file((tmp / "reports" / "data" / "series.csv").string());
   CHECK(rows.find("\ndense,S,dense/S/P_e=180,") != std::string::npos);
   CHECK(rows.find("\ndense,S,dense/S/P_e=20,") == std::string::npos);
+  // /report/ladder [default, dense]: dense is the reference. With tau_1 at the shared state
+  // point 0.20 +- 0.01 (default) against 0.21 +- 0.01 (dense), -0.7 combined errors, and the
+  // steady laws equal, the default agrees on every reversal observable while its phi_c there
+  // lies 5.4 below: converged from the default. With dense's tau_1 at 0.25 (-3.5) it is not.
+  auto ladder_report = [&](double dense_tau1) {
+    for (auto* f : {&base, &other}) {
+      nlohmann::json& t1 = (*f)["state_points"].back()["tau1"];
+      t1["quality"]["usable"] = true;
+      t1["quality"]["status"] = "ok";
+      t1["tau"] = {{"value", f == &base ? 0.2 : dense_tau1}, {"error", 0.01}};
+    }
+    write_file_atomic((tmp / "work" / "tasks" / "fit-default" / "fits.json").string(), base.dump());
+    write_file_atomic((tmp / "work" / "tasks" / "fit-dense" / "fits.json").string(), other.dump());
+    task["params"]["report"]["ladder"] = {"default", "dense"};
+    fs::remove_all(tmp / "task");
+    fs::create_directories(tmp / "task");
+    run_report_task(task, (tmp / "task").string(), files);
+    return read_file((tmp / "reports" / "report.md").string());
+  };
+  const std::string converged = ladder_report(0.21);
+  INFO(converged);
+  CHECK(converged.find("### Convergence along default → dense, cell S") != std::string::npos);
+  CHECK(converged.find("- **default**: reversal observables: all ") != std::string::npos);
+  CHECK(converged.find("steady observables: 1 of ") != std::string::npos);
+  CHECK(converged.find("(phi_c at " + label + " by -5.4)") != std::string::npos);
+  CHECK(converged.find("Converged: from **default** up") != std::string::npos);
+  const std::string table = read_file((tmp / "reports" / "tables" / "ladder_S.csv").string());
+  CHECK(table.rfind("observable,state point,default,dense\n", 0) == 0);
+  CHECK(table.find("tau1," + label + ",0.2 ± 0.01 (-0.7),0.21 ± 0.01 (ref)") != std::string::npos);
+  const std::string apart = ladder_report(0.25);
+  CHECK(apart.find("(tau1 at " + label + " by -3.5)") != std::string::npos);
+  CHECK(apart.find("Not converged below the last rung: default differs") != std::string::npos);
   fs::remove_all(tmp);
 }
 

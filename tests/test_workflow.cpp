@@ -629,6 +629,21 @@ TEST_CASE("variants that point nowhere are refused, not crashed on", "[workflow]
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("at most 256"));
 }
 
+TEST_CASE("a report ladder names variants of the study, each once", "[workflow][manifest]") {
+  json j = smoke();
+  j["variants"] = {{{"name", "stiff"}, {"set", {{"/material/stiffness_number", 1e5}}}}};
+  j["report"] = {{"ladder", {"default", "stiff"}}};
+  CHECK(study_of(j).report["ladder"] == json({"default", "stiff"}));
+  j["report"]["ladder"] = {"default", "stif"};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/report/ladder/1: 'stif' is not a variant of "
+                                                 "the study; allowed: default, stiff"));
+  j["report"]["ladder"] = {"stiff", "stiff"};
+  CHECK_THROWS_WITH(study_of(j),
+                    Catch::Contains("/report/ladder/1: 'stiff' is on the ladder twice"));
+  j["report"]["ladder"] = {"default"};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/report/ladder"));
+}
+
 TEST_CASE("state points placed by target phi_G", "[workflow][manifest][graph]") {
   json j = smoke();
   // P_e state points keep their preparation parameters (and identities): no target.

@@ -577,6 +577,20 @@ Study parse_manifest(const std::string& text, const std::string& source) {
     vs.variant_set = set;
     s.variants.push_back(std::move(vs));
   }
+  if (s.report.contains("ladder")) {  // its rungs are the study's variants
+    std::string allowed;
+    for (const std::string& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+    std::set<std::string> seen;
+    const json& ladder = s.report["ladder"];
+    for (std::size_t k = 0; k < ladder.size(); ++k) {
+      const std::string rung = ladder[k].get<std::string>();
+      if (!names.count(rung))
+        v.fail("/report/ladder/" + std::to_string(k),
+               "'" + rung + "' is not a variant of the study; allowed: " + allowed);
+      if (!seen.insert(rung).second)
+        v.fail("/report/ladder/" + std::to_string(k), "'" + rung + "' is on the ladder twice");
+    }
+  }
   const std::size_t tasks = task_count(s);
   if (tasks > kMaxTasks)
     v.fail("/protocol", "the study would have " + std::to_string(tasks) +

@@ -142,6 +142,8 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/report", "object", "", "{}", -kBig, kBig, false, "", "", "report options (do not affect any simulation)"},
     {"/report/figures", "boolean", "", "true", -kBig, kBig, false, "", "", "draw figures with gnuplot (the report says so if gnuplot is missing)"},
     {"/report/discussion", "string", "", "\"\"", 0, kBig, false, "", "", "Markdown file (relative to the manifest) whose text closes the report: a discussion of the results; enters only the report task"},
+    {"/report/ladder", "array", "", "", 2, 16, false, "", "", "variants (or \"default\") ordered along one parameter, the reference last, e.g. the stiffness ladder [\"default\", \"kn1e5\", \"kn1e6\"]: the report compares every rung with the reference and names the lowest from which all agree on tau_1, tau_2, m and phi*_G within two combined errors"},
+    {"/report/ladder/*", "string", "", "", 0, kBig, false, "", "name", "one rung: a variant's name or \"default\""},
     {"/report/paper_reference", "string", "", "\"H1\"", 0, kBig, false, "H1|H2|none|by_cell", "", "which of the paper's values to print beside the fits: one cell of the paper for every cell, none, or by_cell: each cell named H1 or H2 against the paper's cell of that name (other names: none)"},
   };
   // clang-format on

@@ -109,7 +109,15 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     // The fit document itself, for analyses outside granflow (docs/report.md).
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
   }
-  for (ReportTable& t : sensitivity_tables(all_fits)) tables.insert(tables.begin(), t);
+  // With variants: the sensitivity tables first, then the ladder's (if the manifest orders
+  // some variants along one parameter).
+  std::vector<ReportTable> first = sensitivity_tables(all_fits);
+  const std::string ladder_md = ladder_section(
+      all_fits,
+      p["report"].contains("ladder") ? p["report"]["ladder"].get<std::vector<std::string>>()
+                                     : std::vector<std::string>{},
+      first);
+  tables.insert(tables.begin(), first.begin(), first.end());
   // Two or more cells: side by side and pooled (after the cells' figures, whose data the
   // joint figures read).
   const std::string joint_md = joint_cells_section(all_fits, fit_dirs, out, figures, fs, tables);
@@ -118,7 +126,7 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   // first among them).
   const std::string moved = sensitivity_summary(
       all_fits, p["manifest"].is_object() ? p["manifest"].value("variants", json()) : json());
-  if (!moved.empty()) md += "\n## Sensitivity\n" + moved;
+  if (!moved.empty() || !ladder_md.empty()) md += "\n## Sensitivity\n" + moved + ladder_md;
   if (fit_count > 0) md += "\n## Tables\n";
   for (const ReportTable& t : tables) {
     md += "\n### " + markdown_text(t.caption) + "\n\n" + t.markdown();

@@ -40,6 +40,16 @@ std::vector<ReportTable> sensitivity_tables(const std::vector<FitsDocument>& all
 /// variants.
 std::string sensitivity_summary(const std::vector<FitsDocument>& all,
                                 const nlohmann::json& variants);
+/// `/report/ladder` (variants ordered along one parameter, softest first, e.g. the stiffness
+/// ladder): per cell, a table of every observable of the sensitivity table on every rung,
+/// each beside the reference (the last rung that measures it) in combined errors, and the
+/// verdict: the lowest rung from which every rung up the ladder agrees with the reference
+/// within two combined errors on the reversal observables (tau_1, tau_2, m, phi*_G; the
+/// steady ones are listed beside). Markdown (its tables appended to \a tables); "" when
+/// \a ladder is empty.
+std::string ladder_section(const std::vector<FitsDocument>& all,
+                           const std::vector<std::string>& ladder,
+                           std::vector<ReportTable>& tables);
 /// Every number and claim of the paper (data/paper-reference.json, cell \a ref_cell)
 /// beside granflow's value for \a cell and a verdict.
 ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "granflow/paper_reference.hpp"
 #include "granflow/workflow/report.hpp"
@@ -363,6 +364,119 @@ std::string sensitivity_summary(const std::vector<FitsDocument>& all, const json
             "; " + std::to_string(within) + " within two" +
             (missing ? ", " + std::to_string(missing) + " not measured in both" : "") + ".\n";
     }
+  }
+  return md;
+}
+
+std::string ladder_section(const std::vector<FitsDocument>& all,
+                           const std::vector<std::string>& ladder,
+                           std::vector<ReportTable>& tables) {
+  if (ladder.empty()) return "";
+  std::string md;
+  std::string path;
+  for (const std::string& rung : ladder) path += (path.empty() ? "" : " → ") + rung;
+  const std::set<std::string> reversal_observables{"tau1", "tau2", "m", "phi_star_G"};
+  for (const Sensitivity& sens : sensitivity_rows(all)) {
+    // The rungs this cell has, in ladder order: "default" is the base, a variant its column.
+    std::vector<std::string> rungs;
+    std::vector<int> column;  // -1: the default
+    for (const std::string& rung : ladder) {
+      const auto it = std::find(sens.variants.begin(), sens.variants.end(), rung);
+      if (rung != "default" && it == sens.variants.end()) continue;
+      rungs.push_back(rung);
+      column.push_back(rung == "default" ? -1 : static_cast<int>(it - sens.variants.begin()));
+    }
+    if (rungs.size() < 2) continue;
+    auto value = [&](const SensitivityRow& r, std::size_t k) {
+      return column[k] < 0 ? r.base : r.variants[static_cast<std::size_t>(column[k])];
+    };
+    ReportTable t{"ladder_" + sens.cell,
+                  "Convergence along " + path + ", cell " + sens.cell +
+                      ": each rung beside the last rung that measures the observable (ref), "
+                      "(shift in combined errors)",
+                  {"observable", "state point"},
+                  {}};
+    for (const std::string& rung : rungs) t.header.push_back(rung);
+    // Per rung: the reversal (0) and steady (1) observables compared, and the shifts beyond two.
+    struct Tally {
+      std::size_t compared[2] = {0, 0};
+      std::vector<std::pair<double, std::string>> beyond[2];
+    };
+    std::vector<Tally> tally(rungs.size());
+    for (const SensitivityRow& r : sens.rows) {
+      std::size_t ref = rungs.size();
+      for (std::size_t k = rungs.size(); k-- > 0;)
+        if (std::isfinite(value(r, k).value)) {
+          ref = k;
+          break;
+        }
+      std::vector<std::string> row{r.observable, r.point};
+      const int kind = reversal_observables.count(r.observable) ? 0 : 1;
+      for (std::size_t k = 0; k < rungs.size(); ++k) {
+        std::string text = pm(value(r, k), 4);
+        if (k == ref) {
+          text += " (ref)";
+        } else if (ref < rungs.size()) {
+          const double z = shift_in_errors(value(r, k), value(r, ref));
+          if (std::isfinite(z)) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, " (%+.1f)", z);
+            text += buf;
+            if (k < ref) {
+              ++tally[k].compared[kind];
+              if (std::abs(z) > 2.0) {
+                std::snprintf(buf, sizeof buf, " by %+.1f", z);
+                tally[k].beyond[kind].push_back(
+                    {std::abs(z), r.observable + (r.point == "all" ? "" : " at " + r.point) + buf});
+              }
+            }
+          }
+        }
+        row.push_back(text);
+      }
+      t.rows.push_back(row);
+    }
+    md += "\n### Convergence along " + markdown_text(path) + ", cell " + markdown_text(sens.cell) +
+          "\n\nEach rung against the last rung of the ladder that measures the observable, in "
+          "combined errors: first the reversal observables (tau_1, tau_2, m, phi\\*_G), then "
+          "the steady ones (phi_c, mu_c, I_c, mu1, phi\\*).\n\n";
+    // The verdict: the lowest rung from which every rung below the top agrees on the reversal
+    // observables (at least one compared, none beyond two).
+    std::size_t lowest = rungs.size() - 1;
+    for (std::size_t k = rungs.size() - 1; k-- > 0;) {
+      if (tally[k].compared[0] == 0 || !tally[k].beyond[0].empty()) break;
+      lowest = k;
+    }
+    for (std::size_t k = 0; k + 1 < rungs.size(); ++k) {
+      md += "- **" + markdown_text(rungs[k]) + "**:";
+      for (int kind = 0; kind < 2; ++kind) {
+        auto& beyond = tally[k].beyond[kind];
+        std::stable_sort(beyond.begin(), beyond.end(),
+                         [](const auto& a, const auto& b) { return a.first > b.first; });
+        std::string text;
+        for (const auto& [z, what] : beyond) text += (text.empty() ? "" : "; ") + what;
+        md += std::string(kind == 0 ? " reversal" : "; steady") + " observables: " +
+              (tally[k].compared[kind] == 0
+                   ? std::string("none compared")
+                   : (beyond.empty()
+                          ? "all " + std::to_string(tally[k].compared[kind]) + " within two"
+                          : std::to_string(beyond.size()) + " of " +
+                                std::to_string(tally[k].compared[kind]) + " beyond two (" +
+                                markdown_text(text) + ")"));
+      }
+      md += ".\n";
+    }
+    md += "\n" +
+          (lowest + 1 < rungs.size()
+               ? "Converged: from **" + markdown_text(rungs[lowest]) +
+                     "** up, every rung's reversal observables agree with the reference within "
+                     "two combined errors."
+               : std::string("Not converged below the last rung: ") +
+                     markdown_text(rungs[lowest - 1]) +
+                     " differs from the reference, or measures none of its reversal "
+                     "observables.") +
+          "\n";
+    tables.push_back(t);
   }
   return md;
 }
