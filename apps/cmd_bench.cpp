@@ -70,7 +70,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     ("prepare-strain", po::value<double>()->default_value(15.0, "15"), "strain of the (soft) preparation")
     ("seconds", po::value<double>()->default_value(2.0, "2"), "target timed seconds per size")
     ("sizes", po::value<std::vector<int>>()->multitoken(), "copies of the H1 cell side by side in x [1 4 16 64]")
-    ("kernel", po::value<std::string>()->default_value("auto"), "pair kernel of the sizes' runs: auto | scalar | split | avx2 (all give the same bits; the kernel table compares them)");
+    ("kernel", po::value<std::string>()->default_value("auto"), "pair kernel of the sizes' runs: auto | scalar | split | avx2 (all give the same bits; the kernel table compares them; auto measures scalar against avx2 on the run's own list)");
   // clang-format on
   po::positional_options_description pos;
   pos.add("what", 1);
@@ -155,6 +155,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     using K = SimulationOptions::PairKernel;
     std::vector<std::pair<std::string, K>> kernels = {{"scalar", K::kScalar}, {"split", K::kSplit}};
     if (avx2_available()) kernels.push_back({"avx2", K::kAvx2});
+    kernels.push_back({"auto", K::kAuto});  // what a run gets: the faster, measured
     std::vector<double> best(kernels.size(), 0.0);
     const double per_round = std::max(0.2, seconds / 3.0);
     for (int round = 0; round < 3; ++round)

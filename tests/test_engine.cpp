@@ -252,6 +252,7 @@ TEST_CASE("the pair kernels give the scalar loop's bits", "[engine][kernel]") {
       Material mat = test::material(2e4, 0.5, 0.4);
       mat.tangential_damping = tangential_damping;
       mat.stiffness_ratio = stiffness_ratio;
+      std::uint64_t choices = 0;  // how often auto measured the kernels in its run
       auto run = [&](Kernel k) {
         SimulationOptions o;
         o.pair_kernel = k;
@@ -267,13 +268,18 @@ TEST_CASE("the pair kernels give the scalar loop's bits", "[engine][kernel]") {
         CHECK(sliding > 0);  // the Coulomb cap is exercised
         s.record_contacts(false);
         s.run(200);
+        choices = s.kernel_choices();
         return format_configuration(s.configuration());
       };
       const std::string scalar = run(Kernel::kScalar);
+      CHECK(choices == 0);  // a fixed kernel is never measured
       for (const Kernel k : kernels) {
         INFO("kernel " << static_cast<int>(k) << ", eta_t " << tangential_damping << ", kt/kn "
                        << stiffness_ratio);
         CHECK(run(k) == scalar);
+        // auto with AVX2 measured both kernels on copies of the step, more than once (and
+        // maybe switched between them): still the scalar loop's bits.
+        if (k == Kernel::kAuto) CHECK(choices >= (avx2_available() ? 2u : 0u));
       }
     }
 }

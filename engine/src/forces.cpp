@@ -2,6 +2,7 @@
 // chosen pair kernel of pair_kernel.hpp; or of the reference path, reference.cpp), gravity
 // and the sums on the walls; the pair named when the overlap guard stops the run.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -30,6 +31,23 @@ void Simulation::compute_forces(double spring_dt, bool zeroed) {
   sum_wall_forces();
 }
 
+namespace {
+
+/// One evaluation of the pair forces by kernel \a k (resolved: not kAuto).
+bool run_kernel(SimulationOptions::PairKernel k, const kernel::Pairs& pairs,
+                const kernel::Disks& disks, const kernel::Law& law, std::uint32_t* touching) {
+  switch (k) {
+    case SimulationOptions::PairKernel::kScalar:
+      return kernel::pair_forces_scalar(pairs, disks, law);
+    case SimulationOptions::PairKernel::kAvx2:
+      return kernel::pair_forces_avx2(pairs, disks, law, touching);
+    default:
+      return kernel::pair_forces_split(pairs, disks, law, touching);
+  }
+}
+
+}  // namespace
+
 void Simulation::pair_loop(double spring_dt) {
   const kernel::Pairs pairs{pair_i_.data(),       pair_j_.data(),  shift_x_.data(), shift_y_.data(),
                             pair_damping_.data(), pair_xi_.data(), pair_i_.size()};
@@ -44,18 +62,41 @@ void Simulation::pair_loop(double spring_dt) {
   if (record_) {  // a measurement step: the scalar loop, which also records every contact
     too_deep = kernel::pair_forces_recorded(pairs, disks, law, contacts_);
   } else {
-    switch (kernel_) {
-      case SimulationOptions::PairKernel::kScalar:
-        too_deep = kernel::pair_forces_scalar(pairs, disks, law);
-        break;
-      case SimulationOptions::PairKernel::kAvx2:
-        too_deep = kernel::pair_forces_avx2(pairs, disks, law, touching_.data());
-        break;
-      default:
-        too_deep = kernel::pair_forces_split(pairs, disks, law, touching_.data());
+    if (measure_kernel_ && rebuilds_ >= next_choice_) {  // auto: measuring the candidates
+      const auto t0 = std::chrono::steady_clock::now();
+      too_deep = run_kernel(trial_kernel(), pairs, disks, law, touching_.data());
+      end_trial_block(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    } else {
+      too_deep = run_kernel(kernel_, pairs, disks, law, touching_.data());
     }
   }
   if (too_deep) name_too_deep_pair();
+}
+
+SimulationOptions::PairKernel Simulation::trial_kernel() {
+  // The candidates take turns over blocks of real steps (the kernels give the same bits,
+  // so which one runs a step changes nothing); repeating one step's forces would flatter
+  // the scalar loop, whose branch on contact then sees the same pattern every time.
+  using K = SimulationOptions::PairKernel;
+  const int block = static_cast<int>(trial_ / kTrialSteps);
+  return block % 2 == 0 ? K::kScalar : K::kAvx2;
+}
+
+void Simulation::end_trial_block(double seconds) {
+  using K = SimulationOptions::PairKernel;
+  const int block = static_cast<int>(trial_ / kTrialSteps);
+  trial_seconds_ += seconds;
+  if (++trial_ % kTrialSteps != 0) return;
+  double& best = trial_best_[block % 2];
+  best = std::min(best, trial_seconds_);
+  trial_seconds_ = 0.0;
+  if (trial_ < 2 * kTrialRounds * kTrialSteps) return;
+  // The best block of each: the scalar loop keeps a tie.
+  kernel_ = trial_best_[1] < trial_best_[0] ? K::kAvx2 : K::kScalar;
+  trial_ = 0;
+  trial_best_[0] = trial_best_[1] = 1e300;
+  next_choice_ = rebuilds_ + kChoiceEveryRebuilds;
+  ++kernel_choices_;
 }
 
 void Simulation::name_too_deep_pair() const {

@@ -32,11 +32,14 @@ Simulation::Simulation(Configuration config, const ContactModel& model,
   config.validate("configuration");
   model_.material.validate();
   kernel_ = options_.pair_kernel;
-  // Measured (granflow bench engine, the kernel table): on the AMD EPYC this was tuned on
-  // the scalar loop is the fastest, the split loop 0.63-0.78x and its AVX2 form 0.79-0.98x
-  // of it; auto is the scalar loop until a processor says otherwise.
-  if (kernel_ == SimulationOptions::PairKernel::kAuto)
+  // Measured (granflow bench engine, the kernel table): on an AMD EPYC of Zen 2/3 the scalar
+  // loop is the fastest, the split loop 0.63-0.78x and its AVX2 form 0.79-0.98x of it; on
+  // a Zen 5 EPYC the AVX2 form is 1.24x the scalar loop. So auto measures the two on the
+  // run's own steps where there is AVX2 (trial_kernel), and is the scalar loop elsewhere.
+  if (kernel_ == SimulationOptions::PairKernel::kAuto) {
     kernel_ = SimulationOptions::PairKernel::kScalar;
+    measure_kernel_ = kernel::avx2_available();
+  }
   if (kernel_ == SimulationOptions::PairKernel::kAvx2 && !kernel::avx2_available())
     throw InputError(
         "pair kernel avx2: this processor (or build) has no AVX2; use auto, "

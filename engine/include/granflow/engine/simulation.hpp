@@ -20,7 +20,10 @@ struct SimulationOptions {
   /// The pair-force loop of the fast path; all give the same bits (engine/src/pair_kernel.hpp):
   /// kScalar one branch per pair, kSplit the pairs in contact first then their forces,
   /// kAvx2 the split loop four contacts at a time (refused on a processor without AVX2),
-  /// kAuto the one measured fastest (the scalar loop so far: bench/README.md).
+  /// kAuto the faster of the scalar loop and its AVX2 form (where the processor has AVX2),
+  /// measured on the run's own steps from its start and again every 64 list rebuilds (the
+  /// same bits either way, so the choice changes no result; on an AMD EPYC of Zen 2/3 the
+  /// scalar loop won, on a Zen 5 one the AVX2 form: bench/README.md).
   enum class PairKernel { kAuto, kScalar, kSplit, kAvx2 };
   PairKernel pair_kernel = PairKernel::kAuto;
 };
@@ -82,6 +85,8 @@ class Simulation {
   double density() const { return density_; }
   std::uint64_t steps() const { return step_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
+  /// How often kAuto measured the kernels so far (0 for a fixed kernel, or without AVX2).
+  std::uint64_t kernel_choices() const { return kernel_choices_; }
   std::size_t flowing_count() const { return flowing_; }
   /// The full restartable state: loading it gives a simulation that continues bit-identically.
   Configuration configuration() const;
@@ -118,6 +123,8 @@ class Simulation {
   void drive_walls(double dt);
   void kick_top_wall(double half_dt);
   void index_walls();
+  SimulationOptions::PairKernel trial_kernel();
+  void end_trial_block(double seconds);
   double reduced_mass(std::uint32_t i, std::uint32_t j) const;
   [[noreturn]] void fail(const std::string& cause) const;
 
@@ -129,6 +136,15 @@ class Simulation {
   ContactModel model_;
   SimulationOptions options_;
   SimulationOptions::PairKernel kernel_ = SimulationOptions::PairKernel::kSplit;  // resolved
+  // kAuto with AVX2: from the rebuild count next_choice_ on, the candidates take turns
+  // over kTrialRounds x 2 blocks of kTrialSteps force evaluations, timed; the faster runs
+  // until the next measurement, kChoiceEveryRebuilds rebuilds later.
+  static constexpr std::uint64_t kTrialSteps = 16, kTrialRounds = 3, kChoiceEveryRebuilds = 64;
+  bool measure_kernel_ = false;
+  std::uint64_t next_choice_ = 0;
+  std::uint64_t trial_ = 0;  // force evaluations of the measurement so far
+  double trial_seconds_ = 0.0, trial_best_[2] = {1e300, 1e300};
+  std::uint64_t kernel_choices_ = 0;
   double time_ = 0.0;
   std::uint64_t step_ = 0;
   std::string rng_state_;
