@@ -11,6 +11,8 @@
 #   CPU=0              the core both codes are pinned to (taskset -c), one after the other
 #   PRESSURE=400       P_e of the preparation, in m_p gamma_w^2 (phi_G ~ 0.79 for H1)
 #   STIFFNESS_NUMBER=1e4  k_n / (P d)
+#   N=800              flowing disks (1800: the paper's H2 cell)
+#   LENGTH=45          cell length L, in d
 #   PREP_STRAIN=10     shear strain of the preparation under P_e
 #   STRAIN=15          strain of the constant-volume run timed in both codes
 #   DISCARD=2          strain discarded before averaging the wall stresses
@@ -37,8 +39,8 @@ SAMPLE_EVERY="${SAMPLE_EVERY:-0.02}"
 BLOCKS="${BLOCKS:-10}"
 SEED="${SEED:-1}"
 REPEAT="${REPEAT:-1}"
-N=800
-LENGTH=45
+N="${N:-800}"
+LENGTH="${LENGTH:-45}"
 
 die() { echo "run-lammps-comparison: $1" >&2; exit "${2:-1}"; }
 
@@ -48,6 +50,7 @@ if [[ "${1:-}" == "-h" || "${1:-}" == "--help" ]]; then
 fi
 [[ $# -le 1 ]] || die "at most one argument, the granflow binary (got $#)" 2
 [[ "$REPEAT" =~ ^[1-9][0-9]*$ ]] || die "REPEAT must be a positive integer (got '$REPEAT')" 2
+[[ "$N" =~ ^[1-9][0-9]*$ ]] || die "N must be a positive integer (got '$N')" 2
 command -v "$LMP" > /dev/null 2>&1 || die "LAMMPS executable '$LMP' not found: install the
   Debian package (apt-get install lammps) or set LMP=/path/to/lmp" 2
 granflow="${1:-$repo/build/apps/granflow}"
@@ -199,7 +202,7 @@ read -r lmp_samples lmp_P lmp_Psem lmp_tau lmp_tausem lmp_mu lmp_musem < <(
 # 4. Report.
 ratio="$(calc "$gf_psps / $lmp_psps")"
 echo
-echo "H1 cell: N = $N flowing disks (+ $((natoms - nflow)) wall disks), L = $LENGTH, H = $(printf '%.4f' "$H"), phi_G = $(printf '%.4f' "$phi_G")"
+echo "cell: N = $N flowing disks (+ $((natoms - nflow)) wall disks), L = $LENGTH, H = $(printf '%.4f' "$H"), phi_G = $(printf '%.4f' "$phi_G")"
 echo "model: k_n = $kn, k_t = k_n/2, gamma_n = $(printf '%.6g' "$gamma_n") (e_n = 0.5 with the clip), mu_p = 0.4, dt = $(printf '%.6g' "$dt"), U_w = $(printf '%.6g' "$U")"
 echo "run: $steps steps (strain $STRAIN), pinned with: ${pin[*]:-none}"
 echo

@@ -120,6 +120,51 @@ TEST_CASE("an elastic frictionless gas conserves energy and momentum", "[engine]
   CHECK(contacts_seen > 1000);
 }
 
+TEST_CASE("the integrator's vector builds give the plain recurrence's bits", "[engine][kernel]") {
+  // kick_drift and kick are built for AVX-512, AVX2 and the baseline (target_clones), the
+  // processor's best chosen at load time; element-wise products and sums without
+  // contraction (-ffp-contract=off) give the same bits in every width. Here against the
+  // velocity-Verlet recurrence written out in scalar code: a dilute gas (203 disks, not a
+  // multiple of any vector width) under gravity, spinning, before any contact or rebuild.
+  Material mat = test::material(1e4, 1.0, 0.0);
+  Configuration c = elastic_gas(203, 0.02, 11);
+  for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.omega[i] = 0.1 * double(i % 7);
+  Simulation sim(c, ContactModel::make(mat));
+  const double gx = 0.3, gy = -1.7, dt = sim.dt(), half = 0.5 * dt;
+  sim.set_gravity(gx, gy);
+  sim.record_contacts(true);
+  Particles p = sim.particles();  // as the constructor ordered them
+  const std::uint64_t rebuilds = sim.rebuilds();
+  std::vector<double> fx(p.size(), 0.0), fy(p.size(), 0.0);  // the constructor's: no gravity
+  for (int s = 0; s < 40; ++s) {
+    sim.step();
+    REQUIRE(sim.contacts().empty());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double im = 1.0 / p.mass[i];
+      p.vx[i] += half * fx[i] * im;
+      p.vy[i] += half * fy[i] * im;
+      p.x[i] += dt * p.vx[i];
+      p.y[i] += dt * p.vy[i];
+      p.angle[i] += dt * p.omega[i];
+      fx[i] = 0.0 + p.mass[i] * gx;
+      fy[i] = 0.0 + p.mass[i] * gy;
+      p.vx[i] += half * fx[i] * im;
+      p.vy[i] += half * fy[i] * im;
+    }
+  }
+  REQUIRE(sim.rebuilds() == rebuilds);
+  const Particles& q = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    INFO("disk " << i);
+    CHECK(q.x[i] == p.x[i]);
+    CHECK(q.y[i] == p.y[i]);
+    CHECK(q.vx[i] == p.vx[i]);
+    CHECK(q.vy[i] == p.vy[i]);
+    CHECK(q.omega[i] == p.omega[i]);
+    CHECK(q.angle[i] == p.angle[i]);
+  }
+}
+
 TEST_CASE("every contact obeys Newton's third law", "[engine]") {
   // The engine's own per-disk forces (not the records' numbers alone) must be what each
   // contact gives: +F to disk i and -F to disk j. Summing the recorded contact forces that

@@ -95,7 +95,10 @@ void Simulation::end_trial_block(double seconds) {
   kernel_ = trial_best_[1] < trial_best_[0] ? K::kAvx2 : K::kScalar;
   trial_ = 0;
   trial_best_[0] = trial_best_[1] = 1e300;
-  next_choice_ = rebuilds_ + kChoiceEveryRebuilds;
+  // Again soon while the run is young (its packing may still change, and a choice made on
+  // a fresh configuration can be wrong later), then every kChoiceEveryRebuilds rebuilds.
+  choice_interval_ = std::min<std::uint64_t>(2 * choice_interval_, kChoiceEveryRebuilds);
+  next_choice_ = rebuilds_ + choice_interval_;
   ++kernel_choices_;
 }
 

@@ -9,13 +9,15 @@ namespace {
 
 /// First half kick and drift of every disk; zeroes the forces for their next sum. Returns
 /// true if a disk has moved farther than sqrt(limit) from its list position (or is NaN).
-/// Separate arrays (restrict) so the loop vectorises.
-bool kick_drift(std::size_t n, double half, double dt, double limit, double* __restrict x,
-                double* __restrict y, double* __restrict vx, double* __restrict vy,
-                double* __restrict w, double* __restrict angle, double* __restrict fx,
-                double* __restrict fy, double* __restrict tq, const double* __restrict im,
-                const double* __restrict ii, const double* __restrict lx,
-                const double* __restrict ly) {
+/// Separate arrays (restrict) so the loop vectorises; built for AVX-512, AVX2 and the
+/// baseline, the processor's best chosen at load time (element-wise products and sums
+/// without contraction, -ffp-contract=off: the same bits in every width).
+__attribute__((target_clones("avx512f", "avx2", "default"))) bool kick_drift(
+    std::size_t n, double half, double dt, double limit, double* __restrict x, double* __restrict y,
+    double* __restrict vx, double* __restrict vy, double* __restrict w, double* __restrict angle,
+    double* __restrict fx, double* __restrict fy, double* __restrict tq,
+    const double* __restrict im, const double* __restrict ii, const double* __restrict lx,
+    const double* __restrict ly) {
   int stale = 0;
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += half * fx[i] * im[i];
@@ -33,10 +35,11 @@ bool kick_drift(std::size_t n, double half, double dt, double limit, double* __r
   return stale != 0;
 }
 
-/// Second half kick of every disk.
-void kick(std::size_t n, double half, double* __restrict vx, double* __restrict vy,
-          double* __restrict w, const double* __restrict fx, const double* __restrict fy,
-          const double* __restrict tq, const double* __restrict im, const double* __restrict ii) {
+/// Second half kick of every disk (built like kick_drift).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void kick(
+    std::size_t n, double half, double* __restrict vx, double* __restrict vy, double* __restrict w,
+    const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
+    const double* __restrict im, const double* __restrict ii) {
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += half * fx[i] * im[i];
     vy[i] += half * fy[i] * im[i];

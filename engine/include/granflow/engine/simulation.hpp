@@ -21,9 +21,9 @@ struct SimulationOptions {
   /// kScalar one branch per pair, kSplit the pairs in contact first then their forces,
   /// kAvx2 the split loop four contacts at a time (refused on a processor without AVX2),
   /// kAuto the faster of the scalar loop and its AVX2 form (where the processor has AVX2),
-  /// measured on the run's own steps from its start and again every 64 list rebuilds (the
-  /// same bits either way, so the choice changes no result; on an AMD EPYC of Zen 2/3 the
-  /// scalar loop won, on a Zen 5 one the AVX2 form: bench/README.md).
+  /// measured on the run's own steps from its start, after 1, 2, 4, ... and then every 64
+  /// list rebuilds (the same bits either way, so the choice changes no result; on an AMD
+  /// EPYC of Zen 2/3 the scalar loop won, on a Zen 5 one the AVX2 form: bench/README.md).
   enum class PairKernel { kAuto, kScalar, kSplit, kAvx2 };
   PairKernel pair_kernel = PairKernel::kAuto;
 };
@@ -138,10 +138,10 @@ class Simulation {
   SimulationOptions::PairKernel kernel_ = SimulationOptions::PairKernel::kSplit;  // resolved
   // kAuto with AVX2: from the rebuild count next_choice_ on, the candidates take turns
   // over kTrialRounds x 2 blocks of kTrialSteps force evaluations, timed; the faster runs
-  // until the next measurement, kChoiceEveryRebuilds rebuilds later.
+  // until the next measurement, 1, 2, 4, ... and at most kChoiceEveryRebuilds rebuilds later.
   static constexpr std::uint64_t kTrialSteps = 16, kTrialRounds = 3, kChoiceEveryRebuilds = 64;
   bool measure_kernel_ = false;
-  std::uint64_t next_choice_ = 0;
+  std::uint64_t next_choice_ = 0, choice_interval_ = 1;  // 1, 2, 4, ... 64 rebuilds apart
   std::uint64_t trial_ = 0;  // force evaluations of the measurement so far
   double trial_seconds_ = 0.0, trial_best_[2] = {1e300, 1e300};
   std::uint64_t kernel_choices_ = 0;
