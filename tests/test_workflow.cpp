@@ -1281,6 +1281,12 @@ TEST_CASE("make starts the ready task with the longest remaining path first",
   CHECK(make(g, w, fs, runner, o, out) == 0);
   REQUIRE_FALSE(runner.order.empty());
   CHECK(runner.order.front().rfind("prepare B/", 0) == 0);
+  // A state point's aggregate (no simulation, seconds) runs as soon as its last chunk is
+  // done, before the simulations still waiting, not after all of them.
+  std::map<std::string, std::size_t> at;
+  for (std::size_t k = 0; k < runner.order.size(); ++k) at[runner.order[k]] = k;
+  CHECK(at.at("aggregate B/P_e=180") == at.at("reversal B/P_e=180/r0/c1") + 1);
+  CHECK(at.at("aggregate B/P_e=180") < at.at("prepare S/P_e=20"));
   // Dry run: the totals line with the critical path and the expected wall time at -j.
   granflow::test::FakeFileSystem empty;
   o.dry_run = true;

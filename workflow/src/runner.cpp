@@ -226,13 +226,19 @@ std::vector<double> remaining_path(const TaskGraph& g, const std::vector<std::si
 
 namespace {
 
-/// The tasks of \a todo in the order make prefers them when several are ready: the
-/// longest remaining path first, graph order among equals.
-std::vector<std::size_t> by_priority(const std::vector<std::size_t>& todo,
+/// The tasks of \a todo in the order make prefers them when several are ready: the tasks
+/// that step no simulation first (aggregates, fits, a report: seconds each; run as soon as
+/// they can, a finished state point is folded at once, so its chunks' samples can be pruned
+/// and a study stopped early has what it measured), then the longest remaining path first,
+/// graph order among equals.
+std::vector<std::size_t> by_priority(const TaskGraph& g, const std::vector<std::size_t>& todo,
                                      const std::vector<double>& path) {
   std::vector<std::size_t> order = todo;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return path[a] > path[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const bool sa = task_kind(g.tasks[a].kind).steps, sb = task_kind(g.tasks[b].kind).steps;
+    if (sa != sb) return !sa;
+    return path[a] > path[b];
+  });
   return order;
 }
 
@@ -252,7 +258,7 @@ Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostMo
   // longest remaining path take the free cores.
   std::vector<double> end(g.tasks.size(), -1.0);  // finish time; -1: not yet
   std::vector<std::pair<double, std::size_t>> running;
-  std::vector<std::size_t> waiting = by_priority(todo, path);
+  std::vector<std::size_t> waiting = by_priority(g, todo, path);
   double now = 0.0;
   while (!waiting.empty() || !running.empty()) {
     for (auto it = waiting.begin();
@@ -371,7 +377,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
   std::size_t finished = 0;
   // Ready tasks start longest remaining path first, so that a long chain (the densest state
   // point's reversal chunks) does not start last and run alone at the end.
-  const std::vector<std::size_t> order = by_priority(todo, remaining_path(g, todo, o.cost));
+  const std::vector<std::size_t> order = by_priority(g, todo, remaining_path(g, todo, o.cost));
   for (;;) {
     for (std::size_t i : order) {
       Run& s = state[i];
