@@ -320,7 +320,8 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   CHECK(table.find("tau1," + label + ",0.2 ± 0.01 (-0.7),0.21 ± 0.01 (ref)") != std::string::npos);
   const std::string apart = ladder_report(0.25);
   CHECK(apart.find("(tau1 at " + label + " by -3.5)") != std::string::npos);
-  CHECK(apart.find("Not converged below the last rung: default differs") != std::string::npos);
+  CHECK(apart.find("Not converged below **dense**, the stiffest rung that measures") !=
+        std::string::npos);
   fs::remove_all(tmp);
 }
 

@@ -403,6 +403,7 @@ std::string ladder_section(const std::vector<FitsDocument>& all,
       std::vector<std::pair<double, std::string>> beyond[2];
     };
     std::vector<Tally> tally(rungs.size());
+    std::vector<std::size_t> reference_for(rungs.size(), 0);  // reversal rows it is the ref of
     for (const SensitivityRow& r : sens.rows) {
       std::size_t ref = rungs.size();
       for (std::size_t k = rungs.size(); k-- > 0;)
@@ -416,6 +417,7 @@ std::string ladder_section(const std::vector<FitsDocument>& all,
         std::string text = pm(value(r, k), 4);
         if (k == ref) {
           text += " (ref)";
+          if (kind == 0) ++reference_for[k];
         } else if (ref < rungs.size()) {
           const double z = shift_in_errors(value(r, k), value(r, ref));
           if (std::isfinite(z)) {
@@ -440,12 +442,16 @@ std::string ladder_section(const std::vector<FitsDocument>& all,
           "\n\nEach rung against the last rung of the ladder that measures the observable, in "
           "combined errors: first the reversal observables (tau_1, tau_2, m, phi\\*_G), then "
           "the steady ones (phi_c, mu_c, I_c, mu1, phi\\*).\n\n";
-    // The verdict: the lowest rung from which every rung below the top agrees on the reversal
-    // observables (at least one compared, none beyond two).
-    std::size_t lowest = rungs.size() - 1;
-    for (std::size_t k = rungs.size() - 1; k-- > 0;) {
-      if (tally[k].compared[0] == 0 || !tally[k].beyond[0].empty()) break;
+    // The verdict: the lowest rung from which every rung up the ladder that measures the
+    // reversal observables agrees with the reference (a rung measuring none says nothing;
+    // the stiffest that measures them agrees with itself).
+    std::size_t lowest = rungs.size();
+    bool compared = false;  // the verdict rests on a comparison, not on the reference alone
+    for (std::size_t k = rungs.size(); k-- > 0;) {
+      if (tally[k].compared[0] == 0 && reference_for[k] == 0) continue;
+      if (!tally[k].beyond[0].empty()) break;
       lowest = k;
+      compared = compared || tally[k].compared[0] > 0;
     }
     for (std::size_t k = 0; k + 1 < rungs.size(); ++k) {
       md += "- **" + markdown_text(rungs[k]) + "**:";
@@ -467,14 +473,14 @@ std::string ladder_section(const std::vector<FitsDocument>& all,
       md += ".\n";
     }
     md += "\n" +
-          (lowest + 1 < rungs.size()
+          (lowest == rungs.size() ? std::string("No rung measures the reversal observables.")
+           : compared
                ? "Converged: from **" + markdown_text(rungs[lowest]) +
                      "** up, every rung's reversal observables agree with the reference within "
                      "two combined errors."
-               : std::string("Not converged below the last rung: ") +
-                     markdown_text(rungs[lowest - 1]) +
-                     " differs from the reference, or measures none of its reversal "
-                     "observables.") +
+               : "Not converged below **" + markdown_text(rungs[lowest]) +
+                     "**, the stiffest rung that measures the reversal observables: the rung "
+                     "below it differs beyond two combined errors.") +
           "\n";
     tables.push_back(t);
   }
