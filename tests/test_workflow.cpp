@@ -433,8 +433,9 @@ TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when i
     CHECK(fs.exists(w.done_dir(t) + "/record.json"));
     CHECK(fs.exists(w.done_dir(t) + "/" + kPrunedFile) == !intermediates.empty());
   }
-  CHECK(pruned == 3 * (1 + 2));  // a preparation and two reversal chunks per state point
-  CHECK(files == 3 * (1 + 2 * 2));
+  const std::size_t points = 3;
+  CHECK(pruned == points * (1 + 2));  // a preparation and two reversal chunks per state point
+  CHECK(files == points * (1 + 2 * 2));
   CHECK(r.tasks == pruned);
   CHECK(r.bytes == files * 64);  // the fake's outputs: a 64-character id each
   const auto status = scan(g, w, fs);
