@@ -168,14 +168,24 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     }
   }
   if (gnuplot) {
-    for (const char* f : {"cell_S", "profiles_S", "mu_I_S", "phi_I_S", "phi_c_S", "delta_mu_S",
-                          "kappa_S", "collapse_S", "tau_S"}) {
+    for (const char* f : {"profiles_S", "mu_I_S", "phi_I_S", "phi_c_S", "delta_mu_S", "kappa_S",
+                          "collapse_S", "tau_S"}) {
       INFO(f);
       const std::string svg = read_file((out / "figures" / (std::string(f) + ".svg")).string());
       const std::string png = read_file((out / "figures" / (std::string(f) + ".png")).string());
       CHECK(svg.find("<svg") != std::string::npos);
       CHECK(png.substr(1, 3) == "PNG");
     }
+    // The cell (fig. 1a) is a PNG alone: gnuplot's SVG draws each disk as two polygons of
+    // ~100 vertices (3.5 MB for 970 disks). The report and the page show the PNG.
+    CHECK_FALSE(fs::exists(out / "figures" / "cell_S.svg"));
+    const std::string cell_png = read_file((out / "figures" / "cell_S.png").string());
+    CHECK(cell_png.substr(1, 3) == "PNG");
+    CHECK(read_file((out / "report.md").string()).find("](figures/cell_S.png)") !=
+          std::string::npos);
+    CHECK(read_file((out / "report.html").string())
+              .find("<img src=\"data:image/png;base64," + base64(cell_png) + "\"") !=
+          std::string::npos);
     // Every figure came out: the report does not say that gnuplot failed.
     CHECK(read_file((out / "report.md").string()).find("gnuplot failed") == std::string::npos);
     // Fig. 4c plots the first phase only (the chi fit's points, collapse.csv), not the whole
@@ -241,6 +251,7 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
     if (dense) t["inputs"] = nlohmann::json::array({fit_task["inputs"].back()});
     write_file_atomic((fdir / "task.json").string(), t.dump());
     write_file_atomic((fdir / "series.csv").string(), dense ? dense_series : series);
+    fs::copy_file(data + "/study/tasks/fit-S-fixture/collapse.csv", fdir / "collapse.csv");
   }
   nlohmann::json task = {
       {"id", "fixture"},
@@ -322,6 +333,26 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
   CHECK(apart.find("(tau1 at " + label + " by -3.5)") != std::string::npos);
   CHECK(apart.find("Not converged below **dense**, the stiffest rung that measures") !=
         std::string::npos);
+  // /report/variant_figures: "default" draws the default model's cell figures alone and
+  // says so; "all" (the default) every variant's.
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    for (const char* which : {"default", "all"}) {
+      INFO(which);
+      task["params"]["report"]["figures"] = true;
+      task["params"]["report"]["variant_figures"] = which;
+      fs::remove_all(tmp / "task");
+      fs::remove_all(tmp / "reports");
+      fs::create_directories(tmp / "task");
+      run_report_task(task, (tmp / "task").string(), files);
+      const bool all = std::string(which) == "all";
+      CHECK(fs::exists(tmp / "reports" / "figures" / "tau_default.S.svg"));
+      CHECK(fs::exists(tmp / "reports" / "figures" / "tau_dense.S.svg") == all);
+      CHECK(fs::exists(tmp / "reports" / "figures" / "cell_dense.S.png") == all);
+      CHECK((read_file((tmp / "reports" / "report.md").string())
+                 .find("The default model's figures only (`/report/variant_figures`)") ==
+             std::string::npos) == all);
+    }
+  }
   fs::remove_all(tmp);
 }
 

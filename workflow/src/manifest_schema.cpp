@@ -141,6 +141,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/sweep", "object", "", "", -kBig, kBig, false, "", "", "axes of a full grid, JSON pointer -> array of values: every combination is a variant, named after its values (with /variants, both)"},
     {"/report", "object", "", "{}", -kBig, kBig, false, "", "", "report options (do not affect any simulation)"},
     {"/report/figures", "boolean", "", "true", -kBig, kBig, false, "", "", "draw figures with gnuplot (the report says so if gnuplot is missing)"},
+    {"/report/variant_figures", "string", "", "\"all\"", 0, kBig, false, "all|default", "", "whose cell figures are drawn in a study with variants: every variant's, or only the default model's (the tables and data cover every variant either way)"},
     {"/report/discussion", "string", "", "\"\"", 0, kBig, false, "", "", "Markdown file (relative to the manifest) whose text closes the report: a discussion of the results; enters only the report task"},
     {"/report/ladder", "array", "", "", 2, 16, false, "", "", "variants (or \"default\") ordered along one parameter, the reference last, e.g. the stiffness ladder [\"default\", \"kn1e5\", \"kn1e6\"]: the report compares every rung with the reference and names the lowest from which all agree on tau_1, tau_2, m and phi*_G within two combined errors"},
     {"/report/ladder/*", "string", "", "", 0, kBig, false, "", "name", "one rung: a variant's name or \"default\""},

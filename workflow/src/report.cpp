@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -65,6 +66,9 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   fs.make_dirs(dir + "/report/data");
   const std::string out = dir + "/report";
   const bool figures = p["report"]["figures"].get<bool>() && have_gnuplot();
+  // With variants: every variant's cell figures, or only the default model's.
+  const bool default_figures_only =
+      p["report"].value("variant_figures", std::string("all")) == "default";
   std::string md = "# " +
                    (p["title"].get<std::string>().empty() ? "Study " + p["study"].get<std::string>()
                                                           : p["title"].get<std::string>()) +
@@ -104,7 +108,8 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
     for (ReportTable& t : cell_tables(fits, paper)) tables.push_back(std::move(t));
     if (reference != "none" && fits.has_reversals())
       tables.push_back(fidelity_table(fits, cell, reference));
-    if (figures && fits.has_reversals())
+    if (figures && fits.has_reversals() &&
+        (!default_figures_only || fits.variant_name() == "default"))
       figure_md += cell_figures(out, work, fdir, fits, paper, fs);
     // The fit document itself, for analyses outside granflow (docs/report.md).
     fs.write_atomic(out + "/data/fits_" + cell + ".json", fs.read(fdir + "/fits.json"));
@@ -145,7 +150,15 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   }
   if (fit_count > 0)  // figures belong to the cells; a cross-check-only study has none
     md += "\n## Figures\n" +
-          (figures ? figure_md + joint_md
+          (figures ? (default_figures_only && std::any_of(all_fits.begin(), all_fits.end(),
+                                                          [](const FitsDocument& f) {
+                                                            return f.variant_name() != "default";
+                                                          })
+                          ? std::string("\n*The default model's figures only "
+                                        "(`/report/variant_figures`); every variant's values "
+                                        "are in the tables and in data/.*\n")
+                          : std::string()) +
+                         figure_md + joint_md
                    : std::string(p["report"]["figures"].get<bool>()
                                      ? "\n*gnuplot is not installed: no figures (apt-get "
                                        "install gnuplot-nox).*\n"

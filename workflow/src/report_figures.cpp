@@ -17,8 +17,9 @@ namespace an = granflow::analysis;
 
 bool have_gnuplot() { return on_path("gnuplot"); }
 
-std::string figure_markdown(const std::string& file, const std::string& caption) {
-  return "![" + markdown_text(caption) + "](figures/" + file + ".svg)\n\n*" +
+std::string figure_markdown(const std::string& file, const std::string& caption,
+                            const std::string& extension) {
+  return "![" + markdown_text(caption) + "](figures/" + file + "." + extension + ")\n\n*" +
          markdown_text(caption) + "*\n\n";
 }
 
@@ -28,10 +29,11 @@ std::string placeholder_plot(const std::string& what) {
 }
 
 bool plot_figure(const std::string& dir, const std::string& name, const std::string& body,
-                 FileSystem& fs, int width, int height) {
+                 FileSystem& fs, int width, int height, bool png_only) {
   bool ok = true;
   for (const char* kind : {"svg", "png"}) {
     const bool svg = std::string(kind) == "svg";
+    if (svg && png_only) continue;
     const std::string size =
         svg ? std::to_string(width) + "," + std::to_string(height)
             : std::to_string(width * 5 / 4) + "," + std::to_string(height * 5 / 4);
@@ -68,11 +70,13 @@ struct Figures {
   bool ok = true;
 
   /// Draws \a name_<cell> (a failed figure is noted, the others still drawn).
-  void draw(const std::string& name, const std::string& body, int width = 720, int height = 480) {
-    ok = plot_figure(out, name + "_" + cell, body, fs, width, height) && ok;
+  void draw(const std::string& name, const std::string& body, int width = 720, int height = 480,
+            bool png_only = false) {
+    ok = plot_figure(out, name + "_" + cell, body, fs, width, height, png_only) && ok;
   }
-  void add(const std::string& name, const std::string& caption) {
-    md += figure_markdown(name + "_" + cell, caption);
+  void add(const std::string& name, const std::string& caption,
+           const std::string& extension = "svg") {
+    md += figure_markdown(name + "_" + cell, caption, extension);
   }
 };
 
@@ -119,9 +123,11 @@ void cell_figure(Figures& f, const std::string& agg) {
              " nohead dt 2 lc 'black'\nset arrow from " + num(L) + "," + num(y0) + " to " + num(L) +
              "," + num(y1) + " nohead dt 2 lc 'black'\nplot 'cell_" + f.cell +
              ".dat' using 1:2:3:4 with circles lc rgb variable fs solid 0.7 border\n",
-         900, height);
-  f.add("cell", "Fig. 1a: the cell at " + f.fits.state_points[f.densest].label +
-                    " after the constant-volume shear (wall disks grey; x periodic, dashed)");
+         900, height, /*png_only=*/true);
+  f.add("cell",
+        "Fig. 1a: the cell at " + f.fits.state_points[f.densest].label +
+            " after the constant-volume shear (wall disks grey; x periodic, dashed)",
+        "png");
 }
 
 /// Fig. 2: phi(y) in the two phases and u(y), densest state point.

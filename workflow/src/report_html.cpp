@@ -76,8 +76,9 @@ std::string embed_figures(const std::string& html, const std::string& dir, const
     from = end + 1;
     const std::string svg = dir + "/figures/" + name;
     const bool is_svg = name.size() > 4 && name.compare(name.size() - 4, 4, ".svg") == 0;
-    const std::string png = is_svg ? svg.substr(0, svg.size() - 4) + ".png" : "";
-    if (is_svg && fs.exists(png))
+    const bool is_png = name.size() > 4 && name.compare(name.size() - 4, 4, ".png") == 0;
+    const std::string png = is_svg ? svg.substr(0, svg.size() - 4) + ".png" : is_png ? svg : "";
+    if ((is_svg || is_png) && fs.exists(png))
       out += "<img src=\"data:image/png;base64," + base64(fs.read(png)) + "\"";
     else if (is_svg && fs.exists(svg))
       out += "<img src=\"data:image/svg+xml;base64," + base64(fs.read(svg)) + "\"";

@@ -68,15 +68,18 @@ std::string verdict(double value, double error, double paper);
 bool have_gnuplot();
 /// The Markdown of figure \a file (figures/<file>.svg) under its caption, which is also its
 /// alt text.
-std::string figure_markdown(const std::string& file, const std::string& caption);
+std::string figure_markdown(const std::string& file, const std::string& caption,
+                            const std::string& extension = "svg");
 /// A gnuplot panel that says \a what in its middle instead of plotting (gnuplot stops on a
 /// plot without a single defined point).
 std::string placeholder_plot(const std::string& what);
 /// Runs a gnuplot script (\a body, after the terminal and output lines) once for SVG and
 /// once for PNG into \a dir/figures/\a name.{svg,png}, the scripts beside them; false if
 /// gnuplot failed. \a width, \a height: the SVG's size in pixels (the PNG 1.25 times it).
+/// \a png_only: PNG alone, for pictures of many shapes (gnuplot's SVG draws every disk of
+/// a cell as two polygons of ~100 vertices: 3.5 MB for 970 disks, against 0.4 MB of PNG).
 bool plot_figure(const std::string& dir, const std::string& name, const std::string& body,
-                 FileSystem& fs, int width, int height);
+                 FileSystem& fs, int width, int height, bool png_only = false);
 /// With two or more cells (of the default variant, with reversals): the table joint_cells
 /// (each cell's steady laws, collapse and tau laws beside the fits over the pooled state
 /// points, and for two cells how far apart they lie in sigma), appended to \a tables, and
