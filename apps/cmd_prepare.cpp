@@ -20,7 +20,7 @@ int cmd_prepare(const std::vector<std::string>& args) {
     ("height", po::value<double>(), "initial height H of the flowing region, in d (instead of --phi)")
     ("phi", po::value<double>()->default_value(0.45, "0.45"), "initial area fraction of the flowing disks (random placement: at most ~0.5)")
     ("wall-thickness", po::value<double>()->default_value(1.5, "1.5"), "W, thickness of each rough wall layer, in d")
-    ("walls", po::value<std::string>()->default_value("deposit"), "wall model: deposit (a row of touching disks on each face, a random deposit on it) | bulk (cut from a sheared bulk packing; docs/model.md)")
+    ("walls", po::value<std::string>()->default_value("bulk"), "wall model: bulk (cut from a sheared bulk packing; docs/model.md) | deposit (a row of touching disks on each face, a random deposit on it)")
     ("diameters", po::value<std::string>()->default_value("uniform:0.5:1.5"), "mono[:D] | uniform:LO:HI | binary:D1:D2:FRACTION, in d")
     ("seed", po::value<std::uint64_t>()->default_value(1, "1"), "random seed of the placement")
     ("pressure", po::value<double>()->default_value(100.0, "100"), "P_e, normal stress imposed on the top wall, in m_p gamma_w^2")

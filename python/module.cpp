@@ -182,7 +182,7 @@ State prepare(const py::kwargs& kw) {
   prep.target_phi = o.get<double>("target_phi", 0.0);
   checked("prepare", [&] { prep.validate(); });
   const Material m = material_of(o, Material{}, prep.pressure, "prepare");
-  const WallModel walls = parse_wall_model(o.get<std::string>("walls", "deposit"), "walls");
+  const WallModel walls = parse_wall_model(o.get<std::string>("walls", "bulk"), "walls");
   State s;
   json summary;
   {

@@ -265,9 +265,9 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
   j["state_points"]["P_e"] = {20, 20.000001, 180};  // labels exact enough to differ
   CHECK(changed(base, j).count("prepare S/P_e=20.000001") == 1);
   j = base;
-  j["cells"][0]["walls"] = "deposit";  // the default, spelt out: nothing
+  j["cells"][0]["walls"] = "bulk";  // the default, spelt out: nothing
   CHECK(changed(base, j).empty());
-  j["cells"][0]["walls"] = "bulk";  // another wall: everything
+  j["cells"][0]["walls"] = "deposit";  // another wall: everything
   CHECK(changed(base, j).size() == g.tasks.size());
   j["cells"][0]["walls"] = "rough";
   CHECK_THROWS_WITH(study_of(j), Catch::Contains("/cells/0/walls") &&
@@ -966,8 +966,10 @@ TEST_CASE("a prepare task killed after a checkpoint resumes to the same result",
   // A preparation to a target phi_G: the compression, then the gap phase. (Bulk walls go
   // through the same task code, their bulk run a stage of the checkpoint: the engine's
   // tests resume them at every stage.)
+  // Deposited walls: a bulk packing is refused while it still compresses, as it does in a
+  // preparation of 3 strain.
   json j = smoke();
-  j["cells"][0] = {{"name", "S"}, {"N", 60}, {"L", 10}};
+  j["cells"][0] = {{"name", "S"}, {"N", 60}, {"L", 10}, {"walls", "deposit"}};
   j["state_points"] = {{"phi_G", {0.6}}, {"P_e", {40}}};
   j["protocol"] = {
       {"prepare_strain", 3},   {"steady_strain", 2}, {"half_period", 1},       {"cycles", 1},

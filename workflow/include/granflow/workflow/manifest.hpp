@@ -38,7 +38,7 @@ struct CellSpec {
   std::size_t flowing = 800;       ///< N
   double length = 45.0;            ///< L, in d
   double wall_thickness = 1.5;     ///< W, in d
-  std::string walls = "deposit";   ///< wall model: deposit | bulk (engine/protocols.hpp)
+  std::string walls = "bulk";      ///< wall model: deposit | bulk (engine/protocols.hpp)
   DiameterDistribution diameters;  ///< uniform [0.5, 1.5] d by default
   double initial_phi = 0.45;       ///< area fraction of the random start
 };
