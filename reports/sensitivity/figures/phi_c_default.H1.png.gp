@@ -1,0 +1,10 @@
+set terminal pngcairo size 900,600 enhanced font 'sans,11'
+set output 'phi_c_default.H1.png'
+set datafile separator ','
+set key outside right
+set grid
+labels = "default/H1/phi_G=0.782 default/H1/phi_G=0.79 default/H1/phi_G=0.798 default/H1/phi_G=0.794 default/H1/phi_G=0.8 "
+set xlabel '{/Symbol g}_w t'
+set ylabel '{/Symbol f}_c'
+set logscale x
+plot for [k=0:2] 'series_default.H1.csv' using (column(1)==k ? $3 : NaN):4 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))

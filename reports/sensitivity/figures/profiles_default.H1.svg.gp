@@ -1,0 +1,15 @@
+set terminal svg size 1200,480 dynamic enhanced font 'sans,12'
+set output 'profiles_default.H1.svg'
+set multiplot layout 1,3 title 'State point default/H1/phi_G=0.798'
+set grid
+set key bottom left font ',8'
+set ylabel 'y / d'
+set xlabel '{/Symbol f}'
+set title '(a) first phase'
+plot 'profiles_default.H1.dat' index 0 using 3:2 with lines title 't = 0.01', 'profiles_default.H1.dat' index 1 using 3:2 with lines title 't = 0.0191', 'profiles_default.H1.dat' index 2 using 3:2 with lines title 't = 0.0365', 'profiles_default.H1.dat' index 3 using 3:2 with lines title 't = 0.0698', 'profiles_default.H1.dat' index 4 using 3:2 with lines title 't = 0.133', 'profiles_default.H1.dat' index 5 using 3:2 with lines dt 2 lw 3 lc 'black' title 't = 0.277'
+set title '(b) second phase (thick: end of the half period)'
+plot 'profiles_default.H1.dat' index 6 using 3:2 with lines dt 2 lw 3 lc 'black' title 't = 0.277', 'profiles_default.H1.dat' index 7 using 3:2 with lines title 't = 0.488', 'profiles_default.H1.dat' index 8 using 3:2 with lines title 't = 0.932', 'profiles_default.H1.dat' index 9 using 3:2 with lines title 't = 1.64', 'profiles_default.H1.dat' index 10 using 3:2 with lines title 't = 3.14', 'profiles_default.H1.dat' index 11 using 3:2 with lines lw 3 lc 'black' title 't = 6'
+set title '(c) u(y), d {/Symbol g}_w'
+set xlabel 'u'
+plot 'profiles_default.H1.dat' index 0 using 4:2 with lines title 't = 0.01', 'profiles_default.H1.dat' index 1 using 4:2 with lines title 't = 0.0191', 'profiles_default.H1.dat' index 2 using 4:2 with lines title 't = 0.0365', 'profiles_default.H1.dat' index 3 using 4:2 with lines title 't = 0.0698', 'profiles_default.H1.dat' index 4 using 4:2 with lines title 't = 0.133', 'profiles_default.H1.dat' index 5 using 4:2 with lines title 't = 0.277', 'profiles_default.H1.dat' index 7 using 4:2 with lines dt 3 title 't = 0.488', 'profiles_default.H1.dat' index 8 using 4:2 with lines dt 3 title 't = 0.932', 'profiles_default.H1.dat' index 9 using 4:2 with lines dt 3 title 't = 1.64', 'profiles_default.H1.dat' index 10 using 4:2 with lines dt 3 title 't = 3.14', 'profiles_default.H1.dat' index 11 using 4:2 with lines dt 3 title 't = 6'
+unset multiplot

@@ -1,0 +1,18 @@
+set terminal svg size 960,420 dynamic enhanced font 'sans,12'
+set output 'tau_default.H1.svg'
+set datafile separator ','
+set key outside right
+set grid
+set multiplot layout 1,2
+set key top left
+set xlabel '{/Symbol f}*_G - {/Symbol f}_G'
+set ylabel '{/Symbol t}_1 {/Symbol g}_w'
+set xrange [0:*]
+set yrange [0:*]
+plot 'steady_default.H1.csv' using 5:6:7 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_1', 0.0560350756 + 3.16404267*x with lines lc 'red' title 'linear fit'
+set xlabel '({/Symbol f}*_G - {/Symbol f}_G)^{3/2}'
+set ylabel '{/Symbol t}_2 {/Symbol g}_w'
+set xrange [0:*]
+set yrange [0:*]
+plot 'steady_default.H1.csv' using ($5**1.5):8:9 with yerrorbars pt 7 lc 'black' title '{/Symbol t}_2', 0.332608909 + 74.2653306*x with lines lc 'red' title 'linear fit'
+unset multiplot
