@@ -275,6 +275,49 @@ TEST_CASE("task identities: what a change reruns", "[workflow][graph]") {
                                      Catch::Contains("deposit|bulk"));
 }
 
+TEST_CASE("a cell may have state points of its own", "[workflow][manifest]") {
+  // Two heights at their own phi_G ranges (the paper's H1 and H2): cell S by target phi_G,
+  // cell T by the study's P_e. T's tasks are those of the study without S's own points.
+  json j = smoke();
+  j["cells"] =
+      json::array({{{"name", "S"}, {"N", 150}, {"L", 15}}, {{"name", "T"}, {"N", 200}, {"L", 15}}});
+  const auto before = ids(j);
+  j["cells"][0]["state_points"] = {{"phi_G", {0.7, 0.72}},
+                                   {"P_e", {20, 60}},
+                                   {"steady_only", {{"phi_G", {0.74}}, {"P_e", {180}}}}};
+  const TaskGraph g = build_graph(study_of(j));
+  std::set<std::string> prepared;
+  for (const Task& t : g.tasks)
+    if (t.kind == "prepare") prepared.insert(t.label);
+  CHECK(prepared == std::set<std::string>{"S/phi_G=0.7", "S/phi_G=0.72", "S/phi_G=0.74", "T/P_e=20",
+                                          "T/P_e=60", "T/P_e=180"});
+  const auto after = ids(j);
+  for (const auto& [name, id] : after)
+    if (name.find(" T/") != std::string::npos) {
+      INFO(name);
+      CHECK(before.at(name) == id);
+    }
+  // The steady-only point of S enters its steady laws only: no reversal chunk of its own.
+  for (const Task& t : g.tasks) CHECK(t.label.rfind("S/phi_G=0.74/", 0) != 0);
+  CHECK(task_count(study_of(j)) >= g.tasks.size());
+  // Without /state_points every cell needs its own.
+  j.erase("state_points");
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/state_points: required key missing: cell 1 "
+                                                 "has no /cells/1/state_points"));
+  j["cells"][1]["state_points"] = {{"P_e", {30}}};
+  CHECK(build_graph(study_of(j)).find("T/P_e=30") < build_graph(study_of(j)).tasks.size());
+  // A cell's own points are validated like the study's, by their own pointer.
+  j["cells"][0]["state_points"]["phi_G"] = {0.7, 0.95};
+  CHECK_THROWS_WITH(study_of(j),
+                    Catch::Contains("/cells/0/state_points/phi_G/1: 0.95 is out of range"));
+  j["cells"][0]["state_points"]["phi_G"] = {0.7, 0.7};
+  CHECK_THROWS_WITH(study_of(j),
+                    Catch::Contains("/cells/0/state_points/phi_G/1: repeats a state point"));
+  j["cells"][0]["state_points"] = {{"phi_G", {0.7, 0.72}}, {"P_e", {20}}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/cells/0/state_points/P_e: 1 values for 2 "
+                                                 "targets"));
+}
+
 TEST_CASE("the wall model reaches the preparation task", "[workflow][walls]") {
   // The prepare task of a tiny cell, run for real in a fake file system: with bulk walls
   // its summary carries the bulk run, and the state differs from the deposit walls'.

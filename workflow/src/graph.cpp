@@ -87,13 +87,14 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
     // (only for bulk walls: the tasks of deposit-wall cells keep their identity)
     if (cell.walls != "deposit") cell_json["walls"] = cell.walls;
     // The reversal state points, then the steady-only ones (prepare, steady, aggregate).
-    const std::size_t reversal_points = study.pressures.size();
-    for (std::size_t sp = 0; sp < reversal_points + study.steady_pressures.size(); ++sp) {
+    const StatePointSet& points = cell.points;
+    const std::size_t reversal_points = points.pressures.size();
+    for (std::size_t sp = 0; sp < reversal_points + points.steady_pressures.size(); ++sp) {
       const bool steady_only = sp >= reversal_points;
       const std::size_t k = steady_only ? sp - reversal_points : sp;
       const std::vector<double>& targets =
-          steady_only ? study.steady_target_phis : study.target_phis;
-      const double pe = steady_only ? study.steady_pressures[k] : study.pressures[k];
+          steady_only ? points.steady_target_phis : points.target_phis;
+      const double pe = steady_only ? points.steady_pressures[k] : points.pressures[k];
       const double target = targets.empty() ? 0.0 : targets[k];
       Material m = study.material;
       m.stiffness = study.stiffness_for(pe);

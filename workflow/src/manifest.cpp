@@ -221,9 +221,14 @@ Study study_of(json doc, const std::string& source) {
     v.fail("/cells",
            "required key missing: a study needs cells (with /state_points) or a "
            "/crosscheck");
-  if (doc.contains("cells") != doc.contains("state_points"))
-    v.fail(doc.contains("cells") ? "/state_points" : "/cells",
-           "required key missing: /cells and /state_points go together");
+  if (doc.contains("state_points") && !doc.contains("cells"))
+    v.fail("/cells", "required key missing: /state_points needs /cells");
+  if (doc.contains("cells") && !doc.contains("state_points"))
+    for (std::size_t i = 0; i < doc["cells"].size(); ++i)
+      if (!doc["cells"][i].contains("state_points"))
+        v.fail("/state_points", "required key missing: cell " + std::to_string(i) +
+                                    " has no /cells/" + std::to_string(i) +
+                                    "/state_points of its own");
   fill_defaults(doc);
   if (has_kn) doc["material"].erase("stiffness_number");
 
@@ -268,7 +273,10 @@ Study study_of(json doc, const std::string& source) {
                          std::vector<double>& targets) {
     if (!sp.contains("P_e") && !sp.contains("phi_G"))
       v.fail(key + "/P_e", "required key missing: give P_e or phi_G (or both)" +
-                               std::string(key == "/state_points" ? ", or only steady_only" : ""));
+                               std::string(key.size() >= 13 && key.compare(key.size() - 13, 13,
+                                                                           "/state_points") == 0
+                                               ? ", or only steady_only"
+                                               : ""));
     if (sp.contains("P_e"))
       for (const json& p : sp["P_e"]) pressures.push_back(p.get<double>());
     if (sp.contains("phi_G")) {
@@ -281,31 +289,47 @@ Study study_of(json doc, const std::string& source) {
                                  "/phi_G; allowed: one per target");
     }
   };
-  if (doc.contains("state_points")) {
-    const json& sp = doc["state_points"];
+  // One set of state points (/state_points or a cell's own), with its steady-only ones; no
+  // two of them may share a label (a steady-only one included).
+  auto read_set = [&](const json& sp, const std::string& key) {
+    StatePointSet set;
     // A study (or variant) of steady-only state points has none of its own.
     if (!sp.contains("steady_only") || sp.contains("P_e") || sp.contains("phi_G"))
-      read_points(sp, "/state_points", s.pressures, s.target_phis);
+      read_points(sp, key, set.pressures, set.target_phis);
     if (sp.contains("steady_only"))
-      read_points(sp["steady_only"], "/state_points/steady_only", s.steady_pressures,
-                  s.steady_target_phis);
-  }
-  // No two state points of a cell may share a label (a steady-only one included).
-  std::vector<std::pair<std::string, double>> seen;
-  auto check_repeats = [&](const std::vector<double>& pressures, const std::vector<double>& targets,
-                           const std::string& key) {
-    const bool by_target = !targets.empty();
-    const std::vector<double>& points = by_target ? targets : pressures;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const std::pair<std::string, double> label{by_target ? "phi_G" : "P_e", points[i]};
-      if (std::find(seen.begin(), seen.end(), label) != seen.end())
-        v.fail(key + (by_target ? "/phi_G/" : "/P_e/") + std::to_string(i),
-               "repeats a state point");
-      seen.push_back(label);
-    }
+      read_points(sp["steady_only"], key + "/steady_only", set.steady_pressures,
+                  set.steady_target_phis);
+    std::vector<std::pair<std::string, double>> seen;
+    auto check_repeats = [&](const std::vector<double>& pressures,
+                             const std::vector<double>& targets, const std::string& at) {
+      const bool by_target = !targets.empty();
+      const std::vector<double>& points = by_target ? targets : pressures;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const std::pair<std::string, double> label{by_target ? "phi_G" : "P_e", points[i]};
+        if (std::find(seen.begin(), seen.end(), label) != seen.end())
+          v.fail(at + (by_target ? "/phi_G/" : "/P_e/") + std::to_string(i),
+                 "repeats a state point");
+        seen.push_back(label);
+      }
+    };
+    check_repeats(set.pressures, set.target_phis, key);
+    check_repeats(set.steady_pressures, set.steady_target_phis, key + "/steady_only");
+    return set;
   };
-  check_repeats(s.pressures, s.target_phis, "/state_points");
-  check_repeats(s.steady_pressures, s.steady_target_phis, "/state_points/steady_only");
+  if (doc.contains("state_points")) {
+    const StatePointSet set = read_set(doc["state_points"], "/state_points");
+    s.pressures = set.pressures;
+    s.target_phis = set.target_phis;
+    s.steady_pressures = set.steady_pressures;
+    s.steady_target_phis = set.steady_target_phis;
+  }
+  for (std::size_t i = 0; i < s.cells.size(); ++i) {
+    const json& c = doc["cells"][i];
+    s.cells[i].points =
+        c.contains("state_points")
+            ? read_set(c["state_points"], "/cells/" + std::to_string(i) + "/state_points")
+            : StatePointSet{s.pressures, s.target_phis, s.steady_pressures, s.steady_target_phis};
+  }
   const json& m = doc["material"];
   s.stiffness_number = has_kn ? 0.0 : m["stiffness_number"].get<double>();
   s.reference_pressure =
@@ -325,7 +349,8 @@ Study study_of(json doc, const std::string& source) {
             : cell.diameters.lo * cell.diameters.lo / cell.diameters.mean_square();
     Material probe = s.material;
     probe.stiffness =
-        s.stiffness_for(s.pressures.empty() ? s.steady_pressures.front() : s.pressures.front());
+        s.stiffness_for(cell.points.pressures.empty() ? cell.points.steady_pressures.front()
+                                                      : cell.points.pressures.front());
     const ContactModel model = ContactModel::make(probe);
     if (model.dt > 0.2 * model.pair_collision_time(0.5 * lightest))
       v.fail("/material/dt_fraction", number_text(s.material.dt_fraction) +
@@ -390,8 +415,10 @@ Study study_of(json doc, const std::string& source) {
         v.fail("/protocol/half_period", e.what() + at);
       }
     };
-    for (double pe : s.pressures) check_steps(pe, false);
-    for (double pe : s.steady_pressures) check_steps(pe, true);
+    for (const CellSpec& cell : s.cells) {
+      for (double pe : cell.points.pressures) check_steps(pe, false);
+      for (double pe : cell.points.steady_pressures) check_steps(pe, true);
+    }
   }
   s.analysis = doc["analysis"];
   const json& range = s.analysis["phi_G_range"];
@@ -486,9 +513,10 @@ std::size_t task_count(const Study& study) {
     const std::size_t chunks = (p.cycles + p.cycles_per_chunk - 1) / p.cycles_per_chunk;
     // Saturating: a study this large is refused anyway.
     const double per_point = 3.0 + static_cast<double>(chunks) * static_cast<double>(p.replicas);
-    const double total = static_cast<double>(s->cells.size()) *
-                         (1.0 + static_cast<double>(s->pressures.size()) * per_point +
-                          3.0 * static_cast<double>(s->steady_pressures.size()));
+    double total = 0.0;
+    for (const CellSpec& c : s->cells)
+      total += 1.0 + static_cast<double>(c.points.pressures.size()) * per_point +
+               3.0 * static_cast<double>(c.points.steady_pressures.size());
     n += total > 1e15 ? static_cast<std::size_t>(1e15) : static_cast<std::size_t>(total);
   }
   return n;

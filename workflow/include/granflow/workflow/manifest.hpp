@@ -32,6 +32,14 @@ struct SchemaKey {
 };
 const std::vector<SchemaKey>& manifest_schema();
 
+/// The state points of a cell: reversal ones by P_e or by target phi_G (one P_e each),
+/// and steady-only ones (/state_points/steady_only) by the same rules.
+struct StatePointSet {
+  std::vector<double> pressures;    ///< P_e of the reversal state points, in m_p gamma_w^2
+  std::vector<double> target_phis;  ///< their target phi_G (empty: placed by P_e alone)
+  std::vector<double> steady_pressures, steady_target_phis;  ///< the steady-only ones
+};
+
 /// A cell height of the study (the paper's H1: N = 800, L = 45).
 struct CellSpec {
   std::string name;
@@ -41,6 +49,8 @@ struct CellSpec {
   std::string walls = "bulk";      ///< wall model: deposit | bulk (engine/protocols.hpp)
   DiameterDistribution diameters;  ///< uniform [0.5, 1.5] d by default
   double initial_phi = 0.45;       ///< area fraction of the random start
+  /// Its state points: /cells/*/state_points if it has them, else the study's.
+  StatePointSet points;
 };
 
 /// Times after each reversal at which profiles are sampled, in 1/gamma_w (strain).
