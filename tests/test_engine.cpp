@@ -403,12 +403,28 @@ TEST_CASE("a preparation with a target phi_G ends at it", "[engine][protocol]") 
   const nlohmann::json out = run_prepare(sim, spec);
   REQUIRE(out.contains("gap"));
   CHECK(std::abs(out["gap"]["phi_G"].get<double>() - 0.76) <= spec.phi_tolerance);
-  // The area fraction between the wall faces of the final state, measured afresh.
-  sim.record_contacts(true);
-  sim.step();
-  const double phi = measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top}).phi[0];
-  CHECK(std::abs(phi - 0.76) <= 2.0 * spec.phi_tolerance);
+  CHECK(out["gap"]["samples_per_aim"] == kGapSamples);
   CHECK(out["H"].get<double>() == sim.cell().flow_height());
+  // The area fraction between the wall faces measured afresh, as the steady run does: single
+  // samples scatter by more than the tolerance (3.2e-4 here: disk caps crossing the faces),
+  // which is why an aim takes the mean of kGapSamples; and that scatter is slow, so the mean
+  // over 2 more strain at the same gap lies within a few tolerances of the target (4e-4
+  // from the aim's mean here), not within one.
+  sim.set_wall_speed(0.5 * sim.cell().flow_height());
+  const auto every = static_cast<std::uint64_t>(2.0 / 64.0 / sim.model().dt);
+  double sum = 0.0, square = 0.0;
+  for (int k = 0; k < 64; ++k) {
+    sim.run(every - 1);
+    sim.record_contacts(true);
+    sim.step();
+    sim.record_contacts(false);
+    const double phi = measure_strips(sim, {sim.cell().wall_bottom, sim.cell().wall_top}).phi[0];
+    sum += phi;
+    square += phi * phi;
+  }
+  const double mean = sum / 64.0, spread = std::sqrt(square / 64.0 - mean * mean);
+  CHECK(std::abs(mean - 0.76) <= 4.0 * spec.phi_tolerance);
+  CHECK(spread > spec.phi_tolerance);
   // Without a target there is no gap phase.
   Simulation plain(sheared_cell(150, 15.0, 4), ContactModel::make(test::material(1e6, 0.5, 0.4)));
   spec.target_phi = 0.0;

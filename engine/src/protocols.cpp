@@ -373,31 +373,50 @@ double packing_between_walls(const Simulation& sim) {
 /// The gap phase of a preparation with a target phi_G: the disk area between the faces is
 /// A = phi H L, nearly independent of H (wall disks move with the wall), so the gap for the
 /// target is A / (L target); the wall moves there while the cell shears, the packing
-/// settles, and the aim is corrected until phi_G is within the tolerance. Each aim is one
-/// run of steps; \a p keeps the aims done and the one under way.
+/// settles, and the aim is corrected until phi_G is within the tolerance. phi_G after an aim
+/// is the mean of kGapSamples samples over the second half of the settling: one sample
+/// fluctuates by a few 1e-4 as disk caps cross the faces (walls cut from a bulk packing
+/// took 6-7 aims at three of five targets within 2e-4 that way, and one of 8 aims did not
+/// land), and the accepted phi_G is always such a mean (at least one aim). Each aim is one
+/// run of steps; \a p keeps the aims done and the one under way, with its samples.
 template <class Chance>
 nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec, double dt,
                                         PrepareRunProgress& p, Chance&& chance) {
-  for (; p.aiming || (p.aims < 8 && std::abs(p.gap_phi - spec.target_phi) > spec.phi_tolerance);) {
+  const auto settle_half =
+      static_cast<std::uint64_t>(std::ceil(0.5 * spec.settle_strain / spec.shear_rate / dt));
+  const std::uint64_t every = std::max<std::uint64_t>(1, settle_half / kGapSamples);
+  for (; p.aiming || p.aims == 0 ||
+         (p.aims < 8 && std::abs(p.gap_phi - spec.target_phi) > spec.phi_tolerance);) {
     if (!p.aiming) {
       const double h = sim.cell().flow_height();
       p.aim_top = sim.cell().wall_bottom + h * p.gap_phi / spec.target_phi;
       const double travel = std::abs(p.aim_top - sim.cell().wall_top) / spec.gap_speed;
-      p.aim_steps = static_cast<std::uint64_t>(
-          std::ceil((travel + spec.settle_strain / spec.shear_rate) / dt));
+      p.aim_steps = std::max<std::uint64_t>(
+          static_cast<std::uint64_t>(
+              std::ceil((travel + spec.settle_strain / spec.shear_rate) / dt)),
+          kGapSamples * every);
       p.aim_done = 0;
+      p.gap_sum = 0.0;
+      p.gap_count = 0;
       p.aiming = true;
     }
     sim.set_gap_control(true, p.aim_top, spec.gap_speed);
     double stepping = 0.0;  // (the summary's seconds are the compression's)
-    if (p.aim_done + 1 < p.aim_steps)
-      run_in_pieces(sim, p.aim_steps - 1 - p.aim_done, p.aim_done, stepping, chance);
-    sim.record_contacts(true);  // measure_strips reads the contacts of the last step
-    sim.step();
-    sim.record_contacts(false);
+    // The samples: at aim_steps - (kGapSamples - 1 - j) every, j = 0 ... kGapSamples - 1.
+    for (std::size_t j = p.gap_count; j < kGapSamples; ++j) {
+      const std::uint64_t at = p.aim_steps - (kGapSamples - 1 - j) * every;
+      if (p.aim_done + 1 < at)
+        run_in_pieces(sim, at - 1 - p.aim_done, p.aim_done, stepping, chance);
+      sim.record_contacts(true);  // measure_strips reads the contacts of the last step
+      sim.step();
+      sim.record_contacts(false);
+      p.aim_done = at;
+      p.gap_sum += packing_between_walls(sim);
+      ++p.gap_count;
+    }
     p.gap_strain += static_cast<double>(p.aim_steps) * dt * spec.shear_rate;
     sim.set_gap_control(false);
-    p.gap_phi = packing_between_walls(sim);
+    p.gap_phi = p.gap_sum / static_cast<double>(kGapSamples);
     p.aiming = false;
     ++p.aims;
     chance();
@@ -410,6 +429,7 @@ nlohmann::json move_to_packing_fraction(Simulation& sim, const PrepareSpec& spec
           {"start_phi_G", p.start_phi},
           {"phi_G", p.gap_phi},
           {"aims", p.aims},
+          {"samples_per_aim", kGapSamples},
           {"strain", p.gap_strain},
           {"H", sim.cell().flow_height()}};
 }
@@ -591,7 +611,9 @@ std::string format_prepare_progress(const PrepareProgress& p) {
                               {"aiming", r.aiming},
                               {"aim_top", num(r.aim_top)},
                               {"aim_steps", r.aim_steps},
-                              {"aim_done", r.aim_done}};
+                              {"aim_done", r.aim_done},
+                              {"gap_sum", num(r.gap_sum)},
+                              {"gap_count", r.gap_count}};
   return nlohmann::json{{"stage", p.stage}, {"bulk", p.bulk}, {"run", run}}.dump() + "\n";
 }
 
@@ -638,6 +660,8 @@ PrepareProgress parse_prepare_progress(const std::string& text, const std::strin
   q.aim_top = num(r["aim_top"]);
   q.aim_steps = r["aim_steps"].count();
   q.aim_done = r["aim_done"].count();
+  q.gap_sum = num(r["gap_sum"]);
+  q.gap_count = r["gap_count"].count();
   return p;
 }
 

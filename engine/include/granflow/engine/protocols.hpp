@@ -88,6 +88,9 @@ nlohmann::json run_shear(Simulation& sim, const ShearSpec& spec);
 
 /// How far one preparation run (run_prepare) has come: with the simulation's configuration
 /// at that moment, enough to continue it to the result of an uninterrupted run, bit for bit.
+/// Samples of phi_G averaged after each aim of a preparation's gap phase.
+inline constexpr std::size_t kGapSamples = 32;
+
 struct PrepareRunProgress {
   std::uint64_t steps_done = 0;                          ///< time steps of the compression taken
   std::vector<double> t, height, phi, wall_p, wall_tau;  ///< its samples so far
@@ -100,6 +103,8 @@ struct PrepareRunProgress {
   bool aiming = false;  ///< inside an aim: its target wall position, steps and steps taken
   double aim_top = 0.0;
   std::uint64_t aim_steps = 0, aim_done = 0;
+  double gap_sum = 0.0;       ///< the aim's phi_G samples so far, summed
+  std::size_t gap_count = 0;  ///< and counted
 };
 
 /// How far prepare_wall_cell has come: the stage (the bulk run that bulk walls are cut
@@ -131,6 +136,7 @@ struct PrepareSpec {
   double gap_speed = 0.02;      ///< in d gamma_w (0.1 % of H per strain at H = 18 d)
   double phi_tolerance = 2e-4;  ///< largest accepted |phi_G - target_phi|
   double settle_strain = 2.0;   ///< strain sheared at the target gap before re-measuring
+                                ///< (phi_G: the mean of kGapSamples over its second half)
   ProgressFn progress;
   /// Called between two time steps (at most every 1000 steps) once checkpoint_seconds of
   /// wall time have passed since the run began or since the last call, with the simulation
