@@ -394,6 +394,27 @@ int cmd_clean(const std::vector<std::string>& args) {
   return 0;
 }
 
+namespace {
+/// "1 cell(s) x 4 state point(s)", or with cells of their own state points each cell's
+/// reversal and steady-only counts.
+std::string points_summary(const wf::Study& s) {
+  bool shared = true;
+  for (const wf::CellSpec& c : s.cells)
+    shared = shared && c.points.pressures == s.pressures && c.points.target_phis == s.target_phis &&
+             c.points.steady_pressures == s.steady_pressures &&
+             c.points.steady_target_phis == s.steady_target_phis;
+  if (shared)
+    return std::to_string(s.cells.size()) + " cell(s) x " + std::to_string(s.pressures.size()) +
+           " state point(s)";
+  std::string out = std::to_string(s.cells.size()) + " cell(s), state points per cell (";
+  for (std::size_t i = 0; i < s.cells.size(); ++i)
+    out += (i ? ", " : "") + s.cells[i].name + ": " +
+           std::to_string(s.cells[i].points.pressures.size()) + " + " +
+           std::to_string(s.cells[i].points.steady_pressures.size()) + " steady-only";
+  return out + ")";
+}
+}  // namespace
+
 int cmd_validate(const std::vector<std::string>& args) {
   if (args.size() == 1 && args[0] == "--schema-markdown") {  // the table of docs/manifest.md
     std::cout << wf::schema_markdown();
@@ -412,10 +433,9 @@ int cmd_validate(const std::vector<std::string>& args) {
     counts[t.kind == "prepare" ? 0 : t.kind == "steady" ? 1 : t.kind == "reversal" ? 2 : 3]++;
   std::cout << (vm.count("manifest") ? vm["manifest"].as<std::string>() : kDefaultManifestName)
             << ": valid (schema " << wf::kManifestSchema << "), study '" << l.study.name
-            << "': " << l.study.cells.size() << " cell(s) x " << l.study.pressures.size()
-            << " state point(s); " << l.graph.tasks.size() << " tasks (" << counts[0]
-            << " prepare, " << counts[1] << " steady, " << counts[2] << " reversal chunks, "
-            << counts[3] << " analysis)\n";
+            << "': " << points_summary(l.study) << "; " << l.graph.tasks.size() << " tasks ("
+            << counts[0] << " prepare, " << counts[1] << " steady, " << counts[2]
+            << " reversal chunks, " << counts[3] << " analysis)\n";
   return 0;
 }
 
