@@ -70,8 +70,14 @@ echo keep > ours/mine.txt
 check "clean keeps a user's file" 0 "other files are in it" -- "$gf" clean "$manifests/smoke.json" --work ours
 [ -s ours/mine.txt ] && [ ! -e ours/tasks ] || { echo "FAIL: clean of ours"; failures=$((failures + 1)); }
 
+# The default walls are cut from a bulk packing, which is refused while it still compresses
+# (exit 3, nothing written); deposited walls run on and say that the preparation has not
+# converged.
+check "bulk walls of a packing still compressing" 3 "still compressing.*raise the preparation strain" -- \
+  "$gf" prepare --n 100 --length 12 --pressure 20 --stiffness-number 1e4 --strain 4 --save cell.gfc
+[ ! -e cell.gfc ] || { echo "FAIL: a refused prepare left cell.gfc"; failures=$((failures + 1)); }
 check "prepare" 0 '"phi_G"' -- "$gf" prepare --n 100 --length 12 --pressure 20 --stiffness-number 1e4 \
-  --strain 4 --save cell.gfc --json prep.json
+  --walls deposit --strain 4 --save cell.gfc --json prep.json
 [ -s cell.gfc ] && [ -s prep.json ] || { echo "FAIL: prepare wrote no outputs"; failures=$((failures + 1)); }
 # 4 strain from a random start is not enough: said on stderr and in the JSON, not hidden.
 grep -q '"converged": false' prep.json && grep -q "warning: .*raise --strain" err.txt ||

@@ -66,7 +66,9 @@ def test_prepare_shear_reversals_save_load(tmp_path):
 
 
 def test_options_change_what_they_claim():
-    base = dict(n=60, length=10, pressure=50, stiffness_number=1e4, strain=5, seed=2)
+    # Deposited walls: 5 strain is too short for the default walls' bulk packing.
+    base = dict(n=60, length=10, pressure=50, stiffness_number=1e4, strain=5, seed=2,
+                walls="deposit")
     ref = granflow.prepare(**base).arrays()["x"]
     for key, value in [("seed", 3), ("friction", 0.1), ("restitution", 0.9), ("walls", "bulk"),
                        ("damping", "lammps"), ("tangential_damping", 0.5)]:
@@ -75,6 +77,11 @@ def test_options_change_what_they_claim():
             opts["strain"] = 20
         got = granflow.prepare(**opts).arrays()["x"]
         assert got.shape != ref.shape or not np.array_equal(got, ref), key
+    # The default walls are the bulk-cut ones.
+    default = dict(base, strain=20)
+    del default["walls"]
+    assert "bulk_walls" in granflow.prepare(**default).summary
+    assert "bulk_walls" not in granflow.prepare(**dict(default, walls="deposit")).summary
 
 
 def test_bad_options_name_the_key():
