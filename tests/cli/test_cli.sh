@@ -4,6 +4,7 @@
 # Usage: test_cli.sh path/to/granflow path/to/manifests
 set -uo pipefail
 gf=$(realpath "$1")
+profile=$(realpath "$(dirname "$0")/../../bench/eddm-cache-profile.sh")
 manifests=$(realpath "${2:-$(dirname "$0")/../../manifests}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -112,6 +113,20 @@ check "crosscheck: a tiny part 2" 0 '"conclusion"' -- "$gf" crosscheck --part 2 
   --discard 0.5 --json cc.json --markdown cc.md
 grep -q "## Part 2" cc.md || { echo "FAIL: crosscheck Markdown lacks part 2"; failures=$((failures + 1)); }
 check "crosscheck: --from joins results" 0 '"text"' -- "$gf" crosscheck --from cc.json cc.json
+
+# bench/eddm-cache-profile.sh's settings: refused before valgrind is looked for; the
+# simulated cache's size names the misses' column.
+check "cache profile: bad CACHE_BYTES" 2 "CACHE_BYTES must be a power of two >= 32768, got '1000000'" -- \
+  env CACHE_BYTES=1000000 bash "$profile" "$gf" 64
+check "cache profile: bad EQUILIBRATE" 2 "EQUILIBRATE must be a whole number of collisions per disk, got '1.5'" -- \
+  env EQUILIBRATE=1.5 bash "$profile" "$gf" 64
+if command -v valgrind >/dev/null; then
+  check "cache profile: a 512 KB cache" 0 "512 KB cache misses/coll" -- \
+    env CACHE_BYTES=524288 EQUILIBRATE=1 bash "$profile" "$gf" 64
+  grep -qE '^ +64 +[0-9]+ +[0-9]+ +[0-9.]+$' out.txt || { echo "FAIL: cache profile printed no row for N = 64"; failures=$((failures + 1)); }
+else
+  echo "cli: valgrind not found: the cache profile's runs are not tested"
+fi
 
 echo "cli: $passes passed, $failures failed"
 [ "$failures" = 0 ]
