@@ -1,10 +1,7 @@
 // Event-driven hard disks: the fast path (cell grid, heap) against the references (all pairs,
 // linear scan), and restarts from a checkpoint (DynamO's ReferenceFEL / SDumb idea: one test
 // body over every scheduler and sorter).
-#include <algorithm>
 #include <catch2/catch.hpp>
-#include <cstdio>
-#include <string>
 
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/geometry/config_io.hpp"
@@ -214,108 +211,4 @@ TEST_CASE("calendar and heap sorters give the linear scan's minimum under any up
     CHECK(agree == steps);
     CHECK(finite > steps / 2);
   }
-}
-
-namespace {
-
-/// Every disk's state after synchronize(), in id order (index order is internal).
-std::vector<std::string> states_by_id(Simulation& sim) {
-  sim.synchronize();
-  std::vector<std::pair<std::uint32_t, std::string>> rows;
-  for (std::size_t i = 0; i < sim.size(); ++i) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%a %a %a %a %a %a", sim.x(i), sim.y(i), sim.vx(i), sim.vy(i),
-                  sim.omega(i), sim.radius(i));
-    rows.emplace_back(sim.id(i), line);
-  }
-  std::sort(rows.begin(), rows.end());
-  std::vector<std::string> out;
-  for (const auto& [id, line] : rows) out.push_back(std::to_string(id) + " " + line);
-  return out;
-}
-
-}  // namespace
-
-TEST_CASE("renumbering the disks mid-run changes no disk's trajectory", "[eddm][renumber]") {
-  // The slow, obvious check: the same system with and without Options::renumber_every. A
-  // renumbering moves no disk and keeps every event, so the collision sequence is the same
-  // event for event, and every disk (by id) ends bit-identical. What may change is the owner
-  // that handles a pair's contact (ties go to the lower index; both owners predict the same
-  // time): the collision is symmetric to the last bit, but the running kinetic sums take the
-  // two disks in the other order, so the totals agree to round-off only.
-  WallCellSpec spec;
-  spec.flowing = 300;
-  spec.length = 16.0;
-  spec.packing_fraction = 0.55;
-  spec.seed = 8;
-  Configuration walls = make_wall_cell(spec);
-  walls.walls.top_vx = 0.8;
-  walls.walls.bottom_vx = -0.8;
-  Rng rng(9);
-  for (std::size_t i = 0; i < walls.particles.size(); ++i)
-    if (walls.particles.body[i] == Body::kFlowing) {
-      walls.particles.vx[i] = 2.0 * uniform01(rng) - 1.0;
-      walls.particles.vy[i] = 2.0 * uniform01(rng) - 1.0;
-    }
-  CollisionModel rough;
-  rough.restitution = 0.9;
-  rough.friction = 0.3;
-  rough.tangential_restitution = 0.4;
-  rough.tc = 1e-3;
-  const std::pair<Configuration, CollisionModel> systems[] = {
-      {small_gas(400, 0.45, "uniform:0.7:1.3", 12), CollisionModel{}}, {walls, rough}};
-  for (const auto& [config, model] : systems) {
-    Options on;
-    on.renumber_every = 2;
-    Simulation a(config, model), b(config, model, on);
-    REQUIRE(b.uses_cells());
-    std::vector<EventRecord> la, lb;
-    a.set_event_log(&la);
-    b.set_event_log(&lb);
-    const std::uint64_t n = 40 * b.flowing_count();  // 20 renumberings
-    a.run_collisions(n);
-    b.run_collisions(n);
-    REQUIRE(la.size() == n);
-    std::size_t same = 0;
-    while (same < la.size() && la[same] == lb[same]) ++same;
-    CHECK(same == la.size());
-    const CollisionTotals ta = a.totals(), tb = b.totals();
-    std::size_t renamed = 0;  // the renumberings did renumber
-    for (std::size_t i = 0; i < a.size(); ++i) renamed += a.id(i) != b.id(i);
-    CHECK(renamed > a.size() / 10);
-    CHECK(ta.collisions == tb.collisions);
-    CHECK(ta.wall_collisions == tb.wall_collisions);
-    CHECK(ta.virial_xx + ta.virial_yy == Approx(tb.virial_xx + tb.virial_yy).epsilon(1e-12));
-    CHECK(ta.kinetic_xx + ta.kinetic_yy == Approx(tb.kinetic_xx + tb.kinetic_yy).epsilon(1e-12));
-    CHECK(states_by_id(a) == states_by_id(b));
-  }
-}
-
-TEST_CASE("with renumbering, a run restarted from a checkpoint continues bit-identically",
-          "[eddm][renumber][restart]") {
-  // The renumberings fall on multiples of the collision count, which the checkpoint carries
-  // (step), so the restarted run renumbers where the continued one does.
-  Options on;
-  on.renumber_every = 3;
-  CollisionModel m;
-  m.restitution = 0.95;
-  m.friction = 0.2;
-  m.tangential_restitution = 0.3;
-  m.tc = 0.1;
-  Simulation a(small_gas(300, 0.45, "uniform:0.7:1.3", 13), m, on);
-  a.run_collisions(1000);
-  a.schedule({a.time() + 0.05, SystemKind::kCheckpoint});
-  REQUIRE(a.next_system_event().kind == SystemKind::kCheckpoint);
-  const Configuration saved = parse_configuration(format_configuration(a.configuration()), "ck");
-  Simulation b(saved, stored_collision_model(saved, {}), on);
-  std::vector<EventRecord> la, lb;
-  a.set_event_log(&la);
-  b.set_event_log(&lb);
-  a.run_collisions(9000);  // crosses 900 * k: renumberings at 900, ..., 9900
-  b.run_collisions(9000);
-  REQUIRE(la.size() == 9000);
-  CHECK(la == lb);
-  a.synchronize();
-  b.synchronize();
-  CHECK(format_configuration(a.configuration()) == format_configuration(b.configuration()));
 }

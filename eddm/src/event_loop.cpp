@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 
 #include "granflow/eddm/simulation.hpp"
 #include "granflow/geometry/strip.hpp"
@@ -171,37 +170,7 @@ void Simulation::run_loop(Sched& sched, List& list, double stop, std::uint64_t m
     ++events_;
     handle(sched, list, i, e);
     if (totals_.collisions >= guard_next_) check_collapse();
-    if (totals_.collisions >= renumber_next_) renumber(sched, list);
   }
-}
-
-void Simulation::plan_renumber() {
-  renumber_next_ = UINT64_MAX;
-  if (options_.renumber_every == 0 || !use_cells_) return;
-  const std::uint64_t every = options_.renumber_every * std::max<std::uint64_t>(flowing_, 1);
-  renumber_next_ = (totals_.collisions / every + 1) * every;
-}
-
-template <class Sched, class List>
-void Simulation::renumber(Sched& sched, List& list) {
-  if constexpr (std::is_same_v<Sched, CellScheduler>) {
-    const std::vector<std::uint32_t> order = sched.bin_order();
-    std::vector<std::uint32_t> renamed(order.size());
-    for (std::uint32_t k = 0; k < order.size(); ++k) renamed[order[k]] = k;
-    disks_.permute(order);
-    sched.permute(order);
-    list.permute(order, renamed);
-    std::vector<Response> response(order.size());
-    std::vector<Event> best(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      response[k] = response_[order[k]];
-      best[k] = best_collision_[order[k]];
-      if (best[k].kind == EventKind::kCollision) best[k].partner = renamed[best[k].partner];
-    }
-    response_.swap(response);
-    best_collision_.swap(best);
-  }
-  plan_renumber();
 }
 
 void Simulation::run(double stop_local, std::uint64_t max_collisions) {

@@ -45,17 +45,6 @@ std::vector<std::uint32_t> CellScheduler::bin_order() const {
   return order;
 }
 
-void CellScheduler::permute(const std::vector<std::uint32_t>& order) {
-  std::vector<Link> moved(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    moved[k].ux = link_[order[k]].ux;
-    moved[k].uy = link_[order[k]].uy;
-  }
-  link_.swap(moved);
-  std::fill(head_.begin(), head_.end(), kNil);
-  for (std::size_t k = link_.size(); k-- > 0;) insert(static_cast<std::uint32_t>(k));
-}
-
 void CellScheduler::insert(std::uint32_t i) {
   std::uint32_t& head = head_[bin_of(i)];
   Link& l = link_[i];

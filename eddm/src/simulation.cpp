@@ -171,7 +171,6 @@ void Simulation::rebuild(Particles p) {
   }
   recompute_kinetic();
   predict_all();
-  plan_renumber();
 }
 
 void Simulation::recompute_kinetic() {

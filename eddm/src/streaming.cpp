@@ -53,13 +53,6 @@ void DiskStreams::shift(std::size_t i, double dx, double dy) {
   flight_[i].y += dy;
 }
 
-void DiskStreams::permute(const std::vector<std::uint32_t>& order) {
-  std::vector<Flight> moved(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) moved[k] = flight_[order[k]];
-  flight_.swap(moved);
-  p_.permute(order);
-}
-
 double DiskStreams::synchronize() {
   for (std::size_t i = 0; i < flight_.size(); ++i) {
     catch_up(i);

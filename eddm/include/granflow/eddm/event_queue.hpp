@@ -166,23 +166,6 @@ class EventList {
   bool stale(const Event& e) const {
     return e.kind == EventKind::kCollision && count_[e.partner] != e.partner_events;
   }
-  /// Follows a renumbering of the disks (disk k is disk order[k] before, disk i before is
-  /// disk renamed[i] now): events and counts travel with their owners, partners are renamed,
-  /// and the sorter is refilled (it finds the same earliest event: ties go to the lower
-  /// index, now the renamed one).
-  void permute(const std::vector<std::uint32_t>& order, const std::vector<std::uint32_t>& renamed) {
-    std::vector<Event> events(order.size());
-    std::vector<std::uint32_t> count(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      events[k] = events_[order[k]];
-      if (events[k].kind == EventKind::kCollision) events[k].partner = renamed[events[k].partner];
-      count[k] = count_[order[k]];
-    }
-    events_.swap(events);
-    count_.swap(count);
-    sorter_.reset(order.size());
-    for (std::uint32_t k = 0; k < events_.size(); ++k) sorter_.update(k, events_[k].time);
-  }
 
  private:
   std::vector<Event> events_;

@@ -50,10 +50,6 @@ class CellScheduler {
   /// order (right after build(), increasing within a bin).
   std::vector<std::uint32_t> bin_order() const;
 
-  /// Follows a renumbering of the disks (disk k is disk order[k] before): each keeps its
-  /// unwrapped cell coordinates exactly, and the bins are relinked (increasing in a bin).
-  void permute(const std::vector<std::uint32_t>& order);
-
   int columns() const { return nx_; }
   int rows() const { return ny_; }
 

@@ -39,11 +39,6 @@ struct Options {
   /// collisions, stops with a RunError naming the rate instead of running (nearly) forever.
   /// 0: off. Even when off, a window of collisions in zero time stops the run.
   double max_collision_rate = 0.0;
-  /// Renumbers the disks into cell order (as at every rebuild) whenever the collision count
-  /// reaches a multiple of this many collisions per flowing disk, without synchronizing:
-  /// the disks and their events stay as they are, only their indices change (0: only at
-  /// rebuilds). Cell grid only.
-  std::uint64_t renumber_every = 0;
 };
 
 /// Running totals since the simulation was made, for time-averaged measurements: the
@@ -187,9 +182,6 @@ class Simulation {
   void schedule(Sched& sched, List& list, std::uint32_t i);
   template <class Sched, class List>
   void handle(Sched& sched, List& list, std::uint32_t i, const Event& e);
-  template <class Sched, class List>
-  void renumber(Sched& sched, List& list);
-  void plan_renumber();
   template <class F>
   void dispatch(F&& f);
   void run(double stop_local, std::uint64_t max_collisions);
@@ -247,11 +239,10 @@ class Simulation {
   double kinetic_time_ = 0.0;  // local time of the last kinetic integration
   double sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0, spx_ = 0.0, spy_ = 0.0;  // sum m v v, m v
   std::vector<EventRecord>* log_ = nullptr;
-  std::vector<SystemEvent> system_;           // sorted by time, stable
-  std::vector<double> strip_edges_;           // of the resolved collisional stress (empty: off)
-  std::uint64_t guard_next_ = 0;              // collision count of the next collapse check
-  double guard_time_ = 0.0;                   // absolute time of the last check
-  std::uint64_t renumber_next_ = UINT64_MAX;  // collision count of the next renumbering
+  std::vector<SystemEvent> system_;  // sorted by time, stable
+  std::vector<double> strip_edges_;  // of the resolved collisional stress (empty: off)
+  std::uint64_t guard_next_ = 0;     // collision count of the next collapse check
+  double guard_time_ = 0.0;          // absolute time of the last check
 };
 
 /// The collision model stored in a configuration by Simulation::configuration() (keys

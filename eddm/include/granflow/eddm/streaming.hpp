@@ -93,9 +93,6 @@ class DiskStreams {
   double synchronize();
   /// True right after synchronize() or reset(), until the clock moves.
   bool in_sync() const { return in_sync_; }
-  /// Renumbers the disks without moving them: disk k afterwards is disk order[k] before
-  /// (a permutation). Every stored state, stamp included, travels unchanged.
-  void permute(const std::vector<std::uint32_t>& order);
 
  private:
   void catch_up(std::size_t i);
