@@ -3,8 +3,8 @@ set output 'phi_c_H1.svg'
 set datafile separator ','
 set key outside right
 set grid
-labels = "H1/P_e=15 H1/P_e=40 H1/P_e=130 H1/P_e=300 H1/P_e=800 H1/P_e=2000 "
+labels = "H1/phi_G=0.782 H1/phi_G=0.787 H1/phi_G=0.792 H1/phi_G=0.797 H1/phi_G=0.71 H1/phi_G=0.75 "
 set xlabel '{/Symbol g}_w t'
 set ylabel '{/Symbol f}_c'
 set logscale x
-plot for [k=0:5] 'series_H1.csv' using (column(1)==k ? $3 : NaN):4 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))
+plot for [k=0:3] 'series_H1.csv' using (column(1)==k ? $3 : NaN):4 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))
