@@ -16,6 +16,7 @@ def test_load_study_numbers_match_the_fit_document():
     study = granflow.load_study(QUICK)
     sp = study.state_points
     assert len(sp) == 6 and set(sp["cell"]) == {"H1"}
+    assert sp["tau2"].notna().sum() >= 2  # the comparison below is not of NaNs alone
     for col in ["P_e", "phi_G", "phi_G_sem", "tau2", "tau2_sem", "N", "H"]:
         assert np.issubdtype(sp[col].dtype, np.number), col
     with open(os.path.join(QUICK, "data", "fits_H1.json"), encoding="utf-8") as f:
@@ -23,12 +24,15 @@ def test_load_study_numbers_match_the_fit_document():
     for row, ref in zip(sp.itertuples(), fits["state_points"]):
         assert row.label == ref["label"]
         assert row.phi_G == ref["phi_G"]["value"]
-        assert row.tau2 == ref["tau2"]["tau"]["value"]
-        assert row.tau2_sem == ref["tau2"]["tau"]["error"]
+        # A tau the fit did not accept is null in the document and NaN in the frame.
+        for got, want in [(row.tau2, ref["tau2"]["tau"]["value"]),
+                          (row.tau2_sem, ref["tau2"]["tau"]["error"])]:
+            assert (want is None and np.isnan(got)) or got == want
     m = study.fits.query("parameter == 'm'").iloc[0]
     assert m["value"] == fits["steady"]["phi_of_I"]["m"]["value"] and m["status"] == "ok"
-    # one series row per state point and sample time (80 log-spaced times in quick.json)
-    assert study.series.groupby("label").size().tolist() == [80] * 6
+    # one series row per reversal state point and sample time (80 log-spaced times in
+    # quick.json); the two steady-only points have no series
+    assert study.series.groupby("label").size().tolist() == [80] * 4
 
 
 def test_the_session_of_docs_python_md_runs():
