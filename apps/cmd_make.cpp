@@ -398,14 +398,10 @@ namespace {
 /// "1 cell(s) x 4 state point(s)", or with cells of their own state points each cell's
 /// reversal and steady-only counts.
 std::string points_summary(const wf::Study& s) {
-  bool shared = true;
-  for (const wf::CellSpec& c : s.cells)
-    shared = shared && c.points.pressures == s.pressures && c.points.target_phis == s.target_phis &&
-             c.points.steady_pressures == s.steady_pressures &&
-             c.points.steady_target_phis == s.steady_target_phis;
-  if (shared)
-    return std::to_string(s.cells.size()) + " cell(s) x " + std::to_string(s.pressures.size()) +
-           " state point(s)";
+  if (std::all_of(s.cells.begin(), s.cells.end(),
+                  [&](const wf::CellSpec& c) { return c.points == s.points; }))
+    return std::to_string(s.cells.size()) + " cell(s) x " +
+           std::to_string(s.points.pressures.size()) + " state point(s)";
   std::string out = std::to_string(s.cells.size()) + " cell(s), state points per cell (";
   for (std::size_t i = 0; i < s.cells.size(); ++i)
     out += (i ? ", " : "") + s.cells[i].name + ": " +

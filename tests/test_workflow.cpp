@@ -696,8 +696,8 @@ TEST_CASE("state points placed by target phi_G", "[workflow][manifest][graph]") 
   j["state_points"] = {{"phi_G", {0.74, 0.76}}};
   j["material"]["reference_pressure"] = 100;
   Study s = study_of(j);
-  CHECK(s.target_phis == std::vector<double>{0.74, 0.76});
-  CHECK(s.pressures == std::vector<double>{1000, 1000});  // /protocol/prepare_pressure
+  CHECK(s.points.target_phis == std::vector<double>{0.74, 0.76});
+  CHECK(s.points.pressures == std::vector<double>{1000, 1000});  // /protocol/prepare_pressure
   TaskGraph g = build_graph(s);
   const std::size_t i = g.find("S/phi_G=0.76");
   REQUIRE(i < g.tasks.size());
@@ -707,7 +707,7 @@ TEST_CASE("state points placed by target phi_G", "[workflow][manifest][graph]") 
   CHECK(g.tasks[i].params["P_e"] == 1000);
   // One preparation pressure per target, or none; targets may not repeat.
   j["state_points"]["P_e"] = {50, 200};
-  CHECK(study_of(j).pressures == std::vector<double>{50, 200});
+  CHECK(study_of(j).points.pressures == std::vector<double>{50, 200});
   j["state_points"]["P_e"] = {50};
   CHECK_THROWS_WITH(study_of(j),
                     Catch::Contains("/state_points/P_e") && Catch::Contains("one per target"));
@@ -726,8 +726,8 @@ TEST_CASE("steady-only state points: prepare, steady and aggregate, into the fit
   const TaskGraph before = build_graph(study_of(j));
   j["state_points"]["steady_only"] = {{"phi_G", {0.79, 0.8}}, {"P_e", {900, 2000}}};
   const Study s = study_of(j);
-  CHECK(s.steady_target_phis == std::vector<double>{0.79, 0.8});
-  CHECK(s.steady_pressures == std::vector<double>{900, 2000});
+  CHECK(s.points.steady_target_phis == std::vector<double>{0.79, 0.8});
+  CHECK(s.points.steady_pressures == std::vector<double>{900, 2000});
   const TaskGraph g = build_graph(s);
   CHECK(g.tasks.size() == before.tasks.size() + std::size_t{2} * 3);  // no reversal chunks
   auto task = [&](const std::string& kind, const std::string& label) -> const Task& {

@@ -270,13 +270,10 @@ Study study_of(json doc, const std::string& source) {
   // The state points of one set (/state_points, or its steady_only): by P_e, or by target
   // phi_G with one preparation pressure each (or /protocol/prepare_pressure for all).
   auto read_points = [&](const json& sp, const std::string& key, std::vector<double>& pressures,
-                         std::vector<double>& targets) {
+                         std::vector<double>& targets, bool steady_only) {
     if (!sp.contains("P_e") && !sp.contains("phi_G"))
       v.fail(key + "/P_e", "required key missing: give P_e or phi_G (or both)" +
-                               std::string(key.size() >= 13 && key.compare(key.size() - 13, 13,
-                                                                           "/state_points") == 0
-                                               ? ", or only steady_only"
-                                               : ""));
+                               std::string(steady_only ? "" : ", or only steady_only"));
     if (sp.contains("P_e"))
       for (const json& p : sp["P_e"]) pressures.push_back(p.get<double>());
     if (sp.contains("phi_G")) {
@@ -295,10 +292,10 @@ Study study_of(json doc, const std::string& source) {
     StatePointSet set;
     // A study (or variant) of steady-only state points has none of its own.
     if (!sp.contains("steady_only") || sp.contains("P_e") || sp.contains("phi_G"))
-      read_points(sp, key, set.pressures, set.target_phis);
+      read_points(sp, key, set.pressures, set.target_phis, false);
     if (sp.contains("steady_only"))
       read_points(sp["steady_only"], key + "/steady_only", set.steady_pressures,
-                  set.steady_target_phis);
+                  set.steady_target_phis, true);
     std::vector<std::pair<std::string, double>> seen;
     auto check_repeats = [&](const std::vector<double>& pressures,
                              const std::vector<double>& targets, const std::string& at) {
@@ -316,19 +313,13 @@ Study study_of(json doc, const std::string& source) {
     check_repeats(set.steady_pressures, set.steady_target_phis, key + "/steady_only");
     return set;
   };
-  if (doc.contains("state_points")) {
-    const StatePointSet set = read_set(doc["state_points"], "/state_points");
-    s.pressures = set.pressures;
-    s.target_phis = set.target_phis;
-    s.steady_pressures = set.steady_pressures;
-    s.steady_target_phis = set.steady_target_phis;
-  }
+  if (doc.contains("state_points")) s.points = read_set(doc["state_points"], "/state_points");
   for (std::size_t i = 0; i < s.cells.size(); ++i) {
     const json& c = doc["cells"][i];
     s.cells[i].points =
         c.contains("state_points")
             ? read_set(c["state_points"], "/cells/" + std::to_string(i) + "/state_points")
-            : StatePointSet{s.pressures, s.target_phis, s.steady_pressures, s.steady_target_phis};
+            : s.points;
   }
   const json& m = doc["material"];
   s.stiffness_number = has_kn ? 0.0 : m["stiffness_number"].get<double>();

@@ -1,6 +1,8 @@
 // The manifest schema: one row per key. docs/manifest.md is checked against this table.
 #include <cstdio>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "granflow/crosscheck/crosscheck.hpp"
 #include "granflow/engine/material.hpp"
@@ -36,12 +38,37 @@ const FieldRule& cell(const char* field) {
   return rule_of(crosscheck::sheared_crosscheck_rules(), field);
 }
 
+/// The keys of one set of state points under \a at: /state_points, or a cell's own
+/// (/cells/*/state_points, whose keys mean the same for that cell). One table for both.
+std::vector<SchemaKey> state_point_keys(const std::string& at, bool cell) {
+  constexpr double kBig = 1e300;
+  // What a key of a cell's own set means: that of /state_points, for this cell.
+  auto doc = [&](const std::string& key, const char* top) {
+    return cell ? "as /state_points" + key + ", for this cell" : std::string(top);
+  };
+  // clang-format off
+  return {
+    {at, "object", "", "", -kBig, kBig, false, "", "", cell ? "this cell's own state points, instead of /state_points (same keys): cells of different heights at their own phi_G ranges, e.g. the paper's H1 and H2" : "the state points of every cell without its own (required with /cells unless every cell has /cells/*/state_points)"},
+    {at + "/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", doc("/P_e", "imposed wall stresses of the preparation, one state point each (1 to 64, increasing phi_G with P_e); with phi_G: the preparation pressure of each target (and the P of the stiffness number)")},
+    ranged(at + "/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
+    {at + "/phi_G", "array", "", "", 1, 64, false, "", "", doc("/phi_G", "target global packing fractions, one state point each: the preparation compresses under P_e (or /protocol/prepare_pressure), then moves the wall to the gap of this phi_G (within /protocol/phi_G_tolerance)")},
+    ranged(at + "/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
+    {at + "/steady_only", "object", "", "", -kBig, kBig, false, "", "", doc("/steady_only", "more state points, prepared and sheared steadily only (no reversals): their steady values enter mu(I), phi(I) and phi_G(I_G), not the tau laws; P_e and phi_G as above")},
+    {at + "/steady_only/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", doc("/steady_only/P_e", "imposed wall stresses of the steady-only state points (with phi_G: one per target)")},
+    ranged(at + "/steady_only/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
+    {at + "/steady_only/phi_G", "array", "", "", 1, 64, false, "", "", doc("/steady_only/phi_G", "target global packing fractions of the steady-only state points")},
+    ranged(at + "/steady_only/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
+  };
+  // clang-format on
+}
+
 }  // namespace
 
 const std::vector<SchemaKey>& manifest_schema() {
-  constexpr double kBig = 1e300;
   // clang-format off
-  static const std::vector<SchemaKey> schema = {
+  static const std::vector<SchemaKey> schema = [] {
+  constexpr double kBig = 1e300;
+  std::vector<SchemaKey> keys = {
     {"/schema", "integer", "", "", 1, 1, false, "", "", "manifest schema version; this granflow reads 1", true},
     {"/study", "string", "", "", 0, kBig, false, "", "name", "study name: names work/<study>/ and reports/<study>/ ([A-Za-z0-9_.-], at most 64)", true},
     {"/title", "string", "", "\"\"", 0, kBig, false, "", "", "title of the report (does not affect any simulation)"},
@@ -56,26 +83,13 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/cells/*/walls", "string", "", "\"bulk\"", 0, kBig, false, "deposit|bulk", "", "wall model: deposit (a row of touching disks on each face, a random deposit on it) or bulk (cut from a sheared bulk packing; docs/model.md)"},
     {"/cells/*/diameters", "string", "d", "\"uniform:0.5:1.5\"", 0, kBig, false, "", "diameters", "diameter law: mono[:D] | uniform:LO:HI | binary:D1:D2:FRACTION"},
     {"/cells/*/initial_phi", "number", "", "0.45", 0.05, 0.5, false, "", "", "area fraction of the random start before compression (random placement jams near 0.5)"},
-    {"/cells/*/state_points", "object", "", "", -kBig, kBig, false, "", "", "this cell's own state points, instead of /state_points (same keys): cells of different heights at their own phi_G ranges, e.g. the paper's H1 and H2"},
-    {"/cells/*/state_points/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "as /state_points/P_e, for this cell"},
-    ranged("/cells/*/state_points/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
-    {"/cells/*/state_points/phi_G", "array", "", "", 1, 64, false, "", "", "as /state_points/phi_G, for this cell"},
-    ranged("/cells/*/state_points/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
-    {"/cells/*/state_points/steady_only", "object", "", "", -kBig, kBig, false, "", "", "as /state_points/steady_only, for this cell"},
-    {"/cells/*/state_points/steady_only/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "as /state_points/steady_only/P_e, for this cell"},
-    ranged("/cells/*/state_points/steady_only/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
-    {"/cells/*/state_points/steady_only/phi_G", "array", "", "", 1, 64, false, "", "", "as /state_points/steady_only/phi_G, for this cell"},
-    ranged("/cells/*/state_points/steady_only/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
-    {"/state_points", "object", "", "", -kBig, kBig, false, "", "", "the state points of every cell without its own (required with /cells unless every cell has /cells/*/state_points)"},
-    {"/state_points/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "imposed wall stresses of the preparation, one state point each (1 to 64, increasing phi_G with P_e); with phi_G: the preparation pressure of each target (and the P of the stiffness number)"},
-    ranged("/state_points/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
-    {"/state_points/phi_G", "array", "", "", 1, 64, false, "", "", "target global packing fractions, one state point each: the preparation compresses under P_e (or /protocol/prepare_pressure), then moves the wall to the gap of this phi_G (within /protocol/phi_G_tolerance)"},
-    ranged("/state_points/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
-    {"/state_points/steady_only", "object", "", "", -kBig, kBig, false, "", "", "more state points, prepared and sheared steadily only (no reversals): their steady values enter mu(I), phi(I) and phi_G(I_G), not the tau laws; P_e and phi_G as above"},
-    {"/state_points/steady_only/P_e", "array", "m_p gamma_w^2", "", 1, 64, false, "", "", "imposed wall stresses of the steady-only state points (with phi_G: one per target)"},
-    ranged("/state_points/steady_only/P_e/*", "number", "m_p gamma_w^2", "", prepare("pressure"), "one imposed wall stress P_e > 0"),
-    {"/state_points/steady_only/phi_G", "array", "", "", 1, 64, false, "", "", "target global packing fractions of the steady-only state points"},
-    ranged("/state_points/steady_only/phi_G/*", "number", "", "", prepare("target_phi"), "one target phi_G"),
+  };
+  auto append = [&](const std::vector<SchemaKey>& more) {
+    keys.insert(keys.end(), more.begin(), more.end());
+  };
+  append(state_point_keys("/cells/*/state_points", true));
+  append(state_point_keys("/state_points", false));
+  const std::vector<SchemaKey> rest = {
     {"/material", "object", "", "{}", -kBig, kBig, false, "", "", "the grains' material"},
     ranged("/material/kn", "number", "m_p gamma_w^2", "", material("stiffness"), "normal stiffness k_n, the same for every state point (instead of stiffness_number; the paper: 1e10)"),
     {"/material/stiffness_number", "number", "", "1e6", 10, 1e12, false, "", "", "k_n / (P d) at reference_pressure (default: each state point's P_e); 1e6, the sensitivity study's choice (docs/model.md)"},
@@ -157,6 +171,9 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/report/ladder/*", "string", "", "", 0, kBig, false, "", "name", "one rung: a variant's name or \"default\""},
     {"/report/paper_reference", "string", "", "\"H1\"", 0, kBig, false, "H1|H2|none|by_cell", "", "which of the paper's values to print beside the fits: one cell of the paper for every cell, none, or by_cell: each cell named H1 or H2 against the paper's cell of that name (other names: none)"},
   };
+  append(rest);
+  return keys;
+  }();
   // clang-format on
   return schema;
 }

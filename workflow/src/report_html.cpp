@@ -74,14 +74,15 @@ std::string embed_figures(const std::string& html, const std::string& dir, const
     const std::string name = html.substr(at + open.size(), end - at - open.size());
     out += html.substr(from, at - from);
     from = end + 1;
-    const std::string svg = dir + "/figures/" + name;
+    const std::string file = dir + "/figures/" + name;
     const bool is_svg = name.size() > 4 && name.compare(name.size() - 4, 4, ".svg") == 0;
     const bool is_png = name.size() > 4 && name.compare(name.size() - 4, 4, ".png") == 0;
-    const std::string png = is_svg ? svg.substr(0, svg.size() - 4) + ".png" : is_png ? svg : "";
+    // An SVG is embedded as the PNG beside it when there is one; a PNG as itself.
+    const std::string png = is_svg ? file.substr(0, file.size() - 4) + ".png" : file;
     if ((is_svg || is_png) && fs.exists(png))
       out += "<img src=\"data:image/png;base64," + base64(fs.read(png)) + "\"";
-    else if (is_svg && fs.exists(svg))
-      out += "<img src=\"data:image/svg+xml;base64," + base64(fs.read(svg)) + "\"";
+    else if (is_svg && fs.exists(file))
+      out += "<img src=\"data:image/svg+xml;base64," + base64(fs.read(file)) + "\"";
     else
       out += html.substr(at, end + 1 - at);
   }

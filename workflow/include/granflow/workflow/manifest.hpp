@@ -33,11 +33,14 @@ struct SchemaKey {
 const std::vector<SchemaKey>& manifest_schema();
 
 /// The state points of a cell: reversal ones by P_e or by target phi_G (one P_e each),
-/// and steady-only ones (/state_points/steady_only) by the same rules.
+/// and steady-only ones (/state_points/steady_only) by the same rules: only prepared and
+/// sheared steadily, their steady values enter the fits of mu(I), phi(I) and phi_G(I_G),
+/// not the tau laws.
 struct StatePointSet {
   std::vector<double> pressures;    ///< P_e of the reversal state points, in m_p gamma_w^2
   std::vector<double> target_phis;  ///< their target phi_G (empty: placed by P_e alone)
   std::vector<double> steady_pressures, steady_target_phis;  ///< the steady-only ones
+  bool operator==(const StatePointSet&) const = default;
 };
 
 /// A cell height of the study (the paper's H1: N = 800, L = 45).
@@ -83,14 +86,8 @@ struct Study {
   std::string title;
   std::uint64_t seed = 1;
   std::vector<CellSpec> cells;
-  std::vector<double>
-      pressures;  ///< imposed wall stresses P_e of the state points, in m_p gamma_w^2
-  /// Target phi_G of the state points (empty: placed by P_e alone), one per pressure.
-  std::vector<double> target_phis;
-  /// State points that are only prepared and sheared steadily (no reversals): their steady
-  /// values enter the fits of mu(I), phi(I) and phi_G(I_G), not the tau laws. Same rules as
-  /// pressures / target_phis (/state_points/steady_only).
-  std::vector<double> steady_pressures, steady_target_phis;
+  /// /state_points: those of every cell without its own (each cell's are in CellSpec).
+  StatePointSet points;
   Material material;                ///< stiffness resolved per state point by `stiffness_for`
   double stiffness_number = 0.0;    ///< k_n / (P d) if the manifest gives it (0 if k_n given)
   double reference_pressure = 0.0;  ///< P of the stiffness number (0: each state point's P_e)
