@@ -90,7 +90,7 @@ TEST_CASE("bootstrap errors of tau_1 and tau_2 cover the truth at their stated r
     const CentralRelaxation r = estimate_relaxation(kTimes, c, kPaperMuOfI, s.density, o);
     b.seed = 1000 + d;
     const RelaxationBootstrap bs = bootstrap_relaxation(kTimes, c, kPaperMuOfI, s.density, o, b);
-    // A dataset whose full fit fails its R^2 gate has no value to cover the truth.
+    // A dataset whose full fit fails its shape test has no value to cover the truth.
     if (!r.fits.tau1.quality.usable() || !r.fits.tau2.quality.usable()) {
       ++gated;
       CHECK(std::isnan(r.fits.tau1.quality.usable() ? bs.tau2.value : bs.tau1.value));

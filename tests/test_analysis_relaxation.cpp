@@ -119,6 +119,64 @@ TEST_CASE("growing, non-exponential and too short series fail with a reason", "[
   CHECK(two.tau.value == Approx(1.0 / std::log(2.0)));
 }
 
+TEST_CASE("the exponential's shape test compares the residuals with the errors, not R^2",
+          "[analysis]") {
+  // A first phase as the quick study samples it at k_n = 1e6 P_e d (reports/quick, phi_G =
+  // 0.782): 11 log-spaced samples from the turn of the flow (t = 0.18) to the maximum of
+  // phi_c (t = 0.41), Delta mu falling from 1 with tau_1 = 0.12, each sample's standard
+  // error 0.11 (24 cycles). An exact exponential with Gaussian noise of that size: the
+  // chi^2 test (p >= 1e-3) rejects 0.1 % of such datasets by construction, while R^2 falls
+  // below 0.9 in a large share of them (its expected value here is ~0.87), so the R^2 rule
+  // that the fit used before this test called a true exponential "not exponential".
+  const auto t = log_times(0.18, 0.41, 11);
+  const double tau = 0.12, error = 0.11;
+  Rng rng(12);
+  int accepted = 0, low_r2 = 0, plateau_rejected = 0;
+  const int datasets = 300;
+  for (int d = 0; d < datasets; ++d) {
+    std::vector<double> y, plateau, e(t.size(), error), small(t.size(), 0.04);
+    for (double v : t) {
+      y.push_back(std::exp(-(v - 0.18) / tau) + error * gaussian(rng));
+      // A plateau at 0.75 until t = 0.3, then a linear drop to 0.05 at the maximum: not an
+      // exponential, at the smaller errors of a 1e4 study (0.04).
+      const double shape = v < 0.3 ? 0.75 : 0.75 - 0.7 * (v - 0.3) / (0.41 - 0.3);
+      plateau.push_back(shape + 0.04 * gaussian(rng));
+    }
+    const ExponentialFit f = fit_exponential(t, y, e);
+    if (f.quality.usable()) ++accepted;
+    if (!(f.quality.r_squared >= 0.9)) ++low_r2;
+    if (f.quality.usable()) {
+      CHECK(f.quality.p_value >= 1e-3);
+    } else {
+      CHECK(f.quality.status == FitStatus::kNotExponential);
+      CHECK(f.quality.reason.find("chi^2") != std::string::npos);
+    }
+    const ExponentialFit g = fit_exponential(t, plateau, small);
+    if (g.quality.status == FitStatus::kNotExponential) ++plateau_rejected;
+  }
+  INFO(accepted << " of " << datasets << " exact exponentials accepted, " << low_r2
+                << " with R^2 < 0.9; " << plateau_rejected << " plateaus rejected");
+  CHECK(accepted >= datasets - 3);
+  CHECK(low_r2 >= datasets / 4);
+  CHECK(plateau_rejected >= datasets * 95 / 100);
+  // The threshold is the option: just above this fit's p, the same fit is rejected.
+  std::vector<double> y;
+  for (double v : t) y.push_back(std::exp(-(v - 0.18) / tau));
+  y[3] += 0.1;
+  const std::vector<double> e(t.size(), 0.05);
+  const ExponentialFit lenient = fit_exponential(t, y, e);
+  REQUIRE(lenient.quality.usable());
+  ExponentialOptions strict;
+  strict.min_p_value = std::nextafter(lenient.quality.p_value, 1.0);
+  CHECK(fit_exponential(t, y, e, strict).quality.status == FitStatus::kNotExponential);
+  CHECK(fit_exponential(t, y, e, strict.without_shape_test()).quality.usable());
+  // Without errors there is no noise scale: R^2 is the test, min_r_squared its threshold.
+  ExponentialOptions r2;
+  r2.min_r_squared = std::nextafter(fit_exponential(t, y).quality.r_squared, 2.0);
+  CHECK(std::isnan(fit_exponential(t, y).quality.p_value));
+  CHECK(fit_exponential(t, y, {}, r2).quality.status == FitStatus::kNotExponential);
+  CHECK(fit_exponential(t, y, e, r2).quality.usable());
+}
 TEST_CASE("the maximum: parabola vertex, or no maximum", "[analysis]") {
   // Three samples of -(t - 1.3)^2 + 2 on uneven spacing: the vertex is exact.
   const std::vector<double> t = {0.1, 0.5, 1.0, 1.7, 3.0};

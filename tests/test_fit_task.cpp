@@ -190,6 +190,9 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
                         << "), tau2 " << sp["tau2"]["tau"] << " (truth " << tr.s.tau2 << ")");
     REQUIRE(sp["tau1"]["quality"]["usable"].get<bool>());
     REQUIRE(sp["tau2"]["quality"]["usable"].get<bool>());
+    // The weighted fits carry their chi^2 probability, which passed the shape test.
+    CHECK(sp["tau1"]["quality"]["p_value"].get<double>() >= 1e-3);
+    CHECK(sp["tau2"]["quality"]["p_value"].get<double>() >= 1e-3);
     // The reported errors of tau are the bootstrap's (the fit's own treat the samples along t
     // as independent and cover far less: test_analysis_central.cpp).
     CHECK(within(sp["tau1"]["tau"], tr.s.tau1));

@@ -37,10 +37,11 @@ std::string refusal(const json& j) {
 
 TEST_CASE("a fit document of an older granflow reads with the documented defaults",
           "[report][fit]") {
-  // The report fixture predates "variant", "cell_name" and the plateau's "relaxed" and
-  // "first_tau2".
+  // The report fixture predates "variant", "cell_name", the plateau's "relaxed" and
+  // "first_tau2", and the qualities' "chi_squared" and "p_value".
   const json j = fixture();
   REQUIRE_FALSE(j.contains("variant"));
+  REQUIRE_FALSE(j["state_points"][0]["tau1"]["quality"].contains("p_value"));
   REQUIRE_FALSE(j["state_points"][0]["plateau"].contains("relaxed"));
   const FitsDocument d = fits_document_from_json(j, "fits.json");
   CHECK(d.cell == j["cell"].get<std::string>());
@@ -49,6 +50,7 @@ TEST_CASE("a fit document of an older granflow reads with the documented default
   REQUIRE(d.state_points.size() == j["state_points"].size());
   CHECK(d.state_points[0].plateau.relaxed);
   CHECK(std::isnan(d.state_points[0].plateau.first_tau2));
+  CHECK(std::isnan(d.state_points[0].tau1.fit.quality.p_value));
   // What it has is kept: every key of the older document is in the one written again,
   // with its value.
   const json again = to_json(d);

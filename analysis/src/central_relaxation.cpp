@@ -101,11 +101,12 @@ RelaxationBootstrap bootstrap_relaxation(const std::vector<double>& t, const Cen
                                          const MuOfI& law, double density,
                                          const RelaxationOptions& fit_options,
                                          const BootstrapOptions& options) {
-  // The replicates' fits are the same fits without the R^2 gate: the gate judges the
-  // full-data fit (a label, not part of the value), and applied to the replicates it would
-  // keep only the smoother resamples and shrink the error it is meant to measure.
+  // The replicates' fits are the same fits without the shape test: it judges the full-data
+  // fit (a label, not part of the value), and applied to the replicates it would keep only
+  // the smoother resamples and shrink the error it is meant to measure.
   RelaxationOptions replicate = fit_options;
-  replicate.first_phase.min_r_squared = replicate.tail.min_r_squared = 0.0;
+  replicate.first_phase = fit_options.first_phase.without_shape_test();
+  replicate.tail = fit_options.tail.without_shape_test();
   const CycleEstimator estimator = [&](const std::vector<std::vector<MeanSem>>& m) {
     const RelaxationFits f = estimate_relaxation(t, m, law, density, replicate).fits;
     return std::vector<double>{f.tau1.tau.value, f.tau2.tau.value, f.peak.time};

@@ -1,11 +1,14 @@
 #include "fit_support.hpp"
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 namespace granflow::analysis::detail {
@@ -45,6 +48,12 @@ FitQuality check_points(const std::vector<double>& x, const std::vector<double>&
   return q;
 }
 
+std::string format_number(double v) {
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), "%.3g", v);
+  return buffer.data();
+}
+
 std::vector<double> weights_of(const std::vector<double>& y_error, std::size_t points) {
   std::vector<double> w(points, 1.0);
   if (y_error.empty()) return w;
@@ -71,6 +80,8 @@ std::vector<double> standard_errors(FitQuality& quality, std::vector<double>& co
     }
   } else {
     const double scale = quality.chi_squared / static_cast<double>(quality.dof);
+    if (errors_given && std::isfinite(quality.chi_squared))
+      quality.p_value = gsl_cdf_chisq_Q(quality.chi_squared, static_cast<double>(quality.dof));
     for (double& c : covariance) c *= scale;
     quality.status = FitStatus::kOk;
     quality.errors_scaled = true;

@@ -18,12 +18,16 @@ void fail(FitQuality& quality, FitStatus status, std::string reason);
 FitQuality check_points(const std::vector<double>& x, const std::vector<double>& y,
                         const std::vector<double>& y_error, std::size_t parameters);
 
+/// \a v with three significant digits ("0.000123", "1.5e-05"), for a fit's reason.
+std::string format_number(double v);
+
 /// Least-squares weights 1 / sigma^2, or 1 for every point when \a y_error is empty.
 std::vector<double> weights_of(const std::vector<double>& y_error, std::size_t points);
 
 /// Turns the unscaled covariance (J^T W J)^-1 (p x p, row-major) into standard errors by the
-/// rules of fit_result.hpp; sets quality.status (kOk or kExactlyDetermined), dof and
-/// errors_scaled. quality.points and chi_squared must be set.
+/// rules of fit_result.hpp; sets quality.status (kOk or kExactlyDetermined), dof,
+/// errors_scaled and, with \a errors_given and dof > 0, p_value. quality.points and
+/// chi_squared must be set.
 std::vector<double> standard_errors(FitQuality& quality, std::vector<double>& covariance,
                                     std::size_t parameters, bool errors_given);
 

@@ -95,10 +95,20 @@ ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<d
                  "the signal grows or stays flat: fitted 1/tau = " + std::to_string(k));
     return out;
   }
-  if (out.quality.dof > 0 && !(out.quality.r_squared >= options.min_r_squared)) {
+  if (out.quality.dof > 0 && !y_error.empty() && !(out.quality.p_value >= options.min_p_value)) {
     detail::fail(out.quality, FitStatus::kNotExponential,
-                 "R^2 = " + std::to_string(out.quality.r_squared) + " below " +
-                     std::to_string(options.min_r_squared) + ": not an exponential decay");
+                 "chi^2 = " + detail::format_number(out.quality.chi_squared) + " for " +
+                     std::to_string(out.quality.dof) +
+                     " dof (p = " + detail::format_number(out.quality.p_value) + " below " +
+                     detail::format_number(options.min_p_value) +
+                     "): the residuals exceed the points' errors, not an exponential decay");
+    return out;
+  }
+  if (out.quality.dof > 0 && y_error.empty() && !(out.quality.r_squared >= options.min_r_squared)) {
+    detail::fail(out.quality, FitStatus::kNotExponential,
+                 "R^2 = " + detail::format_number(out.quality.r_squared) + " below " +
+                     detail::format_number(options.min_r_squared) +
+                     " (no errors given): not an exponential decay");
     return out;
   }
   out.amplitude = {sol.params[0], err[0]};

@@ -252,7 +252,7 @@ FabricRelaxation fabric_relaxation(const Point& p, const std::vector<MeanSem>& m
                                    const an::BootstrapOptions& bopt) {
   an::ExponentialOptions eo;
   eo.offset = true;
-  auto fit = [&](const std::vector<MeanSem>& m) {
+  auto fit = [&p](const std::vector<MeanSem>& m, const an::ExponentialOptions& options) {
     std::vector<double> y, e;
     bool weighted = true;
     for (const MeanSem& v : m) {
@@ -260,10 +260,10 @@ FabricRelaxation fabric_relaxation(const Point& p, const std::vector<MeanSem>& m
       e.push_back(v.sem);
       weighted = weighted && v.sem > 0.0;
     }
-    return an::fit_exponential(p.times, y, weighted ? e : std::vector<double>{}, eo);
+    return an::fit_exponential(p.times, y, weighted ? e : std::vector<double>{}, options);
   };
   FabricRelaxation f;
-  f.time.fit = fit(means);
+  f.time.fit = fit(means, eo);
   f.time.fit_error = f.time.fit.tau.error;
   f.time.error_source = "fit";
   f.first = means.empty() ? an::kNaN : means.front().mean;
@@ -271,7 +271,9 @@ FabricRelaxation fabric_relaxation(const Point& p, const std::vector<MeanSem>& m
     f.bootstrap = an::bootstrap_cycles(
         {p.fabric}, 1,
         [&](const std::vector<std::vector<MeanSem>>& m) {
-          const an::ExponentialFit r = fit(m[0]);
+          // The replicates skip the shape test, as the relaxation's do
+          // (an::bootstrap_relaxation).
+          const an::ExponentialFit r = fit(m[0], eo.without_shape_test());
           return std::vector<double>{r.quality.usable() ? r.tau.value : an::kNaN};
         },
         bopt)[0];

@@ -26,6 +26,8 @@ json quality(const an::FitQuality& q) {
           {"points", q.points},
           {"dof", q.dof},
           {"r_squared", num(q.r_squared)},
+          {"chi_squared", num(q.chi_squared)},
+          {"p_value", num(q.p_value)},
           {"rms_residual", num(q.rms_residual)},
           {"errors_scaled", q.errors_scaled}};
 }
@@ -122,6 +124,9 @@ an::FitQuality quality(const In& q) {
   f.points = q["points"].count();
   f.dof = q["dof"].count();
   f.r_squared = q["r_squared"].number();
+  // Documents before the chi^2 test have neither.
+  if (q.has("chi_squared")) f.chi_squared = q["chi_squared"].number();
+  if (q.has("p_value")) f.p_value = q["p_value"].number();
   f.rms_residual = q["rms_residual"].number();
   f.errors_scaled = q["errors_scaled"].boolean();
   return f;

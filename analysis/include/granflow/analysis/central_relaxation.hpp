@@ -69,10 +69,10 @@ CentralRelaxation estimate_relaxation(const std::vector<double>& t, const Centra
 
 /// tau_1, tau_2 and the peak time bootstrapped over half periods: each replicate applies
 /// estimate_relaxation to the resampled half periods, so the full-data value is exactly
-/// the reported fit. The steady law is held fixed. The replicates' fits skip the R^2 gate
-/// (ExponentialOptions::min_r_squared), which judges the full-data fit only: applied to the
-/// replicates it would discard the noisier resamples and shrink the error. When the
-/// full-data fit fails its gate, the bootstrap's value is NaN and its quality says so.
+/// the reported fit. The steady law is held fixed. The replicates' fits skip the shape test
+/// (ExponentialOptions::without_shape_test), which judges the full-data fit only: applied to
+/// the replicates it would discard the noisier resamples and shrink the error. When the
+/// full-data fit fails its test, the bootstrap's value is NaN and its quality says so.
 RelaxationBootstrap bootstrap_relaxation(const std::vector<double>& t, const CentralCycles& cycles,
                                          const MuOfI& law, double density,
                                          const RelaxationOptions& fit_options = {},

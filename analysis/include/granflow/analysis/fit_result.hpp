@@ -42,7 +42,7 @@ enum class FitStatus {
   kNotConverged,       ///< the nonlinear solver stopped before its tolerances were met
   kNoMaximum,          ///< the series has no interior maximum
   kNotDecaying,        ///< an exponential fit found a growing (or flat) signal
-  kNotExponential,     ///< the exponential describes the data badly (R^2 below threshold)
+  kNotExponential,     ///< the exponential describes the data badly (ExponentialOptions)
   kIllPosed,           ///< the quantity is undefined for these data (reason says why)
 };
 
@@ -65,6 +65,10 @@ struct FitQuality {
   double chi_squared = kNaN;   ///< sum of squared (weighted) residuals
   double r_squared = kNaN;     ///< 1 - SS_res / SS_tot (weighted like the fit)
   double rms_residual = kNaN;  ///< sqrt(mean of the unweighted squared residuals)
+  /// Goodness of fit when the points' errors are given and dof > 0: the probability
+  /// Q = P(chi^2_dof >= chi_squared) that a correct model leaves residuals this large
+  /// (Press et al., Numerical Recipes, 2nd ed., sec. 15.2; GSL gsl_cdf_chisq_Q); else NaN.
+  double p_value = kNaN;
   bool errors_scaled = false;  ///< true when the covariance was scaled by chi^2 / dof
   bool usable() const { return analysis::usable(status); }
 };

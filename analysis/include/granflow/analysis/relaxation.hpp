@@ -7,16 +7,33 @@
 /// error, which is propagated), from a delay of a few tau_1 after the maximum, and the time
 /// and value of that maximum. Times t are strains since the reversal, in 1/gamma_w.
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "granflow/analysis/fit_result.hpp"
 
 namespace granflow::analysis {
 
+/// When is the decay "not an exponential" (kNotExponential)? With the points' errors given,
+/// when the residuals are larger than those errors allow: the chi^2 probability
+/// FitQuality::p_value below min_p_value. R^2 cannot judge the shape there: it falls with
+/// the noise, and an exact exponential sampled with the errors of a 24-cycle study at
+/// k_n = 1e6 P_e d has an expected R^2 of only 0.87-0.91 (docs/report.md). Without errors
+/// there is no noise scale, so R^2 below min_r_squared is the test.
 struct ExponentialOptions {
   bool offset = false;         ///< fit y = A exp(-(t - t0) / tau) + c rather than c = 0
   double time_origin = 0.0;    ///< t0, in 1/gamma_w (A is the decaying part at t0)
-  double min_r_squared = 0.9;  ///< below this the decay is reported kNotExponential
+  double min_p_value = 1e-3;   ///< with errors: p_value below this is kNotExponential
+  double min_r_squared = 0.9;  ///< without errors: R^2 below this is kNotExponential
+  /// The same fit without the shape test (a bootstrap's replicates: the test labels the
+  /// full-data fit, and applied to the replicates it would keep only the smoother resamples
+  /// and shrink the error they measure).
+  ExponentialOptions without_shape_test() const {
+    ExponentialOptions o = *this;
+    o.min_p_value = 0.0;
+    o.min_r_squared = -std::numeric_limits<double>::infinity();
+    return o;
+  }
 };
 
 /// y(t) = A exp(-(t - t0) / tau) [+ c].
@@ -35,7 +52,7 @@ struct ExponentialFit {
 /// growing signal shows as a negative rate (kNotDecaying) instead of a runaway tau; the
 /// start comes from a scan of 1/tau with A (and c) solved linearly at each value (variable
 /// projection; Golub & Pereyra, SIAM J. Numer. Anal. 10, 413 (1973)). tau's error is
-/// sigma(1/tau) tau^2 (first order). kNotExponential when R^2 < options.min_r_squared.
+/// sigma(1/tau) tau^2 (first order). kNotExponential by the test of ExponentialOptions.
 ExponentialFit fit_exponential(const std::vector<double>& t, const std::vector<double>& y,
                                const std::vector<double>& y_error = {},
                                const ExponentialOptions& options = {});
