@@ -26,6 +26,41 @@ TEST_CASE("a line through exact points is recovered with zero error", "[analysis
   CHECK(f.at(0.5) == Approx(0.5));
 }
 
+TEST_CASE("with the points' errors given, small residuals do not shrink the fit's errors",
+          "[analysis]") {
+  // Exact points with errors sigma_i: chi^2 = 0, and the errors are those the data's errors
+  // imply (Numerical Recipes, 2nd ed., eq. 15.2.9: sigma_a^2 = Sxx / Delta, sigma_b^2 =
+  // S / Delta, S = sum 1 / sigma_i^2, Sx, Sxx likewise, Delta = S Sxx - Sx^2), not zero.
+  // Scatter beyond the errors widens them by sqrt(chi^2 / dof) (the PDG scale factor).
+  const auto x = linspace(0.0, 0.06, 4);
+  const std::vector<double> err = {3e-4, 4e-4, 3e-4, 5e-4};
+  double s = 0.0, sx = 0.0, sxx = 0.0;
+  std::vector<double> y;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double w = 1.0 / (err[i] * err[i]);
+    s += w;
+    sx += w * x[i];
+    sxx += w * x[i] * x[i];
+    y.push_back(0.8105 - 0.296 * x[i]);
+  }
+  const double delta = s * sxx - sx * sx;
+  const LineFit f = fit_line(x, y, err);
+  REQUIRE(f.quality.status == FitStatus::kOk);
+  CHECK_FALSE(f.quality.errors_scaled);
+  CHECK(f.quality.p_value == Approx(1.0));
+  CHECK(f.intercept.error == Approx(std::sqrt(sxx / delta)).epsilon(1e-9));
+  CHECK(f.slope.error == Approx(std::sqrt(s / delta)).epsilon(1e-9));
+  // The points pushed 2 sigma off the line in a U (+, -, -, +), which no line absorbs.
+  std::vector<double> noisy = y;
+  for (std::size_t i = 0; i < x.size(); ++i) noisy[i] += (i % 3 == 0 ? 2.0 : -2.0) * err[i];
+  const LineFit g = fit_line(x, noisy, err);
+  REQUIRE(g.quality.status == FitStatus::kOk);
+  const double ratio = g.quality.chi_squared / static_cast<double>(g.quality.dof);
+  REQUIRE(ratio > 1.0);
+  CHECK(g.quality.errors_scaled);
+  CHECK(g.slope.error == Approx(std::sqrt(s / delta * ratio)).epsilon(1e-9));
+}
+
 TEST_CASE("line fits: error bars cover the truth about 68% of the time", "[analysis]") {
   // 12 points: dof = 10, expected coverage P(|t_10| < 1) = 0.66 with residual scaling.
   const auto x = linspace(0.0, 0.04, 12);

@@ -79,12 +79,17 @@ std::vector<double> standard_errors(FitQuality& quality, std::vector<double>& co
       return errors;
     }
   } else {
-    const double scale = quality.chi_squared / static_cast<double>(quality.dof);
+    const double ratio = quality.chi_squared / static_cast<double>(quality.dof);
     if (errors_given && std::isfinite(quality.chi_squared))
       quality.p_value = gsl_cdf_chisq_Q(quality.chi_squared, static_cast<double>(quality.dof));
-    for (double& c : covariance) c *= scale;
+    // With the data's errors given, only scatter beyond them widens the errors (the PDG
+    // scale factor S = sqrt(chi^2 / dof) when above 1): residuals that happen to be small
+    // must not shrink the errors below what the data's errors imply.
+    const bool scaled = !errors_given || !(ratio <= 1.0);
+    if (scaled)
+      for (double& c : covariance) c *= ratio;
     quality.status = FitStatus::kOk;
-    quality.errors_scaled = true;
+    quality.errors_scaled = scaled;
   }
   for (std::size_t k = 0; k < parameters; ++k)
     errors[k] = std::sqrt(covariance[k * parameters + k]);

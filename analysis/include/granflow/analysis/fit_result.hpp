@@ -5,13 +5,17 @@
 /// silent number: when the status is not usable the parameters are NaN.
 ///
 /// Standard errors (all fits): sqrt of the diagonal of the parameter covariance
-/// C = (J^T W J)^-1 scaled by chi^2 / dof, J the Jacobian of the model (the design matrix
-/// for linear models), W = diag(1 / sigma_i^2) when the points' errors sigma_i are given,
-/// else W = 1; dof = points - parameters. This is the usual least-squares estimate
-/// (e.g. Press et al., Numerical Recipes, 2nd ed., sec. 15.4 and 15.5; the GSL manual,
-/// "Least-Squares Fitting"): it is honest whether or not the given errors are to scale.
-/// With as many points as parameters (dof = 0) chi^2 / dof is undefined: the errors then
-/// come from the data errors alone (C unscaled), or are NaN when no errors were given.
+/// C = (J^T W J)^-1, J the Jacobian of the model (the design matrix for linear models),
+/// W = diag(1 / sigma_i^2) when the points' errors sigma_i are given, else W = 1; dof =
+/// points - parameters (Press et al., Numerical Recipes, 2nd ed., sec. 15.4 and 15.5; the
+/// GSL manual, "Least-Squares Fitting"). Without errors C is scaled by chi^2 / dof, the
+/// only estimate of the noise. With errors C is scaled by chi^2 / dof only when that is
+/// above 1 (the Particle Data Group's scale factor, PDG Review of Particle Physics,
+/// "Introduction", sec. 5.2.2): scatter beyond the errors widens them, but residuals that
+/// happen to be small (chi^2 / dof = 0.01 is not rare with 2 dof) do not shrink them below
+/// what the data's errors imply. With as many points as parameters (dof = 0) chi^2 / dof
+/// is undefined: the errors then come from the data errors alone (C unscaled), or are NaN
+/// when no errors were given.
 #include <cstddef>
 #include <limits>
 #include <optional>
@@ -34,7 +38,7 @@ struct Estimate {
 inline Estimate estimate_of(const MeanSem& m) { return {m.mean, m.sem}; }
 
 enum class FitStatus {
-  kOk,                 ///< fitted; errors from the covariance scaled by chi^2 / dof
+  kOk,                 ///< fitted; errors from the covariance (scaled as above)
   kExactlyDetermined,  ///< points == parameters: values exact, errors from data errors only
   kTooFewPoints,       ///< fewer points than parameters (or than the method needs)
   kInvalidInput,       ///< sizes differ, values not finite, errors not positive, ...
@@ -70,6 +74,7 @@ struct FitQuality {
   /// (Press et al., Numerical Recipes, 2nd ed., sec. 15.2; GSL gsl_cdf_chisq_Q); else NaN.
   double p_value = kNaN;
   bool errors_scaled = false;  ///< true when the covariance was scaled by chi^2 / dof
+                               ///< (no errors given, or chi^2 / dof > 1)
   bool usable() const { return analysis::usable(status); }
 };
 
