@@ -465,6 +465,72 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   fs::remove_all(tmp);
 }
 
+TEST_CASE("the fidelity table tests the tau laws' linearity by their chi^2 probability",
+          "[report]") {
+  // The fixture's fits with both tau laws made usable lines: tau_1's with chi^2 probability
+  // 0.01 (not linear at the 5 % level), tau_2's with 0.5 and an intercept 1.5 of its errors
+  // from 0 (linear, finiteness not shown); and again with tau_1's at 0.3 and 4 sigma (both).
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-linearity-test-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  const std::string fixture = data + "/study/tasks/fit-S-fixture";
+  const nlohmann::json original = nlohmann::json::parse(read_file(fixture + "/fits.json"));
+  auto law = [](double intercept, double error, double p) {
+    return nlohmann::json{{"intercept", {{"value", intercept}, {"error", error}}},
+                          {"slope", {{"value", 4.0}, {"error", 1.0}}},
+                          {"quality",
+                           {{"status", "ok"},
+                            {"usable", true},
+                            {"reason", ""},
+                            {"points", 5},
+                            {"dof", 3},
+                            {"r_squared", 0.9},
+                            {"chi_squared", 1.0},
+                            {"p_value", p},
+                            {"rms_residual", 0.01},
+                            {"errors_scaled", false}}}};
+  };
+  RealFileSystem files;
+  auto verdicts = [&](const nlohmann::json& tau1_law, const nlohmann::json& tau2_law) {
+    nlohmann::json doc = original;
+    doc["laws"]["tau1_vs_distance"] = tau1_law;
+    doc["laws"]["tau2_vs_distance_3_2"] = tau2_law;
+    fs::remove_all(tmp);
+    fs::create_directories(tmp / "work");
+    fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+    write_file_atomic((tmp / "work" / "tasks" / "fit-S-fixture" / "fits.json").string(),
+                      doc.dump());
+    const nlohmann::json task = {
+        {"id", "fixture"},
+        {"kind", "report"},
+        {"work", (tmp / "work").string()},
+        {"reports", (tmp / "reports").string()},
+        {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
+        {"identity", {{"engine", "granflow 0.1.0"}}},
+        {"params",
+         {{"study", "linearity"},
+          {"title", ""},
+          {"report", {{"figures", false}, {"paper_reference", "H1"}}},
+          {"manifest", nlohmann::json::object()},
+          {"manifest_sha256", "fixture"}}}};
+    fs::create_directories(tmp / "task");
+    run_report_task(task, (tmp / "task").string(), files);
+    return read_file((tmp / "reports" / "tables" / "fidelity_S.csv").string());
+  };
+  const std::string first = verdicts(law(0.05, 0.01, 0.01), law(0.3, 0.2, 0.5));
+  INFO(first);
+  CHECK(first.find(",differs: not linear (chi^2 p = 0.01); intercept 5.0 sigma above 0\n") !=
+        std::string::npos);
+  CHECK(first.find(",linear (chi^2 p = 0.5); intercept 1.5 sigma from 0: finiteness not "
+                   "shown\n") != std::string::npos);
+  const std::string second = verdicts(law(0.04, 0.01, 0.3), law(0.3, 0.2, 0.5));
+  INFO(second);
+  CHECK(second.find(",agrees: linear (chi^2 p = 0.3) and finite at phi*_G (intercept 4.0 sigma "
+                    "above 0)\n") != std::string::npos);
+  fs::remove_all(tmp);
+}
+
 TEST_CASE("base64 is RFC 4648's", "[report]") {
   // The test vectors of RFC 4648, section 10.
   CHECK(base64("").empty());

@@ -603,14 +603,32 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
       t.rows.push_back({name, "yes", "—", "not measured"});
       continue;
     }
+    // Linear: the line's chi^2 probability with the taus' errors (the bootstrap's) at least
+    // kLinearP, the usual 5 % test (no probability with two points or without errors).
+    // Finite: the intercept two of its errors above zero.
+    constexpr double kLinearP = 0.05;
     const double n = l->intercept.value / l->intercept.error;
-    t.rows.push_back(
-        {name, "yes",
-         "slope " + pm(l->slope) + ", intercept " + pm(l->intercept) + ", r^2 " +
-             number(l->quality.r_squared, "%.3f") + ", " + std::to_string(l->quality.points) +
-             " state points",
-         n >= 2.0 ? "agrees: finite at phi*_G (intercept " + number(n, "%.1f") + " sigma above 0)"
-                  : "intercept " + number(n, "%.1f") + " sigma from 0: finiteness not shown"});
+    const double p = l->quality.p_value;
+    const std::string finite = "intercept " + number(n, "%.1f") + " sigma " +
+                               (n >= 2.0 ? "above 0" : "from 0: finiteness not shown");
+    std::string verdict_text;
+    if (std::isfinite(p) && p < kLinearP) {
+      verdict_text = "differs: not linear (chi^2 p = " + number(p, "%.2g") + "); " + finite;
+    } else if (!std::isfinite(p)) {
+      verdict_text = (n >= 2.0 ? "finite at phi*_G (" : "") + finite + (n >= 2.0 ? ")" : "") +
+                     "; linearity not tested (" + std::to_string(l->quality.points) +
+                     " state points)";
+    } else if (n >= 2.0) {
+      verdict_text = "agrees: linear (chi^2 p = " + number(p, "%.2g") + ") and finite at phi*_G (" +
+                     finite + ")";
+    } else {
+      verdict_text = "linear (chi^2 p = " + number(p, "%.2g") + "); " + finite;
+    }
+    t.rows.push_back({name, "yes",
+                      "slope " + pm(l->slope) + ", intercept " + pm(l->intercept) + ", r^2 " +
+                          number(l->quality.r_squared, "%.3f") + ", " +
+                          std::to_string(l->quality.points) + " state points",
+                      verdict_text});
   }
   t.rows.push_back(
       {"the maximum of phi_c lies above phi* (at finite I_c)", "yes",
