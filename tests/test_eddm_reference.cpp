@@ -176,22 +176,26 @@ TEST_CASE("calendar and heap sorters give the linear scan's minimum under any up
   HeapSorter heap;
   CalendarSorter calendar;
   std::vector<double> time(n);
+  // The calendar keeps its nodes and times in the disks' records (disk_record.hpp); the heap
+  // and the linear scan ignore them.
+  std::vector<DiskRecord> records(n);
+  DiskRecord* rec = records.data();
   Rng rng(17);
   auto set = [&](std::uint32_t d, double t) {
     time[d] = t;
-    ref.update(d, t);
-    heap.update(d, t);
-    calendar.update(d, t);
+    ref.update(rec, d, t);
+    heap.update(rec, d, t);
+    calendar.update(rec, d, t);
   };
   for (int round = 0; round < 2; ++round) {
-    ref.reset(n);
-    heap.reset(n);
-    calendar.reset(n);
+    ref.reset(rec, n);
+    heap.reset(rec, n);
+    calendar.reset(rec, n);
     for (std::uint32_t d = 0; d < n; ++d) set(d, d % 7 == 0 ? kNever : uniform01(rng));
     std::size_t agree = 0, steps = 0, finite = 0;
     for (int step = 0; step < 60000; ++step, ++steps) {
-      const std::uint32_t top = ref.top();
-      agree += heap.top() == top && calendar.top() == top;
+      const std::uint32_t top = ref.top(rec);
+      agree += heap.top(rec) == top && calendar.top(rec) == top;
       const double now = time[top];
       finite += now != kNever;
       if (now == kNever) {  // everything idle: revive all

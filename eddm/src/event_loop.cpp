@@ -65,35 +65,37 @@ Event Simulation::next_wrap(std::uint32_t i) const {
 }
 
 template <class List>
-void Simulation::consider(List& list, const Flight& fi, bool wall_i, std::uint32_t j, double sx,
-                          double sy, Event& best) {
-  if (wall_i && response_[j].inv_mass == 0.0) return;  // walls are rigid: no wall-wall contacts
-  const double t = contact_time(fi, disks_.flight(j), sx, sy, growth_);
+void Simulation::consider(const List& list, const Flight& fi, bool wall_i, std::uint32_t j,
+                          double sx, double sy, Event& best) const {
+  const DiskRecord& rj = disks_.records()[j];  // (all in its scan line but the inverse mass)
+  if (wall_i && rj.inv_mass == 0.0) return;    // walls are rigid: no wall-wall contacts
+  const double t = contact_time(fi, rj.flight, sx, sy, growth_);
   if (t < best.time) {
     best.time = t;
     best.partner = j;
-    best.partner_events = list.count(j);
+    best.partner_events = list.count(disks_.records(), j);
     best.kind = EventKind::kCollision;
   }
 }
 
 template <class Sched, class List>
 void Simulation::schedule(Sched& sched, List& list, std::uint32_t i) {
-  Event best = best_collision_[i];
+  Event best = best_collision(i);
   if (const Event c = sched.next_crossing(i, disks_); c.time < best.time) best = c;
   if (const Event w = next_wrap(i); w.time < best.time) best = w;
   best.time = std::max(best.time, disks_.now());  // never schedule into the past
-  list.schedule(i, best);
+  list.schedule(disks_.records(), i, best);
 }
 
 template <class Sched, class List>
 void Simulation::predict(Sched& sched, List& list, std::uint32_t i) {
   Event best;
   const Flight fi = disks_.flight(i);
-  const bool wall = response_[i].inv_mass == 0.0;
-  sched.for_each_neighbour(
-      i, [&](std::uint32_t j, double sx, double sy) { consider(list, fi, wall, j, sx, sy, best); });
-  best_collision_[i] = best;
+  const bool wall = disks_.records()[i].inv_mass == 0.0;
+  sched.for_each_neighbour(i, disks_, [&](std::uint32_t j, double sx, double sy) {
+    consider(list, fi, wall, j, sx, sy, best);
+  });
+  set_best_collision(i, best);
   schedule(sched, list, i);
 }
 
@@ -102,21 +104,21 @@ void Simulation::predict_after_crossing(Sched& sched, List& list, std::uint32_t 
   // Disk i has not changed since its last prediction. If its best collision is still fresh it
   // is still the earliest over the old block (partners that changed since have predicted
   // their pair with i themselves); only the three new cells need testing.
-  Event best = best_collision_[i];
-  if (list.stale(best)) return predict(sched, list, i);
+  Event best = best_collision(i);
+  if (list.stale(disks_.records(), best)) return predict(sched, list, i);
   const Flight fi = disks_.flight(i);
-  const bool wall = response_[i].inv_mass == 0.0;
-  sched.for_each_new_neighbour(i, d, [&](std::uint32_t j, double sx, double sy) {
+  const bool wall = disks_.records()[i].inv_mass == 0.0;
+  sched.for_each_new_neighbour(i, d, disks_, [&](std::uint32_t j, double sx, double sy) {
     consider(list, fi, wall, j, sx, sy, best);
   });
-  best_collision_[i] = best;
+  set_best_collision(i, best);
   schedule(sched, list, i);
 }
 
 void Simulation::predict_all() {
   dispatch([&](auto& sched, auto& list) {
-    list.reset(disks_.size());
-    best_collision_.assign(disks_.size(), Event{});
+    list.reset(disks_.records(), disks_.size());
+    for (std::uint32_t i = 0; i < disks_.size(); ++i) set_best_collision(i, Event{});
     for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(sched, list, i);
   });
 }
@@ -125,16 +127,16 @@ template <class Sched, class List>
 void Simulation::handle(Sched& sched, List& list, std::uint32_t i, const Event& e) {
   switch (e.kind) {
     case EventKind::kCollision: {
-      if (list.stale(e)) break;
+      if (list.stale(disks_.records(), e)) break;
       const std::uint32_t j = e.partner;
       collide(i, j);
-      list.invalidate(i);
-      list.invalidate(j);
+      list.invalidate(disks_.records(), i);
+      list.invalidate(disks_.records(), j);
       predict(sched, list, j);
       break;
     }
     case EventKind::kCrossing:
-      if (!sched.cross(i, static_cast<Direction>(e.partner)))
+      if (!sched.cross(i, static_cast<Direction>(e.partner), disks_))
         fail("disk id " + std::to_string(disks_.id(i)) + " left the cell through a wall");
       return predict_after_crossing(sched, list, i, static_cast<Direction>(e.partner));
     case EventKind::kWrap: {
@@ -145,10 +147,10 @@ void Simulation::handle(Sched& sched, List& list, std::uint32_t i, const Event& 
                         : e.partner == kMinusY ? cell_.box_height
                                                : 0;
       disks_.shift(i, dx, dy);
-      sched.wrap(i, static_cast<Direction>(e.partner));
+      sched.wrap(i, static_cast<Direction>(e.partner), disks_);
       // The stored state changed (same trajectory, new stamp): events with i are predicted
       // afresh, so every path computes them from the same stored states.
-      list.invalidate(i);
+      list.invalidate(disks_.records(), i);
       break;
     }
     case EventKind::kNone:
@@ -163,8 +165,8 @@ void Simulation::run_loop(Sched& sched, List& list, double stop, std::uint64_t m
                                    ? UINT64_MAX
                                    : totals_.collisions + max_collisions;
   while (totals_.collisions < target) {
-    const std::uint32_t i = list.next();
-    const Event e = list.event(i);
+    const std::uint32_t i = list.next(disks_.records());
+    const Event e = list.event(disks_.records(), i);
     if (!(e.time < stop) || e.kind == EventKind::kNone) break;
     disks_.set_now(e.time);
     ++events_;
@@ -198,19 +200,21 @@ bool Simulation::collide(std::uint32_t i, std::uint32_t j) {
     disks_.set_velocity(j, vxj, vyj, wj);
     return false;
   }
-  Response& qi = response_[i];
-  Response& qj = response_[j];
+  const double inv_mass_i = disks_.records()[i].inv_mass;
+  const double inv_mass_j = disks_.records()[j].inv_mass;
+  DiskTail& qi = disks_.tail(i);  // inverse inertia, mass, TC memory
+  DiskTail& qj = disks_.tail(j);
   const double dist = std::sqrt(dx * dx + dy * dy);
   const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
   const double grow = 1.0 + growth_ * now;
   const double ri = disks_.radius(i) * grow, rj = disks_.radius(j) * grow;
-  const bool flowing_i = qi.inv_mass > 0.0, flowing_j = qj.inv_mass > 0.0;
+  const bool flowing_i = inv_mass_i > 0.0, flowing_j = inv_mass_j > 0.0;
   const bool tc_elastic = model_.tc > 0.0 && ((flowing_i && now - qi.last_collision < model_.tc) ||
                                               (flowing_j && now - qj.last_collision < model_.tc));
   ContactKinematics k;
   k.gn = b / dist;  // approach rate of the surfaces (growth included)
   k.gt = dvx * tx + dvy * ty - (ri * wi + rj * wj);
-  k.inv_mass = qi.inv_mass + qj.inv_mass;
+  k.inv_mass = inv_mass_i + inv_mass_j;
   k.inv_rotation = ri * ri * qi.inv_inertia + rj * rj * qj.inv_inertia;
   // TC (Luding & McNamara 1998): the normal restitution becomes 1; Walton's tangential rule
   // keeps mu_p and beta_0 unless tc_friction is off (collision_rule.hpp, docs/crosscheck.md).
@@ -221,9 +225,9 @@ bool Simulation::collide(std::uint32_t i, std::uint32_t j) {
   const double jx = J.normal * nx + J.tangential * tx, jy = J.normal * ny + J.tangential * ty;
   kinetic_add(i, -1.0);
   kinetic_add(j, -1.0);
-  disks_.set_velocity(i, vxi + jx * qi.inv_mass, vyi + jy * qi.inv_mass,
+  disks_.set_velocity(i, vxi + jx * inv_mass_i, vyi + jy * inv_mass_i,
                       wi - ri * J.tangential * qi.inv_inertia);
-  disks_.set_velocity(j, vxj - jx * qj.inv_mass, vyj - jy * qj.inv_mass,
+  disks_.set_velocity(j, vxj - jx * inv_mass_j, vyj - jy * inv_mass_j,
                       wj - rj * J.tangential * qj.inv_inertia);
   kinetic_add(i, 1.0);
   kinetic_add(j, 1.0);
@@ -264,7 +268,7 @@ void Simulation::record_collision(std::uint32_t i, std::uint32_t j, double jx, d
   }
   // Impulse of the grain on a wall disk: -J if j is the wall, +J if i is.
   for (const auto& [w, sign] : {std::pair{j, -1.0}, std::pair{i, 1.0}}) {
-    if (response_[w].inv_mass != 0.0) continue;  // a grain (the body array is read for walls only)
+    if (disks_.records()[w].inv_mass != 0.0) continue;  // a grain (body is read for walls only)
     const Body b = disks_.body(w);
     ++t.wall_collisions;
     (b == Body::kTopWall ? t.top_x : t.bottom_x) += sign * jx;
@@ -277,7 +281,7 @@ void Simulation::record_collision(std::uint32_t i, std::uint32_t j, double jx, d
 }
 
 void Simulation::kinetic_add(std::uint32_t i, double sign) {
-  const double m = sign * response_[i].mass;
+  const double m = sign * disks_.tail(i).mass;
   if (m == 0.0) return;  // a wall
   const double vx = disks_.vx(i), vy = disks_.vy(i);
   sxx_ += m * vx * vx;

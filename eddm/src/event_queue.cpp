@@ -5,7 +5,7 @@
 
 namespace granflow::eddm {
 
-void HeapSorter::reset(std::size_t n) {
+void HeapSorter::reset(DiskRecord*, std::size_t n) {
   storage_.assign(n + 4, Node{kNever, 0});
   // Align node 1 (the root's first child) to 64 bytes: 16-byte nodes, so skip 0..3 nodes.
   const auto address = reinterpret_cast<std::uintptr_t>(storage_.data() + 1);
@@ -52,8 +52,13 @@ void HeapSorter::sift_down(std::uint32_t at) {
   where_[node.disk] = at;
 }
 
-void CalendarSorter::reset(std::size_t n) {
-  node_.assign(n, Node{});
+void CalendarSorter::reset(DiskRecord* rec, std::size_t n) {
+  rec_ = rec;
+  size_ = static_cast<std::uint32_t>(n);
+  for (std::uint32_t d = 0; d < size_; ++d) {
+    rec[d].event.time = kNever;
+    rec[d].calendar = {kIdle, kNil, kNil};
+  }
   head_.assign(std::max<std::size_t>(16, 2 * n), kNil);
   overflow_ = kNil;
   tree_.clear();
@@ -61,23 +66,26 @@ void CalendarSorter::reset(std::size_t n) {
   built_ = false;
 }
 
-void CalendarSorter::update(std::uint32_t disk, double time) {
+void CalendarSorter::update(DiskRecord* rec, std::uint32_t disk, double time) {
+  rec_ = rec;
   if (!built_) {
-    node_[disk].time = time;
+    rec[disk].event.time = time;
     return;
   }
+  // remove() reads the node only (where the disk is, its neighbours), never a time.
   remove(disk);
-  node_[disk].time = time;
+  rec[disk].event.time = time;
   insert(disk);
 }
 
-std::uint32_t CalendarSorter::top() {
+std::uint32_t CalendarSorter::top(DiskRecord* rec) {
+  rec_ = rec;
   if (!built_) build();
   while (tree_.empty()) {
     if (current_ + 1 < head_.size()) {
       std::uint32_t& head = head_[++current_];
       for (std::uint32_t d = head; d != kNil;) {
-        const std::uint32_t next = node_[d].next;
+        const std::uint32_t next = node(d).next;
         tree_push(d);
         d = next;
       }
@@ -93,8 +101,8 @@ std::uint32_t CalendarSorter::top() {
 
 void CalendarSorter::build() {
   built_ = true;
-  for (std::uint32_t d = 0; d < node_.size(); ++d)
-    if (node_[d].time != kNever) link(overflow_, d, kOverflow);
+  for (std::uint32_t d = 0; d < size_; ++d)
+    if (time(d) != kNever) link(overflow_, d, kOverflow);
   if (overflow_ != kNil) start_year();
 }
 
@@ -105,9 +113,9 @@ void CalendarSorter::start_year() {
   // (The median, not the mean: a few times far ahead must not widen the buckets.)
   lookahead_.clear();
   double earliest = kNever;
-  for (std::uint32_t d = overflow_; d != kNil; d = node_[d].next) {
-    earliest = std::min(earliest, node_[d].time);
-    lookahead_.push_back(node_[d].time);
+  for (std::uint32_t d = overflow_; d != kNil; d = node(d).next) {
+    earliest = std::min(earliest, time(d));
+    lookahead_.push_back(time(d));
   }
   const auto middle = lookahead_.begin() + static_cast<std::ptrdiff_t>(lookahead_.size() / 2);
   std::nth_element(lookahead_.begin(), middle, lookahead_.end());
@@ -118,20 +126,21 @@ void CalendarSorter::start_year() {
   std::uint32_t d = overflow_;
   overflow_ = kNil;
   while (d != kNil) {
-    const std::uint32_t next = node_[d].next;
-    node_[d].where = kIdle;
+    const std::uint32_t next = node(d).next;
+    node(d).where = kIdle;
     insert(d);
     d = next;
   }
 }
 
 void CalendarSorter::insert(std::uint32_t disk) {
-  Node& nd = node_[disk];
-  if (nd.time == kNever) {
+  CalendarNode& nd = node(disk);
+  const double t = time(disk);
+  if (t == kNever) {
     nd.where = kIdle;
     return;
   }
-  const double q = (nd.time - base_) / width_;  // monotone in the time
+  const double q = (t - base_) / width_;  // monotone in the time
   if (q < static_cast<double>(current_) + 1.0)
     tree_push(disk);
   else if (q < static_cast<double>(head_.size())) {
@@ -143,49 +152,49 @@ void CalendarSorter::insert(std::uint32_t disk) {
 }
 
 void CalendarSorter::remove(std::uint32_t disk) {
-  const std::uint32_t w = node_[disk].where;
+  const std::uint32_t w = node(disk).where;
   if (w == kTree)
     tree_remove(disk);
   else if (w == kOverflow)
     unlink(overflow_, disk);
   else if (w != kIdle)
     unlink(head_[w], disk);
-  node_[disk].where = kIdle;
+  node(disk).where = kIdle;
 }
 
 void CalendarSorter::link(std::uint32_t& head, std::uint32_t disk, std::uint32_t where) {
-  Node& nd = node_[disk];
+  CalendarNode& nd = node(disk);
   nd.where = where;
   nd.prev = kNil;
   nd.next = head;
-  if (head != kNil) node_[head].prev = disk;
+  if (head != kNil) node(head).prev = disk;
   head = disk;
 }
 
 void CalendarSorter::unlink(std::uint32_t& head, std::uint32_t disk) {
-  const Node& nd = node_[disk];
+  const CalendarNode& nd = node(disk);
   if (nd.prev != kNil)
-    node_[nd.prev].next = nd.next;
+    node(nd.prev).next = nd.next;
   else
     head = nd.next;
-  if (nd.next != kNil) node_[nd.next].prev = nd.prev;
+  if (nd.next != kNil) node(nd.next).prev = nd.prev;
 }
 
 void CalendarSorter::tree_push(std::uint32_t disk) {
-  node_[disk].where = kTree;
+  node(disk).where = kTree;
   tree_.push_back(disk);
-  node_[disk].pos = static_cast<std::uint32_t>(tree_.size() - 1);
-  sift_up(node_[disk].pos);
+  node(disk).prev = static_cast<std::uint32_t>(tree_.size() - 1);
+  sift_up(node(disk).prev);
 }
 
 void CalendarSorter::tree_remove(std::uint32_t disk) {
-  const std::uint32_t at = node_[disk].pos;
+  const std::uint32_t at = node(disk).prev;
   const std::uint32_t last = tree_.back();
   tree_.pop_back();
   if (last == disk) return;
   place(at, last);
   sift_up(at);
-  sift_down(node_[last].pos);
+  sift_down(node(last).prev);
 }
 
 void CalendarSorter::sift_up(std::uint32_t at) {
@@ -213,7 +222,7 @@ void CalendarSorter::sift_down(std::uint32_t at) {
   place(at, d);
 }
 
-std::uint32_t LinearSorter::top() const {
+std::uint32_t LinearSorter::top(DiskRecord*) const {
   std::uint32_t best = 0;
   for (std::uint32_t k = 1; k < time_.size(); ++k)
     if (time_[k] < time_[best]) best = k;

@@ -92,10 +92,8 @@ Simulation::Simulation(Configuration config, const CollisionModel& model, const 
         exact_text(2.0 * reach_) + " d");
   if (!(options_.max_collision_rate >= 0.0))
     throw InputError("eddm: max_collision_rate must be >= 0 (0: off)");
-  const std::vector<double> last = parse_tc_memory(tc_recent, p);
-  response_.resize(last.size());
-  for (std::size_t i = 0; i < last.size(); ++i) response_[i].last_collision = last[i];
-  rebuild(std::move(p));
+  std::vector<double> last = parse_tc_memory(tc_recent, p);
+  rebuild(std::move(p), std::move(last));
   guard_time_ = time();
   guard_next_ = totals_.collisions + std::max<std::uint64_t>(1000, 10 * flowing_);
 }
@@ -127,7 +125,7 @@ Particles Simulation::bring_to_clock() {
   integrate_kinetic();
   const double elapsed = disks_.synchronize();
   epoch_ += elapsed;
-  for (Response& r : response_) r.last_collision -= elapsed;
+  for (std::size_t i = 0; i < disks_.size(); ++i) disks_.tail(i).last_collision -= elapsed;
   kinetic_time_ = 0.0;
   Particles p = disks_.extract();
   if (growth_ != 0.0) {
@@ -139,7 +137,24 @@ Particles Simulation::bring_to_clock() {
   return p;
 }
 
-void Simulation::rebuild(Particles p) {
+std::vector<double> Simulation::tc_memory() const {
+  std::vector<double> last(disks_.size());
+  for (std::size_t i = 0; i < last.size(); ++i) last[i] = disks_.tail(i).last_collision;
+  return last;
+}
+
+Event Simulation::best_collision(std::uint32_t i) const {
+  const DiskRecord& r = disks_.records()[i];
+  return {r.best.time, r.best.partner, r.best.partner_events, r.best_kind};
+}
+
+void Simulation::set_best_collision(std::uint32_t i, const Event& e) {
+  DiskRecord& r = disks_.records()[i];
+  r.best = {e.time, e.partner, e.partner_events};
+  r.best_kind = e.kind;
+}
+
+void Simulation::rebuild(Particles p, std::vector<double> last) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.x[i] = cell_.wrap_x(p.x[i]);
     p.y[i] = cell_.wrap_y(p.y[i]);
@@ -148,26 +163,26 @@ void Simulation::rebuild(Particles p) {
   use_cells_ = options_.scheduler == SchedulerKind::kCells && cells_.build(cell_, disks_, reach_);
   if (use_cells_) {
     // Disks in grid order for locality (a stable order, so a restart repeats it).
-    const std::vector<std::uint32_t> order = cells_.bin_order();
+    const std::vector<std::uint32_t> order = cells_.bin_order(disks_);
     p = disks_.extract();
     p.permute(order);
     disks_.reset(std::move(p));
-    std::vector<Response> permuted(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) permuted[k] = response_[order[k]];
-    response_.swap(permuted);
+    std::vector<double> permuted(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) permuted[k] = last[order[k]];
+    last.swap(permuted);
     cells_.build(cell_, disks_, reach_);
   } else {
     all_pairs_.build(cell_, disks_, reach_);
   }
   flowing_ = 0;
-  response_.resize(disks_.size());
   for (std::size_t i = 0; i < disks_.size(); ++i) {
     const bool flowing = disks_.body(i) == Body::kFlowing;
     flowing_ += flowing;
-    Response& r = response_[i];
-    r.inv_mass = flowing ? 1.0 / disks_.mass(i) : 0.0;
-    r.inv_inertia = flowing ? 1.0 / disks_.inertia(i) : 0.0;
-    r.mass = flowing ? disks_.mass(i) : 0.0;
+    disks_.records()[i].inv_mass = flowing ? 1.0 / disks_.mass(i) : 0.0;
+    DiskTail& t = disks_.tail(i);
+    t.inv_inertia = flowing ? 1.0 / disks_.inertia(i) : 0.0;
+    t.mass = flowing ? disks_.mass(i) : 0.0;
+    t.last_collision = last[i];
   }
   recompute_kinetic();
   predict_all();
@@ -178,7 +193,10 @@ void Simulation::recompute_kinetic() {
   for (std::uint32_t i = 0; i < disks_.size(); ++i) kinetic_add(i, 1.0);
 }
 
-void Simulation::synchronize() { rebuild(bring_to_clock()); }
+void Simulation::synchronize() {
+  Particles p = bring_to_clock();
+  rebuild(std::move(p), tc_memory());
+}
 
 void Simulation::set_wall_speed(double top_vx) {
   Particles p = bring_to_clock();
@@ -186,14 +204,14 @@ void Simulation::set_wall_speed(double top_vx) {
   walls_.bottom_vx = -top_vx;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.body[i] != Body::kFlowing) p.vx[i] = p.body[i] == Body::kTopWall ? top_vx : -top_vx;
-  rebuild(std::move(p));
+  rebuild(std::move(p), tc_memory());
 }
 
 void Simulation::set_growth_rate(double rate) {
   if (!std::isfinite(rate) || rate < 0.0) throw InputError("eddm: growth rate must be >= 0");
   Particles p = bring_to_clock();
   growth_ = rate;
-  rebuild(std::move(p));
+  rebuild(std::move(p), tc_memory());
 }
 
 void Simulation::scale_velocities(double factor) {
@@ -204,7 +222,7 @@ void Simulation::scale_velocities(double factor) {
       p.vy[i] *= factor;
       p.omega[i] *= factor;
     }
-  rebuild(std::move(p));
+  rebuild(std::move(p), tc_memory());
 }
 
 void Simulation::set_model(const CollisionModel& model) {
@@ -275,9 +293,10 @@ double Simulation::momentum_y() const {
 double Simulation::max_overlap() const {
   double worst = 0.0;
   auto scan = [&](const auto& sched) {
+    const DiskRecord* rec = disks_.records();
     for (std::uint32_t i = 0; i < disks_.size(); ++i)
-      sched.for_each_neighbour(i, [&](std::uint32_t j, double sx, double sy) {
-        if (response_[i].inv_mass == 0.0 && response_[j].inv_mass == 0.0) return;
+      sched.for_each_neighbour(i, disks_, [&](std::uint32_t j, double sx, double sy) {
+        if (rec[i].inv_mass == 0.0 && rec[j].inv_mass == 0.0) return;
         const double dx = x(i) - x(j) + sx, dy = y(i) - y(j) + sy;
         worst = std::max(worst, radius(i) + radius(j) - std::sqrt(dx * dx + dy * dy));
       });
@@ -320,7 +339,7 @@ Configuration Simulation::configuration() const {
     q.id.push_back(id(i));
     q.body.push_back(body(i));
     // TC memory: only collisions recent enough to matter from the clock on.
-    const double last = response_[i].last_collision;
+    const double last = disks_.tail(i).last_collision;
     if (model_.tc > 0.0 && disks_.now() - last < model_.tc) {
       if (!recent.empty()) recent.push_back(',');
       recent.append(std::to_string(id(i))).push_back(':');

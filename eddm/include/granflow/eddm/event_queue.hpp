@@ -3,11 +3,15 @@
 /// The future event list: one predicted event per disk, sorted by time, with cheap
 /// invalidation by per-disk event counters. Three sorters, one tie rule: a calendar queue
 /// (O(1) per event), a binary heap (O(log N)) and a linear scan (the reference, DynamO's
-/// ReferenceFEL).
+/// ReferenceFEL). The event list keeps each disk's event and event count, and the calendar its
+/// node, in the disk's record (disk_record.hpp: the record of one disk is two cache lines for
+/// everything an event touches of it), so their calls take the records; the heap and the
+/// linear scan keep their own arrays and ignore them.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "granflow/eddm/disk_record.hpp"
 #include "granflow/eddm/kinematics.hpp"
 
 namespace granflow::eddm {
@@ -35,8 +39,8 @@ struct Event {
 /// measured no faster than d = 2 up to N = 65536.
 class HeapSorter {
  public:
-  void reset(std::size_t n);
-  void update(std::uint32_t disk, double time) {
+  void reset(DiskRecord*, std::size_t n);
+  void update(DiskRecord*, std::uint32_t disk, double time) {
     const std::uint32_t at = where_[disk];
     Node* heap = storage_.data() + offset_;
     const double old = heap[at].time;
@@ -46,7 +50,7 @@ class HeapSorter {
     else
       sift_down(at);
   }
-  std::uint32_t top() const { return storage_[offset_].disk; }
+  std::uint32_t top(DiskRecord*) const { return storage_[offset_].disk; }
 
  private:
   struct alignas(16) Node {
@@ -82,24 +86,27 @@ class HeapSorter {
 /// top() after reset()) w is set to about two events per bucket from the lookaheads of the
 /// scheduled times, so a sudden drop of the event rate costs one year of empty buckets, a
 /// sudden rise a larger tree until the year ends; nb = 2 N.
+///
+/// Storage: a disk's node (CalendarNode: where its time is, its list neighbours or its tree
+/// position) is in its record, and the time it is sorted by is the record's event.time, which
+/// update() stores (the event list has stored the same): an update touches the disk's own
+/// record line, which the event has touched already, instead of a node array of its own.
+/// Every public call takes the records of disks 0 .. n - 1 (the same ones each time, or their
+/// copies: the calendar keeps no pointer to them between calls).
 class CalendarSorter {
  public:
-  void reset(std::size_t n);
-  void update(std::uint32_t disk, double time);
-  std::uint32_t top();
+  void reset(DiskRecord* rec, std::size_t n);
+  void update(DiskRecord* rec, std::uint32_t disk, double time);
+  std::uint32_t top(DiskRecord* rec);
 
  private:
   static constexpr std::uint32_t kNil = 0xffffffffu;
   // Where a disk's time is: a bucket index < nb, or one of these.
   static constexpr std::uint32_t kTree = 0xfffffffeu, kOverflow = 0xfffffffdu, kIdle = 0xfffffffcu;
-  struct Node {
-    double time = kNever;
-    std::uint32_t where = kIdle;             // a bucket, kTree, kOverflow or kIdle
-    std::uint32_t next = kNil, prev = kNil;  // in the bucket or overflow list
-    std::uint32_t pos = 0;                   // in the tree
-  };
+  CalendarNode& node(std::uint32_t disk) { return rec_[disk].calendar; }
+  double time(std::uint32_t disk) const { return rec_[disk].event.time; }
   bool before(std::uint32_t a, std::uint32_t b) const {
-    return node_[a].time < node_[b].time || (node_[a].time == node_[b].time && a < b);
+    return time(a) < time(b) || (time(a) == time(b) && a < b);
   }
   void insert(std::uint32_t disk);
   void remove(std::uint32_t disk);
@@ -111,12 +118,13 @@ class CalendarSorter {
   void sift_down(std::uint32_t at);
   void place(std::uint32_t at, std::uint32_t disk) {
     tree_[at] = disk;
-    node_[disk].pos = at;
+    node(disk).prev = at;  // (the tree position)
   }
   void start_year();  // overflow -> a new year from its earliest time
   void build();       // the first top() after reset()
 
-  std::vector<Node> node_;
+  DiskRecord* rec_ = nullptr;        // the records of the current public call, set at its start
+  std::uint32_t size_ = 0;           // disks
   std::vector<std::uint32_t> head_;  // bucket lists
   std::uint32_t overflow_ = kNil;
   std::vector<std::uint32_t> tree_;
@@ -130,9 +138,9 @@ class CalendarSorter {
 /// (same tie rule as HeapSorter). O(N) per query; slow and obviously correct.
 class LinearSorter {
  public:
-  void reset(std::size_t n) { time_.assign(n, kNever); }
-  void update(std::uint32_t disk, double time) { time_[disk] = time; }
-  std::uint32_t top() const;
+  void reset(DiskRecord*, std::size_t n) { time_.assign(n, kNever); }
+  void update(DiskRecord*, std::uint32_t disk, double time) { time_[disk] = time; }
+  std::uint32_t top(DiskRecord*) const;
 
  private:
   std::vector<double> time_;
@@ -147,29 +155,39 @@ class LinearSorter {
 ///   - next() is the owner of the earliest event; a stale one is discarded by the caller,
 ///     which re-predicts its owner. For any pair, the earlier of the two owners' events is
 ///     no later than the pair's next contact, so the earliest fresh event is the next event.
+/// Storage: each disk's event (EventSlot and kind) and event count are in its record
+/// (disk_record.hpp: the count in the scan line, where a prediction reads it for a new best
+/// partner, the event beside the calendar node); every call takes the records of disks
+/// 0 .. n - 1. The list itself keeps only the sorter.
 template <class Sorter>
 class EventList {
  public:
-  void reset(std::size_t n) {
-    events_.assign(n, Event{});
-    count_.assign(n, 0);
-    sorter_.reset(n);
+  void reset(DiskRecord* rec, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      rec[i].event = EventSlot{};
+      rec[i].event_kind = EventKind::kNone;
+      rec[i].count = 0;
+    }
+    sorter_.reset(rec, n);
   }
-  void schedule(std::uint32_t disk, const Event& e) {
-    events_[disk] = e;
-    sorter_.update(disk, e.time);
+  void schedule(DiskRecord* rec, std::uint32_t disk, const Event& e) {
+    DiskRecord& r = rec[disk];
+    r.event = {e.time, e.partner, e.partner_events};
+    r.event_kind = e.kind;
+    sorter_.update(rec, disk, e.time);
   }
-  std::uint32_t next() { return sorter_.top(); }
-  const Event& event(std::uint32_t disk) const { return events_[disk]; }
-  void invalidate(std::uint32_t disk) { ++count_[disk]; }
-  std::uint32_t count(std::uint32_t disk) const { return count_[disk]; }
-  bool stale(const Event& e) const {
-    return e.kind == EventKind::kCollision && count_[e.partner] != e.partner_events;
+  std::uint32_t next(DiskRecord* rec) { return sorter_.top(rec); }
+  Event event(const DiskRecord* rec, std::uint32_t disk) const {
+    const DiskRecord& r = rec[disk];
+    return {r.event.time, r.event.partner, r.event.partner_events, r.event_kind};
+  }
+  void invalidate(DiskRecord* rec, std::uint32_t disk) { ++rec[disk].count; }
+  std::uint32_t count(const DiskRecord* rec, std::uint32_t disk) const { return rec[disk].count; }
+  bool stale(const DiskRecord* rec, const Event& e) const {
+    return e.kind == EventKind::kCollision && rec[e.partner].count != e.partner_events;
   }
 
  private:
-  std::vector<Event> events_;
-  std::vector<std::uint32_t> count_;
   Sorter sorter_;
 };
 

@@ -176,8 +176,8 @@ class Simulation {
   template <class Sched, class List>
   void predict_after_crossing(Sched& sched, List& list, std::uint32_t i, Direction d);
   template <class List>
-  void consider(List& list, const Flight& fi, bool wall_i, std::uint32_t j, double sx, double sy,
-                Event& best);
+  void consider(const List& list, const Flight& fi, bool wall_i, std::uint32_t j, double sx,
+                double sy, Event& best) const;
   template <class Sched, class List>
   void schedule(Sched& sched, List& list, std::uint32_t i);
   template <class Sched, class List>
@@ -195,8 +195,11 @@ class Simulation {
   void integrate_kinetic();
   /// Brings every disk to the clock and restarts local time; the disks come out for editing.
   Particles bring_to_clock();
-  /// Wraps, orders and bins the disks and predicts every event afresh.
-  void rebuild(Particles p);
+  /// Wraps, orders and bins the disks and predicts every event afresh; \a last is the TC
+  /// memory (DiskTail::last_collision) in the order of \a p.
+  void rebuild(Particles p, std::vector<double> last);
+  /// The disks' TC memory in index order (after bring_to_clock(): for rebuild()).
+  std::vector<double> tc_memory() const;
   void recompute_kinetic();
   [[noreturn]] void fail(const std::string& cause) const;
   /// The inelastic-collapse guard (Options::max_collision_rate), once per window.
@@ -216,16 +219,12 @@ class Simulation {
   double epoch_ = 0.0;   // absolute time of local time 0
   double growth_ = 0.0;  // radius growth rate, in gamma_w
   double reach_ = 0.0;   // grid cell side lower bound, in d
-  // What a collision reads and writes of each disk besides its flight, in one 32-byte block
-  // (one cache line) instead of four arrays; walls have inv_mass = inv_inertia = 0.
-  struct alignas(32) Response {
-    double inv_mass = 0.0;        // in 1/m_p
-    double inv_inertia = 0.0;     // in 1/(m_p d^2)
-    double mass = 0.0;            // in m_p (0 for walls: they carry no kinetic stress)
-    double last_collision = 0.0;  // local time of the disk's last collision (TC model)
-  };
-  std::vector<Response> response_;
-  std::vector<Event> best_collision_;  // earliest collision found at the last prediction
+  // The disks' per-disk state is in disks_'s records (disk_record.hpp): the simulation's own
+  // fields there are the inverse mass and the best collision (each record's second line) and
+  // the inverse inertia, mass and TC memory (each disk's tail); walls have inv_mass =
+  // inv_inertia = mass = 0.
+  Event best_collision(std::uint32_t i) const;
+  void set_best_collision(std::uint32_t i, const Event& e);
 
   bool use_cells_ = false;
   CellScheduler cells_;
