@@ -144,8 +144,12 @@ void CalendarSorter::insert(std::uint32_t disk) {
   if (q < static_cast<double>(current_) + 1.0)
     tree_push(disk);
   else if (q < static_cast<double>(head_.size())) {
+    // Pushed to the front of its bucket's list, singly linked: the front disk's node is not
+    // touched (a bucket holds about two disks, so removal walks it instead).
     const auto b = static_cast<std::uint32_t>(q);
-    link(head_[b], disk, b);
+    nd.where = b;
+    nd.next = head_[b];
+    head_[b] = disk;
   } else {
     link(overflow_, disk, kOverflow);
   }
@@ -157,8 +161,11 @@ void CalendarSorter::remove(std::uint32_t disk) {
     tree_remove(disk);
   else if (w == kOverflow)
     unlink(overflow_, disk);
-  else if (w != kIdle)
-    unlink(head_[w], disk);
+  else if (w != kIdle) {
+    std::uint32_t* at = &head_[w];  // the bucket's list, singly linked
+    while (*at != disk) at = &node(*at).next;
+    *at = node(disk).next;
+  }
   node(disk).where = kIdle;
 }
 

@@ -53,13 +53,14 @@ struct EventSlot {
 };
 
 /// A disk's node in the event calendar (CalendarSorter): where its time is (a bucket, the
-/// tree, the overflow list or nowhere), and its neighbours in a bucket or overflow list; in
-/// the tree (a list node has no tree position and a tree node no list), prev holds its
-/// position there. The time it is sorted by is the record's event.time.
+/// tree, the overflow list or nowhere), the next disk of its bucket or overflow list, and
+/// the previous one in the overflow list (bucket lists are singly linked); in the tree
+/// (a tree node is in no list), prev holds its position there. The time it is sorted by is
+/// the record's event.time.
 struct CalendarNode {
   std::uint32_t where = 0;
   std::uint32_t next = 0;
-  std::uint32_t prev = 0;  ///< in a list: the previous disk; in the tree: the position
+  std::uint32_t prev = 0;  ///< overflow list: the previous disk; tree: the position
 };
 
 struct alignas(64) DiskRecord {
