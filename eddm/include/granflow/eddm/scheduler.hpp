@@ -114,9 +114,8 @@ class AllPairsScheduler {
         for (int ox = -1; ox <= 1; ++ox) f(j, ox * length_, oy * height_);
     }
   }
-  template <class F>
-  void for_each_new_neighbour(std::uint32_t, Direction, const DiskStreams&, F&&) const {
-  }  // never crosses
+  template <class F>  // never crosses
+  void for_each_new_neighbour(std::uint32_t, Direction, const DiskStreams&, F&&) const {}
   Event next_crossing(std::uint32_t, const DiskStreams&) const { return {}; }
   bool cross(std::uint32_t, Direction, DiskStreams&) { return true; }
   void wrap(std::uint32_t, Direction, DiskStreams&) const {}

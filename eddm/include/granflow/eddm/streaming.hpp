@@ -34,8 +34,9 @@ class DiskStreams {
   /// Takes the disks; the clock and every stamp at local time 0. The records are resized to
   /// the disks (the other components' fields kept when the number is unchanged).
   void reset(Particles disks);
-  /// Gives the disks back; the records stay (their flights stale) until the next reset().
-  /// Throws std::logic_error unless in_sync().
+  /// Gives the disks back; the records stay (their flights stale) until the next reset(),
+  /// and until then only records() and tail() may be used. Throws std::logic_error unless
+  /// in_sync().
   Particles extract();
 
   std::size_t size() const { return rec_.size(); }
