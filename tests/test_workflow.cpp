@@ -318,6 +318,56 @@ TEST_CASE("a cell may have state points of its own", "[workflow][manifest]") {
                                                  "targets"));
 }
 
+TEST_CASE("a cell may have a reversal protocol of its own", "[workflow][manifest]") {
+  // The taller cell's tau_2 is longer, so its half period (and here its cycles) differ; the
+  // other cell keeps every task identity, and the keys /protocol does not override are its.
+  json j = smoke();
+  j["cells"] =
+      json::array({{{"name", "S"}, {"N", 150}, {"L", 15}}, {{"name", "T"}, {"N", 200}, {"L", 15}}});
+  const auto before = ids(j);
+  const Study base = study_of(j);
+  j["cells"][1]["protocol"] = {{"half_period", 2 * base.protocol.half_period},
+                               {"cycles", base.protocol.cycles + 1}};
+  const Study s = study_of(j);
+  CHECK(s.cells[0].half_period == base.protocol.half_period);
+  CHECK(s.cells[1].half_period == 2 * base.protocol.half_period);
+  CHECK(s.cells[1].cycles == base.protocol.cycles + 1);
+  CHECK(s.cells[1].cycles_per_chunk == base.protocol.cycles_per_chunk);
+  const auto after = ids(j);
+  for (const auto& [name, id] : after)
+    if (name.find(" S/") != std::string::npos || name == "fit S") {
+      INFO(name);
+      CHECK(before.at(name) == id);
+    }
+  const TaskGraph g = build_graph(s);
+  std::size_t t_chunks = 0, s_chunks = 0;
+  for (const Task& t : g.tasks) {
+    if (t.kind == "reversal") {
+      const bool tall = t.label.rfind("T/", 0) == 0;
+      (tall ? t_chunks : s_chunks) += t.params["cycles"].get<std::size_t>();
+      CHECK(t.params["half_period"].get<double>() == (tall ? 2 : 1) * base.protocol.half_period);
+      // The sample times run to the cell's own half period.
+      CHECK(t.params["times"].back().get<double>() == (tall ? 2 : 1) * base.protocol.half_period);
+    }
+    if (t.kind == "fit")  // the tau laws' rule (half period > 10 tau_2) takes the cell's
+      CHECK(t.params["half_period"].get<double>() ==
+            (t.label == "T" ? 2 : 1) * base.protocol.half_period);
+  }
+  const std::size_t points = s.cells[1].points.pressures.size();
+  CHECK(t_chunks == points * (base.protocol.cycles + 1));
+  CHECK(s_chunks == points * base.protocol.cycles);
+  CHECK(task_count(s) >= g.tasks.size());
+  // Validated by the cell's own pointer.
+  j["cells"][1]["protocol"]["half_period"] = -1;
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/cells/1/protocol/half_period"));
+  j["cells"][1]["protocol"]["half_period"] = 2;  // shorter than the sampling
+  j["sampling"]["last"] = 3;
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/cells/1/protocol/half_period: 2 is shorter "
+                                                 "than the sampling"));
+  j["cells"][1]["protocol"] = {{"replicas", 2}};
+  CHECK_THROWS_WITH(study_of(j), Catch::Contains("/cells/1/protocol/replicas"));
+}
+
 TEST_CASE("the wall model reaches the preparation task", "[workflow][walls]") {
   // The prepare task of a tiny cell, run for real in a fake file system: with bulk walls
   // its summary carries the bulk run, and the state differs from the deposit walls'.

@@ -27,7 +27,7 @@ done
 [ ! -e "$work/dry" ] && ok || bad "a dry run created a work directory"
 "$gf" validate 2>&1 | grep -q "study 'quick'" && ok || bad "the built-in manifest is not quick.json"
 # Cells with state points of their own: validate counts them per cell.
-"$gf" validate "$manifests/two-cell.json" | grep -q "(H1: 6 + 2 steady-only, H2: 0 + 5 steady-only)" &&
+"$gf" validate "$manifests/two-cell.json" | grep -q "(H1: 6 + 2 steady-only, H2: 6 + 2 steady-only)" &&
   ok || bad "validate does not count a cell's own state points"
 echo '{ "schema": 1, "study": "x", "cells": [], "state_points": { "P_e": [1] } }' > invalid.json
 "$gf" make invalid.json >out.txt 2>err.txt

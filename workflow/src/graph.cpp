@@ -75,8 +75,8 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                std::vector<std::size_t>& report_inputs) {
   const std::string prefix = variant.empty() ? "" : variant + "/";
   const ProtocolSpec& pr = study.protocol;
-  const std::vector<double> times = study.sampling.times(pr.half_period);
   for (const CellSpec& cell : study.cells) {
+    const std::vector<double> times = study.sampling.times(cell.half_period);
     std::vector<std::size_t> aggregates;
     json cell_json = {{"N", cell.flowing},
                       {"L", cell.length},
@@ -138,15 +138,16 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
       std::vector<std::size_t> chunks;
       for (std::size_t r = 0; r < (steady_only ? 0 : pr.replicas); ++r) {
         std::size_t previous = is;
-        for (std::size_t first = 0, c = 0; first < pr.cycles; first += pr.cycles_per_chunk, ++c) {
-          const std::size_t cycles = std::min(pr.cycles_per_chunk, pr.cycles - first);
+        for (std::size_t first = 0, c = 0; first < cell.cycles;
+             first += cell.cycles_per_chunk, ++c) {
+          const std::size_t cycles = std::min(cell.cycles_per_chunk, cell.cycles - first);
           // Only the first chunk of a replica uses its seed (a perturbation of the steady state).
           const std::uint64_t seed =
               (c == 0 && r > 0) ? derived_seed(study.seed, point + "/replica/" + std::to_string(r))
                                 : 0;
           Task chunk{"reversal",
                      point + "/r" + std::to_string(r) + "/c" + std::to_string(c),
-                     {{"half_period", pr.half_period},
+                     {{"half_period", cell.half_period},
                       {"cycles", cycles},
                       {"first_cycle", first},
                       {"replica_seed", seed},
@@ -155,7 +156,7 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
                      {previous},
                      "",
                      static_cast<double>(n) *
-                         steps_for(m, 2.0 * pr.half_period * static_cast<double>(cycles))};
+                         steps_for(m, 2.0 * cell.half_period * static_cast<double>(cycles))};
           previous = add(chunk);
           chunks.push_back(previous);
         }
@@ -181,7 +182,7 @@ void add_cells(const Study& study, const std::string& variant, Add& add,
               {"steady_values", study.analysis["steady_values"]},
               {"phi_G_range", study.analysis["phi_G_range"]},
               {"loose_points_in_mu_fit", study.analysis["loose_points_in_mu_fit"]},
-              {"half_period", study.protocol.half_period},
+              {"half_period", cell.half_period},
               {"seed", derived_seed(study.seed, "bootstrap/" + cell.name)}},
              aggregates,
              "",

@@ -358,6 +358,14 @@ Study study_of(json doc, const std::string& source) {
   s.protocol.cycles = pr["cycles"].get<std::size_t>();
   s.protocol.cycles_per_chunk = pr["cycles_per_chunk"].get<std::size_t>();
   s.protocol.replicas = pr["replicas"].get<std::size_t>();
+  for (std::size_t i = 0; i < s.cells.size(); ++i) {
+    const json& c = doc["cells"][i];
+    const json own = c.contains("protocol") ? c["protocol"] : json::object();
+    CellSpec& cell = s.cells[i];
+    cell.half_period = own.value("half_period", s.protocol.half_period);
+    cell.cycles = own.value("cycles", s.protocol.cycles);
+    cell.cycles_per_chunk = own.value("cycles_per_chunk", s.protocol.cycles_per_chunk);
+  }
   s.protocol.phi_tolerance = pr["phi_G_tolerance"].get<double>();
   s.protocol.gap_speed = pr["gap_speed"].get<double>();
   const json& sa = doc["sampling"];
@@ -366,21 +374,30 @@ Study study_of(json doc, const std::string& source) {
   s.sampling.count = sa["count"].get<std::size_t>();
   s.sampling.spacing = sa["spacing"].get<std::string>();
   s.sampling.bins = sa["bins"].get<std::size_t>();
-  const double last = s.sampling.last > 0.0 ? s.sampling.last : s.protocol.half_period;
-  if (last > s.protocol.half_period)
-    v.fail("/protocol/half_period",
-           number_text(s.protocol.half_period) +
-               " is shorter than the sampling, which lasts until /sampling/last = " +
-               number_text(last));
-  if (s.sampling.first >= last)
-    v.fail("/sampling/first", "must come before the last sample time " + number_text(last));
+  // The pointer of a cell's half period: its own key, or /protocol's.
+  auto half_period_key = [&](std::size_t i) {
+    const json& c = doc["cells"][i];
+    return c.contains("protocol") && c["protocol"].contains("half_period")
+               ? "/cells/" + std::to_string(i) + "/protocol/half_period"
+               : std::string("/protocol/half_period");
+  };
+  for (std::size_t i = 0; i < s.cells.size() || i == 0; ++i) {
+    const double half = i < s.cells.size() ? s.cells[i].half_period : s.protocol.half_period;
+    const std::string key = i < s.cells.size() ? half_period_key(i) : "/protocol/half_period";
+    const double last = s.sampling.last > 0.0 ? s.sampling.last : half;
+    if (last > half)
+      v.fail(key, number_text(half) +
+                      " is shorter than the sampling, which lasts until /sampling/last = " +
+                      number_text(last));
+    if (s.sampling.first >= last)
+      v.fail("/sampling/first", "must come before the last sample time " + number_text(last));
+  }
   // What the steady and reversal tasks check against the time step of each state point
   // (shear rate 1): refused here, not in the middle of `make`.
   {
     ReversalSpec reversal;
-    reversal.half_period = s.protocol.half_period;
-    reversal.times = s.sampling.times(s.protocol.half_period);
     reversal.bins = s.sampling.bins;
+    std::string half_key = "/protocol/half_period";
     auto check_steps = [&](double pe, bool steady_only) {
       Material probe = s.material;
       probe.stiffness = s.stiffness_for(pe);
@@ -403,10 +420,14 @@ Study study_of(json doc, const std::string& source) {
       try {
         reversal.validate(1.0, dt);
       } catch (const InputError& e) {
-        v.fail("/protocol/half_period", e.what() + at);
+        v.fail(half_key, e.what() + at);
       }
     };
-    for (const CellSpec& cell : s.cells) {
+    for (std::size_t i = 0; i < s.cells.size(); ++i) {
+      const CellSpec& cell = s.cells[i];
+      reversal.half_period = cell.half_period;
+      reversal.times = s.sampling.times(cell.half_period);
+      half_key = half_period_key(i);
       for (double pe : cell.points.pressures) check_steps(pe, false);
       for (double pe : cell.points.steady_pressures) check_steps(pe, true);
     }
@@ -501,13 +522,14 @@ std::size_t task_count(const Study& study) {
   for (const Study& v : study.variants) runs.push_back(&v);
   for (const Study* s : runs) {
     const ProtocolSpec& p = s->protocol;
-    const std::size_t chunks = (p.cycles + p.cycles_per_chunk - 1) / p.cycles_per_chunk;
     // Saturating: a study this large is refused anyway.
-    const double per_point = 3.0 + static_cast<double>(chunks) * static_cast<double>(p.replicas);
     double total = 0.0;
-    for (const CellSpec& c : s->cells)
+    for (const CellSpec& c : s->cells) {
+      const std::size_t chunks = (c.cycles + c.cycles_per_chunk - 1) / c.cycles_per_chunk;
+      const double per_point = 3.0 + static_cast<double>(chunks) * static_cast<double>(p.replicas);
       total += 1.0 + static_cast<double>(c.points.pressures.size()) * per_point +
                3.0 * static_cast<double>(c.points.steady_pressures.size());
+    }
     n += total > 1e15 ? static_cast<std::size_t>(1e15) : static_cast<std::size_t>(total);
   }
   return n;

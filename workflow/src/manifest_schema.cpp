@@ -88,6 +88,12 @@ const std::vector<SchemaKey>& manifest_schema() {
     keys.insert(keys.end(), more.begin(), more.end());
   };
   append(state_point_keys("/cells/*/state_points", true));
+  append({
+    {"/cells/*/protocol", "object", "", "", -kBig, kBig, false, "", "", "this cell's own reversal protocol, instead of /protocol's for the keys it gives (the half period must exceed 10 tau_2, and tau_2 grows with the cell's height)"},
+    ranged("/cells/*/protocol/half_period", "number", "", "", reversal("half_period"), "as /protocol/half_period, for this cell"),
+    ranged("/cells/*/protocol/cycles", "integer", "", "", reversal("cycles"), "as /protocol/cycles, for this cell"),
+    ranged("/cells/*/protocol/cycles_per_chunk", "integer", "", "", reversal("cycles"), "as /protocol/cycles_per_chunk, for this cell"),
+  });
   append(state_point_keys("/state_points", false));
   const std::vector<SchemaKey> rest = {
     {"/material", "object", "", "{}", -kBig, kBig, false, "", "", "the grains' material"},

@@ -54,6 +54,11 @@ struct CellSpec {
   double initial_phi = 0.45;       ///< area fraction of the random start
   /// Its state points: /cells/*/state_points if it has them, else the study's.
   StatePointSet points;
+  /// Its reversal protocol: /cells/*/protocol's keys where given, else /protocol's (the
+  /// paper's rule, a half period above 10 tau_2, is per cell: tau_2 grows with H).
+  double half_period = 20.0;         ///< strain between reversals
+  std::size_t cycles = 10;           ///< reversal cycles per state point
+  std::size_t cycles_per_chunk = 5;  ///< cycles per reversal task
 };
 
 /// Times after each reversal at which profiles are sampled, in 1/gamma_w (strain).
