@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "granflow/engine/material.hpp"
 #include "granflow/engine/protocols.hpp"
@@ -381,9 +382,12 @@ Study study_of(json doc, const std::string& source) {
                ? "/cells/" + std::to_string(i) + "/protocol/half_period"
                : std::string("/protocol/half_period");
   };
-  for (std::size_t i = 0; i < s.cells.size() || i == 0; ++i) {
-    const double half = i < s.cells.size() ? s.cells[i].half_period : s.protocol.half_period;
-    const std::string key = i < s.cells.size() ? half_period_key(i) : "/protocol/half_period";
+  // Each cell's half period against the sampling (a study without cells: /protocol's).
+  std::vector<std::pair<double, std::string>> halves;
+  for (std::size_t i = 0; i < s.cells.size(); ++i)
+    halves.emplace_back(s.cells[i].half_period, half_period_key(i));
+  if (halves.empty()) halves.emplace_back(s.protocol.half_period, "/protocol/half_period");
+  for (const auto& [half, key] : halves) {
     const double last = s.sampling.last > 0.0 ? s.sampling.last : half;
     if (last > half)
       v.fail(key, number_text(half) +
@@ -397,8 +401,7 @@ Study study_of(json doc, const std::string& source) {
   {
     ReversalSpec reversal;
     reversal.bins = s.sampling.bins;
-    std::string half_key = "/protocol/half_period";
-    auto check_steps = [&](double pe, bool steady_only) {
+    auto check_steps = [&](double pe, bool steady_only, const std::string& half_key) {
       Material probe = s.material;
       probe.stiffness = s.stiffness_for(pe);
       const std::string at = " (at P_e = " + number_text(pe) + ")";
@@ -427,9 +430,8 @@ Study study_of(json doc, const std::string& source) {
       const CellSpec& cell = s.cells[i];
       reversal.half_period = cell.half_period;
       reversal.times = s.sampling.times(cell.half_period);
-      half_key = half_period_key(i);
-      for (double pe : cell.points.pressures) check_steps(pe, false);
-      for (double pe : cell.points.steady_pressures) check_steps(pe, true);
+      for (double pe : cell.points.pressures) check_steps(pe, false, half_period_key(i));
+      for (double pe : cell.points.steady_pressures) check_steps(pe, true, half_period_key(i));
     }
   }
   s.analysis = doc["analysis"];

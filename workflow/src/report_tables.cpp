@@ -615,7 +615,7 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
     if (std::isfinite(p) && p < kLinearP) {
       verdict_text = "differs: not linear (chi^2 p = " + number(p, "%.2g") + "); " + finite;
     } else if (!std::isfinite(p)) {
-      verdict_text = (n >= 2.0 ? "finite at phi*_G (" : "") + finite + (n >= 2.0 ? ")" : "") +
+      verdict_text = (n >= 2.0 ? "finite at phi*_G (" + finite + ")" : finite) +
                      "; linearity not tested (" + std::to_string(l->quality.points) +
                      " state points)";
     } else if (n >= 2.0) {
