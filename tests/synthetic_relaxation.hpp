@@ -11,6 +11,10 @@
 // with the steady values on the paper's laws: phi_inf = phi* - m I_c and mu(I_c) the paper's
 // mu(I) (mu1 = 0.277, mu2 = 0.85, I0 = 0.364; phi* = 0.813, m = 0.28). The rise is twice as
 // fast as tau_1, so from t_max + 3 tau_1 on the tail is one exponential to 1e-4.
+//
+// Optionally I_c relaxes too, I_c(t) = I (1 + a exp(-t / tau2)), and then tau_c = P mu(I_c(t))
+// (1 - Delta mu(t)): mu_c is on mu(I) once Delta mu has died out; phi_c may be put on phi(I)
+// as well, phi_c(t) = phi* - m I_c(t) + offset, or keep its bump (+ offset), off phi(I).
 #include <cmath>
 #include <vector>
 
@@ -33,14 +37,24 @@ struct SyntheticPoint {
   double correlation_time = 0.2;
   /// Wall pressure, a constant factor times P_c (the walls carry the same P on average).
   double wall_factor = 1.0;
+  double inertial_amplitude = 0.0;  ///< a of I_c(t) (0: I_c constant)
+  bool phi_on_law = false;          ///< phi_c(t) = phi* - m I_c(t) + offset
+  double phi_offset = 0.0;          ///< the law's misfit at this state point
 
   double tau_rise() const { return 0.5 * tau1; }
   double phi_inf() const { return phi_star - m * inertial; }
   double mu_inf() const { return analysis::mu_of_i(analysis::kPaperMuOfI, inertial); }
-  double shear_rate() const { return inertial * std::sqrt(pressure / density); }
+  double inertial_at(double t) const {
+    return inertial * (1.0 + inertial_amplitude * std::exp(-t / tau2));
+  }
+  double shear_rate() const { return inertial * std::sqrt(pressure / density); }  ///< steady
+  double shear_rate(double t) const { return inertial_at(t) * std::sqrt(pressure / density); }
+  /// mu_c(t) / (1 - Delta mu(t)): mu(I_c(t)).
+  double mu_law(double t) const { return analysis::mu_of_i(analysis::kPaperMuOfI, inertial_at(t)); }
   double delta_mu(double t) const { return delta0 * std::exp(-t / tau1); }
   double phi(double t) const {
-    return phi_inf() + bump * (std::exp(-t / tau2) - std::exp(-t / tau_rise()));
+    if (phi_on_law) return phi_star - m * inertial_at(t) + phi_offset;
+    return phi_inf() + bump * (std::exp(-t / tau2) - std::exp(-t / tau_rise())) + phi_offset;
   }
   /// The maximum of phi(t): d/dt = 0.
   double t_max() const {
@@ -84,8 +98,8 @@ inline analysis::CentralCycles synthetic_cycles(const SyntheticPoint& s,
       const double p = s.pressure * (1.0 + s.noise_p * n_p[j]);
       c.phi_c.values.push_back(s.phi(t[j]) + s.noise_phi * n_phi[j]);
       c.pressure.values.push_back(p);
-      c.shear_rate.values.push_back(s.shear_rate() * (1.0 + s.noise_gamma * n_g[j]));
-      c.shear_stress.values.push_back(p * s.mu_inf() *
+      c.shear_rate.values.push_back(s.shear_rate(t[j]) * (1.0 + s.noise_gamma * n_g[j]));
+      c.shear_stress.values.push_back(p * s.mu_law(t[j]) *
                                       (1.0 - s.delta_mu(t[j]) + s.noise_mu * n_mu[j]));
       c.wall_pressure.values.push_back(s.wall_factor * p);
     }

@@ -151,3 +151,137 @@ TEST_CASE("the relaxed plateau of every half period gives the steady values", "[
   const CentralCycles c = granflow::test::synthetic_cycles(SyntheticPoint{}, kTimes, 4, rng);
   CHECK_FALSE(relaxed_plateau(kTimes, c, 16.0, 1.0).usable());
 }
+
+namespace {
+
+/// The plain mean of f over the sample times in [from, to): the departures' definition,
+/// evaluated on the closed forms of the synthetic point.
+template <class F>
+double window_mean(double from, double to, F f) {
+  double sum = 0.0;
+  int n = 0;
+  for (double t : kTimes)
+    if (t >= from && t < to) {
+      sum += f(t);
+      ++n;
+    }
+  return sum / n;
+}
+
+constexpr double kEnd = 1e300;
+
+}  // namespace
+
+TEST_CASE("the departures from the steady laws: zero on the law, the closed form off it",
+          "[analysis]") {
+  // Noiseless half periods with I_c relaxing: mu_c on mu(I) but for the first phase's
+  // Delta mu, phi_c on phi(I) up to a constant misfit, or off it by its bump.
+  SyntheticPoint s;
+  s.noise_phi = s.noise_mu = s.noise_p = s.noise_gamma = 0.0;
+  s.inertial_amplitude = -0.4;
+  s.phi_offset = 0.002;  // the law's misfit at this state point: it must cancel
+  const LocalLaws laws{kPaperMuOfI, s.phi_star, s.m};
+  const double t2 = 0.8, t3 = 2.8, plateau = 9.0;  // second phase [t2, t3), plateau t >= 9
+  const SampleRange first = samples_between(kTimes, 0.0, s.t_max());
+  const SampleRange second = samples_between(kTimes, t2, t3);
+  const SampleRange steady = samples_between(kTimes, plateau, kEnd);
+  CHECK(first.begin == 0);
+  CHECK(kTimes[second.begin] >= t2);
+  CHECK(kTimes[second.begin - 1] < t2);
+  CHECK(kTimes[second.end - 1] < t3);
+  CHECK(steady.end == kTimes.size());
+  BootstrapOptions b;
+  b.resamples = 20;
+  auto off_mu = [&](double t) { return -s.mu_law(t) * s.delta_mu(t); };
+  auto off_phi_bump = [&](double t) { return s.phi(t) - (s.phi_star - s.m * s.inertial_at(t)); };
+  for (const bool on_law : {true, false}) {
+    s.phi_on_law = on_law;
+    Rng rng(3);
+    const CentralCycles c = granflow::test::synthetic_cycles(s, kTimes, 6, rng);
+    const LawDepartures d = law_departures(kTimes, c, laws, s.density, first, second, steady, b);
+    for (const BootstrapEstimate* e :
+         {&d.mu_first, &d.mu_second, &d.phi_second, &d.phi_relaxation}) {
+      REQUIRE(e->quality.usable());
+      CHECK(e->standard_error == Approx(0.0).margin(1e-12));  // identical half periods
+    }
+    const double mu_steady = window_mean(plateau, kEnd, off_mu);
+    CHECK(d.mu_first.value ==
+          Approx(window_mean(0.0, s.t_max(), off_mu) - mu_steady).epsilon(1e-9));
+    CHECK(d.mu_second.value == Approx(window_mean(t2, t3, off_mu) - mu_steady).epsilon(1e-9));
+    CHECK(d.phi_relaxation.value ==
+          Approx(window_mean(t2, t3, [&](double t) { return s.phi(t); }) -
+                 window_mean(plateau, kEnd, [&](double t) { return s.phi(t); }))
+              .epsilon(1e-9));
+    if (on_law) {
+      CHECK(d.phi_second.value == Approx(0.0).margin(1e-12));
+      CHECK(d.phi_relaxation.value > 5e-4);  // phi_c relaxes, all of it along phi(I)
+    } else {
+      CHECK(d.phi_second.value ==
+            Approx(window_mean(t2, t3, off_phi_bump) - window_mean(plateau, kEnd, off_phi_bump))
+                .epsilon(1e-9));
+      CHECK(d.phi_second.value > 1e-3);
+    }
+  }
+  // The first phase departs by much more than the second: Delta mu has died out by t2.
+  Rng rng(3);
+  const LawDepartures d =
+      law_departures(kTimes, granflow::test::synthetic_cycles(s, kTimes, 6, rng), laws, s.density,
+                     first, second, steady, b);
+  CHECK(std::abs(d.mu_first.value) > 50.0 * std::abs(d.mu_second.value));
+  // A window without samples is refused, not averaged over nothing.
+  const LawDepartures none =
+      law_departures(kTimes, granflow::test::synthetic_cycles(s, kTimes, 6, rng), laws, s.density,
+                     first, samples_between(kTimes, 3.0, 3.0), steady, b);
+  CHECK(none.phi_second.quality.status == FitStatus::kInvalidInput);
+}
+
+TEST_CASE("the bootstrap error of a departure is the closed form's for correlated noise",
+          "[analysis][coverage]") {
+  // phi_c with Ornstein-Uhlenbeck noise along t (sd s, correlation exp(-|dt| / tc)) on top
+  // of phi(I): D_phi = mean_W(n) - mean_P(n) per half period, averaged over H half periods,
+  // has the variance s^2 / H (S_WW / |W|^2 + S_PP / |P|^2 - 2 S_WP / (|W| |P|)), S_AB the
+  // sum of the correlations between the samples of A and B. The bootstrap's error must agree
+  // with it on average, and cover the truth (0) at its stated rate.
+  SyntheticPoint s;
+  s.noise_mu = s.noise_p = s.noise_gamma = 0.0;
+  s.noise_phi = 4.5e-3;
+  s.inertial_amplitude = -0.4;
+  s.phi_on_law = true;
+  const LocalLaws laws{kPaperMuOfI, s.phi_star, s.m};
+  const SampleRange first = samples_between(kTimes, 0.0, s.t_max());
+  const SampleRange second = samples_between(kTimes, 0.8, 2.8);
+  const SampleRange steady = samples_between(kTimes, 9.0, kEnd);
+  auto sum = [&](SampleRange a, SampleRange b) {
+    double v = 0.0;
+    for (std::size_t i = a.begin; i < a.end; ++i)
+      for (std::size_t j = b.begin; j < b.end; ++j)
+        v += std::exp(-std::abs(kTimes[i] - kTimes[j]) / s.correlation_time);
+    return v;
+  };
+  const double nw = static_cast<double>(second.size()), np = static_cast<double>(steady.size());
+  const std::size_t halves = 48;
+  const double closed =
+      s.noise_phi * std::sqrt((sum(second, second) / (nw * nw) + sum(steady, steady) / (np * np) -
+                               2.0 * sum(second, steady) / (nw * np)) /
+                              static_cast<double>(halves));
+  BootstrapOptions b;
+  b.resamples = 200;
+  Coverage cov;
+  double mean_error = 0.0;
+  Rng rng(11);
+  const int datasets = 40;
+  for (int k = 0; k < datasets; ++k) {
+    const CentralCycles c = granflow::test::synthetic_cycles(s, kTimes, halves, rng);
+    const LawDepartures d = law_departures(kTimes, c, laws, s.density, first, second, steady, b);
+    REQUIRE(d.phi_second.quality.usable());
+    cov.add({d.phi_second.value, d.phi_second.standard_error}, 0.0);
+    mean_error += d.phi_second.standard_error / datasets;
+    // mu_c has no noise and sits on mu(I) in the second phase.
+    CHECK(d.mu_second.standard_error < 1e-3 * std::abs(d.mu_first.value));
+  }
+  INFO("bootstrap error " << mean_error << ", closed form " << closed << ", coverage "
+                          << cov.fraction());
+  // The bootstrap's sd has a (H - 1) / H bias, 2 % at 48 half periods.
+  CHECK(mean_error == Approx(closed).epsilon(0.1));
+  CHECK(cov.fraction() == Approx(0.68).margin(0.17));
+}

@@ -211,6 +211,23 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
     CHECK(value(sp["I_c_mean_normal_stress"]) == Approx(value(sp["I_c"]) * std::sqrt(1.0 / 0.95)));
     CHECK(sp["in_phi_G_range"].get<bool>() == (k != 0));
     CHECK(sp["in_laws"].get<bool>() == (k != 0));
+    // I_c at the maximum: the synthetic I_c is constant. The second phase against the laws:
+    // mu_c on mu(I) (Delta mu has died out), phi_c off phi(I) by all of its relaxation
+    // (I_c does not move, so phi(I_c) explains none of it).
+    CHECK(within(sp["maximum"]["I_c"], tr.s.inertial, 4.0));
+    const json& q = sp["second_phase"];
+    INFO("second phase " << q);
+    const double from = sp["tail_start"].get<double>();
+    CHECK(q["from"].get<double>() == from);
+    CHECK(q["to"].get<double>() == Approx(from + 2.0 * value(sp["tau2"]["tau"])));
+    CHECK(q["samples"].get<std::size_t>() > 3);
+    auto d = [&](const char* key) {
+      return json{{"value", q[key]["value"]}, {"error", q[key]["standard_error"]}};
+    };
+    CHECK(within(d("mu"), 0.0));
+    CHECK(value(d("mu_first")) < -5.0 * error(d("mu_first")));  // mu_c below mu(I)
+    CHECK(value(d("phi")) > 3.0 * error(d("phi")));
+    CHECK(within(d("phi"), value(d("phi_relaxation"))));
   }
   CHECK(sps[0]["not_in_laws"].get<std::string>().find("fit range") != std::string::npos);
   const json& st = f["steady"];
@@ -257,6 +274,13 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   const json early = with("tail_delay", 1.0);
   CHECK(early["state_points"][3]["tail_start"] != ref["state_points"][3]["tail_start"]);
   CHECK(sp(early, 3, "tau2", "tau") != sp(ref, 3, "tau2", "tau"));
+  // second_phase_window: the window of the second phase's departures from the laws.
+  const json longer = with("second_phase_window", 4.0);
+  CHECK(longer["state_points"][3]["second_phase"]["to"] >
+        ref["state_points"][3]["second_phase"]["to"]);
+  CHECK(sp(longer, 3, "second_phase", "phi")["value"] !=
+        sp(ref, 3, "second_phase", "phi")["value"]);
+  CHECK(sp(longer, 3, "second_phase", "mu_first") == sp(ref, 3, "second_phase", "mu_first"));
   // tail_asymptote: tau_2 towards the plateau, whose error enters tau_2's.
   const json plateau = with("tail_asymptote", "plateau");
   CHECK(sp(plateau, 3, "tau2", "asymptote")["value"] == sp(ref, 3, "phi_c", "value"));

@@ -531,6 +531,90 @@ TEST_CASE("the fidelity table tests the tau laws' linearity by their chi^2 proba
   fs::remove_all(tmp);
 }
 
+TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per state point",
+          "[report]") {
+  // The fixture's three state points given I_c at the maximum and the departures from the
+  // laws (fits_document.hpp, "second_phase"): phi_c off phi(I) at all three; mu_c on mu(I) at
+  // all three, then off it at one (a departure of 5 of its errors). The fixture's own fits,
+  // from before either was recorded, say "not measured" (the reference report).
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-second-phase-test-" + std::to_string(::getpid()));
+  const std::string fixture = data + "/study/tasks/fit-S-fixture";
+  const nlohmann::json original = nlohmann::json::parse(read_file(fixture + "/fits.json"));
+  auto boot = [](double value, double error) {
+    return nlohmann::json{{"value", value},
+                          {"standard_error", error},
+                          {"lower", value - error},
+                          {"upper", value + error},
+                          {"resamples", 200},
+                          {"failed", 0},
+                          {"quality",
+                           {{"status", "ok"},
+                            {"usable", true},
+                            {"reason", ""},
+                            {"points", 200},
+                            {"dof", 0},
+                            {"r_squared", nullptr},
+                            {"rms_residual", nullptr},
+                            {"errors_scaled", false}}}};
+  };
+  RealFileSystem files;
+  auto tables = [&](double off_mu) {
+    nlohmann::json doc = original;
+    for (std::size_t k = 0; k < doc["state_points"].size(); ++k) {
+      nlohmann::json& sp = doc["state_points"][k];
+      sp["maximum"]["I_c"] = {{"value", 0.02 + 0.01 * static_cast<double>(k)}, {"error", 0.004}};
+      sp["second_phase"] = {{"from", 0.5},
+                            {"to", 1.5},
+                            {"samples", 9},
+                            {"mu_first", boot(-0.15, 0.01)},
+                            {"mu", boot(k == 1 ? off_mu : 0.005, 0.004)},
+                            {"phi", boot(0.004, 0.0005)},
+                            {"phi_relaxation", boot(0.005, 0.0005)}};
+    }
+    fs::remove_all(tmp);
+    fs::create_directories(tmp / "work");
+    fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+    write_file_atomic((tmp / "work" / "tasks" / "fit-S-fixture" / "fits.json").string(),
+                      doc.dump());
+    const nlohmann::json task = {
+        {"id", "fixture"},
+        {"kind", "report"},
+        {"work", (tmp / "work").string()},
+        {"reports", (tmp / "reports").string()},
+        {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
+        {"identity", {{"engine", "granflow 0.1.0"}}},
+        {"params",
+         {{"study", "second-phase"},
+          {"title", ""},
+          {"report", {{"figures", false}, {"paper_reference", "H1"}}},
+          {"manifest", nlohmann::json::object()},
+          {"manifest_sha256", "fixture"}}}};
+    fs::create_directories(tmp / "task");
+    run_report_task(task, (tmp / "task").string(), files);
+    return std::pair{read_file((tmp / "reports" / "tables" / "fidelity_S.csv").string()),
+                     read_file((tmp / "reports" / "tables" / "second_phase_S.csv").string())};
+  };
+  const auto [agrees, per_point] = tables(0.005);
+  INFO(agrees);
+  CHECK(agrees.find("mu_c on mu(I) at 3 of 3 state points (second-phase departure at most 3 % "
+                    "of the first phase's); phi_c off phi(I) at 3 of 3 (80 % to 80 % of its "
+                    "relaxation off phi(I)),agrees\n") != std::string::npos);
+  // The fixture's maxima lie below its phi*: the I_c are recorded, the claim fails.
+  CHECK(agrees.find("0 of 3 state points above phi* by more than 2 of its errors; at I_c 0.02 to "
+                    "0.04 (3 of 3 more than 2 errors above 0),differs\n") != std::string::npos);
+  INFO(per_point);
+  CHECK(per_point.find("S/P_e=60,") != std::string::npos);
+  CHECK(per_point.find(",on mu(I); off phi(I)\n") != std::string::npos);  // CSV: ',' -> ';'
+  const auto [partly, off] = tables(0.02);
+  INFO(partly);
+  CHECK(partly.find("partly (mu_c on mu(I) at 2 of 3; phi_c off phi(I) at 3 of 3)\n") !=
+        std::string::npos);
+  CHECK(off.find(",off mu(I); off phi(I)\n") != std::string::npos);
+  fs::remove_all(tmp);
+}
+
 TEST_CASE("base64 is RFC 4648's", "[report]") {
   // The test vectors of RFC 4648, section 10.
   CHECK(base64("").empty());

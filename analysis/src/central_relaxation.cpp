@@ -132,6 +132,48 @@ RelaxationBootstrap bootstrap_relaxation(const std::vector<double>& t, const Cen
   return {e[0], e[1], e[2]};
 }
 
+SampleRange samples_between(const std::vector<double>& t, double from, double to) {
+  const auto begin = std::lower_bound(t.begin(), t.end(), from);
+  const auto end = std::lower_bound(begin, t.end(), to);
+  return {static_cast<std::size_t>(begin - t.begin()), static_cast<std::size_t>(end - t.begin())};
+}
+
+LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& cycles,
+                             const LocalLaws& laws, double density, SampleRange first,
+                             SampleRange second, SampleRange plateau,
+                             const BootstrapOptions& options) {
+  std::vector<BootstrapEstimate> e(4);
+  for (const SampleRange& r : {first, second, plateau})
+    if (r.size() == 0 || r.end > t.size() || cycles.phi_c.times != t.size()) {
+      for (BootstrapEstimate& x : e) {
+        x.quality.status = FitStatus::kInvalidInput;
+        x.quality.reason = r.size() == 0 ? "a window without samples"
+                                         : "a window beyond the series, or columns differ from "
+                                           "the times";
+      }
+      return {e[0], e[1], e[2], e[3]};
+    }
+  const CycleEstimator estimator = [&](const std::vector<std::vector<MeanSem>>& m) {
+    const CentralSeries s = central_series(m, laws.mu, density);
+    auto mean = [&](SampleRange r, auto&& f) {
+      double sum = 0.0;
+      for (std::size_t j = r.begin; j < r.end; ++j) sum += f(j);
+      return sum / static_cast<double>(r.size());
+    };
+    auto off_mu = [&](std::size_t j) { return s.mu[j] - mu_of_i(laws.mu, s.inertial[j]); };
+    auto off_phi = [&](std::size_t j) {
+      return s.phi[j] - (laws.phi_star - laws.m * s.inertial[j]);
+    };
+    auto phi = [&](std::size_t j) { return s.phi[j]; };
+    const double mu_steady = mean(plateau, off_mu);
+    return std::vector<double>{mean(first, off_mu) - mu_steady, mean(second, off_mu) - mu_steady,
+                               mean(second, off_phi) - mean(plateau, off_phi),
+                               mean(second, phi) - mean(plateau, phi)};
+  };
+  e = bootstrap_cycles(central_channels(cycles, density), 4, estimator, options);
+  return {e[0], e[1], e[2], e[3]};
+}
+
 RelaxedPlateau relaxed_plateau(const std::vector<double>& t, const CentralCycles& c, double from,
                                double density, double wall_shear_rate) {
   RelaxedPlateau out;

@@ -243,6 +243,30 @@ StatePointFit steady_entry(const Point& p, const Steady& s) {
   return e;
 }
 
+/// The relaxation against the steady laws (SecondPhase): the first phase from the turn of
+/// the centre to the maximum, the second-phase window from the tail fit's start to
+/// second_phase_window tau_2 later but before the plateau, the plateau of the steady values.
+/// Without a maximum, a tail fit, a phi(I) fit or a plateau: no entry.
+std::optional<SecondPhase> second_phase(const Point& p, const an::CentralRelaxation& rel,
+                                        const Steady& s, const an::LocalLaws& laws,
+                                        bool phi_law_usable, const json& params,
+                                        const an::BootstrapOptions& bopt) {
+  const an::RelaxationFits& f = rel.fits;
+  if (!f.peak.quality.usable() || !f.tau2.quality.usable() || !phi_law_usable ||
+      !s.plateau.usable())
+    return std::nullopt;
+  SecondPhase q;
+  q.from = f.tail_start;
+  q.to = std::min(f.tail_start + params["second_phase_window"].get<double>() * f.tau2.tau.value,
+                  s.plateau.from);
+  const an::SampleRange second = an::samples_between(p.times, q.from, q.to);
+  q.samples = second.size();
+  q.departures = an::law_departures(p.times, p.cycles, laws, p.density,
+                                    {rel.first_phase_start, f.peak.index + 1}, second,
+                                    an::samples_between(p.times, s.plateau.from, HUGE_VAL), bopt);
+  return q;
+}
+
 /// The fabric's relaxation after the reversal: the band's a_s(t) averaged over the half
 /// periods, fitted from the first sample by a_s = A exp(-t / tau_F) + c (t from the
 /// reversal: A the decaying part at the reversal, c the steady value), weighted by the
@@ -439,6 +463,12 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       }
       series += '\n';
     }
+    if (rel.fits.peak.quality.usable()) {
+      const std::size_t top = rel.fits.peak.index;
+      sp.i_c_at_maximum = {cs.inertial[top], cs.inertial_sem[top]};
+    }
+    sp.second_phase = second_phase(p, rel, s, {law, phi_fit.phi_max.value, phi_fit.slope_m.value},
+                                   phi_fit.quality.usable(), params, bopt);
     if (p.fabric.cycles > 0) {
       const std::vector<MeanSem> m = an::cycle_means(p.fabric);
       sp.fabric = fabric_relaxation(p, m, bopt);

@@ -87,6 +87,7 @@ json state_point(const StatePointFit& p) {
             {"maximum",
              {{"time", num(p.maximum.time)},
               {"value", num(p.maximum.value)},
+              {"I_c", est(p.i_c_at_maximum)},
               {"quality", quality(p.maximum.quality)}}},
             {"tau1", relaxation_time(p.tau1)},
             {"tau2", relaxation_time(p.tau2)},
@@ -103,6 +104,16 @@ json state_point(const StatePointFit& p) {
     f["first"] = num(p.fabric->first);
     if (p.fabric->bootstrap) f["bootstrap"] = boot(*p.fabric->bootstrap);
     j["fabric"] = f;
+  }
+  if (p.second_phase) {
+    const SecondPhase& q = *p.second_phase;
+    j["second_phase"] = {{"from", num(q.from)},
+                         {"to", num(q.to)},
+                         {"samples", q.samples},
+                         {"mu_first", boot(q.departures.mu_first)},
+                         {"mu", boot(q.departures.mu_second)},
+                         {"phi", boot(q.departures.phi_second)},
+                         {"phi_relaxation", boot(q.departures.phi_relaxation)}};
   }
   return j;
 }
@@ -197,6 +208,7 @@ StatePointFit state_point(const In& j) {
   p.maximum.time = m["time"].number();
   p.maximum.value = m["value"].number();
   p.maximum.quality = quality(m["quality"]);
+  if (m.has("I_c")) p.i_c_at_maximum = estimate(m["I_c"]);
   p.tau1 = relaxation_time(j["tau1"]);
   p.tau2 = relaxation_time(j["tau2"]);
   p.tail_start = j["tail_start"].number();
@@ -213,6 +225,15 @@ StatePointFit state_point(const In& j) {
     r.first = f["first"].number();
     if (f.has("bootstrap")) r.bootstrap = boot(f["bootstrap"]);
     p.fabric = r;
+  }
+  if (j.has("second_phase")) {
+    const In q = j["second_phase"];
+    SecondPhase s;
+    s.from = q["from"].number();
+    s.to = q["to"].number();
+    s.samples = q["samples"].count();
+    s.departures = {boot(q["mu_first"]), boot(q["mu"]), boot(q["phi"]), boot(q["phi_relaxation"])};
+    p.second_phase = s;
   }
   return p;
 }

@@ -127,6 +127,7 @@ const std::vector<SchemaKey>& manifest_schema() {
     {"/analysis", "object", "", "{}", -kBig, kBig, false, "", "", "analysis options"},
     {"/analysis/bootstrap", "integer", "", "200", 0, 100000, false, "", "", "bootstrap resamples over cycles for tau_1 and tau_2 (0: none)"},
     {"/analysis/tail_delay", "number", "tau_1", "3", 0, 100, false, "", "", "start of the tau_2 fit after the maximum of phi_c, in that state point's tau_1 (the fast term must have died out; 0: at the maximum)"},
+    {"/analysis/second_phase_window", "number", "tau_2", "2", 0, 100, true, "", "", "length of the second-phase window after the start of the tau_2 fit, in that state point's tau_2 (ends at the plateau at the latest): over it the departures of mu_c from mu(I) and of phi_c from phi(I) test the paper's claim that the second phase follows mu(I) and not phi(I)"},
     {"/analysis/kappa_band", "number", "d", "12", 2, 1e6, false, "", "", "height of the central band of the even 4th-degree fit of I(y) for kappa"},
     {"/analysis/tail_asymptote", "string", "", "\"fit\"", 0, kBig, false, "fit|plateau", "", "what the tail of phi_c(t) relaxes to in the tau_2 fit: fit (a free constant of the exponential) or plateau (the relaxed plateau of the same half periods, its error propagated)"},
     {"/analysis/plateau_from", "number", "half period", "0.6", 0, 0.99, true, "", "", "start of the relaxed plateau of every half period, as a fraction of the half period (at 0.6 and a half period of 10 tau_2 it starts 6 tau_2 after the reversal)"},

@@ -91,7 +91,10 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
   std::string points = std::string(kAxisHeader) +
                        ",steady_only,in_laws,steady_source,phi_G,phi_G_sem,phi_G_flowing,I_G,I_G_"
                        "sem,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,t_max,tau1,tau1_sem,tau2,"
-                       "tau2_sem,phi_c_asymptote,phi_c_asymptote_sem\n";
+                       "tau2_sem,phi_c_asymptote,phi_c_asymptote_sem,I_c_at_max,I_c_at_max_sem,"
+                       "mu_departure_first,mu_departure_first_sem,mu_departure_second,"
+                       "mu_departure_second_sem,phi_departure_second,phi_departure_second_sem,"
+                       "phi_relaxation_second,phi_relaxation_second_sem\n";
   std::string series = std::string(kAxisHeader) +
                        ",time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
                        "kappa\n";
@@ -119,7 +122,16 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                 pair(sp.mu_c) + "," + pair(sp.i_c) + "," + cell(sp.maximum.time) + "," +
                 (usable1 ? pair(sp.tau1.fit.tau) : "nan,nan") + "," +
                 (usable2 ? pair(sp.tau2.fit.tau) : "nan,nan") + "," +
-                (usable2 ? pair(sp.tau2.fit.offset) : "nan,nan") + "\n";
+                (usable2 ? pair(sp.tau2.fit.offset) : "nan,nan") + "," +
+                pair(sp.i_c_at_maximum);
+      for (auto member : {&analysis::LawDepartures::mu_first, &analysis::LawDepartures::mu_second,
+                          &analysis::LawDepartures::phi_second,
+                          &analysis::LawDepartures::phi_relaxation}) {
+        const analysis::BootstrapEstimate* b =
+            sp.second_phase ? &(sp.second_phase->departures.*member) : nullptr;
+        points += "," + (b ? pair({b->value, b->standard_error}) : std::string("nan,nan"));
+      }
+      points += "\n";
     }
     // The fit's series: state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,
     // delta_mu,delta_mu_sem,kappa.

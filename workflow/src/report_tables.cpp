@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <set>
 
 #include "granflow/paper_reference.hpp"
@@ -90,6 +91,34 @@ namespace {
 
 /// A value alone, without an error.
 an::Estimate bare(double v) { return {v, an::kNaN}; }
+
+an::Estimate estimate(const an::BootstrapEstimate& b) { return {b.value, b.standard_error}; }
+
+/// q = a / b with the relative errors added in quadrature (a and b taken independent).
+an::Estimate ratio(const an::Estimate& a, const an::Estimate& b) {
+  const double q = a.value / b.value;
+  return {q, std::abs(q) * std::hypot(a.error / a.value, b.error / b.value)};
+}
+
+/// One state point's second phase against the laws: mu_c on mu(I) when its departure lies
+/// within two of its errors of zero, phi_c off phi(I) when its departure lies beyond two.
+/// Empty without departures that have errors.
+struct SecondPhaseVerdict {
+  bool mu_on_law = false, phi_off_law = false;
+};
+std::optional<SecondPhaseVerdict> second_phase_verdict(const StatePointFit& sp) {
+  if (!sp.second_phase) return std::nullopt;
+  const an::LawDepartures& d = sp.second_phase->departures;
+  if (!d.mu_second.quality.usable() || !d.phi_second.quality.usable()) return std::nullopt;
+  return SecondPhaseVerdict{std::abs(d.mu_second.value) <= 2.0 * d.mu_second.standard_error,
+                            std::abs(d.phi_second.value) > 2.0 * d.phi_second.standard_error};
+}
+
+std::string percent(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f %%", 100.0 * fraction);
+  return buf;
+}
 
 /// Where a state point's steady values come from, for the steady table.
 std::string steady_source(const StatePointFit& sp) {
@@ -182,6 +211,36 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
   laws.rows.push_back({"chi = a kappa / (1 + b abs(kappa)): a, b", pm(c.a), pm(c.b),
                        c.quality.usable() ? "ok" : c.quality.reason});
   std::vector<ReportTable> out{steady, params, relax, laws};
+  ReportTable phases{
+      "second_phase_" + cell,
+      "The relaxation against the steady laws, cell " + cell +
+          " (departures of mu_c from mu(I_c) and of phi_c from phi(I_c), each from its "
+          "relaxed-plateau value, averaged over the first phase and over the second-phase "
+          "window; errors: bootstrap over half periods; on a law: within 2 errors of 0)",
+      {"state point", "phi_G", "second-phase window", "mu departure, first phase",
+       "mu departure, second phase", "second / first", "phi departure, second phase",
+       "phi_c's own relaxation", "share of it off phi(I)", "second phase"},
+      {}};
+  for (const StatePointFit& sp : fits.state_points) {
+    if (!sp.second_phase) continue;
+    const SecondPhase& q = *sp.second_phase;
+    const an::LawDepartures& d = q.departures;
+    const std::optional<SecondPhaseVerdict> v = second_phase_verdict(sp);
+    const std::string judged =
+        !v ? "not judged: " + (d.phi_second.quality.usable() ? d.mu_second.quality.reason
+                                                             : d.phi_second.quality.reason)
+           : std::string(v->mu_on_law ? "on mu(I)" : "off mu(I)") + ", " +
+                 (v->phi_off_law ? "off phi(I)" : "on phi(I)");
+    phases.rows.push_back({sp.label, pm(sp.phi_g, 4),
+                           pm(bare(q.from), 2) + " to " + pm(bare(q.to), 2) + " (" +
+                               std::to_string(q.samples) + " samples)",
+                           pm(estimate(d.mu_first), 2), pm(estimate(d.mu_second), 2),
+                           pm(ratio(estimate(d.mu_second), estimate(d.mu_first)), 1),
+                           pm(estimate(d.phi_second), 2), pm(estimate(d.phi_relaxation), 2),
+                           pm(ratio(estimate(d.phi_second), estimate(d.phi_relaxation)), 1),
+                           judged});
+  }
+  if (!phases.rows.empty()) out.push_back(phases);
   if (fits.has_fabric()) {
     ReportTable fabric{
         "fabric_" + cell,
@@ -548,7 +607,8 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
   // The relaxations: every reversal state point with both times fitted.
   double sum_w = 0.0, sum_wr = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
   double densest = -1.0, t_max_ratio = std::nan(""), t_max_error = std::nan("");
-  std::size_t above = 0, maxima = 0;
+  std::size_t above = 0, maxima = 0, with_i = 0, finite = 0;
+  double i_lo = HUGE_VAL, i_hi = -HUGE_VAL;
   const an::Estimate& phi_star = st.phi_of_i.phi_max;
   const bool phi_star_known = st.phi_of_i.quality.usable();
   for (const StatePointFit& sp : fits.state_points) {
@@ -558,6 +618,13 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
     if (phi_star_known && sp.maximum.quality.usable()) {
       ++maxima;
       above += sp.maximum.value > phi_star.value + 2.0 * phi_star.error;
+      const an::Estimate& i = sp.i_c_at_maximum;
+      if (std::isfinite(i.value)) {
+        ++with_i;
+        finite += i.value > 2.0 * i.error;
+        i_lo = std::min(i_lo, i.value);
+        i_hi = std::max(i_hi, i.value);
+      }
     }
     if (!t1.quality.usable()) continue;
     const double a = t1.tau.value, ea = t1.tau.error;
@@ -630,18 +697,56 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
                           std::to_string(l->quality.points) + " state points",
                       verdict_text});
   }
-  t.rows.push_back(
-      {"the maximum of phi_c lies above phi* (at finite I_c)", "yes",
-       maxima ? std::to_string(above) + " of " + std::to_string(maxima) +
-                    " state points above phi* by more than 2 of its errors (I_c at the maximum "
-                    "not recorded)"
-              : "—",
-       maxima == 0       ? "not measured"
-       : above == maxima ? "agrees"
-       : above > 0 ? "partly (" + std::to_string(above) + " of " + std::to_string(maxima) + ")"
-                   : "differs"});
+  // Above phi* at finite I_c: the maximum more than two of phi*'s errors above it, I_c at
+  // the maximum's sample more than two of its errors above zero.
+  std::string at_i = i_lo <= i_hi
+                         ? ", at I_c " + number(i_lo, "%.2g") + " to " + number(i_hi, "%.2g") +
+                               " (" + std::to_string(finite) + " of " + std::to_string(with_i) +
+                               " more than 2 errors above 0)"
+                         : " (I_c at the maximum not recorded)";
+  const bool all_finite = with_i == maxima && finite == maxima;
+  t.rows.push_back({"the maximum of phi_c lies above phi* (at finite I_c)", "yes",
+                    maxima ? std::to_string(above) + " of " + std::to_string(maxima) +
+                                 " state points above phi* by more than 2 of its errors" + at_i
+                           : "—",
+                    maxima == 0                     ? "not measured"
+                    : above == 0                    ? "differs"
+                    : above == maxima && all_finite ? "agrees"
+                    : above == maxima && with_i == 0
+                        ? "agrees above phi*; I_c not measured"
+                        : "partly (" + std::to_string(above) + " of " + std::to_string(maxima) +
+                              " above phi*, " + std::to_string(finite) + " of " +
+                              std::to_string(with_i) + " at finite I_c)"});
+  // The second phase: mu_c on mu(I), phi_c off phi(I) (second_phase_verdict), per state point.
+  std::size_t judged = 0, on_mu = 0, off_phi = 0;
+  double mu_share_hi = 0.0, phi_share_lo = HUGE_VAL, phi_share_hi = -HUGE_VAL;
+  for (const StatePointFit& sp : fits.state_points) {
+    const std::optional<SecondPhaseVerdict> v = second_phase_verdict(sp);
+    if (!v) continue;
+    const an::LawDepartures& d = sp.second_phase->departures;
+    ++judged;
+    on_mu += v->mu_on_law;
+    off_phi += v->phi_off_law;
+    mu_share_hi = std::max(mu_share_hi, std::abs(d.mu_second.value / d.mu_first.value));
+    const double share = d.phi_second.value / d.phi_relaxation.value;
+    phi_share_lo = std::min(phi_share_lo, share);
+    phi_share_hi = std::max(phi_share_hi, share);
+  }
+  const std::string of = " of " + std::to_string(judged);
   t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes",
-                    "figs. 3a, 3b", "not measured (no criterion computed)"});
+                    judged ? "mu_c on mu(I) at " + std::to_string(on_mu) + of +
+                                 " state points (second-phase departure at most " +
+                                 percent(mu_share_hi) +
+                                 " of the first phase's); phi_c off phi(I) at " +
+                                 std::to_string(off_phi) + of + " (" + percent(phi_share_lo) +
+                                 " to " + percent(phi_share_hi) + " of its relaxation off phi(I))"
+                           : "—",
+                    judged == 0                            ? "not measured"
+                    : on_mu == judged && off_phi == judged ? "agrees"
+                    : on_mu == 0 && off_phi == 0
+                        ? "differs"
+                        : "partly (mu_c on mu(I) at " + std::to_string(on_mu) + of +
+                              ", phi_c off phi(I) at " + std::to_string(off_phi) + of + ")"});
   const an::NonlocalCollapse& c = fits.collapse.fit;
   t.rows.push_back({"Delta mu collapses on chi(kappa) in the first phase", "yes (both heights)",
                     c.quality.usable()

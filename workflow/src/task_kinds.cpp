@@ -25,6 +25,10 @@ const std::vector<TaskKind>& task_kinds() {
   // aggregate 3: the central band's contact-fabric shear component (halves.csv, central.csv).
   // fit 4: the fabric's relaxation time tau_F (fits.json "fabric", fabric.csv).
   // report 8: the fabric table and figure.
+  // fit 5: I_c at the maximum of phi_c; the departures from mu(I) and phi(I) over the first
+  // phase and the second-phase window (fits.json "second_phase").
+  // report 9: the second-phase table; the fidelity table judges the second phase and the
+  // maximum's I_c.
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -65,7 +69,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_fit_task,
        false,
        "default",
-       4,
+       5,
        "",
        "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
       {"crosscheck",
@@ -81,7 +85,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       8,
+       9,
        "report",
        "the study's report"},
   };

@@ -78,6 +78,47 @@ RelaxationBootstrap bootstrap_relaxation(const std::vector<double>& t, const Cen
                                          const RelaxationOptions& fit_options = {},
                                          const BootstrapOptions& options = {});
 
+/// Samples [begin, end) of a series.
+struct SampleRange {
+  std::size_t begin = 0, end = 0;
+  std::size_t size() const { return end > begin ? end - begin : 0; }
+};
+
+/// The samples of \a t (increasing) with from <= t < to.
+SampleRange samples_between(const std::vector<double>& t, double from, double to);
+
+/// The steady laws a relaxation is held against: mu(I) and phi(I) = phi_star - m I.
+struct LocalLaws {
+  MuOfI mu;
+  double phi_star = kNaN, m = kNaN;
+};
+
+/// How far the central band lies off the steady laws during the relaxation: the paper's
+/// fig. 3 and its claim that after the maximum of phi_c, mu_c follows mu(I) while phi_c does
+/// not follow phi(I). For x = mu or phi and a window W of samples, the departure is
+///   D_x(W) = <x_c - x(I_c)>_W - <x_c - x(I_c)>_plateau,
+/// plain means over the samples of the cycle-mean series (central_series: ratios of means).
+/// Measured from the relaxed plateau, the law's own misfit at this state point (which the
+/// steady state has, however well the law fits the other state points) cancels: a relaxation
+/// that moves along the law has D_x = 0. Errors: the bootstrap over half periods, with the
+/// windows and the laws held fixed.
+struct LawDepartures {
+  BootstrapEstimate mu_first;    ///< D_mu over the first phase: the departure the paper shows
+  BootstrapEstimate mu_second;   ///< D_mu over the second-phase window
+  BootstrapEstimate phi_second;  ///< D_phi over the second-phase window
+  /// <phi_c>_W - <phi_c>_plateau over the second-phase window: phi_c's own relaxation, all of
+  /// which phi(I_c) would explain if phi_c followed it (D_phi = 0), none if I_c stayed put.
+  BootstrapEstimate phi_relaxation;
+};
+
+/// The departures of one state point over the windows \a first (the first phase), \a second
+/// (the second-phase window) and \a plateau (the relaxed plateau). A window without samples,
+/// or samples beyond the series, make every estimate kInvalidInput.
+LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& cycles,
+                             const LocalLaws& laws, double density, SampleRange first,
+                             SampleRange second, SampleRange plateau,
+                             const BootstrapOptions& options = {});
+
 /// The relaxed end of every half period: the samples with t >= \a from, averaged within each
 /// half period, then over half periods with block errors (blocks of consecutive half periods,
 /// at most 16 blocks; statistics.hpp). mu_c and I_c are ratios of the means, their errors the

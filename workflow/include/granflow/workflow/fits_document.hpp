@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "granflow/analysis/bootstrap.hpp"
+#include "granflow/analysis/central_relaxation.hpp"
 #include "granflow/analysis/fit_result.hpp"
 #include "granflow/analysis/relaxation.hpp"
 #include "granflow/analysis/scaling.hpp"
@@ -44,6 +45,16 @@ struct FabricRelaxation {
   RelaxationTime time;            ///< tau_F ("tau"), A ("amplitude"), c ("asymptote"), errors
   double first = analysis::kNaN;  ///< a_s at the first sample after the reversal
   std::optional<analysis::BootstrapEstimate> bootstrap;  ///< of tau_F over half periods
+};
+
+/// The relaxation against the steady laws ("second_phase"): the departures of mu_c from
+/// mu(I_c) and of phi_c from phi(I_c), each from its relaxed-plateau value
+/// (analysis::law_departures), over the first phase and over a window of the second, from
+/// the start of the tau_2 fit to second_phase_window tau_2 later (at most to the plateau).
+struct SecondPhase {
+  double from = analysis::kNaN, to = analysis::kNaN;  ///< the window, in 1/gamma_w
+  std::size_t samples = 0;                            ///< sample times in it
+  analysis::LawDepartures departures;                 ///< "mu_first", "mu", "phi", "phi_relaxation"
 };
 
 /// The steady values of the steady run before the reversals ("steady_run").
@@ -73,6 +84,8 @@ struct StatePointFit {
   bool steady_only = false;     ///< written only when true
   double first_phase_start = analysis::kNaN;
   analysis::PeakEstimate maximum;  ///< time, value, quality of the maximum of phi_c(t)
+  /// I_c at the sample of the maximum ("maximum"/"I_c"; NaN in documents from before it).
+  analysis::Estimate i_c_at_maximum;
   RelaxationTime tau1, tau2;
   double tail_start = analysis::kNaN;
   std::optional<analysis::RelaxationBootstrap> bootstrap;  ///< over half periods, if run
@@ -81,6 +94,9 @@ struct StatePointFit {
   /// The fabric's relaxation (absent for steady-only points and in aggregates of an older
   /// granflow, which did not record the contact fabric).
   std::optional<FabricRelaxation> fabric;
+  /// Absent for steady-only points, where a relaxation has no maximum or tail, and in
+  /// documents of an older granflow.
+  std::optional<SecondPhase> second_phase;
 };
 
 /// "steady": the steady laws over the state points.
