@@ -2,7 +2,8 @@
 # granflow make end to end on real processes: validation creates nothing, a second make
 # runs nothing, kill -9 of the runner and its tasks followed by make gives outputs
 # byte-identical to an uninterrupted run, damaged task directories are redone, a second
-# make on a busy work directory is refused, a killed run's lock is taken over.
+# make on a busy work directory is refused, a killed run's lock is taken over; a study of two
+# cells with half periods of their own runs to the joint report.
 # Usage: test_make.sh path/to/granflow path/to/manifests
 set -uo pipefail
 gf=$(realpath "$1")
@@ -190,6 +191,26 @@ EOF2
 grep -q "^## Stiff-limit" reports/hard/report.md && grep -q "^### Part 2" reports/hard/report.md &&
   grep -q "^Conclusion:" reports/hard/report.md && [ -s reports/hard/tables/crosscheck.json ] && ok ||
   bad "the cross-check report lacks its section, part 2 or the conclusion"
+
+# Two cells of different heights, the taller with a half period of its own (the shape of
+# two-cell.json, at the smoke study's size): every task to the report, whose cells-together
+# section, per-cell second-phase tables and tidy data show both cells with their own
+# half periods.
+sed -e 's/"cells": \[{ "name": "S", "N": 150, "L": 15 }\]/"cells": [{ "name": "S", "N": 150, "L": 15 }, { "name": "T", "N": 220, "L": 15, "protocol": { "half_period": 5 } }]/' \
+  -e 's/"study": "smoke"/"study": "pair"/' "$manifests/smoke.json" >pair.json
+grep -q '"name": "T"' pair.json && ok || bad "the two-cell study was not derived from smoke.json"
+"$gf" make pair.json -j 2 >pair.log 2>&1 && ok || { bad "two-cell make"; cat pair.log; }
+grep -q "^### The cells together" reports/pair/report.md &&
+  head -1 reports/pair/tables/joint_cells.csv | grep -q "^quantity,S,T,all cells,cells apart (sigma)$" &&
+  [ -s reports/pair/tables/second_phase_S.csv ] && [ -s reports/pair/tables/second_phase_T.csv ] && ok ||
+  bad "the two-cell report lacks the cells together or a cell's second-phase table"
+halves=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "half_period") c = i; next }
+                  { print $2 "=" $c }' reports/pair/data/state_points.csv | sort -u | tr '\n' ' ')
+[ "$halves" = "S=4 T=5 " ] && ok || bad "each cell's half period in the tidy data: want S=4 T=5, got $halves"
+if command -v gnuplot >/dev/null; then
+  [ -s reports/pair/figures/tau_cells.svg ] && [ -s reports/pair/figures/collapse_cells.svg ] && ok ||
+    bad "the two-cell figures are missing"
+fi
 
 echo "workflow: $passes passed, $failures failed"
 [ $failures = 0 ]
