@@ -199,11 +199,16 @@ TEST_CASE("the departures from the steady laws: zero on the law, the closed form
     Rng rng(3);
     const CentralCycles c = granflow::test::synthetic_cycles(s, kTimes, 6, rng);
     const LawDepartures d = law_departures(kTimes, c, laws, s.density, first, second, steady, b);
-    for (const BootstrapEstimate* e :
-         {&d.mu_first, &d.mu_second, &d.phi_second, &d.phi_relaxation}) {
+    for (const BootstrapEstimate* e : {&d.mu_first, &d.mu_second, &d.phi_second, &d.phi_relaxation,
+                                       &d.mu_relaxation, &d.mu_ratio}) {
       REQUIRE(e->quality.usable());
-      CHECK(e->standard_error == Approx(0.0).margin(1e-12));  // identical half periods
+      CHECK(e->standard_error == Approx(0.0).margin(1e-9));  // identical half periods
     }
+    CHECK(d.mu_relaxation.value ==
+          Approx(window_mean(t2, t3, [&](double t) { return s.mu_law(t) + off_mu(t); }) -
+                 window_mean(plateau, kEnd, [&](double t) { return s.mu_law(t) + off_mu(t); }))
+              .epsilon(1e-9));
+    CHECK(d.mu_ratio.value == Approx(d.mu_second.value / d.mu_first.value).epsilon(1e-9));
     const double mu_steady = window_mean(plateau, kEnd, off_mu);
     CHECK(d.mu_first.value ==
           Approx(window_mean(0.0, s.t_max(), off_mu) - mu_steady).epsilon(1e-9));
@@ -215,7 +220,10 @@ TEST_CASE("the departures from the steady laws: zero on the law, the closed form
     if (on_law) {
       CHECK(d.phi_second.value == Approx(0.0).margin(1e-12));
       CHECK(d.phi_relaxation.value > 5e-4);  // phi_c relaxes, all of it along phi(I)
+      CHECK(d.phi_share.value == Approx(0.0).margin(1e-9));
     } else {
+      REQUIRE(d.phi_share.quality.usable());
+      CHECK(d.phi_share.value == Approx(d.phi_second.value / d.phi_relaxation.value));
       CHECK(d.phi_second.value ==
             Approx(window_mean(t2, t3, off_phi_bump) - window_mean(plateau, kEnd, off_phi_bump))
                 .epsilon(1e-9));
@@ -228,11 +236,34 @@ TEST_CASE("the departures from the steady laws: zero on the law, the closed form
       law_departures(kTimes, granflow::test::synthetic_cycles(s, kTimes, 6, rng), laws, s.density,
                      first, second, steady, b);
   CHECK(std::abs(d.mu_first.value) > 50.0 * std::abs(d.mu_second.value));
-  // A window without samples is refused, not averaged over nothing.
-  const LawDepartures none =
-      law_departures(kTimes, granflow::test::synthetic_cycles(s, kTimes, 6, rng), laws, s.density,
-                     first, samples_between(kTimes, 3.0, 3.0), steady, b);
-  CHECK(none.phi_second.quality.status == FitStatus::kInvalidInput);
+  // A window without samples is refused, not averaged over nothing, in the estimates that
+  // take it alone.
+  const CentralCycles c = granflow::test::synthetic_cycles(s, kTimes, 6, rng);
+  const SampleRange empty = samples_between(kTimes, 3.0, 3.0);
+  const LawDepartures no_second =
+      law_departures(kTimes, c, laws, s.density, first, empty, steady, b);
+  CHECK(no_second.phi_second.quality.status == FitStatus::kInvalidInput);
+  CHECK(no_second.phi_second.quality.reason.find("second-phase") != std::string::npos);
+  CHECK(no_second.mu_ratio.quality.status == FitStatus::kInvalidInput);
+  CHECK(no_second.mu_first.quality.usable());
+  const LawDepartures no_first =
+      law_departures(kTimes, c, laws, s.density, empty, second, steady, b);
+  CHECK(no_first.mu_first.quality.reason.find("first phase") != std::string::npos);
+  CHECK(no_first.mu_ratio.quality.status == FitStatus::kInvalidInput);
+  CHECK(no_first.mu_second.quality.usable());
+  CHECK(no_first.phi_second.quality.usable());
+}
+
+TEST_CASE("departures consistent with zero: the chi^2 probability of all of them", "[analysis]") {
+  // With 2 dof, Q(chi^2) = exp(-chi^2 / 2) (Abramowitz & Stegun 26.4.21 for even dof).
+  const FitQuality q = consistent_with_zero({{1.0, 1.0}, {0.0, 2.0}, {3.0, kNaN}});
+  REQUIRE(q.usable());
+  CHECK(q.points == 2);
+  CHECK(q.dof == 2);
+  CHECK(q.chi_squared == Approx(1.0));
+  CHECK(q.p_value == Approx(std::exp(-0.5)));
+  CHECK(consistent_with_zero({{4.0, 1.0}, {0.0, 1.0}}).p_value == Approx(std::exp(-8.0)));
+  CHECK_FALSE(consistent_with_zero({{1.0, 0.0}}).usable());
 }
 
 TEST_CASE("the bootstrap error of a departure is the closed form's for correlated noise",
@@ -242,14 +273,18 @@ TEST_CASE("the bootstrap error of a departure is the closed form's for correlate
   // has the variance s^2 / H (S_WW / |W|^2 + S_PP / |P|^2 - 2 S_WP / (|W| |P|)), S_AB the
   // sum of the correlations between the samples of A and B. The bootstrap's error must agree
   // with it on average, and cover the truth (0) at its stated rate.
+  // The window ends where the plateau starts and the correlation time is 2: the cross term
+  // S_WP is a fifth of the variance, so a bootstrap that resampled the window and the
+  // plateau with different half periods would miss it.
   SyntheticPoint s;
   s.noise_mu = s.noise_p = s.noise_gamma = 0.0;
   s.noise_phi = 4.5e-3;
+  s.correlation_time = 2.0;
   s.inertial_amplitude = -0.4;
   s.phi_on_law = true;
   const LocalLaws laws{kPaperMuOfI, s.phi_star, s.m};
   const SampleRange first = samples_between(kTimes, 0.0, s.t_max());
-  const SampleRange second = samples_between(kTimes, 0.8, 2.8);
+  const SampleRange second = samples_between(kTimes, 3.0, 9.0);
   const SampleRange steady = samples_between(kTimes, 9.0, kEnd);
   auto sum = [&](SampleRange a, SampleRange b) {
     double v = 0.0;
@@ -269,7 +304,7 @@ TEST_CASE("the bootstrap error of a departure is the closed form's for correlate
   Coverage cov;
   double mean_error = 0.0;
   Rng rng(11);
-  const int datasets = 40;
+  const int datasets = 100;
   for (int k = 0; k < datasets; ++k) {
     const CentralCycles c = granflow::test::synthetic_cycles(s, kTimes, halves, rng);
     const LawDepartures d = law_departures(kTimes, c, laws, s.density, first, second, steady, b);
@@ -281,7 +316,10 @@ TEST_CASE("the bootstrap error of a departure is the closed form's for correlate
   }
   INFO("bootstrap error " << mean_error << ", closed form " << closed << ", coverage "
                           << cov.fraction());
-  // The bootstrap's sd has a (H - 1) / H bias, 2 % at 48 half periods.
+  // The cross term matters (a fifth of the variance).
+  const double cross = 2.0 * sum(second, steady) / (nw * np);
+  CHECK(cross > 0.15 * (sum(second, second) / (nw * nw) + sum(steady, steady) / (np * np) - cross));
+  // The bootstrap's sd is low by sqrt((H - 1) / H), 1 % at 48 half periods.
   CHECK(mean_error == Approx(closed).epsilon(0.1));
   CHECK(cov.fraction() == Approx(0.68).margin(0.17));
 }

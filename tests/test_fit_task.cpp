@@ -281,6 +281,12 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   CHECK(sp(longer, 3, "second_phase", "phi")["value"] !=
         sp(ref, 3, "second_phase", "phi")["value"]);
   CHECK(sp(longer, 3, "second_phase", "mu_first") == sp(ref, 3, "second_phase", "mu_first"));
+  // A window longer than the time to the plateau ends where the plateau starts.
+  const json capped = with("second_phase_window", 50.0);
+  CHECK(capped["state_points"][3]["second_phase"]["to"] ==
+        capped["state_points"][3]["plateau"]["from"]);
+  // An unrelaxed plateau is no steady reference: no second phase.
+  CHECK(with("plateau_min_tau2", 20.0)["state_points"][3].count("second_phase") == 0);
   // tail_asymptote: tau_2 towards the plateau, whose error enters tau_2's.
   const json plateau = with("tail_asymptote", "plateau");
   CHECK(sp(plateau, 3, "tau2", "asymptote")["value"] == sp(ref, 3, "phi_c", "value"));

@@ -571,7 +571,10 @@ TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per 
                             {"mu_first", boot(-0.15, 0.01)},
                             {"mu", boot(k == 1 ? off_mu : 0.005, 0.004)},
                             {"phi", boot(0.004, 0.0005)},
-                            {"phi_relaxation", boot(0.005, 0.0005)}};
+                            {"phi_relaxation", boot(0.005, 0.0005)},
+                            {"mu_relaxation", boot(k == 2 ? 0.004 : 0.03, 0.004)},
+                            {"mu_ratio", boot(-0.03, 0.03)},
+                            {"phi_share", boot(0.8, 0.1)}};
     }
     fs::remove_all(tmp);
     fs::create_directories(tmp / "work");
@@ -596,20 +599,30 @@ TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per 
     return std::pair{read_file((tmp / "reports" / "tables" / "fidelity_S.csv").string()),
                      read_file((tmp / "reports" / "tables" / "second_phase_S.csv").string())};
   };
-  const auto [agrees, per_point] = tables(0.005);
-  INFO(agrees);
-  CHECK(agrees.find("mu_c on mu(I) at 3 of 3 state points (second-phase departure at most 3 % "
-                    "of the first phase's); phi_c off phi(I) at 3 of 3 (80 % to 80 % of its "
-                    "relaxation off phi(I)),agrees\n") != std::string::npos);
+  // Departures of 1.25 errors (chi^2 = 4.7 for 3 dof, p = 0.20); mu_c moves by 0.03 +- 0.004
+  // over the window at two state points, by 0.004 at the third:
+  // there mu_c's following of mu(I) is not resolved.
+  const auto [resolved, per_point] = tables(0.005);
+  INFO(resolved);
+  CHECK(resolved.find("mu_c - mu(I_c) consistent with 0 over 3 state points (chi^2 p = 0.2); "
+                      "below 9 % of the first phase's departure (2 sigma); following resolved "
+                      "(mu_c moving) at 2 of 3; phi_c off phi(I) at 3 of 3 (80 % to 80 % of its "
+                      "relaxation off phi(I)),agrees for phi_c; mu_c consistent with mu(I); its "
+                      "following resolved at 2 of 3 (elsewhere mu_c moves within its errors)\n") !=
+        std::string::npos);
   // The fixture's maxima lie below its phi*: the I_c are recorded, the claim fails.
-  CHECK(agrees.find("0 of 3 state points above phi* by more than 2 of its errors; at I_c 0.02 to "
-                    "0.04 (3 of 3 more than 2 errors above 0),differs\n") != std::string::npos);
+  CHECK(resolved.find("0 of 3 state points above phi* by more than 2 of its errors; at I_c 0.02 "
+                      "to 0.04 (3 of 3 more than 2 errors above 0),differs\n") !=
+        std::string::npos);
   INFO(per_point);
   CHECK(per_point.find("S/P_e=60,") != std::string::npos);
   CHECK(per_point.find(",on mu(I); off phi(I)\n") != std::string::npos);  // CSV: ',' -> ';'
+  CHECK(per_point.find(",near mu(I) (moving within its errors: following not resolved); off "
+                       "phi(I)\n") != std::string::npos);
+  // A departure of 5 errors at one state point: chi^2 = 27 for 3 dof, mu_c off mu(I).
   const auto [partly, off] = tables(0.02);
   INFO(partly);
-  CHECK(partly.find("partly (mu_c on mu(I) at 2 of 3; phi_c off phi(I) at 3 of 3)\n") !=
+  CHECK(partly.find(",partly (phi_c off phi(I) at 3 of 3; mu_c off mu(I); off at 1 of 3)\n") !=
         std::string::npos);
   CHECK(off.find(",off mu(I); off phi(I)\n") != std::string::npos);
   fs::remove_all(tmp);

@@ -1,5 +1,7 @@
 #include "granflow/analysis/central_relaxation.hpp"
 
+#include <gsl/gsl_cdf.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -142,20 +144,21 @@ LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& 
                              const LocalLaws& laws, double density, SampleRange first,
                              SampleRange second, SampleRange plateau,
                              const BootstrapOptions& options) {
-  std::vector<BootstrapEstimate> e(4);
+  constexpr std::size_t kQuantities = 7;
+  std::vector<BootstrapEstimate> e(kQuantities);
+  auto result = [&e] { return LawDepartures{e[0], e[1], e[2], e[3], e[4], e[5], e[6]}; };
   for (const SampleRange& r : {first, second, plateau})
-    if (r.size() == 0 || r.end > t.size() || cycles.phi_c.times != t.size()) {
+    if (r.end > t.size() || cycles.phi_c.times != t.size()) {
       for (BootstrapEstimate& x : e) {
         x.quality.status = FitStatus::kInvalidInput;
-        x.quality.reason = r.size() == 0 ? "a window without samples"
-                                         : "a window beyond the series, or columns differ from "
-                                           "the times";
+        x.quality.reason = "a window beyond the series, or columns differ from the times";
       }
-      return {e[0], e[1], e[2], e[3]};
+      return result();
     }
   const CycleEstimator estimator = [&](const std::vector<std::vector<MeanSem>>& m) {
     const CentralSeries s = central_series(m, laws.mu, density);
     auto mean = [&](SampleRange r, auto&& f) {
+      if (r.size() == 0) return kNaN;
       double sum = 0.0;
       for (std::size_t j = r.begin; j < r.end; ++j) sum += f(j);
       return sum / static_cast<double>(r.size());
@@ -164,14 +167,52 @@ LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& 
     auto off_phi = [&](std::size_t j) {
       return s.phi[j] - (laws.phi_star - laws.m * s.inertial[j]);
     };
+    auto mu = [&](std::size_t j) { return s.mu[j]; };
     auto phi = [&](std::size_t j) { return s.phi[j]; };
     const double mu_steady = mean(plateau, off_mu);
-    return std::vector<double>{mean(first, off_mu) - mu_steady, mean(second, off_mu) - mu_steady,
-                               mean(second, off_phi) - mean(plateau, off_phi),
-                               mean(second, phi) - mean(plateau, phi)};
+    const double d_mu1 = mean(first, off_mu) - mu_steady;
+    const double d_mu2 = mean(second, off_mu) - mu_steady;
+    const double d_phi = mean(second, off_phi) - mean(plateau, off_phi);
+    const double r_phi = mean(second, phi) - mean(plateau, phi);
+    const double r_mu = mean(second, mu) - mean(plateau, mu);
+    return std::vector<double>{d_mu1, d_mu2, d_phi, r_phi, r_mu, d_mu2 / d_mu1, d_phi / r_phi};
   };
-  e = bootstrap_cycles(central_channels(cycles, density), 4, estimator, options);
-  return {e[0], e[1], e[2], e[3]};
+  e = bootstrap_cycles(central_channels(cycles, density), kQuantities, estimator, options);
+  // An empty window: its estimates say which window, not that the estimator failed.
+  const bool no_first = first.size() == 0, no_second = second.size() == 0,
+             no_plateau = plateau.size() == 0;
+  for (std::size_t q = 0; q < kQuantities; ++q) {
+    const bool uses_first = q == 0 || q == 5;
+    const char* empty = no_plateau               ? "the plateau has no samples"
+                        : no_second && q != 0    ? "the second-phase window has no samples"
+                        : no_first && uses_first ? "the first phase has no samples"
+                                                 : nullptr;
+    if (empty) {
+      e[q].quality.status = FitStatus::kInvalidInput;
+      e[q].quality.reason = empty;
+    }
+  }
+  return result();
+}
+
+FitQuality consistent_with_zero(const std::vector<Estimate>& estimates) {
+  FitQuality q;
+  double chi2 = 0.0;
+  for (const Estimate& e : estimates)
+    if (std::isfinite(e.value) && std::isfinite(e.error) && e.error > 0.0) {
+      chi2 += (e.value / e.error) * (e.value / e.error);
+      ++q.points;
+    }
+  if (q.points == 0) {
+    q.status = FitStatus::kTooFewPoints;
+    q.reason = "no estimate with an error";
+    return q;
+  }
+  q.status = FitStatus::kOk;
+  q.dof = q.points;
+  q.chi_squared = chi2;
+  q.p_value = gsl_cdf_chisq_Q(chi2, static_cast<double>(q.dof));
+  return q;
 }
 
 RelaxedPlateau relaxed_plateau(const std::vector<double>& t, const CentralCycles& c, double from,

@@ -245,15 +245,16 @@ StatePointFit steady_entry(const Point& p, const Steady& s) {
 
 /// The relaxation against the steady laws (SecondPhase): the first phase from the turn of
 /// the centre to the maximum, the second-phase window from the tail fit's start to
-/// second_phase_window tau_2 later but before the plateau, the plateau of the steady values.
-/// Without a maximum, a tail fit, a phi(I) fit or a plateau: no entry.
+/// second_phase_window tau_2 later but before the plateau, the relaxed plateau as the steady
+/// reference. Without a maximum, a tail fit, a phi(I) fit or a relaxed plateau (one that
+/// starts plateau_min_tau2 tau_2 after the reversal): no entry.
 std::optional<SecondPhase> second_phase(const Point& p, const an::CentralRelaxation& rel,
                                         const Steady& s, const an::LocalLaws& laws,
                                         bool phi_law_usable, const json& params,
                                         const an::BootstrapOptions& bopt) {
   const an::RelaxationFits& f = rel.fits;
   if (!f.peak.quality.usable() || !f.tau2.quality.usable() || !phi_law_usable ||
-      !s.plateau.usable())
+      !s.plateau.usable() || !s.relaxed)
     return std::nullopt;
   SecondPhase q;
   q.from = f.tail_start;

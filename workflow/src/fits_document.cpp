@@ -113,7 +113,10 @@ json state_point(const StatePointFit& p) {
                          {"mu_first", boot(q.departures.mu_first)},
                          {"mu", boot(q.departures.mu_second)},
                          {"phi", boot(q.departures.phi_second)},
-                         {"phi_relaxation", boot(q.departures.phi_relaxation)}};
+                         {"phi_relaxation", boot(q.departures.phi_relaxation)},
+                         {"mu_relaxation", boot(q.departures.mu_relaxation)},
+                         {"mu_ratio", boot(q.departures.mu_ratio)},
+                         {"phi_share", boot(q.departures.phi_share)}};
   }
   return j;
 }
@@ -232,7 +235,16 @@ StatePointFit state_point(const In& j) {
     s.from = q["from"].number();
     s.to = q["to"].number();
     s.samples = q["samples"].count();
-    s.departures = {boot(q["mu_first"]), boot(q["mu"]), boot(q["phi"]), boot(q["phi_relaxation"])};
+    // mu_relaxation, mu_ratio and phi_share came a revision later: without them, unusable.
+    auto later = [&q](const char* key) {
+      if (q.has(key)) return boot(q[key]);
+      an::BootstrapEstimate b;
+      b.quality.reason = "not recorded by the granflow that wrote this document";
+      return b;
+    };
+    s.departures = {boot(q["mu_first"]),       boot(q["mu"]),          boot(q["phi"]),
+                    boot(q["phi_relaxation"]), later("mu_relaxation"), later("mu_ratio"),
+                    later("phi_share")};
     p.second_phase = s;
   }
   return p;

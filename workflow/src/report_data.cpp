@@ -94,7 +94,8 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                        "tau2_sem,phi_c_asymptote,phi_c_asymptote_sem,I_c_at_max,I_c_at_max_sem,"
                        "mu_departure_first,mu_departure_first_sem,mu_departure_second,"
                        "mu_departure_second_sem,phi_departure_second,phi_departure_second_sem,"
-                       "phi_relaxation_second,phi_relaxation_second_sem\n";
+                       "phi_relaxation_second,phi_relaxation_second_sem,mu_change_second,"
+                       "mu_change_second_sem\n";
   std::string series = std::string(kAxisHeader) +
                        ",time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
                        "kappa\n";
@@ -126,7 +127,8 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                 pair(sp.i_c_at_maximum);
       for (auto member : {&analysis::LawDepartures::mu_first, &analysis::LawDepartures::mu_second,
                           &analysis::LawDepartures::phi_second,
-                          &analysis::LawDepartures::phi_relaxation}) {
+                          &analysis::LawDepartures::phi_relaxation,
+                          &analysis::LawDepartures::mu_relaxation}) {
         const analysis::BootstrapEstimate* b =
             sp.second_phase ? &(sp.second_phase->departures.*member) : nullptr;
         points += "," + (b ? pair({b->value, b->standard_error}) : std::string("nan,nan"));

@@ -94,24 +94,41 @@ an::Estimate bare(double v) { return {v, an::kNaN}; }
 
 an::Estimate estimate(const an::BootstrapEstimate& b) { return {b.value, b.standard_error}; }
 
-/// q = a / b with the relative errors added in quadrature (a and b taken independent).
-an::Estimate ratio(const an::Estimate& a, const an::Estimate& b) {
-  const double q = a.value / b.value;
-  return {q, std::abs(q) * std::hypot(a.error / a.value, b.error / b.value)};
+/// A state point's second phase against one law: off it (the departure beyond two of its
+/// errors), on it (within two, while the quantity itself moves by more than two of its errors
+/// over the window: it follows the law as the law's argument moves), or near it (within two,
+/// but the quantity hardly moves: any law through its plateau would do, following is not
+/// resolved).
+enum class OnLaw { kOff, kOn, kNear };
+
+OnLaw on_law(const an::BootstrapEstimate& departure, const an::BootstrapEstimate& change) {
+  if (std::abs(departure.value) > 2.0 * departure.standard_error) return OnLaw::kOff;
+  return change.quality.usable() && std::abs(change.value) > 2.0 * change.standard_error
+             ? OnLaw::kOn
+             : OnLaw::kNear;
 }
 
-/// One state point's second phase against the laws: mu_c on mu(I) when its departure lies
-/// within two of its errors of zero, phi_c off phi(I) when its departure lies beyond two.
-/// Empty without departures that have errors.
+std::string law_text(OnLaw v, const std::string& law) {
+  return v == OnLaw::kOff  ? "off " + law
+         : v == OnLaw::kOn ? "on " + law
+                           : "near " + law + " (moving within its errors: following not resolved)";
+}
+
 struct SecondPhaseVerdict {
-  bool mu_on_law = false, phi_off_law = false;
+  OnLaw mu = OnLaw::kNear, phi = OnLaw::kNear;
 };
+/// Empty without both departures with errors.
 std::optional<SecondPhaseVerdict> second_phase_verdict(const StatePointFit& sp) {
   if (!sp.second_phase) return std::nullopt;
   const an::LawDepartures& d = sp.second_phase->departures;
   if (!d.mu_second.quality.usable() || !d.phi_second.quality.usable()) return std::nullopt;
-  return SecondPhaseVerdict{std::abs(d.mu_second.value) <= 2.0 * d.mu_second.standard_error,
-                            std::abs(d.phi_second.value) > 2.0 * d.phi_second.standard_error};
+  return SecondPhaseVerdict{on_law(d.mu_second, d.mu_relaxation),
+                            on_law(d.phi_second, d.phi_relaxation)};
+}
+
+/// A bootstrapped estimate for the tables: its value and standard error, "—" when unusable.
+std::string boot_cell(const an::BootstrapEstimate& b, int digits) {
+  return b.quality.usable() ? pm(estimate(b), digits) : "—";
 }
 
 std::string percent(double fraction) {
@@ -216,10 +233,12 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
       "The relaxation against the steady laws, cell " + cell +
           " (departures of mu_c from mu(I_c) and of phi_c from phi(I_c), each from its "
           "relaxed-plateau value, averaged over the first phase and over the second-phase "
-          "window; errors: bootstrap over half periods; on a law: within 2 errors of 0)",
+          "window, beside the quantity's own change over that window; errors: bootstrap over "
+          "half periods; on a law: within 2 errors of it while moving by more than 2)",
       {"state point", "phi_G", "second-phase window", "mu departure, first phase",
-       "mu departure, second phase", "second / first", "phi departure, second phase",
-       "phi_c's own relaxation", "share of it off phi(I)", "second phase"},
+       "mu departure, second phase", "second / first", "mu_c's own change",
+       "phi departure, second phase", "phi_c's own relaxation", "share of it off phi(I)",
+       "second phase"},
       {}};
   for (const StatePointFit& sp : fits.state_points) {
     if (!sp.second_phase) continue;
@@ -229,16 +248,14 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
     const std::string judged =
         !v ? "not judged: " + (d.phi_second.quality.usable() ? d.mu_second.quality.reason
                                                              : d.phi_second.quality.reason)
-           : std::string(v->mu_on_law ? "on mu(I)" : "off mu(I)") + ", " +
-                 (v->phi_off_law ? "off phi(I)" : "on phi(I)");
+           : law_text(v->mu, "mu(I)") + ", " + law_text(v->phi, "phi(I)");
     phases.rows.push_back({sp.label, pm(sp.phi_g, 4),
                            pm(bare(q.from), 2) + " to " + pm(bare(q.to), 2) + " (" +
                                std::to_string(q.samples) + " samples)",
-                           pm(estimate(d.mu_first), 2), pm(estimate(d.mu_second), 2),
-                           pm(ratio(estimate(d.mu_second), estimate(d.mu_first)), 1),
-                           pm(estimate(d.phi_second), 2), pm(estimate(d.phi_relaxation), 2),
-                           pm(ratio(estimate(d.phi_second), estimate(d.phi_relaxation)), 1),
-                           judged});
+                           boot_cell(d.mu_first, 2), boot_cell(d.mu_second, 2),
+                           boot_cell(d.mu_ratio, 1), boot_cell(d.mu_relaxation, 2),
+                           boot_cell(d.phi_second, 2), boot_cell(d.phi_relaxation, 2),
+                           boot_cell(d.phi_share, 1), judged});
   }
   if (!phases.rows.empty()) out.push_back(phases);
   if (fits.has_fabric()) {
@@ -607,7 +624,7 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
   // The relaxations: every reversal state point with both times fitted.
   double sum_w = 0.0, sum_wr = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
   double densest = -1.0, t_max_ratio = std::nan(""), t_max_error = std::nan("");
-  std::size_t above = 0, maxima = 0, with_i = 0, finite = 0;
+  std::size_t above = 0, maxima = 0, with_i = 0, finite = 0, both = 0;
   double i_lo = HUGE_VAL, i_hi = -HUGE_VAL;
   const an::Estimate& phi_star = st.phi_of_i.phi_max;
   const bool phi_star_known = st.phi_of_i.quality.usable();
@@ -617,11 +634,13 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
     const an::ExponentialFit& t2 = sp.tau2.fit;
     if (phi_star_known && sp.maximum.quality.usable()) {
       ++maxima;
-      above += sp.maximum.value > phi_star.value + 2.0 * phi_star.error;
+      const bool over = sp.maximum.value > phi_star.value + 2.0 * phi_star.error;
+      above += over;
       const an::Estimate& i = sp.i_c_at_maximum;
       if (std::isfinite(i.value)) {
         ++with_i;
         finite += i.value > 2.0 * i.error;
+        both += over && i.value > 2.0 * i.error;
         i_lo = std::min(i_lo, i.value);
         i_hi = std::max(i_hi, i.value);
       }
@@ -704,49 +723,75 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
                                " (" + std::to_string(finite) + " of " + std::to_string(with_i) +
                                " more than 2 errors above 0)"
                          : " (I_c at the maximum not recorded)";
-  const bool all_finite = with_i == maxima && finite == maxima;
   t.rows.push_back({"the maximum of phi_c lies above phi* (at finite I_c)", "yes",
                     maxima ? std::to_string(above) + " of " + std::to_string(maxima) +
                                  " state points above phi* by more than 2 of its errors" + at_i
                            : "—",
-                    maxima == 0                     ? "not measured"
-                    : above == 0                    ? "differs"
-                    : above == maxima && all_finite ? "agrees"
+                    maxima == 0      ? "not measured"
+                    : above == 0     ? "differs"
+                    : both == maxima ? "agrees"
                     : above == maxima && with_i == 0
                         ? "agrees above phi*; I_c not measured"
-                        : "partly (" + std::to_string(above) + " of " + std::to_string(maxima) +
-                              " above phi*, " + std::to_string(finite) + " of " +
-                              std::to_string(with_i) + " at finite I_c)"});
-  // The second phase: mu_c on mu(I), phi_c off phi(I) (second_phase_verdict), per state point.
-  std::size_t judged = 0, on_mu = 0, off_phi = 0;
-  double mu_share_hi = 0.0, phi_share_lo = HUGE_VAL, phi_share_hi = -HUGE_VAL;
+                        : "partly (" + std::to_string(both) + " of " + std::to_string(maxima) +
+                              " above phi* at finite I_c)"});
+  // The second phase, over the state points in the tau laws (complete relaxations in the
+  // phi_G range): mu_c on mu(I) when the departures are consistent with zero together
+  // (chi^2 probability >= 0.05, as for the tau laws' lines) and resolved where mu_c itself
+  // moves (on_law); phi_c off phi(I) at every state point.
+  constexpr double kZeroP = 0.05;
+  std::vector<an::Estimate> mu_departures;
+  std::size_t judged = 0, mu_on = 0, mu_off = 0, phi_off = 0;
+  double mu_bound = -HUGE_VAL, share_lo = HUGE_VAL, share_hi = -HUGE_VAL;
   for (const StatePointFit& sp : fits.state_points) {
     const std::optional<SecondPhaseVerdict> v = second_phase_verdict(sp);
-    if (!v) continue;
+    if (!v || !sp.in_laws) continue;
     const an::LawDepartures& d = sp.second_phase->departures;
     ++judged;
-    on_mu += v->mu_on_law;
-    off_phi += v->phi_off_law;
-    mu_share_hi = std::max(mu_share_hi, std::abs(d.mu_second.value / d.mu_first.value));
-    const double share = d.phi_second.value / d.phi_relaxation.value;
-    phi_share_lo = std::min(phi_share_lo, share);
-    phi_share_hi = std::max(phi_share_hi, share);
+    mu_departures.push_back(estimate(d.mu_second));
+    mu_on += v->mu == OnLaw::kOn;
+    mu_off += v->mu == OnLaw::kOff;
+    phi_off += v->phi == OnLaw::kOff;
+    if (d.mu_ratio.quality.usable())
+      mu_bound = std::max(mu_bound, std::abs(d.mu_ratio.value) + 2.0 * d.mu_ratio.standard_error);
+    if (d.phi_share.quality.usable()) {
+      share_lo = std::min(share_lo, d.phi_share.value);
+      share_hi = std::max(share_hi, d.phi_share.value);
+    }
   }
+  const an::FitQuality zero = an::consistent_with_zero(mu_departures);
+  const bool mu_consistent = zero.usable() && zero.p_value >= kZeroP;
   const std::string of = " of " + std::to_string(judged);
-  t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes",
-                    judged ? "mu_c on mu(I) at " + std::to_string(on_mu) + of +
-                                 " state points (second-phase departure at most " +
-                                 percent(mu_share_hi) +
-                                 " of the first phase's); phi_c off phi(I) at " +
-                                 std::to_string(off_phi) + of + " (" + percent(phi_share_lo) +
-                                 " to " + percent(phi_share_hi) + " of its relaxation off phi(I))"
-                           : "—",
-                    judged == 0                            ? "not measured"
-                    : on_mu == judged && off_phi == judged ? "agrees"
-                    : on_mu == 0 && off_phi == 0
-                        ? "differs"
-                        : "partly (mu_c on mu(I) at " + std::to_string(on_mu) + of +
-                              ", phi_c off phi(I) at " + std::to_string(off_phi) + of + ")"});
+  std::string second = "—", second_verdict = "not measured";
+  if (judged > 0) {
+    second = "mu_c - mu(I_c) " +
+             std::string(mu_consistent ? "consistent with 0" : "not consistent with 0") + " over " +
+             std::to_string(judged) + " state points (chi^2 p = " + number(zero.p_value, "%.2g") +
+             ")" +
+             (std::isfinite(mu_bound)
+                  ? ", below " + percent(mu_bound) + " of the first phase's departure (2 sigma)"
+                  : std::string()) +
+             ", following resolved (mu_c moving) at " + std::to_string(mu_on) + of +
+             "; phi_c off phi(I) at " + std::to_string(phi_off) + of +
+             (share_lo <= share_hi ? " (" + percent(share_lo) + " to " + percent(share_hi) +
+                                         " of its relaxation off phi(I))"
+                                   : std::string());
+    const bool phi_agrees = phi_off == judged;
+    second_verdict =
+        phi_agrees && mu_consistent && mu_on == judged ? "agrees"
+        : phi_agrees && mu_consistent && mu_on == 0
+            ? "agrees for phi_c; mu_c consistent with mu(I), but it moves within its errors "
+              "over the window at every state point: following not resolved"
+        : phi_agrees && mu_consistent
+            ? "agrees for phi_c; mu_c consistent with mu(I), its following resolved at " +
+                  std::to_string(mu_on) + of + " (elsewhere mu_c moves within its errors)"
+        : phi_off == 0 && !mu_consistent
+            ? "differs"
+            : "partly (phi_c off phi(I) at " + std::to_string(phi_off) + of + ", mu_c " +
+                  (mu_consistent ? "consistent with" : "off") + " mu(I), off at " +
+                  std::to_string(mu_off) + of + ")";
+  }
+  t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes", second,
+                    second_verdict});
   const an::NonlocalCollapse& c = fits.collapse.fit;
   t.rows.push_back({"Delta mu collapses on chi(kappa) in the first phase", "yes (both heights)",
                     c.quality.usable()

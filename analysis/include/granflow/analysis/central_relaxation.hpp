@@ -100,24 +100,36 @@ struct LocalLaws {
 /// plain means over the samples of the cycle-mean series (central_series: ratios of means).
 /// Measured from the relaxed plateau, the law's own misfit at this state point (which the
 /// steady state has, however well the law fits the other state points) cancels: a relaxation
-/// that moves along the law has D_x = 0. Errors: the bootstrap over half periods, with the
-/// windows and the laws held fixed.
+/// that moves along the law has D_x = 0. Beside each departure, the quantity's own change
+/// over the window, R_x = <x_c>_W - <x_c>_plateau: D_x = 0 means "follows the law" only where
+/// R_x is resolved (a quantity that hardly moves lies near any law through its plateau).
+/// Errors: the bootstrap over half periods, with the windows and the laws held fixed (their
+/// parameters' errors are not propagated); the ratios are bootstrapped as ratios.
 struct LawDepartures {
   BootstrapEstimate mu_first;    ///< D_mu over the first phase: the departure the paper shows
   BootstrapEstimate mu_second;   ///< D_mu over the second-phase window
   BootstrapEstimate phi_second;  ///< D_phi over the second-phase window
-  /// <phi_c>_W - <phi_c>_plateau over the second-phase window: phi_c's own relaxation, all of
-  /// which phi(I_c) would explain if phi_c followed it (D_phi = 0), none if I_c stayed put.
+  /// R_phi over the second-phase window: phi_c's own relaxation, all of which phi(I_c) would
+  /// explain if phi_c followed it (D_phi = 0), none if I_c stayed put.
   BootstrapEstimate phi_relaxation;
+  BootstrapEstimate mu_relaxation;  ///< R_mu over the second-phase window
+  BootstrapEstimate mu_ratio;       ///< D_mu(second) / D_mu(first)
+  BootstrapEstimate phi_share;      ///< D_phi / R_phi: the share of phi_c's relaxation off phi(I)
 };
 
 /// The departures of one state point over the windows \a first (the first phase), \a second
-/// (the second-phase window) and \a plateau (the relaxed plateau). A window without samples,
-/// or samples beyond the series, make every estimate kInvalidInput.
+/// (the second-phase window) and \a plateau (the relaxed plateau). An estimate whose window
+/// has no samples is kInvalidInput and says which; samples beyond the series make all of
+/// them kInvalidInput.
 LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& cycles,
                              const LocalLaws& laws, double density, SampleRange first,
                              SampleRange second, SampleRange plateau,
                              const BootstrapOptions& options = {});
+
+/// The hypothesis that independent estimates are all zero (departures from a law at several
+/// state points): chi^2 = sum (value / error)^2 over those with a finite positive error,
+/// dof = their number, p_value = Q(chi^2 | dof) (gsl_cdf_chisq_Q). kTooFewPoints without any.
+FitQuality consistent_with_zero(const std::vector<Estimate>& estimates);
 
 /// The relaxed end of every half period: the samples with t >= \a from, averaged within each
 /// half period, then over half periods with block errors (blocks of consecutive half periods,

@@ -51,10 +51,12 @@ struct FabricRelaxation {
 /// mu(I_c) and of phi_c from phi(I_c), each from its relaxed-plateau value
 /// (analysis::law_departures), over the first phase and over a window of the second, from
 /// the start of the tau_2 fit to second_phase_window tau_2 later (at most to the plateau).
+/// Only where the plateau is relaxed (PlateauSummary::relaxed): it is the steady reference.
 struct SecondPhase {
   double from = analysis::kNaN, to = analysis::kNaN;  ///< the window, in 1/gamma_w
   std::size_t samples = 0;                            ///< sample times in it
-  analysis::LawDepartures departures;                 ///< "mu_first", "mu", "phi", "phi_relaxation"
+  /// "mu_first", "mu", "phi", "phi_relaxation", "mu_relaxation", "mu_ratio", "phi_share"
+  analysis::LawDepartures departures;
 };
 
 /// The steady values of the steady run before the reversals ("steady_run").
