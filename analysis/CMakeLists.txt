@@ -2,6 +2,7 @@ add_library(granflow_analysis
   src/bootstrap.cpp
   src/central_relaxation.cpp
   src/derived.cpp
+  src/fabric_orientation.cpp
   src/fit_result.cpp
   src/fit_support.cpp
   src/local_fits.cpp

@@ -120,8 +120,8 @@ TEST_CASE("the band's contact fabric folds like tau: a_s = -4 direction F_xy, Na
     const double dir = h ? -1.0 : 1.0;
     chunks[0].push_back(row(h, dir, 0, false, 0.0, 0.7, 0.0, 10.0, 4.0));
     SampleRow band = row(h, dir, 0, true, 0.0, 0.7, 0.0, 10.0, 4.0);
-    band.fabric_xx = 0.5;
-    band.fabric_yy = 0.5;
+    band.fabric_xx = 0.45;  // more vertical normals: a_n = 2 (F_xx - F_yy) = -0.2, which the
+    band.fabric_yy = 0.55;  // mirror image of the other half period leaves unchanged
     band.fabric_xy = -0.05 * dir;
     chunks[0].push_back(band);
   }
@@ -130,6 +130,10 @@ TEST_CASE("the band's contact fabric folds like tau: a_s = -4 direction F_xy, Na
   CHECK(column(a.halves, "fabric_c", 1)[0] == Approx(0.2));
   CHECK(column(a.central, "fabric_c", 0)[0] == Approx(0.2));
   CHECK(column(a.central, "fabric_c_sem", 0)[0] == Approx(0.0).margin(1e-15));
+  CHECK(column(a.halves, "fabric_n_c", 0)[0] == Approx(-0.2));
+  CHECK(column(a.halves, "fabric_n_c", 1)[0] == Approx(-0.2));
+  CHECK(column(a.central, "fabric_n_c", 0)[0] == Approx(-0.2));
+  CHECK(column(a.central, "fabric_n_c_sem", 0)[0] == Approx(0.0).margin(1e-15));
   // samples.csv: 19 columns with the fabric, 15 from an older granflow (NaN, no contacts).
   const std::string head =
       "half,direction,time_index,time,region,bin,y,phi,u,P,tau,T,Z,wall_P,wall_tau\n";

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "granflow/analysis/central_relaxation.hpp"
+#include "granflow/analysis/fabric_orientation.hpp"
 #include "granflow/analysis/steady_fits.hpp"
 #include "synthetic_relaxation.hpp"
 
@@ -322,4 +323,43 @@ TEST_CASE("the bootstrap error of a departure is the closed form's for correlate
   // The bootstrap's sd is low by sqrt((H - 1) / H), 1 % at 48 half periods.
   CHECK(mean_error == Approx(closed).epsilon(0.1));
   CHECK(cov.fraction() == Approx(0.68).margin(0.17));
+}
+
+TEST_CASE("the fabric's principal axes through a reversal: the closed forms of a turning axis",
+          "[analysis][fabric]") {
+  // A Rothenburg-Bathurst fabric (geometry/fabric.hpp) of anisotropy a(t) whose major axis
+  // turns from +45 degrees to +-135 along the new drive: theta(t) = 45 +- 90 (1 - exp(-t / T)).
+  // Its components along the drive are a_s = -a sin 2 theta and a_n = a cos 2 theta, and
+  // the eigen-decomposition must give a and theta back; the half turn (theta = 90 or 0,
+  // a_s = 0) comes at T ln 2.
+  const double T = 0.4;
+  constexpr double kPi = 3.14159265358979323846;
+  for (const double sense : {1.0, -1.0}) {  // through the vertical, or the horizontal
+    std::vector<double> shear, normal, a, theta;
+    for (double t : kTimes) {
+      // The anisotropy dips to a tenth of 0.5 at the half turn.
+      a.push_back(0.5 * (1.0 - 0.9 * std::exp(-std::pow((t - T * std::log(2.0)) / 0.1, 2))));
+      theta.push_back(45.0 + sense * 90.0 * (1.0 - std::exp(-t / T)));
+      shear.push_back(-a.back() * std::sin(2.0 * theta.back() * kPi / 180.0));
+      normal.push_back(a.back() * std::cos(2.0 * theta.back() * kPi / 180.0));
+    }
+    const FabricOrientation o = fabric_orientation(kTimes, shear, normal, 9.0);
+    REQUIRE(o.anisotropy.size() == kTimes.size());
+    for (std::size_t j = 0; j < kTimes.size(); ++j) {
+      CHECK(o.anisotropy[j] == Approx(a[j]).epsilon(1e-9));
+      CHECK(o.direction[j] == Approx(theta[j]).margin(1e-6));  // unwrapped: continuous
+    }
+    CHECK(o.first_direction == Approx(theta.front()).margin(1e-6));
+    CHECK(o.relaxed_direction == Approx(-45.0).margin(0.01));  // 135 = -45: one axis
+    CHECK(o.relaxed_anisotropy == Approx(0.5).epsilon(1e-6));
+    CHECK(o.half_turn_time == Approx(T * std::log(2.0)).epsilon(0.02));  // linear interpolation
+    CHECK(o.half_turn_normal == Approx(-sense * 0.05).margin(0.01));     // a at the dip, signed
+    CHECK(o.min_anisotropy == Approx(0.05).margin(0.01));
+    CHECK(std::abs(o.min_time - T * std::log(2.0)) < 0.03);
+  }
+  // Without a sign change of a_s there is no half turn; empty series give nothing.
+  const FabricOrientation none = fabric_orientation(kTimes, std::vector<double>(kTimes.size(), 0.3),
+                                                    std::vector<double>(kTimes.size(), 0.1), 9.0);
+  CHECK(std::isnan(none.half_turn_time));
+  CHECK(fabric_orientation({}, {}, {}, 1.0).anisotropy.empty());
 }

@@ -75,7 +75,10 @@ AggregateSteady steady_document(const std::string& label, double density, std::s
 
 /// Writes the aggregate of state point k under /w/tasks/aggregate-k; with a finite
 /// \a tau_fabric its halves carry the band's fabric a_s(t) = c - 2 c exp(-t / tau_F) with
-/// correlated noise (an aggregate of a granflow that records the contact fabric).
+/// correlated noise (an aggregate of a granflow that records the contact fabric), and its
+/// normal component a_n(t) = -sqrt(c^2 - a_s(t)^2) without noise at the mean: the major axis
+/// turns from +45 to 135 degrees through the vertical at constant anisotropy c, passing 90
+/// (a_s = 0) at t = tau_F ln 2.
 void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed,
                      double tau_fabric = std::nan("")) {
   const Truth tr = truth_of(k);
@@ -86,7 +89,7 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed,
   const std::string dir = "/w/tasks/aggregate-" + std::to_string(k);
   const bool fabric = std::isfinite(tau_fabric);
   std::string halves = std::string("sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,") +
-                       "wall_P,wall_tau" + (fabric ? ",fabric_c\n" : "\n");
+                       "wall_P,wall_tau" + (fabric ? ",fabric_n_c,fabric_c\n" : "\n");
   for (std::size_t h = 0; h < c.phi_c.cycles; ++h) {
     const std::vector<double> noise =
         fabric ? granflow::test::correlated_noise(t, 0.2, rng) : std::vector<double>(t.size(), 0.0);
@@ -96,9 +99,14 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed,
       for (double v : {t[j], c.phi_c.at(h, j), c.pressure.at(h, j), c.shear_stress.at(h, j),
                        c.shear_rate.at(h, j), c.wall_pressure.at(h, j), 0.0})
         halves += "," + exact_text(v);
-      if (fabric)
-        halves += "," + exact_text(kFabricSteady * (1.0 - 2.0 * std::exp(-t[j] / tau_fabric)) +
-                                   kFabricNoise * noise[j]);
+      if (fabric) {
+        const double shear = kFabricSteady * (1.0 - 2.0 * std::exp(-t[j] / tau_fabric));
+        const double normal =
+            -std::sqrt(std::max(0.0, kFabricSteady * kFabricSteady - shear * shear));
+        // Half periods in pairs of opposite noise: the mean of a_n is exact.
+        halves += "," + exact_text(normal + kFabricNoise * (h % 2 ? -1.0 : 1.0) * noise[j]) + "," +
+                  exact_text(shear + kFabricNoise * noise[j]);
+      }
       halves += "\n";
     }
   }
@@ -395,7 +403,7 @@ TEST_CASE("the fabric's relaxation time: recovered from synthetic half periods, 
   const json f = run_fits({{"bootstrap", 100}}, fs);
   CHECK(to_json(fits_document_from_json(f, "fits.json")) == f);
   const std::string csv = fs.read("/w/partial/fit/fabric.csv");
-  CHECK(csv.rfind("state_point,label,time,fabric_c,fabric_c_sem\n", 0) == 0);
+  CHECK(csv.rfind("state_point,label,time,fabric_c,fabric_c_sem,anisotropy,direction\n", 0) == 0);
   for (std::size_t k = 0; k < kInertialG.size(); ++k) {
     const json& fab = f["state_points"][k]["fabric"];
     INFO("state point " << k << ": " << fab.dump());
@@ -404,12 +412,29 @@ TEST_CASE("the fabric's relaxation time: recovered from synthetic half periods, 
     CHECK(within(fab["tau"], 0.3 * static_cast<double>(k + 1)));
     CHECK(within(fab["asymptote"], kFabricSteady));
     CHECK(fab["first"].get<double>() < 0.0);  // still the old orientation
+    // The principal axes: the turn through the vertical at tau_F ln 2, the relaxed axis at
+    // -45 degrees, the anisotropy c throughout (up to the noise of a_s).
+    const json& o = fab["orientation"];
+    const double tau_f = 0.3 * static_cast<double>(k + 1);
+    CHECK(o["relaxed_direction"].get<double>() == Approx(-45.0).margin(3.0));
+    CHECK(o["relaxed_anisotropy"].get<double>() == Approx(kFabricSteady).epsilon(0.05));
+    // At the first sample (t = 0.01) the axis has turned by what a_s and a_n say already:
+    // theta = atan2(-a_s, a_n) / 2 (the closed form of a 2x2 fabric's major axis).
+    const double s0 = kFabricSteady * (1.0 - 2.0 * std::exp(-0.01 / tau_f));
+    const double n0 = -std::sqrt(kFabricSteady * kFabricSteady - s0 * s0);
+    CHECK(o["first_direction"].get<double>() ==
+          Approx(std::atan2(-s0, n0) / 2.0 * 180.0 / 3.14159265358979323846).margin(3.0));
+    const json& turn = o["bootstrap"]["half_turn_time"];
+    CHECK(within({{"value", turn["value"]}, {"error", turn["standard_error"]}},
+                 tau_f * std::log(2.0), 4.0));
+    CHECK(o["half_turn_normal"].get<double>() < -0.5 * kFabricSteady);  // vertical
   }
   // Without the column (an aggregate of an older granflow): no fabric, an empty table.
   FakeFileSystem old = synthetic_work();
   const json g = run_fits({{"bootstrap", 0}}, old);
   for (const json& sp : g["state_points"]) CHECK_FALSE(sp.contains("fabric"));
-  CHECK(old.read("/w/partial/fit/fabric.csv") == "state_point,label,time,fabric_c,fabric_c_sem\n");
+  CHECK(old.read("/w/partial/fit/fabric.csv") ==
+        "state_point,label,time,fabric_c,fabric_c_sem,anisotropy,direction\n");
   // The column of a new aggregate over samples of an older granflow: all NaN, no fabric
   // either (and one NaN among numbers, chunks of both kinds, the same).
   for (bool all : {true, false}) {

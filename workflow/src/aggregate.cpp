@@ -82,7 +82,8 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   std::map<std::pair<std::size_t, std::size_t>, double> bin_y;
   std::map<std::size_t, double> times;
   struct Central {
-    double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0, fabric = std::nan("");
+    double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0, fabric = std::nan(""),
+           fabric_n = std::nan("");
     std::vector<double> y, u;
   };
   // (chunk, half, time_index): half periods in the order they were run.
@@ -98,6 +99,7 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
         ce.wall_P = r.wall_P;
         ce.wall_tau = r.wall_tau;
         ce.fabric = r.fabric_shear();
+        ce.fabric_n = r.fabric_normal();
         continue;
       }
       ce.y.push_back(r.y);
@@ -125,9 +127,10 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   // Central band: per half period the band's values and its shear rate (a straight-line fit
   // of u over the bins in |y| <= H/6), then mean and standard error over half periods.
   out.halves =
-      "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau,fabric_c\n";
-  // phi, P, tau, gamma, wall_P, wall_tau, the fabric's shear component a_s
-  std::map<std::size_t, std::array<Series, 7>> per_time;
+      "sample,chunk,half,time_index,time,phi_c,P_c,tau_c,gamma_c,wall_P,wall_tau,fabric_c,"
+      "fabric_n_c\n";
+  // phi, P, tau, gamma, wall_P, wall_tau, the fabric's shear and normal components a_s, a_n
+  std::map<std::size_t, std::array<Series, 8>> per_time;
   std::map<std::size_t, std::array<Series, 2>> ratios;  // mu and I per half
   std::set<std::pair<std::size_t, std::size_t>> seen;
   for (const auto& [key, ce] : central) {
@@ -139,13 +142,14 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
           std::string(",") + std::to_string(chunk), std::string(",") + std::to_string(half),
           std::string(",") + std::to_string(time_index)})
       out.halves += f;
-    for (double v :
-         {times[time_index], ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau, ce.fabric})
+    for (double v : {times[time_index], ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau,
+                     ce.fabric, ce.fabric_n})
       cell(out.halves, v);
     out.halves += '\n';
     auto& s = per_time[time_index];
-    const double v[] = {ce.phi, ce.P, ce.tau, gamma, ce.wall_P, ce.wall_tau, ce.fabric};
-    for (int k = 0; k < 7; ++k) s[k].v.push_back(v[k]);
+    const double v[] = {ce.phi,    ce.P,        ce.tau,    gamma,
+                        ce.wall_P, ce.wall_tau, ce.fabric, ce.fabric_n};
+    for (int k = 0; k < 8; ++k) s[k].v.push_back(v[k]);
     ratios[time_index][0].v.push_back(ce.P > 0 ? ce.tau / ce.P : 0.0);
     ratios[time_index][1].v.push_back(ce.P > 0 ? gamma / std::sqrt(ce.P / density) : 0.0);
     seen.insert({chunk, half});
@@ -154,7 +158,7 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   out.central =
       "time_index,time,phi_c,phi_c_sem,P_c,P_c_sem,tau_c,tau_c_sem,mu_c,mu_c_sem,gamma_c,gamma_c_"
       "sem,I_c,I_c_sem,"
-      "wall_P,wall_tau,halves,fabric_c,fabric_c_sem\n";
+      "wall_P,wall_tau,halves,fabric_c,fabric_c_sem,fabric_n_c,fabric_n_c_sem\n";
   for (const auto& [t, s] : per_time) {
     const MeanSem phi = s[0].stats(), P = s[1].stats(), tau = s[2].stats(), gamma = s[3].stats();
     // mu and I from the means (ratio of means), their errors from the half-period scatter.
@@ -167,9 +171,11 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
       cell(out.central, v);
     out.central += ',';
     out.central += std::to_string(s[0].v.size());
-    const MeanSem fabric = s[6].stats();
-    cell(out.central, fabric.mean);
-    cell(out.central, fabric.sem);
+    for (const Series& component : {s[6], s[7]}) {
+      const MeanSem m = component.stats();
+      cell(out.central, m.mean);
+      cell(out.central, m.sem);
+    }
     out.central += '\n';
   }
   return out;

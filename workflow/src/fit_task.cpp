@@ -44,6 +44,8 @@ struct Point {
   /// The band's fabric shear component a_s per half period (no cycles: an aggregate of an
   /// older granflow, without it).
   an::CycleMatrix fabric;
+  /// Its normal component a_n (no cycles: an aggregate that did not record it).
+  an::CycleMatrix fabric_normal;
   /// A steady-only state point (/state_points/steady_only): no half periods.
   bool steady_only() const { return cycles.phi_c.cycles == 0; }
 };
@@ -75,17 +77,20 @@ void read_halves(const Table& h, Point& p) {
     p.cycles.shear_rate.values[at] = gamma[r];
     p.cycles.wall_pressure.values[at] = wall[r];
   }
-  if (std::find(h.header.begin(), h.header.end(), "fabric_c") != h.header.end()) {
-    const auto fabric = h.numbers("fabric_c");
-    p.fabric = empty;
+  // The fabric's components, when the aggregate recorded them; samples of an older granflow
+  // within the chunks (NaN) leave the point without them.
+  auto component = [&](const char* column, an::CycleMatrix& m) {
+    if (std::find(h.header.begin(), h.header.end(), column) == h.header.end()) return;
+    const auto v = h.numbers(column);
+    m = empty;
     for (std::size_t r = 0; r < ti.size(); ++r)
-      p.fabric.values[index[{chunk[r], half[r]}] * times + static_cast<std::size_t>(ti[r])] =
-          fabric[r];
-    // Samples of an older granflow within the chunks (NaN): no fabric for this point.
-    if (std::any_of(p.fabric.values.begin(), p.fabric.values.end(),
-                    [](double v) { return std::isnan(v); }))
-      p.fabric = {};
-  }
+      m.values[index[{chunk[r], half[r]}] * times + static_cast<std::size_t>(ti[r])] = v[r];
+    if (std::any_of(m.values.begin(), m.values.end(), [](double x) { return std::isnan(x); }))
+      m = {};
+  };
+  component("fabric_c", p.fabric);
+  component("fabric_n_c", p.fabric_normal);
+  if (p.fabric.cycles == 0) p.fabric_normal = {};
   for (double v : p.cycles.phi_c.values)
     if (std::isnan(v))
       throw InputError(h.source +
@@ -274,7 +279,7 @@ std::optional<SecondPhase> second_phase(const Point& p, const an::CentralRelaxat
 /// half periods' standard errors (\a means: cycle_means of p.fabric); tau_F's error from a
 /// bootstrap over half periods when there is one.
 FabricRelaxation fabric_relaxation(const Point& p, const std::vector<MeanSem>& means,
-                                   const an::BootstrapOptions& bopt) {
+                                   const an::BootstrapOptions& bopt, double plateau_from) {
   an::ExponentialOptions eo;
   eo.offset = true;
   auto fit = [&p](const std::vector<MeanSem>& m, const an::ExponentialOptions& options) {
@@ -305,6 +310,25 @@ FabricRelaxation fabric_relaxation(const Point& p, const std::vector<MeanSem>& m
     if (f.bootstrap->quality.usable()) {
       f.time.fit.tau.error = f.bootstrap->standard_error;
       f.time.error_source = "bootstrap";
+    }
+  }
+  if (p.fabric_normal.cycles > 0) {
+    std::vector<double> shear, normal;
+    for (const MeanSem& m : means) shear.push_back(m.mean);
+    for (const MeanSem& m : an::cycle_means(p.fabric_normal)) normal.push_back(m.mean);
+    f.orientation = an::fabric_orientation(p.times, shear, normal, plateau_from);
+    if (bopt.resamples > 0 && p.fabric.cycles >= 2) {
+      const std::vector<an::BootstrapEstimate> b = an::bootstrap_cycles(
+          {p.fabric, p.fabric_normal}, 2,
+          [&](const std::vector<std::vector<MeanSem>>& m) {
+            std::vector<double> s, c;
+            for (const MeanSem& v : m[0]) s.push_back(v.mean);
+            for (const MeanSem& v : m[1]) c.push_back(v.mean);
+            const an::FabricOrientation r = an::fabric_orientation(p.times, s, c, plateau_from);
+            return std::vector<double>{r.half_turn_time, r.half_turn_normal};
+          },
+          bopt);
+      f.orientation_bootstrap = std::array<an::BootstrapEstimate, 2>{b[0], b[1]};
     }
   }
   return f;
@@ -355,7 +379,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       "state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
       "kappa\n";
   std::string collapse_csv = "state_point,label,kappa,delta_mu,delta_mu_sem\n";
-  std::string fabric_csv = "state_point,label,time,fabric_c,fabric_c_sem\n";
+  std::string fabric_csv = "state_point,label,time,fabric_c,fabric_c_sem,anisotropy,direction\n";
   std::vector<double> t1_phig, t1, t1e, t2_phig, t2, t2e;
   an::BootstrapOptions bopt;
   bopt.resamples = params["bootstrap"].get<std::size_t>();
@@ -472,10 +496,12 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
                                    phi_fit.quality.usable(), params, bopt);
     if (p.fabric.cycles > 0) {
       const std::vector<MeanSem> m = an::cycle_means(p.fabric);
-      sp.fabric = fabric_relaxation(p, m, bopt);
+      sp.fabric = fabric_relaxation(p, m, bopt, s.plateau.from);
+      const an::FabricOrientation* o = sp.fabric->orientation ? &*sp.fabric->orientation : nullptr;
       for (std::size_t i = 0; i < t.size(); ++i) {
         fabric_csv += std::to_string(k) + "," + p.label;
-        for (double v : {t[i], m[i].mean, m[i].sem}) {
+        for (double v : {t[i], m[i].mean, m[i].sem, o ? o->anisotropy[i] : an::kNaN,
+                         o ? o->direction[i] : an::kNaN}) {
           fabric_csv += ',';
           fabric_csv += exact_text(v);
         }

@@ -103,6 +103,21 @@ json state_point(const StatePointFit& p) {
     json f = relaxation_time(p.fabric->time);
     f["first"] = num(p.fabric->first);
     if (p.fabric->bootstrap) f["bootstrap"] = boot(*p.fabric->bootstrap);
+    if (p.fabric->orientation) {
+      const an::FabricOrientation& o = *p.fabric->orientation;
+      f["orientation"] = {{"first_anisotropy", num(o.first_anisotropy)},
+                          {"min_anisotropy", num(o.min_anisotropy)},
+                          {"min_time", num(o.min_time)},
+                          {"relaxed_anisotropy", num(o.relaxed_anisotropy)},
+                          {"first_direction", num(o.first_direction)},
+                          {"relaxed_direction", num(o.relaxed_direction)},
+                          {"half_turn_time", num(o.half_turn_time)},
+                          {"half_turn_normal", num(o.half_turn_normal)}};
+      if (p.fabric->orientation_bootstrap)
+        f["orientation"]["bootstrap"] = {
+            {"half_turn_time", boot((*p.fabric->orientation_bootstrap)[0])},
+            {"half_turn_normal", boot((*p.fabric->orientation_bootstrap)[1])}};
+    }
     j["fabric"] = f;
   }
   if (p.second_phase) {
@@ -227,6 +242,22 @@ StatePointFit state_point(const In& j) {
     r.time = relaxation_time(f);
     r.first = f["first"].number();
     if (f.has("bootstrap")) r.bootstrap = boot(f["bootstrap"]);
+    if (f.has("orientation")) {
+      const In o = f["orientation"];
+      an::FabricOrientation a;
+      a.first_anisotropy = o["first_anisotropy"].number();
+      a.min_anisotropy = o["min_anisotropy"].number();
+      a.min_time = o["min_time"].number();
+      a.relaxed_anisotropy = o["relaxed_anisotropy"].number();
+      a.first_direction = o["first_direction"].number();
+      a.relaxed_direction = o["relaxed_direction"].number();
+      a.half_turn_time = o["half_turn_time"].number();
+      a.half_turn_normal = o["half_turn_normal"].number();
+      r.orientation = a;
+      if (o.has("bootstrap"))
+        r.orientation_bootstrap = std::array<an::BootstrapEstimate, 2>{
+            boot(o["bootstrap"]["half_turn_time"]), boot(o["bootstrap"]["half_turn_normal"])};
+    }
     p.fabric = r;
   }
   if (j.has("second_phase")) {

@@ -323,6 +323,24 @@ void fabric_figure(Figures& f) {
   f.add("fabric",
         "The contact fabric of the central band after the reversal: its shear component a_s "
         "along the new drive, from the old steady orientation (negative) to the new one");
+  bool axes = false;
+  for (const StatePointFit& sp : f.fits.state_points)
+    axes = axes || (sp.fabric && sp.fabric->orientation);
+  if (!axes) return;
+  const std::string each = "plot for [k=0:" + f.last_k + "] 'fabric_" + f.cell +
+                           ".csv' using (column(1)==k ? $3 : NaN):";
+  f.draw("fabric_axes",
+         f.common + f.labels +
+             "set multiplot layout 1,2\nset logscale x\nset xlabel '{/Symbol g}_w t'\nset "
+             "ylabel 'anisotropy a'\n" +
+             each + "6 with linespoints pt 7 ps 0.5" + f.title +
+             "\nset ylabel '{/Symbol q}_a (degrees)'\n" + each + "7 with linespoints pt 7 ps 0.5" +
+             f.title + "\nunset multiplot\n",
+         1100, 440);
+  f.add("fabric_axes",
+        "The principal axes of the central band's fabric after the reversal: the anisotropy a "
+        "dips while the major axis turns from the old orientation (+45 degrees along the new "
+        "drive) to the new one (-45, or 135 when it turns the other way)");
 }
 
 }  // namespace

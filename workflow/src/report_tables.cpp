@@ -282,6 +282,43 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
                              ratio(sp.tau1), ratio(sp.tau2)});
     }
     out.push_back(fabric);
+    ReportTable axes{
+        "fabric_axes_" + cell,
+        "The principal axes of the central band's fabric through the relaxation, cell " + cell +
+            " (eigen-decomposition of the half-period-mean fabric: anisotropy a = 2 (lambda_1 - "
+            "lambda_2) and direction theta_a of the major axis along the new drive, -45 "
+            "degrees in steady shear, +45 for the old structure; relaxed: the plateau's mean; "
+            "the half turn: where a_s = 0 and the axis passes 0 or 90 degrees)",
+        {"state point", "phi_G", "a at the first sample", "a minimum (at t)", "a relaxed",
+         "theta_a at the first sample", "theta_a relaxed", "half turn (a_s = 0) at t",
+         "half turn / tau_1", "turns through"},
+        {}};
+    for (const StatePointFit& sp : fits.state_points) {
+      if (!sp.fabric || !sp.fabric->orientation) continue;
+      const an::FabricOrientation& o = *sp.fabric->orientation;
+      const an::ExponentialFit& t1 = sp.tau1.fit;
+      const auto& boot = sp.fabric->orientation_bootstrap;
+      // Which way the axis turns: the sign of a_n at the half turn, when it lies beyond two
+      // of its bootstrap errors from 0 (or without a bootstrap, as measured).
+      std::string turn = "—";
+      if (std::isfinite(o.half_turn_normal)) {
+        const an::BootstrapEstimate* e = boot ? &(*boot)[1] : nullptr;
+        const bool resolved =
+            !e || (e->quality.usable() && std::abs(o.half_turn_normal) > 2.0 * e->standard_error);
+        const std::string a_n = e ? boot_cell(*e, 1) : pm(bare(o.half_turn_normal), 1);
+        turn = !resolved                  ? "undetermined (a_n = " + a_n + ")"
+               : o.half_turn_normal > 0.0 ? "0 degrees, horizontal (a_n = " + a_n + ")"
+                                          : "90 degrees, vertical (a_n = " + a_n + ")";
+      }
+      axes.rows.push_back({sp.label, pm(sp.phi_g, 4), pm(bare(o.first_anisotropy), 2),
+                           pm(bare(o.min_anisotropy), 2) + " (" + pm(bare(o.min_time), 1) + ")",
+                           pm(bare(o.relaxed_anisotropy), 2), pm(bare(o.first_direction), 2),
+                           pm(bare(o.relaxed_direction), 2),
+                           boot ? boot_cell((*boot)[0], 2) : pm(bare(o.half_turn_time), 2),
+                           t1.quality.usable() ? pm(bare(o.half_turn_time / t1.tau.value), 1) : "—",
+                           turn});
+    }
+    if (!axes.rows.empty()) out.push_back(axes);
   }
   return out;
 }

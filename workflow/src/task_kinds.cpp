@@ -26,9 +26,11 @@ const std::vector<TaskKind>& task_kinds() {
   // fit 4: the fabric's relaxation time tau_F (fits.json "fabric", fabric.csv).
   // report 8: the fabric table and figure.
   // fit 5: I_c at the maximum of phi_c; the departures from mu(I) and phi(I) over the first
-  // phase and the second-phase window (fits.json "second_phase").
+  // phase and the second-phase window (fits.json "second_phase"); the fabric's principal
+  // axes (fits.json "fabric"/"orientation", fabric.csv anisotropy and direction).
   // report 9: the second-phase table; the fidelity table judges the second phase and the
-  // maximum's I_c.
+  // maximum's I_c; the fabric's principal axes (table and figure).
+  // aggregate 4: the band's fabric normal component a_n (halves.csv and central.csv).
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -61,7 +63,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_aggregate_task,
        false,
        "default",
-       3,
+       4,
        "",
        "a state point's series and profiles"},
       {"fit",

@@ -24,6 +24,10 @@ struct SampleRow {
   /// steady shear (the normals gather along the compression axis, theta_a = 135 degrees for
   /// du/dy > 0) and changes sign through a reversal, like tau.
   double fabric_shear() const { return -4.0 * direction * fabric_xy; }
+  /// Its normal component a_n = 2 (F_xx - F_yy) = a cos 2 theta_a, which a reversal (a
+  /// mirror x -> -x of the folded frame) leaves unchanged. With a_s it gives the fabric of
+  /// the folded frame, F = 1/2 + [[a_n, -a_s], [-a_s, -a_n]] / 4 (trace 1).
+  double fabric_normal() const { return 2.0 * (fabric_xx - fabric_yy); }
 };
 /// Parses samples.csv; InputError naming \a source and the line on a bad row.
 std::vector<SampleRow> parse_samples(const std::string& text, const std::string& source);
@@ -33,7 +37,8 @@ struct Aggregate {
   std::string profiles;  ///< time_index,time,bin,y, then mean and sem of phi,u,P,tau,T,Z
   std::string central;   ///< per time: phi_c, P_c, tau_c, mu_c, gamma_c, I_c (mean, sem), halves
   /// Per half period (in the order they were run) and time: phi_c, P_c, tau_c, gamma_c in
-  /// the central band and the walls' P and tau (the fit task's estimator and plateau).
+  /// the central band, the walls' P and tau (the fit task's estimator and plateau), and the
+  /// band's fabric components a_s and a_n.
   std::string halves;
   std::size_t half_periods = 0;
 };

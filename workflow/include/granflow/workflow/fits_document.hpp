@@ -19,6 +19,7 @@
 
 #include "granflow/analysis/bootstrap.hpp"
 #include "granflow/analysis/central_relaxation.hpp"
+#include "granflow/analysis/fabric_orientation.hpp"
 #include "granflow/analysis/fit_result.hpp"
 #include "granflow/analysis/relaxation.hpp"
 #include "granflow/analysis/scaling.hpp"
@@ -45,6 +46,14 @@ struct FabricRelaxation {
   RelaxationTime time;            ///< tau_F ("tau"), A ("amplitude"), c ("asymptote"), errors
   double first = analysis::kNaN;  ///< a_s at the first sample after the reversal
   std::optional<analysis::BootstrapEstimate> bootstrap;  ///< of tau_F over half periods
+  /// The principal axes ("orientation": first, min, min_time, relaxed anisotropy; first and
+  /// relaxed direction in degrees; half_turn_time, half_turn_normal), from aggregates that
+  /// record a_n too;
+  /// the series are not kept here (fabric.csv has them).
+  std::optional<analysis::FabricOrientation> orientation;
+  /// The half turn's time and a_n bootstrapped over half periods ("orientation"/"bootstrap":
+  /// "half_turn_time", "half_turn_normal"), when there is a bootstrap.
+  std::optional<std::array<analysis::BootstrapEstimate, 2>> orientation_bootstrap;
 };
 
 /// The relaxation against the steady laws ("second_phase"): the departures of mu_c from
