@@ -465,6 +465,38 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   fs::remove_all(tmp);
 }
 
+namespace {
+
+/// The report task on the report fixture (tests/data/report) with its fit document replaced
+/// by \a fits, in a fresh copy under \a tmp, figures off; returns the tables directory.
+fs::path report_of_fixture(const nlohmann::json& fits, const std::string& study,
+                           const fs::path& tmp) {
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "work");
+  fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+  write_file_atomic((tmp / "work" / "tasks" / "fit-S-fixture" / "fits.json").string(), fits.dump());
+  const nlohmann::json task = {
+      {"id", "fixture"},
+      {"kind", "report"},
+      {"work", (tmp / "work").string()},
+      {"reports", (tmp / "reports").string()},
+      {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
+      {"identity", {{"engine", "granflow 0.1.0"}}},
+      {"params",
+       {{"study", study},
+        {"title", ""},
+        {"report", {{"figures", false}, {"paper_reference", "H1"}}},
+        {"manifest", nlohmann::json::object()},
+        {"manifest_sha256", "fixture"}}}};
+  fs::create_directories(tmp / "task");
+  RealFileSystem files;
+  run_report_task(task, (tmp / "task").string(), files);
+  return tmp / "reports" / "tables";
+}
+
+}  // namespace
+
 TEST_CASE("the fidelity table tests the tau laws' linearity by their chi^2 probability",
           "[report]") {
   // The fixture's fits with both tau laws made usable lines: tau_1's with chi^2 probability
@@ -491,32 +523,11 @@ TEST_CASE("the fidelity table tests the tau laws' linearity by their chi^2 proba
                             {"rms_residual", 0.01},
                             {"errors_scaled", false}}}};
   };
-  RealFileSystem files;
   auto verdicts = [&](const nlohmann::json& tau1_law, const nlohmann::json& tau2_law) {
     nlohmann::json doc = original;
     doc["laws"]["tau1_vs_distance"] = tau1_law;
     doc["laws"]["tau2_vs_distance_3_2"] = tau2_law;
-    fs::remove_all(tmp);
-    fs::create_directories(tmp / "work");
-    fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
-    write_file_atomic((tmp / "work" / "tasks" / "fit-S-fixture" / "fits.json").string(),
-                      doc.dump());
-    const nlohmann::json task = {
-        {"id", "fixture"},
-        {"kind", "report"},
-        {"work", (tmp / "work").string()},
-        {"reports", (tmp / "reports").string()},
-        {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
-        {"identity", {{"engine", "granflow 0.1.0"}}},
-        {"params",
-         {{"study", "linearity"},
-          {"title", ""},
-          {"report", {{"figures", false}, {"paper_reference", "H1"}}},
-          {"manifest", nlohmann::json::object()},
-          {"manifest_sha256", "fixture"}}}};
-    fs::create_directories(tmp / "task");
-    run_report_task(task, (tmp / "task").string(), files);
-    return read_file((tmp / "reports" / "tables" / "fidelity_S.csv").string());
+    return read_file((report_of_fixture(doc, "linearity", tmp) / "fidelity_S.csv").string());
   };
   const std::string first = verdicts(law(0.05, 0.01, 0.01), law(0.3, 0.2, 0.5));
   INFO(first);
@@ -534,9 +545,10 @@ TEST_CASE("the fidelity table tests the tau laws' linearity by their chi^2 proba
 TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per state point",
           "[report]") {
   // The fixture's three state points given I_c at the maximum and the departures from the
-  // laws (fits_document.hpp, "second_phase"): phi_c off phi(I) at all three; mu_c on mu(I) at
-  // all three, then off it at one (a departure of 5 of its errors). The fixture's own fits,
-  // from before either was recorded, say "not measured" (the reference report).
+  // laws (fits_document.hpp, "second_phase"): phi_c off phi(I) at all three; mu_c within its
+  // errors of mu(I) at all three (moving enough to tell at two), then off it at one (a
+  // departure of 5 of its errors). The fixture's own fits, from before either was recorded,
+  // say "not measured" (the reference report).
   const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
   const fs::path tmp =
       fs::temp_directory_path() / ("granflow-second-phase-test-" + std::to_string(::getpid()));
@@ -559,7 +571,6 @@ TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per 
                             {"rms_residual", nullptr},
                             {"errors_scaled", false}}}};
   };
-  RealFileSystem files;
   auto tables = [&](double off_mu) {
     nlohmann::json doc = original;
     for (std::size_t k = 0; k < doc["state_points"].size(); ++k) {
@@ -576,28 +587,9 @@ TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per 
                             {"mu_ratio", boot(-0.03, 0.03)},
                             {"phi_share", boot(0.8, 0.1)}};
     }
-    fs::remove_all(tmp);
-    fs::create_directories(tmp / "work");
-    fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
-    write_file_atomic((tmp / "work" / "tasks" / "fit-S-fixture" / "fits.json").string(),
-                      doc.dump());
-    const nlohmann::json task = {
-        {"id", "fixture"},
-        {"kind", "report"},
-        {"work", (tmp / "work").string()},
-        {"reports", (tmp / "reports").string()},
-        {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
-        {"identity", {{"engine", "granflow 0.1.0"}}},
-        {"params",
-         {{"study", "second-phase"},
-          {"title", ""},
-          {"report", {{"figures", false}, {"paper_reference", "H1"}}},
-          {"manifest", nlohmann::json::object()},
-          {"manifest_sha256", "fixture"}}}};
-    fs::create_directories(tmp / "task");
-    run_report_task(task, (tmp / "task").string(), files);
-    return std::pair{read_file((tmp / "reports" / "tables" / "fidelity_S.csv").string()),
-                     read_file((tmp / "reports" / "tables" / "second_phase_S.csv").string())};
+    const fs::path tables = report_of_fixture(doc, "second-phase", tmp);
+    return std::pair{read_file((tables / "fidelity_S.csv").string()),
+                     read_file((tables / "second_phase_S.csv").string())};
   };
   // Departures of 1.25 errors (chi^2 = 4.7 for 3 dof, p = 0.20); mu_c moves by 0.03 +- 0.004
   // over the window at two state points, by 0.004 at the third:

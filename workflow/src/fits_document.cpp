@@ -266,16 +266,10 @@ StatePointFit state_point(const In& j) {
     s.from = q["from"].number();
     s.to = q["to"].number();
     s.samples = q["samples"].count();
-    // mu_relaxation, mu_ratio and phi_share came a revision later: without them, unusable.
-    auto later = [&q](const char* key) {
-      if (q.has(key)) return boot(q[key]);
-      an::BootstrapEstimate b;
-      b.quality.reason = "not recorded by the granflow that wrote this document";
-      return b;
-    };
-    s.departures = {boot(q["mu_first"]),       boot(q["mu"]),          boot(q["phi"]),
-                    boot(q["phi_relaxation"]), later("mu_relaxation"), later("mu_ratio"),
-                    later("phi_share")};
+    s.departures = {boot(q["mu_first"]),      boot(q["mu"]),
+                    boot(q["phi"]),           boot(q["phi_relaxation"]),
+                    boot(q["mu_relaxation"]), boot(q["mu_ratio"]),
+                    boot(q["phi_share"])};
     p.second_phase = s;
   }
   return p;
