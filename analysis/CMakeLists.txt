@@ -6,6 +6,7 @@ add_library(granflow_analysis
   src/fit_result.cpp
   src/fit_support.cpp
   src/local_fits.cpp
+  src/nonlocal_phases.cpp
   src/relaxation.cpp
   src/scaling.cpp
   src/steady_fits.cpp

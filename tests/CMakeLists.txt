@@ -6,6 +6,7 @@ add_executable(granflow_tests
   test_analysis_bootstrap.cpp
   test_analysis_central.cpp
   test_analysis_local.cpp
+  test_analysis_nonlocal.cpp
   test_analysis_relaxation.cpp
   test_analysis_steady.cpp
   test_collisions.cpp

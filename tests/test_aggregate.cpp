@@ -83,6 +83,17 @@ TEST_CASE("aggregation folds both directions and averages over half periods", "[
   // Profiles: bin 2 (y = 1) has u = slope, averaged over the halves of both directions.
   CHECK(column(a.profiles, "u", 2)[0] == Approx(mean(slopes)));
   CHECK(column(a.profiles, "P", 2)[0] == Approx(mean(Ps)));
+  // Every half period's profile, in the order chunk, half, time, bin: 4 x 3 rows.
+  for (std::size_t r = 0; r < 12; ++r) {
+    const std::size_t h = r / 3, b = r % 3, chunk = h / 2;
+    INFO("row " << r);
+    CHECK(column(a.half_profiles, "chunk", r)[0] == static_cast<double>(chunk));
+    CHECK(column(a.half_profiles, "half", r)[0] == static_cast<double>(h % 2));
+    CHECK(column(a.half_profiles, "bin", r)[0] == static_cast<double>(b));
+    CHECK(column(a.half_profiles, "u", r)[0] == slopes[h] * (-1.0 + static_cast<double>(b)));
+    CHECK(column(a.half_profiles, "P", r)[0] == Ps[h]);
+  }
+  CHECK(column(a.half_profiles, "u", 12).empty());
   CHECK_THROWS(parse_samples("header\n1,2,3\n", "bad.csv"));
 }
 

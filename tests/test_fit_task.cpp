@@ -125,6 +125,20 @@ void write_aggregate(std::size_t k, FakeFileSystem& fs, std::uint64_t seed,
     }
   }
   fs.write_atomic(dir + "/profiles.csv", prof);
+  // Every half period's profiles: the mean profiles' u and P in each (no noise: kappa exact).
+  std::string half_profiles = "chunk,half,time_index,bin,u,P\n";
+  for (std::size_t h = 0; h < c.phi_c.cycles; ++h)
+    for (std::size_t j = 0; j < t.size(); ++j) {
+      const double q = std::sqrt(kChi * std::exp(-t[j] / s.tau1));
+      for (std::size_t b = 0; b < 18; ++b) {
+        const double y = -0.5 * kHeight + (static_cast<double>(b) + 0.5) * kHeight / 18.0;
+        half_profiles += std::to_string(h / 12) + "," + std::to_string(h % 12) + "," +
+                         std::to_string(j) + "," + std::to_string(b) + "," +
+                         exact_text(s.shear_rate() * std::sinh(q * y) / q) + "," +
+                         exact_text(s.pressure) + "\n";
+      }
+    }
+  fs.write_atomic(dir + "/half_profiles.csv", half_profiles);
   // The steady run before the reversals: off the plateau by several of its errors.
   std::vector<double> y, xx, yy;
   for (std::size_t b = 0; b < 18; ++b) {
@@ -236,6 +250,23 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
     CHECK(value(d("mu_first")) < -5.0 * error(d("mu_first")));  // mu_c below mu(I)
     CHECK(value(d("phi")) > 3.0 * error(d("phi")));
     CHECK(within(d("phi"), value(d("phi_relaxation"))));
+    // Against chi(kappa): here Delta mu = (D / kChi) kappa at every time, the non-local law
+    // holds in the second phase too, so the departure from it vanishes within its errors;
+    // kappa over the window is the mean of kChi exp(-t / tau_1) over its samples (the
+    // sinh profile's local fits and quartic fit to a few per cent).
+    const json& n = q["nonlocal"];
+    const auto t = granflow::test::log_sample_times(0.01, kHalfPeriod, 80);
+    double kappa = 0.0, samples = 0.0;
+    for (double v : t)
+      if (v >= q["from"].get<double>() && v < q["to"].get<double>()) {
+        kappa += kChi * std::exp(-v / tr.s.tau1);
+        samples += 1.0;
+      }
+    CHECK(n["kappa"]["value"].get<double>() == Approx(kappa / samples).epsilon(0.05));
+    CHECK(n["kappa_ratio"]["value"].get<double>() < 0.2);
+    const double departure = n["departure"]["value"].get<double>();
+    CHECK(std::abs(departure) <= 3.0 * n["departure_error"].get<double>());  // six points
+    CHECK(n["departure_error"].get<double>() >= n["departure"]["standard_error"].get<double>());
   }
   CHECK(sps[0]["not_in_laws"].get<std::string>().find("fit range") != std::string::npos);
   const json& st = f["steady"];
@@ -289,6 +320,12 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   CHECK(sp(longer, 3, "second_phase", "phi")["value"] !=
         sp(ref, 3, "second_phase", "phi")["value"]);
   CHECK(sp(longer, 3, "second_phase", "mu_first") == sp(ref, 3, "second_phase", "mu_first"));
+  // ... and of kappa against chi(kappa) there (the first phase's kappa stays).
+  auto nonlocal = [](const json& f, const char* key) {
+    return f["state_points"][3]["second_phase"]["nonlocal"][key]["value"];
+  };
+  CHECK(nonlocal(longer, "kappa") != nonlocal(ref, "kappa"));
+  CHECK(nonlocal(longer, "kappa_first") == nonlocal(ref, "kappa_first"));
   // A window longer than the time to the plateau ends where the plateau starts.
   const json capped = with("second_phase_window", 50.0);
   CHECK(capped["state_points"][3]["second_phase"]["to"] ==
@@ -300,7 +337,9 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   CHECK(sp(plateau, 3, "tau2", "asymptote")["value"] == sp(ref, 3, "phi_c", "value"));
   CHECK(sp(plateau, 3, "tau2", "tau") != sp(ref, 3, "tau2", "tau"));
   // kappa_band: kappa of a cosh profile depends on the band of the quartic fit.
-  CHECK(with("kappa_band", 6.0)["collapse"]["linear_slope"] != ref["collapse"]["linear_slope"]);
+  const json band = with("kappa_band", 6.0);
+  CHECK(band["collapse"]["linear_slope"] != ref["collapse"]["linear_slope"]);
+  CHECK(nonlocal(band, "kappa") != nonlocal(ref, "kappa"));
   // plateau_from and steady_values: the steady values.
   CHECK(sp(with("plateau_from", 0.9), 3, "phi_c", "value") != sp(ref, 3, "phi_c", "value"));
   // plateau_min_tau2: a plateau that starts too few tau_2 after the reversal is not used.
@@ -355,6 +394,7 @@ TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[
     fs.write_atomic(
         dir + "/profiles.csv",
         "time_index,time,bin,y,phi,phi_sem,u,u_sem,P,P_sem,tau,tau_sem,T,T_sem,Z,Z_sem\n");
+    fs.write_atomic(dir + "/half_profiles.csv", "chunk,half,time_index,bin,u,P\n");
     AggregateSteady steady =
         steady_document("H1/P_e=steady" + exact_text(i_g), law.density, 0, {0.0}, {0.9}, {1.0});
     steady.phi_g_flowing = phi_g - 0.01;

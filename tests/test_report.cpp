@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/workflow/build_info.hpp"
@@ -495,6 +496,48 @@ fs::path report_of_fixture(const nlohmann::json& fits, const std::string& study,
   return tmp / "reports" / "tables";
 }
 
+/// A usable bootstrap estimate of fits.json (fits_document.hpp).
+nlohmann::json boot(double value, double error) {
+  return nlohmann::json{{"value", value},
+                        {"standard_error", error},
+                        {"lower", value - error},
+                        {"upper", value + error},
+                        {"resamples", 200},
+                        {"failed", 0},
+                        {"quality",
+                         {{"status", "ok"},
+                          {"usable", true},
+                          {"reason", ""},
+                          {"points", 200},
+                          {"dof", 0},
+                          {"r_squared", nullptr},
+                          {"rms_residual", nullptr},
+                          {"errors_scaled", false}}}};
+}
+
+/// The fixture's fits with every state point given a second phase whose departures from
+/// the laws come from \a departure (state point index -> mu departure, mu's own change).
+nlohmann::json with_second_phase(const std::function<std::pair<double, double>(std::size_t)>& mu) {
+  nlohmann::json doc = nlohmann::json::parse(
+      read_file(GRANFLOW_SOURCE_DIR "/tests/data/report/study/tasks/fit-S-fixture/fits.json"));
+  for (std::size_t k = 0; k < doc["state_points"].size(); ++k) {
+    nlohmann::json& sp = doc["state_points"][k];
+    const auto [departure, change] = mu(k);
+    sp["maximum"]["I_c"] = {{"value", 0.02 + 0.01 * static_cast<double>(k)}, {"error", 0.004}};
+    sp["second_phase"] = {{"from", 0.5},
+                          {"to", 1.5},
+                          {"samples", 9},
+                          {"mu_first", boot(-0.15, 0.01)},
+                          {"mu", boot(departure, 0.004)},
+                          {"phi", boot(0.004, 0.0005)},
+                          {"phi_relaxation", boot(0.005, 0.0005)},
+                          {"mu_relaxation", boot(change, 0.004)},
+                          {"mu_ratio", boot(-0.03, 0.03)},
+                          {"phi_share", boot(0.8, 0.1)}};
+  }
+  return doc;
+}
+
 }  // namespace
 
 TEST_CASE("the fidelity table tests the tau laws' linearity by their chi^2 probability",
@@ -549,44 +592,12 @@ TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per 
   // errors of mu(I) at all three (moving enough to tell at two), then off it at one (a
   // departure of 5 of its errors). The fixture's own fits, from before either was recorded,
   // say "not measured" (the reference report).
-  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
   const fs::path tmp =
       fs::temp_directory_path() / ("granflow-second-phase-test-" + std::to_string(::getpid()));
-  const std::string fixture = data + "/study/tasks/fit-S-fixture";
-  const nlohmann::json original = nlohmann::json::parse(read_file(fixture + "/fits.json"));
-  auto boot = [](double value, double error) {
-    return nlohmann::json{{"value", value},
-                          {"standard_error", error},
-                          {"lower", value - error},
-                          {"upper", value + error},
-                          {"resamples", 200},
-                          {"failed", 0},
-                          {"quality",
-                           {{"status", "ok"},
-                            {"usable", true},
-                            {"reason", ""},
-                            {"points", 200},
-                            {"dof", 0},
-                            {"r_squared", nullptr},
-                            {"rms_residual", nullptr},
-                            {"errors_scaled", false}}}};
-  };
   auto tables = [&](double off_mu) {
-    nlohmann::json doc = original;
-    for (std::size_t k = 0; k < doc["state_points"].size(); ++k) {
-      nlohmann::json& sp = doc["state_points"][k];
-      sp["maximum"]["I_c"] = {{"value", 0.02 + 0.01 * static_cast<double>(k)}, {"error", 0.004}};
-      sp["second_phase"] = {{"from", 0.5},
-                            {"to", 1.5},
-                            {"samples", 9},
-                            {"mu_first", boot(-0.15, 0.01)},
-                            {"mu", boot(k == 1 ? off_mu : 0.005, 0.004)},
-                            {"phi", boot(0.004, 0.0005)},
-                            {"phi_relaxation", boot(0.005, 0.0005)},
-                            {"mu_relaxation", boot(k == 2 ? 0.004 : 0.03, 0.004)},
-                            {"mu_ratio", boot(-0.03, 0.03)},
-                            {"phi_share", boot(0.8, 0.1)}};
-    }
+    const nlohmann::json doc = with_second_phase([&](std::size_t k) {
+      return std::pair{k == 1 ? off_mu : 0.005, k == 2 ? 0.004 : 0.03};
+    });
     const fs::path tables = report_of_fixture(doc, "second-phase", tmp);
     return std::pair{read_file((tables / "fidelity_S.csv").string()),
                      read_file((tables / "second_phase_S.csv").string())};
@@ -617,6 +628,62 @@ TEST_CASE("the fidelity table judges the second phase and the maximum's I_c per 
   CHECK(partly.find(",partly (phi_c off phi(I) at 3 of 3; mu_c off mu(I); off at 1 of 3)\n") !=
         std::string::npos);
   CHECK(off.find(",off mu(I); off phi(I)\n") != std::string::npos);
+  fs::remove_all(tmp);
+}
+
+TEST_CASE("the fidelity table judges the non-local law's first phase only per state point",
+          "[report]") {
+  // The fixture's three state points given a second phase against chi(kappa)
+  // (fits_document.hpp, "second_phase"/"nonlocal"): kappa 0.02 +- 0.003 in the window, chi
+  // predicting Delta mu to rise by 0.2 from its plateau value. A state point is local when
+  // Delta mu stays (0.003 +- 0.01) and so departs from chi by -0.197 +- 0.03, non-local when
+  // Delta mu rises by 0.2 (departure 0), not resolved when chi predicts 0.03 +- 0.03.
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-nonlocal-test-" + std::to_string(::getpid()));
+  enum Kind { kLocal, kNonlocal, kUnresolved };
+  auto tables = [&](const std::vector<Kind>& kinds) {
+    nlohmann::json doc = with_second_phase([](std::size_t) { return std::pair{0.005, 0.03}; });
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      const double predicted = kinds[k] == kUnresolved ? 0.03 : 0.2;
+      const double change = kinds[k] == kNonlocal ? 0.2 : 0.003;
+      doc["state_points"][k]["second_phase"]["nonlocal"] = {
+          {"kappa_first", boot(0.1, 0.02)},
+          {"kappa", boot(0.02, 0.003)},
+          {"kappa_plateau", boot(0.001, 0.002)},
+          {"kappa_change", boot(0.019, 0.003)},
+          {"kappa_ratio", boot(0.2, 0.05)},
+          {"delta_mu", boot(change, 0.01)},
+          {"delta_mu_change", boot(change, 0.01)},
+          {"chi_change", boot(predicted, 0.03)},
+          {"chi_change_parameter_error", 0.01},
+          {"departure", boot(change - predicted, 0.028)},
+          {"departure_error", 0.03}};
+    }
+    const fs::path t = report_of_fixture(doc, "nonlocal", tmp);
+    return std::pair{read_file((t / "fidelity_S.csv").string()),
+                     read_file((t / "nonlocal_S.csv").string())};
+  };
+  const auto [agrees, local] = tables({kLocal, kLocal, kLocal});
+  INFO(agrees);
+  CHECK(agrees.find("second-phase kappa 0.02 to 0.02 (nonzero by more than 2 errors at 3 of 3; "
+                    "at most 20 % of the first phase's); Delta mu off chi(kappa) by more than 2 "
+                    "errors at 3 of 3 (at its plateau value there at 3); on chi(kappa) at 0; "
+                    "not resolved at 0,agrees\n") != std::string::npos);
+  INFO(local);
+  CHECK(local.find(",-0.197 ± 0.03,local: off chi(kappa); Delta mu at its plateau value\n") !=
+        std::string::npos);
+  const auto [differs, per_point] = tables({kLocal, kNonlocal, kUnresolved});
+  INFO(differs);
+  CHECK(differs.find(",differs (on chi(kappa) in the second phase at 1 of 3)\n") !=
+        std::string::npos);
+  INFO(per_point);
+  CHECK(per_point.find(",non-local: on chi(kappa)\n") != std::string::npos);
+  CHECK(per_point.find(",not resolved (chi's prediction within the errors)\n") !=
+        std::string::npos);
+  const auto [partly, _] = tables({kLocal, kUnresolved, kLocal});
+  INFO(partly);
+  CHECK(partly.find(",agrees where resolved (2 of 3; elsewhere chi's prediction lies within the "
+                    "errors)\n") != std::string::npos);
   fs::remove_all(tmp);
 }
 

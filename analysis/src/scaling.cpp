@@ -156,6 +156,7 @@ NonlocalCollapse fit_nonlocal_collapse(const CollapsePoints& points,
   }
   out.a = {sol.params[0], err[0]};
   out.b = {b, err[1]};
+  out.covariance_ab = sol.covariance[1];
   out.scatter = out.quality.rms_residual;
   out.scatter_by_state_point = scatter_by_state_point(points, model);
   return out;

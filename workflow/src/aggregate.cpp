@@ -84,7 +84,8 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   struct Central {
     double phi = 0, P = 0, tau = 0, wall_P = 0, wall_tau = 0, fabric = std::nan(""),
            fabric_n = std::nan("");
-    std::vector<double> y, u;
+    std::vector<double> y, u, p_bins;
+    std::vector<std::size_t> bins;
   };
   // (chunk, half, time_index): half periods in the order they were run.
   std::map<std::tuple<std::size_t, std::size_t, std::size_t>, Central> central;
@@ -104,6 +105,8 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
       }
       ce.y.push_back(r.y);
       ce.u.push_back(r.u);
+      ce.p_bins.push_back(r.P);
+      ce.bins.push_back(r.bin);
       auto& s = profile[{r.time_index, r.bin}];
       const double fields[] = {r.phi, r.u, r.P, r.tau, r.T, r.Z};
       for (int k = 0; k < 6; ++k) s[k].v.push_back(fields[k]);
@@ -133,6 +136,21 @@ Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, d
   std::map<std::size_t, std::array<Series, 8>> per_time;
   std::map<std::size_t, std::array<Series, 2>> ratios;  // mu and I per half
   std::set<std::pair<std::size_t, std::size_t>> seen;
+  // Per half period, time and bin: u and P (the fit task's kappa and its bootstrap).
+  out.half_profiles = "chunk,half,time_index,bin,u,P\n";
+  for (const auto& [key, ce] : central) {
+    const auto [chunk, half, time_index] = key;
+    for (std::size_t b = 0; b < ce.bins.size(); ++b) {
+      for (std::size_t v : {chunk, half, time_index}) {
+        out.half_profiles += std::to_string(v);
+        out.half_profiles += ',';
+      }
+      out.half_profiles += std::to_string(ce.bins[b]);
+      cell(out.half_profiles, ce.u[b]);
+      cell(out.half_profiles, ce.p_bins[b]);
+      out.half_profiles += '\n';
+    }
+  }
   for (const auto& [key, ce] : central) {
     const auto [chunk, half, time_index] = key;
     const double gamma = shear_rate_in(ce.y, ce.u, -height / 6.0, height / 6.0);

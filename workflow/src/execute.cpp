@@ -399,6 +399,7 @@ void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs
   fs.write_atomic(dir + "/profiles.csv", a.profiles);
   fs.write_atomic(dir + "/central.csv", a.central);
   fs.write_atomic(dir + "/halves.csv", a.halves);
+  fs.write_atomic(dir + "/half_profiles.csv", a.half_profiles);
   out.half_periods = a.half_periods;
   out.phi_g_flowing = flowing_area / (state.cell.length * height);
   fs.write_atomic(dir + "/steady.json", to_json(out).dump(2) + "\n");

@@ -13,6 +13,7 @@
 #include "granflow/analysis/central_relaxation.hpp"
 #include "granflow/analysis/derived.hpp"
 #include "granflow/analysis/local_fits.hpp"
+#include "granflow/analysis/nonlocal_phases.hpp"
 #include "granflow/analysis/relaxation.hpp"
 #include "granflow/analysis/scaling.hpp"
 #include "granflow/analysis/steady_fits.hpp"
@@ -46,6 +47,11 @@ struct Point {
   an::CycleMatrix fabric;
   /// Its normal component a_n (no cycles: an aggregate that did not record it).
   an::CycleMatrix fabric_normal;
+  /// Every half period's profiles u(y) and P(y), rows as in \a cycles (kappa and its
+  /// bootstrap).
+  an::ProfileCycles profile_cycles;
+  /// The row of each half period (chunk, half) in \a cycles and \a profile_cycles.
+  std::map<std::pair<double, double>, std::size_t> half_rows;
   /// A steady-only state point (/state_points/steady_only): no half periods.
   bool steady_only() const { return cycles.phi_c.cycles == 0; }
 };
@@ -55,7 +61,7 @@ void read_halves(const Table& h, Point& p) {
   const auto chunk = h.numbers("chunk"), half = h.numbers("half"), ti = h.numbers("time_index"),
              time = h.numbers("time"), phi = h.numbers("phi_c"), P = h.numbers("P_c"),
              tau = h.numbers("tau_c"), gamma = h.numbers("gamma_c"), wall = h.numbers("wall_P");
-  std::map<std::pair<double, double>, std::size_t> index;
+  std::map<std::pair<double, double>, std::size_t>& index = p.half_rows;
   std::size_t times = 0;
   for (std::size_t r = 0; r < ti.size(); ++r) {
     index.emplace(std::make_pair(chunk[r], half[r]), 0);
@@ -98,6 +104,41 @@ void read_halves(const Table& h, Point& p) {
                        "incomplete (rerun its task)");
 }
 
+/// The half periods' profiles of half_profiles.csv as one cycle matrix per bin and field,
+/// rows as read_halves() ordered them; bin positions from the mean profiles (profiles.csv).
+void read_half_profiles(const Table& h, Point& p) {
+  const auto chunk = h.numbers("chunk"), half = h.numbers("half"), ti = h.numbers("time_index"),
+             bin = h.numbers("bin"), u = h.numbers("u"), P = h.numbers("P");
+  const auto pti = p.profiles.numbers("time_index"), pbin = p.profiles.numbers("bin"),
+             py = p.profiles.numbers("y");
+  std::map<std::size_t, double> y_of_bin;
+  for (std::size_t r = 0; r < pti.size(); ++r)
+    if (pti[r] == 0) y_of_bin[static_cast<std::size_t>(pbin[r])] = py[r];
+  an::ProfileCycles& c = p.profile_cycles;
+  for (const auto& [b, y] : y_of_bin) c.y.push_back(y);
+  const std::size_t n = p.cycles.phi_c.cycles, times = p.times.size(), bins = c.y.size();
+  const an::CycleMatrix empty{n, times, std::vector<double>(n * times, an::kNaN)};
+  c.u.assign(bins, empty);
+  c.pressure.assign(bins, empty);
+  for (std::size_t r = 0; r < ti.size(); ++r) {
+    const auto row = p.half_rows.find({chunk[r], half[r]});
+    const auto b = static_cast<std::size_t>(bin[r]), j = static_cast<std::size_t>(ti[r]);
+    if (row == p.half_rows.end() || b >= bins || j >= times)
+      throw InputError(h.source + ": row " + std::to_string(r + 2) +
+                       " names a half period, bin or time that halves.csv and profiles.csv "
+                       "do not have; the aggregate is inconsistent (rerun its task)");
+    c.u[b].values[row->second * times + j] = u[r];
+    c.pressure[b].values[row->second * times + j] = P[r];
+  }
+  for (const auto* field : {&c.u, &c.pressure})
+    for (const an::CycleMatrix& m : *field)
+      for (double v : m.values)
+        if (std::isnan(v))
+          throw InputError(h.source +
+                           ": a half period lacks a bin at a sample time; the aggregate is "
+                           "incomplete (rerun its task)");
+}
+
 /// A member of steady.json that the fit needs and its type keeps optional (a steady run of
 /// the soft engine always writes it); \a pointer names it in the error.
 const MeanSem& needed(const std::optional<MeanSem>& m, const std::string& path,
@@ -131,32 +172,6 @@ double band_normal_ratio(const SteadyShearResult& s, double height, const std::s
   return sxx + syy > 0.0 ? syy / (0.5 * (sxx + syy)) : an::kNaN;
 }
 
-/// kappa(t) at every sample time from the mean profiles: shear rate from local quadratic
-/// fits of u(y), I(y) = gamma / sqrt(P / rho), then the even quartic fit over the band.
-std::vector<double> kappa_series(const Point& p, double band) {
-  const auto ti = p.profiles.numbers("time_index"), y = p.profiles.numbers("y"),
-             u = p.profiles.numbers("u"), u_sem = p.profiles.numbers("u_sem"),
-             P = p.profiles.numbers("P");
-  std::map<std::size_t, std::vector<std::size_t>> rows;
-  for (std::size_t r = 0; r < ti.size(); ++r) rows[static_cast<std::size_t>(ti[r])].push_back(r);
-  std::vector<double> kappa;
-  for (const auto& [t, idx] : rows) {
-    std::vector<double> yy, uu, ue, pp;
-    for (std::size_t r : idx) {
-      yy.push_back(y[r]);
-      uu.push_back(u[r]);
-      ue.push_back(u_sem[r] > 0 ? u_sem[r] : 1e-12);
-      pp.push_back(P[r]);
-    }
-    const an::ShearRateProfile g = an::shear_rate_profile(yy, uu, ue);
-    std::vector<double> gamma;
-    for (const an::Estimate& e : g.shear_rate) gamma.push_back(e.value);
-    const std::vector<double> inertial = an::inertial_number_profile(gamma, pp, p.density);
-    kappa.push_back(an::fit_kappa(yy, inertial, {}, band).kappa.value);
-  }
-  return kappa;
-}
-
 Point read_point(const std::string& d, FileSystem& fs) {
   const std::string path = d + "/steady.json";
   const AggregateSteady s = read_aggregate_steady(fs, path);
@@ -172,6 +187,7 @@ Point read_point(const std::string& d, FileSystem& fs) {
   p.run_i_c = estimate_of(needed(s.steady.central.I, path, "/steady/central/I"));
   p.profiles = parse_csv(fs.read(d + "/profiles.csv"), d + "/profiles.csv");
   read_halves(parse_csv(fs.read(d + "/halves.csv"), d + "/halves.csv"), p);
+  read_half_profiles(parse_csv(fs.read(d + "/half_profiles.csv"), d + "/half_profiles.csv"), p);
   return p;
 }
 
@@ -385,6 +401,13 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   bopt.resamples = params["bootstrap"].get<std::size_t>();
   bopt.seed = params["seed"].get<std::uint64_t>();
   const double half = params["half_period"].get<double>();
+  // The windows of the state points with a second-phase entry, for the test against chi(kappa)
+  // once the collapse is fitted.
+  struct Windows {
+    std::size_t point, entry;
+    an::SampleRange first, second, plateau;
+  };
+  std::vector<Windows> windows;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
     const Steady& s = steady[k];
@@ -409,7 +432,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
         an::estimate_relaxation(p.times, p.cycles, law, p.density, ropt);
     const an::CentralSeries& cs = rel.series;
     const std::vector<double>& t = p.times;
-    const std::vector<double> kappa = kappa_series(p, params["kappa_band"].get<double>());
+    const std::vector<double> kappa =
+        an::kappa_series(p.profile_cycles, p.density, params["kappa_band"].get<double>());
     const bool in_range = s.in_range;
     StatePointFit sp = steady_entry(p, s);
     sp.first_phase_start = rel.first_phase_start < t.size() ? t[rel.first_phase_start] : an::kNaN;
@@ -494,6 +518,11 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     }
     sp.second_phase = second_phase(p, rel, s, {law, phi_fit.phi_max.value, phi_fit.slope_m.value},
                                    phi_fit.quality.usable(), params, bopt);
+    if (sp.second_phase)
+      windows.push_back({k, out.state_points.size(),
+                         an::SampleRange{rel.first_phase_start, rel.fits.peak.index + 1},
+                         an::samples_between(t, sp.second_phase->from, sp.second_phase->to),
+                         an::samples_between(t, s.plateau.from, HUGE_VAL)});
     if (p.fabric.cycles > 0) {
       const std::vector<MeanSem> m = an::cycle_means(p.fabric);
       sp.fabric = fabric_relaxation(p, m, bopt, s.plateau.from);
@@ -520,6 +549,14 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     out.laws.reason = "phi*_G could not be fitted: " + phig_fit.quality.reason;
   }
   out.collapse = {collapse.kappa.size(), an::fit_nonlocal_collapse(collapse)};
+  // The second phase against the first phase's chi(kappa): the paper's "first phase only".
+  if (out.collapse.fit.quality.usable())
+    for (const Windows& w : windows) {
+      const Point& p = points[w.point];
+      out.state_points[w.entry].second_phase->nonlocal = an::second_phase_nonlocality(
+          p.times, p.cycles, p.profile_cycles, law, out.collapse.fit, p.density,
+          params["kappa_band"].get<double>(), w.first, w.second, w.plateau, bopt);
+    }
   fs.write_atomic(dir + "/fits.json", to_json(out).dump(2) + "\n");
   fs.write_atomic(dir + "/series.csv", series);
   fs.write_atomic(dir + "/collapse.csv", collapse_csv);

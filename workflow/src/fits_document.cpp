@@ -132,6 +132,21 @@ json state_point(const StatePointFit& p) {
                          {"mu_relaxation", boot(q.departures.mu_relaxation)},
                          {"mu_ratio", boot(q.departures.mu_ratio)},
                          {"phi_share", boot(q.departures.phi_share)}};
+    if (q.nonlocal) {
+      const an::SecondPhaseNonlocality& n = *q.nonlocal;
+      j["second_phase"]["nonlocal"] = {
+          {"kappa_first", boot(n.kappa_first)},
+          {"kappa", boot(n.kappa_second)},
+          {"kappa_plateau", boot(n.kappa_plateau)},
+          {"kappa_change", boot(n.kappa_change)},
+          {"kappa_ratio", boot(n.kappa_ratio)},
+          {"delta_mu", boot(n.delta_mu_second)},
+          {"delta_mu_change", boot(n.delta_mu_change)},
+          {"chi_change", boot(n.chi_change)},
+          {"chi_change_parameter_error", num(n.chi_change_parameter_error)},
+          {"departure", boot(n.departure)},
+          {"departure_error", num(n.departure_error)}};
+    }
   }
   return j;
 }
@@ -270,6 +285,22 @@ StatePointFit state_point(const In& j) {
                     boot(q["phi"]),           boot(q["phi_relaxation"]),
                     boot(q["mu_relaxation"]), boot(q["mu_ratio"]),
                     boot(q["phi_share"])};
+    if (q.has("nonlocal")) {
+      const In n = q["nonlocal"];
+      an::SecondPhaseNonlocality v;
+      v.kappa_first = boot(n["kappa_first"]);
+      v.kappa_second = boot(n["kappa"]);
+      v.kappa_plateau = boot(n["kappa_plateau"]);
+      v.kappa_change = boot(n["kappa_change"]);
+      v.kappa_ratio = boot(n["kappa_ratio"]);
+      v.delta_mu_second = boot(n["delta_mu"]);
+      v.delta_mu_change = boot(n["delta_mu_change"]);
+      v.chi_change = boot(n["chi_change"]);
+      v.chi_change_parameter_error = n["chi_change_parameter_error"].number();
+      v.departure = boot(n["departure"]);
+      v.departure_error = n["departure_error"].number();
+      s.nonlocal = v;
+    }
     p.second_phase = s;
   }
   return p;
@@ -321,6 +352,7 @@ nlohmann::json to_json(const FitsDocument& doc) {
                      {"linear_quality", quality(c.linear_quality)},
                      {"a", est(c.a)},
                      {"b", est(c.b)},
+                     {"a_b_covariance", num(c.covariance_ab)},
                      {"quality", quality(c.quality)},
                      {"scatter", num(c.scatter)}};
   return out;
@@ -367,6 +399,7 @@ FitsDocument fits_document_from_json(const nlohmann::json& j, const std::string&
   f.linear_quality = quality(c["linear_quality"]);
   f.a = estimate(c["a"]);
   f.b = estimate(c["b"]);
+  f.covariance_ab = c["a_b_covariance"].number();
   f.quality = quality(c["quality"]);
   f.scatter = c["scatter"].number();
   return doc;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "granflow/geometry/error.hpp"
 #include "granflow/workflow/csv.hpp"
@@ -95,7 +96,9 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                        "mu_departure_first,mu_departure_first_sem,mu_departure_second,"
                        "mu_departure_second_sem,phi_departure_second,phi_departure_second_sem,"
                        "phi_relaxation_second,phi_relaxation_second_sem,mu_change_second,"
-                       "mu_change_second_sem\n";
+                       "mu_change_second_sem,kappa_second,kappa_second_sem,"
+                       "delta_mu_change_second,delta_mu_change_second_sem,"
+                       "chi_departure_second,chi_departure_second_sem\n";
   std::string series = std::string(kAxisHeader) +
                        ",time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
                        "kappa\n";
@@ -132,6 +135,17 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
         const analysis::BootstrapEstimate* b =
             sp.second_phase ? &(sp.second_phase->departures.*member) : nullptr;
         points += "," + (b ? pair({b->value, b->standard_error}) : std::string("nan,nan"));
+      }
+      // The second phase against chi(kappa); the departure's error includes chi's.
+      const std::optional<analysis::SecondPhaseNonlocality>* n =
+          sp.second_phase ? &sp.second_phase->nonlocal : nullptr;
+      if (n && *n) {
+        const analysis::SecondPhaseNonlocality& v = **n;
+        points += "," + pair({v.kappa_second.value, v.kappa_second.standard_error}) + "," +
+                  pair({v.delta_mu_change.value, v.delta_mu_change.standard_error}) + "," +
+                  pair({v.departure.value, v.departure_error});
+      } else {
+        points += ",nan,nan,nan,nan,nan,nan";
       }
       points += "\n";
     }

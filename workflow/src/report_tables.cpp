@@ -126,6 +126,47 @@ std::optional<SecondPhaseVerdict> second_phase_verdict(const StatePointFit& sp) 
                             on_law(d.phi_second, d.phi_relaxation)};
 }
 
+/// A state point's second phase against the first phase's chi(kappa) (SecondPhaseNonlocality):
+/// local when Delta mu stays within two errors of its plateau value while the departure from
+/// chi's prediction lies beyond two of its (total) errors; non-local the other way round; not
+/// resolved when both lie within (chi predicts less than the errors); neither when both lie
+/// beyond.
+enum class Nonlocality { kLocal, kNonlocal, kNotResolved, kNeither };
+
+/// Empty without a usable test.
+std::optional<Nonlocality> nonlocality_verdict(const StatePointFit& sp) {
+  if (!sp.second_phase || !sp.second_phase->nonlocal) return std::nullopt;
+  const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
+  if (!n.departure.quality.usable() || !n.delta_mu_change.quality.usable() ||
+      !std::isfinite(n.departure_error))
+    return std::nullopt;
+  const bool off_chi = std::abs(n.departure.value) > 2.0 * n.departure_error;
+  const bool moved = std::abs(n.delta_mu_change.value) > 2.0 * n.delta_mu_change.standard_error;
+  return off_chi && !moved   ? Nonlocality::kLocal
+         : !off_chi && moved ? Nonlocality::kNonlocal
+         : off_chi           ? Nonlocality::kNeither
+                             : Nonlocality::kNotResolved;
+}
+
+std::string nonlocality_text(Nonlocality v) {
+  switch (v) {
+    case Nonlocality::kLocal:
+      return "local: off chi(kappa), Delta mu at its plateau value";
+    case Nonlocality::kNonlocal:
+      return "non-local: on chi(kappa)";
+    case Nonlocality::kNotResolved:
+      return "not resolved (chi's prediction within the errors)";
+    case Nonlocality::kNeither:
+      return "neither (off chi(kappa), Delta mu off its plateau value)";
+  }
+  return "";
+}
+
+/// kappa differs from zero by more than two of its errors.
+bool resolved(const an::BootstrapEstimate& b) {
+  return b.quality.usable() && std::abs(b.value) > 2.0 * b.standard_error;
+}
+
 /// A bootstrapped estimate for the tables: its value and standard error, "—" when unusable.
 std::string boot_cell(const an::BootstrapEstimate& b, int digits) {
   return b.quality.usable() ? pm(estimate(b), digits) : "—";
@@ -258,6 +299,29 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
                            boot_cell(d.phi_share, 1), judged});
   }
   if (!phases.rows.empty()) out.push_back(phases);
+  ReportTable nonlocal{
+      "nonlocal_" + cell,
+      "The second phase against the first phase's chi(kappa), cell " + cell +
+          " (kappa from the half-period-mean profiles, averaged over the first phase, the "
+          "second-phase window and the relaxed plateau; Delta mu's change from the plateau "
+          "to the window beside chi's prediction for it, chi(kappa_window) - chi(kappa_plateau); "
+          "departure = change - prediction, its error the bootstrap's and chi's parameters' in "
+          "quadrature; errors: bootstrap over half periods)",
+      {"state point", "phi_G", "kappa, first phase", "kappa, second phase", "kappa, plateau",
+       "second / first", "Delta mu change", "chi's prediction", "departure", "second phase"},
+      {}};
+  for (const StatePointFit& sp : fits.state_points) {
+    if (!sp.second_phase || !sp.second_phase->nonlocal) continue;
+    const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
+    const std::optional<Nonlocality> v = nonlocality_verdict(sp);
+    nonlocal.rows.push_back(
+        {sp.label, pm(sp.phi_g, 4), boot_cell(n.kappa_first, 2), boot_cell(n.kappa_second, 2),
+         boot_cell(n.kappa_plateau, 2), boot_cell(n.kappa_ratio, 1),
+         boot_cell(n.delta_mu_change, 2), boot_cell(n.chi_change, 2),
+         n.departure.quality.usable() ? pm({n.departure.value, n.departure_error}, 2) : "—",
+         v ? nonlocality_text(*v) : "not judged: " + n.departure.quality.reason});
+  }
+  if (!nonlocal.rows.empty()) out.push_back(nonlocal);
   if (fits.has_fabric()) {
     ReportTable fabric{
         "fabric_" + cell,
@@ -838,6 +902,48 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
                         : "not fitted: " + c.quality.reason,
                     "measured for this height (no criterion in the paper); across heights not "
                     "measured"});
+  // The first phase only: over the same state points, kappa in the second-phase window and
+  // Delta mu against chi's prediction there (nonlocality_verdict).
+  std::size_t tested = 0, kappa_nonzero = 0, off_chi = 0, local = 0, nonlocal = 0;
+  double kappa_lo = HUGE_VAL, kappa_hi = -HUGE_VAL, ratio_hi = -HUGE_VAL;
+  for (const StatePointFit& sp : fits.state_points) {
+    const std::optional<Nonlocality> v = nonlocality_verdict(sp);
+    if (!v || !sp.in_laws) continue;
+    const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
+    ++tested;
+    kappa_nonzero += resolved(n.kappa_second);
+    off_chi += *v == Nonlocality::kLocal || *v == Nonlocality::kNeither;
+    local += *v == Nonlocality::kLocal;
+    nonlocal += *v == Nonlocality::kNonlocal;
+    kappa_lo = std::min(kappa_lo, n.kappa_second.value);
+    kappa_hi = std::max(kappa_hi, n.kappa_second.value);
+    if (n.kappa_ratio.quality.usable()) ratio_hi = std::max(ratio_hi, n.kappa_ratio.value);
+  }
+  // The claim is the departure from chi where kappa does not vanish; whether Delta mu also
+  // stays at its plateau value is the second-phase row's question (mu_c on mu(I)).
+  std::string only = "—", only_verdict = "not measured";
+  if (tested > 0) {
+    const std::string among = " of " + std::to_string(tested);
+    const std::size_t unresolved = tested - off_chi - nonlocal;
+    only = "second-phase kappa " + number(kappa_lo, "%.2g") + " to " + number(kappa_hi, "%.2g") +
+           " (nonzero by more than 2 errors at " + std::to_string(kappa_nonzero) + among +
+           (std::isfinite(ratio_hi) ? "; at most " + percent(ratio_hi) + " of the first phase's"
+                                    : std::string()) +
+           "); Delta mu off chi(kappa) by more than 2 errors at " + std::to_string(off_chi) +
+           among + " (at its plateau value there at " + std::to_string(local) +
+           "), on chi(kappa) at " + std::to_string(nonlocal) + ", not resolved at " +
+           std::to_string(unresolved);
+    only_verdict = nonlocal > 0 ? "differs (on chi(kappa) in the second phase at " +
+                                      std::to_string(nonlocal) + among + ")"
+                   : off_chi == tested && kappa_nonzero == tested ? "agrees"
+                   : off_chi == tested ? "agrees for Delta mu (kappa nonzero at " +
+                                             std::to_string(kappa_nonzero) + among + ")"
+                   : off_chi > 0 ? "agrees where resolved (" + std::to_string(off_chi) + among +
+                                       "; elsewhere chi's prediction lies within the errors)"
+                                 : "not resolved (chi's prediction within the errors)";
+  }
+  t.rows.push_back({"second phase: kappa nonzero but Delta mu off chi(kappa) (first phase only)",
+                    "yes", only, only_verdict});
   return t;
 }
 

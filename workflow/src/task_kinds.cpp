@@ -31,6 +31,10 @@ const std::vector<TaskKind>& task_kinds() {
   // report 9: the second-phase table; the fidelity table judges the second phase and the
   // maximum's I_c; the fabric's principal axes (table and figure).
   // aggregate 4: the band's fabric normal component a_n (halves.csv and central.csv).
+  // aggregate 5: every half period's profiles u(y) and P(y) (half_profiles.csv).
+  // fit 6: kappa from the half periods' profiles, and the second phase against chi(kappa)
+  // (fits.json "second_phase"/"nonlocal"); chi's a-b covariance (fits.json "collapse").
+  // report 10: the second phase against chi(kappa) (table and fidelity row), its tidy columns.
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -59,11 +63,11 @@ const std::vector<TaskKind>& task_kinds() {
        "a chunk of shear-reversal cycles of one replica",
        {"samples.csv", "state.gfc"}},
       {"aggregate",
-       {"central.csv", "halves.csv", "profiles.csv", "steady.json"},
+       {"central.csv", "half_profiles.csv", "halves.csv", "profiles.csv", "steady.json"},
        run_aggregate_task,
        false,
        "default",
-       4,
+       5,
        "",
        "a state point's series and profiles"},
       {"fit",
@@ -71,7 +75,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_fit_task,
        false,
        "default",
-       5,
+       6,
        "",
        "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
       {"crosscheck",
@@ -87,7 +91,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       9,
+       10,
        "report",
        "the study's report"},
   };

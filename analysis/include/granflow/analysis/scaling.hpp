@@ -60,9 +60,10 @@ struct NonlocalCollapse {
   Estimate linear_slope;  ///< c of chi = c kappa for |kappa| <= linear_max_kappa
   double linear_max_kappa = kNaN;
   FitQuality linear_quality;
-  Estimate a, b;          ///< chi = a kappa / (1 + b |kappa|)
-  FitQuality quality;     ///< of the saturating fit; rms_residual is the collapse scatter
-  double scatter = kNaN;  ///< rms of Delta mu - chi(kappa) over all pooled points
+  Estimate a, b;                ///< chi = a kappa / (1 + b |kappa|)
+  double covariance_ab = kNaN;  ///< cov(a, b), scaled as a's and b's errors are
+  FitQuality quality;           ///< of the saturating fit; rms_residual is the collapse scatter
+  double scatter = kNaN;        ///< rms of Delta mu - chi(kappa) over all pooled points
   std::vector<double> scatter_by_state_point;  ///< the same per state point (index = id)
   double at(double kappa) const;               ///< the saturating chi(kappa)
 };

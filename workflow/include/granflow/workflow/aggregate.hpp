@@ -40,6 +40,9 @@ struct Aggregate {
   /// the central band, the walls' P and tau (the fit task's estimator and plateau), and the
   /// band's fabric components a_s and a_n.
   std::string halves;
+  /// Per half period, time and bin (chunk,half,time_index,bin,u,P): the profiles u(y) and
+  /// P(y) of every half period, which the fit task's kappa and its bootstrap resample.
+  std::string half_profiles;
   std::size_t half_periods = 0;
 };
 

@@ -21,6 +21,7 @@
 #include "granflow/analysis/central_relaxation.hpp"
 #include "granflow/analysis/fabric_orientation.hpp"
 #include "granflow/analysis/fit_result.hpp"
+#include "granflow/analysis/nonlocal_phases.hpp"
 #include "granflow/analysis/relaxation.hpp"
 #include "granflow/analysis/scaling.hpp"
 #include "granflow/analysis/steady_fits.hpp"
@@ -66,6 +67,10 @@ struct SecondPhase {
   std::size_t samples = 0;                            ///< sample times in it
   /// "mu_first", "mu", "phi", "phi_relaxation", "mu_relaxation", "mu_ratio", "phi_share"
   analysis::LawDepartures departures;
+  /// The same windows against the first phase's chi(kappa) ("nonlocal":
+  /// analysis::second_phase_nonlocality), where the collapse was fitted and the aggregate
+  /// recorded every half period's profiles.
+  std::optional<analysis::SecondPhaseNonlocality> nonlocal;
 };
 
 /// The steady values of the steady run before the reversals ("steady_run").

@@ -1,0 +1,80 @@
+#pragma once
+/// \file nonlocal_phases.hpp
+/// kappa along the relaxation, and the test of the paper's claim that the non-local
+/// correction holds in the first phase only: "in the second phase, where we identified
+/// smaller but systematic non-zero values for kappa, we observe that the non-locality does
+/// not manifest itself any more in the mu(I) rheology" (the paper's summary; SPEC "The
+/// paper's numbers": Delta mu collapses on chi(kappa) in the first phase only).
+///
+/// kappa(t) comes from the half-period-mean profiles u(y, t) and P(y, t): the shear rate from
+/// local quadratic fits of u (local_fits.hpp, weighted by the half periods' standard errors of
+/// u), I(y) = gamma d / sqrt(P / rho), then the even quartic fit of I(y) over the central band.
+/// It is a ratio of fitted coefficients of mean profiles, so its error comes from the bootstrap
+/// over half periods, which recomputes the mean profiles of each resample and fits them again.
+#include <cstddef>
+#include <vector>
+
+#include "granflow/analysis/bootstrap.hpp"
+#include "granflow/analysis/central_relaxation.hpp"
+#include "granflow/analysis/scaling.hpp"
+
+namespace granflow::analysis {
+
+/// Per-half-period profiles of one state point: one matrix per bin (row = half period, in the
+/// same order as the CentralCycles rows; column = sample time).
+struct ProfileCycles {
+  std::vector<double> y;              ///< bin centres from the cell centre, in d, increasing
+  std::vector<CycleMatrix> u;         ///< u along the drive, in d gamma_w
+  std::vector<CycleMatrix> pressure;  ///< P = sigma_yy, in m_p gamma_w^2
+  std::size_t bins() const { return y.size(); }
+  std::size_t cycles() const { return u.empty() ? 0 : u.front().cycles; }
+  std::size_t times() const { return u.empty() ? 0 : u.front().times; }
+};
+
+/// kappa of one profile: local quadratic fits of \a u weighted by \a u_error (equal weights
+/// unless every error is finite and positive), I(y) = gamma / sqrt(P / rho), the even quartic
+/// fit over |y| <= band_height / 2. NaN where the fit is not usable (I(0) indistinct from 0).
+double kappa_of_profile(const std::vector<double>& y, const std::vector<double>& u,
+                        const std::vector<double>& u_error, const std::vector<double>& pressure,
+                        double density, double band_height);
+
+/// kappa(t) of the half-period means at every sample time, each fit weighted by the standard
+/// errors of the mean u over half periods (what the fit task's series.csv reports).
+std::vector<double> kappa_series(const ProfileCycles& profiles, double density, double band_height);
+
+/// The second phase against the non-local law chi(kappa) fitted to the first phase. Over the
+/// second-phase window W and the relaxed plateau, with x_W the plain mean over W's samples:
+///  - kappa_second = kappa_W, kappa_first = kappa over the first phase, kappa_change =
+///    kappa_W - kappa_plateau (the paper: kappa "does not vanish" in the second phase);
+///  - delta_mu_change = Delta mu_W - Delta mu_plateau: the local law holds when it is 0 (the
+///    plateau's Delta mu is the law's own misfit at this state point, as in law_departures);
+///  - chi_change = chi(kappa_W) - chi(kappa_plateau): what the non-local law predicts for it;
+///  - departure = delta_mu_change - chi_change: the non-local law holds when it is 0.
+/// So "local, not non-local" needs kappa_change resolved, delta_mu_change within its errors
+/// and the departure outside them; with chi_change within its errors the window cannot tell.
+/// Errors: the bootstrap over half periods (profiles and central series resampled together),
+/// with the windows, mu(I) and chi held fixed; chi's own parameter errors are propagated
+/// separately (chi_change_parameter_error, first order with the a-b covariance) and enter the
+/// departure's error in quadrature with its bootstrap error (departure_error).
+struct SecondPhaseNonlocality {
+  BootstrapEstimate kappa_first, kappa_second, kappa_plateau, kappa_change;
+  BootstrapEstimate kappa_ratio;  ///< kappa_second / kappa_first, bootstrapped as a ratio
+  BootstrapEstimate delta_mu_second, delta_mu_change, chi_change, departure;
+  double chi_change_parameter_error = kNaN;  ///< of chi_change from a, b and their covariance
+  double departure_error = kNaN;             ///< sqrt(bootstrap^2 + parameter error^2)
+};
+
+/// The test of one state point. \a first, \a second, \a plateau: the first phase, the
+/// second-phase window and the relaxed plateau (as law_departures takes them); \a chi: the
+/// first phase's collapse fit (its saturating form). Profiles and cycles must have the same
+/// half periods and times as \a t; otherwise, or with an empty window, every estimate is
+/// kInvalidInput and says why.
+SecondPhaseNonlocality second_phase_nonlocality(const std::vector<double>& t,
+                                                const CentralCycles& cycles,
+                                                const ProfileCycles& profiles, const MuOfI& law,
+                                                const NonlocalCollapse& chi, double density,
+                                                double band_height, SampleRange first,
+                                                SampleRange second, SampleRange plateau,
+                                                const BootstrapOptions& options = {});
+
+}  // namespace granflow::analysis
