@@ -189,8 +189,17 @@ TEST_CASE("the bootstrap error of kappa is the spread of independent datasets",
   Rng rng(5);
   const int datasets = 60;
   double sum = 0.0, sum2 = 0.0, mean_error = 0.0;
+  // And kappa at one sample of the window (kappa_bootstrap, fig. 4b's error).
+  double one = 0.0, one2 = 0.0, one_error = 0.0;
   for (int d = 0; d < datasets; ++d) {
     const Profiles p = build(kappa, dmu, 32, 0.05, &rng);
+    const std::vector<BootstrapEstimate> per_sample =
+        kappa_bootstrap(p.profiles, kDensity, 12.0, b);
+    REQUIRE(per_sample.size() == 15);
+    CHECK(per_sample[7].value == kappa_series(p.profiles, kDensity, 12.0)[7]);
+    one += per_sample[7].value;
+    one2 += per_sample[7].value * per_sample[7].value;
+    one_error += per_sample[7].standard_error / datasets;
     const SecondPhaseNonlocality r = second_phase_nonlocality(
         p.t, p.central, p.profiles, kPaperMuOfI, chi, kDensity, 12.0, {0, 5}, {5, 10}, {10, 15}, b);
     REQUIRE(r.kappa_change.quality.usable());
@@ -205,4 +214,8 @@ TEST_CASE("the bootstrap error of kappa is the spread of independent datasets",
   CHECK(mean == Approx(measured(k2)).margin(3.0 * sd / std::sqrt(datasets)));
   // The sd of 60 datasets is known to about 9 %.
   CHECK(mean_error == Approx(sd).epsilon(0.25));
+  const double one_sd = std::sqrt((one2 - one * one / datasets) / (datasets - 1));
+  INFO("one sample: bootstrap error " << one_error << ", spread " << one_sd);
+  CHECK(one_error == Approx(one_sd).epsilon(0.25));
+  CHECK(one_sd > sd);  // a single sample scatters more than the window's mean
 }

@@ -309,6 +309,15 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   // bootstrap: the number of resamples.
   CHECK(with("bootstrap", 20)["state_points"][3]["bootstrap"]["tau2"]["resamples"] == 20);
   CHECK(with("bootstrap", 0)["state_points"][3].count("bootstrap") == 0);
+  // ... and kappa's error per sample (series.csv kappa_sem: NaN without a bootstrap).
+  auto last_column = [&](const std::string& csv) {  // of the first row
+    const std::size_t begin = csv.find('\n') + 1, end = csv.find('\n', begin);
+    const std::string row = csv.substr(begin, end - begin);
+    return row.substr(row.rfind(',') + 1);
+  };
+  CHECK(last_column(fs.read("/w/partial/fit/series.csv")) == "nan");
+  with("bootstrap", 20);
+  CHECK(last_column(fs.read("/w/partial/fit/series.csv")) != "nan");
   // tail_delay: where the tail fit starts, and so tau_2.
   const json early = with("tail_delay", 1.0);
   CHECK(early["state_points"][3]["tail_start"] != ref["state_points"][3]["tail_start"]);

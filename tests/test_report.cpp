@@ -195,6 +195,10 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
     CHECK(gp.find("'collapse_S.csv'") != std::string::npos);
     CHECK(gp.find("series_S.csv") == std::string::npos);
     CHECK(gp.find("abs(x))") != std::string::npos);
+    // kappa with its bootstrap errors, in figs. 4c (both axes' errors) and 4b.
+    CHECK(gp.find("with xyerrorbars") != std::string::npos);
+    CHECK(read_file((out / "figures" / "kappa_S.svg.gp").string()).find("with yerrorlines") !=
+          std::string::npos);
     const std::string points = read_file((out / "figures" / "collapse_S.csv").string());
     const nlohmann::json fits =
         nlohmann::json::parse(read_file(data + "/study/tasks/fit-S-fixture/fits.json"));

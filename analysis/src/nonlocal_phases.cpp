@@ -90,6 +90,24 @@ std::vector<double> kappa_series(const ProfileCycles& profiles, double density,
   return kappa;
 }
 
+std::vector<BootstrapEstimate> kappa_bootstrap(const ProfileCycles& profiles, double density,
+                                               double band_height,
+                                               const BootstrapOptions& options) {
+  std::vector<CycleMatrix> channels;
+  for (const auto* c : {&profiles.u, &profiles.pressure})
+    channels.insert(channels.end(), c->begin(), c->end());
+  const std::size_t times = profiles.times();
+  return bootstrap_cycles(
+      channels, times,
+      [&](const std::vector<std::vector<MeanSem>>& m) {
+        std::vector<double> kappa(times);
+        for (std::size_t j = 0; j < times; ++j)
+          kappa[j] = kappa_at(m, 0, profiles.y, j, density, band_height);
+        return kappa;
+      },
+      options);
+}
+
 SecondPhaseNonlocality second_phase_nonlocality(
     const std::vector<double>& t, const CentralCycles& cycles, const ProfileCycles& profiles,
     const MuOfI& law, const NonlocalCollapse& chi, double density, double band_height,

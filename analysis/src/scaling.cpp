@@ -53,6 +53,7 @@ void add_first_phase(CollapsePoints& points, std::size_t state_point, const std:
     points.delta_mu.push_back(delta_mu[i]);
     if (with_errors) points.delta_mu_error.push_back(delta_mu_error.at(i));
     points.state_point.push_back(state_point);
+    points.sample.push_back(i);
   }
 }
 

@@ -393,8 +393,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   an::CollapsePoints collapse;
   std::string series =
       "state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
-      "kappa\n";
-  std::string collapse_csv = "state_point,label,kappa,delta_mu,delta_mu_sem\n";
+      "kappa,kappa_sem\n";
+  std::string collapse_csv = "state_point,label,kappa,delta_mu,delta_mu_sem,kappa_sem\n";
   std::string fabric_csv = "state_point,label,time,fabric_c,fabric_c_sem,anisotropy,direction\n";
   std::vector<double> t1_phig, t1, t1e, t2_phig, t2, t2e;
   an::BootstrapOptions bopt;
@@ -432,8 +432,16 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
         an::estimate_relaxation(p.times, p.cycles, law, p.density, ropt);
     const an::CentralSeries& cs = rel.series;
     const std::vector<double>& t = p.times;
-    const std::vector<double> kappa =
-        an::kappa_series(p.profile_cycles, p.density, params["kappa_band"].get<double>());
+    // kappa(t), with the bootstrap's error at every sample where there is one.
+    const double band = params["kappa_band"].get<double>();
+    std::vector<double> kappa = an::kappa_series(p.profile_cycles, p.density, band);
+    std::vector<double> kappa_sem(kappa.size(), an::kNaN);
+    if (bopt.resamples > 0 && p.profile_cycles.cycles() >= 2) {
+      const std::vector<an::BootstrapEstimate> b =
+          an::kappa_bootstrap(p.profile_cycles, p.density, band, bopt);
+      for (std::size_t j = 0; j < b.size() && j < kappa.size(); ++j)
+        if (b[j].quality.usable() && std::isfinite(kappa[j])) kappa_sem[j] = b[j].standard_error;
+    }
     const bool in_range = s.in_range;
     StatePointFit sp = steady_entry(p, s);
     sp.first_phase_start = rel.first_phase_start < t.size() ? t[rel.first_phase_start] : an::kNaN;
@@ -495,7 +503,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       for (std::size_t i = before; i < collapse.kappa.size(); ++i) {
         collapse_csv += std::to_string(k) + "," + p.label;
         for (double v : {collapse.kappa[i], collapse.delta_mu[i],
-                         collapse.delta_mu_error.empty() ? an::kNaN : collapse.delta_mu_error[i]}) {
+                         collapse.delta_mu_error.empty() ? an::kNaN : collapse.delta_mu_error[i],
+                         kappa_sem[collapse.sample[i]]}) {
           collapse_csv += ',';
           collapse_csv += exact_text(v);
         }
@@ -506,7 +515,8 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       series += std::to_string(k) + "," + p.label;
       for (double v : {t[i], cs.phi[i], cs.phi_sem[i], cs.mu[i], cs.mu_sem[i], cs.inertial[i],
                        cs.inertial_sem[i], cs.delta_mu[i], cs.delta_mu_sem[i],
-                       i < kappa.size() ? kappa[i] : an::kNaN}) {
+                       i < kappa.size() ? kappa[i] : an::kNaN,
+                       i < kappa_sem.size() ? kappa_sem[i] : an::kNaN}) {
         series += ',';
         series += exact_text(v);
       }

@@ -101,7 +101,7 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                        "chi_departure_second,chi_departure_second_sem\n";
   std::string series = std::string(kAxisHeader) +
                        ",time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,delta_mu,delta_mu_sem,"
-                       "kappa\n";
+                       "kappa,kappa_sem\n";
   json params = json::array();
   for (const std::string& fdir : fit_dirs) {
     const FitsDocument fits = read_fits_document(fs, fdir + "/fits.json");
@@ -150,11 +150,11 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
       points += "\n";
     }
     // The fit's series: state_point,label,time,phi_c,phi_c_sem,mu_c,mu_c_sem,I_c,I_c_sem,
-    // delta_mu,delta_mu_sem,kappa.
+    // delta_mu,delta_mu_sem,kappa,kappa_sem.
     const Table s = parse_csv(fs.read(fdir + "/series.csv"), fdir + "/series.csv");
     const std::vector<std::string> cols = {"time",         "phi_c", "phi_c_sem", "mu_c",
                                            "mu_c_sem",     "I_c",   "I_c_sem",   "delta_mu",
-                                           "delta_mu_sem", "kappa"};
+                                           "delta_mu_sem", "kappa", "kappa_sem"};
     std::vector<std::vector<double>> values;
     for (const std::string& c : cols) values.push_back(s.numbers(c));
     const std::vector<double> point = s.numbers("state_point");

@@ -242,12 +242,18 @@ void trajectory_figures(Figures& f) {
 }
 
 /// Figs. 4a, 4b and phi_c(t): one curve per state point from series.csv against the time
-/// since the reversal (log scale): column y (4 phi_c, 10 Delta mu, 12 kappa) against 3.
+/// since the reversal (log scale): column y (4 phi_c, 10 Delta mu, 12 kappa) against 3, with
+/// error bars from column \a error when given (0 where it is NaN: no bootstrap).
 void series_figure(Figures& f, const std::string& name, const std::string& ylabel, int y,
-                   const std::string& caption) {
-  f.draw(name, f.common + f.labels + "set xlabel '{/Symbol g}_w t'\nset ylabel '" + ylabel +
-                   "'\nset logscale x\n" + f.each + "(column(1)==k ? $3 : NaN):" +
-                   std::to_string(y) + " with linespoints pt 7 ps 0.5" + f.title + "\n");
+                   const std::string& caption, int error = 0) {
+  const std::string e = std::to_string(error);
+  f.draw(
+      name,
+      f.common + f.labels + "set xlabel '{/Symbol g}_w t'\nset ylabel '" + ylabel +
+          "'\nset logscale x\n" + f.each + "(column(1)==k ? $3 : NaN):" + std::to_string(y) +
+          (error > 0 ? ":($" + e + " == $" + e + " ? $" + e + " : 0) with yerrorlines pt 7 ps 0.5"
+                     : std::string(" with linespoints pt 7 ps 0.5")) +
+          f.title + "\n");
   f.add(name, caption);
 }
 
@@ -266,7 +272,8 @@ void collapse_figure(Figures& f) {
   f.draw("collapse", f.common + f.labels +
                          "set xlabel '{/Symbol k}'\nset ylabel '{/Symbol D}{/Symbol m}'\n" +
                          "set samples 400\nplot for [k=0:" + f.last_k + "] 'collapse_" + f.cell +
-                         ".csv' using (column(1)==k ? $3 : NaN):4 with points pt 7 ps 0.6" +
+                         ".csv' using (column(1)==k ? $3 : NaN):4:($6 == $6 ? $6 : 0):($5 == "
+                         "$5 ? $5 : 0) with xyerrorbars pt 7 ps 0.6" +
                          f.title + curves + "\n");
   f.add("collapse",
         "Fig. 4c: Delta mu against kappa in the first phase (from the turn of the centre to the "
@@ -377,7 +384,9 @@ std::string cell_figures(const std::string& out, const std::string& work, const 
   profiles_figure(f, agg);
   trajectory_figures(f);
   series_figure(f, "delta_mu", "{/Symbol D}{/Symbol m}", 10, "Fig. 4a: Delta mu(t) in the centre");
-  series_figure(f, "kappa", "{/Symbol k}", 12, "Fig. 4b: kappa(t) = d^2 I''/I in the centre");
+  series_figure(f, "kappa", "{/Symbol k}", 12,
+                "Fig. 4b: kappa(t) = d^2 I''/I in the centre (errors: bootstrap over half periods)",
+                13);
   collapse_figure(f);
   series_figure(f, "phi_c", "{/Symbol f}_c", 4,
                 "phi_c(t) in the centre: the first phase ends at its maximum");

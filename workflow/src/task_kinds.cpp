@@ -35,6 +35,8 @@ const std::vector<TaskKind>& task_kinds() {
   // fit 6: kappa from the half periods' profiles, and the second phase against chi(kappa)
   // (fits.json "second_phase"/"nonlocal"); chi's a-b covariance (fits.json "collapse").
   // report 10: the second phase against chi(kappa) (table and fidelity row), its tidy columns.
+  // fit 7: kappa's bootstrap error per sample (series.csv and collapse.csv kappa_sem).
+  // report 11: kappa's error bars (figs. 4b, 4c), series.csv kappa_sem.
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -75,7 +77,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_fit_task,
        false,
        "default",
-       6,
+       7,
        "",
        "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
       {"crosscheck",
@@ -91,7 +93,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       10,
+       11,
        "report",
        "the study's report"},
   };

@@ -42,6 +42,12 @@ double kappa_of_profile(const std::vector<double>& y, const std::vector<double>&
 /// errors of the mean u over half periods (what the fit task's series.csv reports).
 std::vector<double> kappa_series(const ProfileCycles& profiles, double density, double band_height);
 
+/// kappa(t) bootstrapped over half periods at every sample time (value: kappa_series'), the
+/// error of fig. 4b and of fig. 4c's kappa.
+std::vector<BootstrapEstimate> kappa_bootstrap(const ProfileCycles& profiles, double density,
+                                               double band_height,
+                                               const BootstrapOptions& options = {});
+
 /// The second phase against the non-local law chi(kappa) fitted to the first phase. Over the
 /// second-phase window W and the relaxed plateau, with x_W the plain mean over W's samples:
 ///  - kappa_second = kappa_W, kappa_first = kappa over the first phase, kappa_change =

@@ -32,6 +32,7 @@ struct CollapsePoints {
   std::vector<double> delta_mu;
   std::vector<double> delta_mu_error;    ///< empty unless every added series had errors
   std::vector<std::size_t> state_point;  ///< which state point each point came from
+  std::vector<std::size_t> sample;       ///< and which sample of its series
   std::size_t skipped = 0;  ///< first-phase samples dropped for a non-finite kappa or Delta mu
 };
 
