@@ -7,4 +7,4 @@ labels = "H1/phi_G=0.782 H1/phi_G=0.787 H1/phi_G=0.792 H1/phi_G=0.797 H1/phi_G=0
 set xlabel '{/Symbol g}_w t'
 set ylabel '{/Symbol k}'
 set logscale x
-plot for [k=0:3] 'series_H1.csv' using (column(1)==k ? $3 : NaN):12 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))
+plot for [k=0:3] 'series_H1.csv' using (column(1)==k ? $3 : NaN):12:($13 == $13 ? $13 : 0) with yerrorlines pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))

@@ -7,4 +7,4 @@ labels = "default/H1/phi_G=0.782 default/H1/phi_G=0.79 default/H1/phi_G=0.798 de
 set xlabel '{/Symbol g}_w t'
 set ylabel '{/Symbol k}'
 set logscale x
-plot for [k=0:2] 'series_default.H1.csv' using (column(1)==k ? $3 : NaN):12 with linespoints pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))
+plot for [k=0:2] 'series_default.H1.csv' using (column(1)==k ? $3 : NaN):12:($13 == $13 ? $13 : 0) with yerrorlines pt 7 ps 0.5 title sprintf('%s', word(labels, k+1))
