@@ -265,6 +265,12 @@ TEST_CASE("departures consistent with zero: the chi^2 probability of all of them
   CHECK(q.p_value == Approx(std::exp(-0.5)));
   CHECK(consistent_with_zero({{4.0, 1.0}, {0.0, 1.0}}).p_value == Approx(std::exp(-8.0)));
   CHECK_FALSE(consistent_with_zero({{1.0, 0.0}}).usable());
+  // Residuals of a law fitted to the same data: chi^2 = 16 + 0 + 1 for 3 - 1 dof, Q(17 | 2) =
+  // exp(-17 / 2); as many estimates as fitted parameters leave no test.
+  const FitQuality f = consistent_with_zero({{4.0, 1.0}, {0.0, 1.0}, {1.0, 1.0}}, 1);
+  CHECK(f.dof == 2);
+  CHECK(f.p_value == Approx(std::exp(-8.5)));
+  CHECK_FALSE(consistent_with_zero({{4.0, 1.0}, {0.0, 1.0}}, 2).usable());
 }
 
 TEST_CASE("the bootstrap error of a departure is the closed form's for correlated noise",

@@ -267,6 +267,9 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
     const double departure = n["departure"]["value"].get<double>();
     CHECK(std::abs(departure) <= 3.0 * n["departure_error"].get<double>());  // six points
     CHECK(n["departure_error"].get<double>() >= n["departure"]["standard_error"].get<double>());
+    // The first phase lies on the chi fitted to all of them.
+    CHECK(std::abs(n["first_departure"]["value"].get<double>()) <=
+          3.0 * n["first_departure"]["standard_error"].get<double>());
   }
   CHECK(sps[0]["not_in_laws"].get<std::string>().find("fit range") != std::string::npos);
   const json& st = f["steady"];

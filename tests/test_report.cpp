@@ -645,7 +645,9 @@ TEST_CASE("the fidelity table judges the non-local law's first phase only per st
   const fs::path tmp =
       fs::temp_directory_path() / ("granflow-nonlocal-test-" + std::to_string(::getpid()));
   enum Kind { kLocal, kNonlocal, kUnresolved };
-  auto tables = [&](const std::vector<Kind>& kinds) {
+  // The first phase's departures from chi: 0.01 +- 0.01 at each (on the curve), or 0.1 at
+  // one (off it: chi^2 = 83 for 1 dof).
+  auto tables = [&](const std::vector<Kind>& kinds, double off_curve = 0.01) {
     nlohmann::json doc = with_second_phase([](std::size_t) { return std::pair{0.005, 0.03}; });
     for (std::size_t k = 0; k < kinds.size(); ++k) {
       const double predicted = kinds[k] == kUnresolved ? 0.03 : 0.2;
@@ -661,7 +663,8 @@ TEST_CASE("the fidelity table judges the non-local law's first phase only per st
           {"chi_change", boot(predicted, 0.03)},
           {"chi_change_parameter_error", 0.01},
           {"departure", boot(change - predicted, 0.028)},
-          {"departure_error", 0.03}};
+          {"departure_error", 0.03},
+          {"first_departure", boot(k == 1 ? off_curve : 0.01, 0.01)}};
     }
     const fs::path t = report_of_fixture(doc, "nonlocal", tmp);
     return std::pair{read_file((t / "fidelity_S.csv").string()),
@@ -684,10 +687,19 @@ TEST_CASE("the fidelity table judges the non-local law's first phase only per st
   CHECK(per_point.find(",non-local: on chi(kappa)\n") != std::string::npos);
   CHECK(per_point.find(",not resolved (chi's prediction within the errors)\n") !=
         std::string::npos);
-  const auto [partly, _] = tables({kLocal, kUnresolved, kLocal});
+  const std::string partly = tables({kLocal, kUnresolved, kLocal}).first;
   INFO(partly);
   CHECK(partly.find(",agrees where resolved (2 of 3; elsewhere chi's prediction lies within the "
                     "errors)\n") != std::string::npos);
+  // The collapse in the first phase: chi^2 = 3 for 3 - 2 dof, p = 0.083; then one state point
+  // off the curve by 10 errors.
+  CHECK(agrees.find("each state point's first-phase departure from chi: chi^2 3 for 1 dof (p = "
+                    "0.083),agrees for this height: one curve within the errors;") !=
+        std::string::npos);
+  const std::string off_curve = tables({kLocal, kLocal, kLocal}, 0.1).first;
+  INFO(off_curve);
+  CHECK(off_curve.find("chi^2 102 for 1 dof (p = 5.6e-24),differs for this height: the state "
+                       "points lie off one curve beyond their errors;") != std::string::npos);
   fs::remove_all(tmp);
 }
 

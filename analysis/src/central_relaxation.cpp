@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "granflow/geometry/statistics.hpp"
 
@@ -195,7 +196,7 @@ LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& 
   return result();
 }
 
-FitQuality consistent_with_zero(const std::vector<Estimate>& estimates) {
+FitQuality consistent_with_zero(const std::vector<Estimate>& estimates, std::size_t fitted) {
   FitQuality q;
   double chi2 = 0.0;
   for (const Estimate& e : estimates)
@@ -203,13 +204,15 @@ FitQuality consistent_with_zero(const std::vector<Estimate>& estimates) {
       chi2 += (e.value / e.error) * (e.value / e.error);
       ++q.points;
     }
-  if (q.points == 0) {
+  if (q.points <= fitted) {
     q.status = FitStatus::kTooFewPoints;
-    q.reason = "no estimate with an error";
+    q.reason = q.points == 0 ? "no estimate with an error"
+                             : std::to_string(q.points) + " estimates with an error for " +
+                                   std::to_string(fitted) + " fitted parameters";
     return q;
   }
   q.status = FitStatus::kOk;
-  q.dof = q.points;
+  q.dof = q.points - fitted;
   q.chi_squared = chi2;
   q.p_value = gsl_cdf_chisq_Q(chi2, static_cast<double>(q.dof));
   return q;

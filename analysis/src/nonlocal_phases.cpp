@@ -22,6 +22,7 @@ enum Quantity : std::size_t {
   kDeltaMuChange,
   kChiChange,
   kDeparture,
+  kFirstDeparture,
   kQuantities
 };
 
@@ -124,6 +125,7 @@ SecondPhaseNonlocality second_phase_nonlocality(
     out.delta_mu_change = e[kDeltaMuChange];
     out.chi_change = e[kChiChange];
     out.departure = e[kDeparture];
+    out.first_departure = e[kFirstDeparture];
     return out;
   };
   auto invalid = [&](const char* why) {
@@ -160,8 +162,12 @@ SecondPhaseNonlocality second_phase_nonlocality(
                  kp = finite_mean(plateau, kappa);
     const double d2 = finite_mean(second, dmu), dp = finite_mean(plateau, dmu);
     const double chi_change = chi.at(k2) - chi.at(kp);
+    const double off_first = finite_mean(first, [&](std::size_t j) {
+      const double k = kappa(j);
+      return std::isfinite(k) ? s.delta_mu[j] - chi.at(k) : kNaN;
+    });
     return std::vector<double>{
-        k1, k2, kp, k2 - kp, k2 / k1, d2, d2 - dp, chi_change, d2 - dp - chi_change};
+        k1, k2, kp, k2 - kp, k2 / k1, d2, d2 - dp, chi_change, d2 - dp - chi_change, off_first};
   };
   e = bootstrap_cycles(channels, kQuantities, estimator, options);
   // chi's parameter errors at the full sample's kappa, first order with the a-b covariance.

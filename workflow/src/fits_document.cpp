@@ -145,7 +145,8 @@ json state_point(const StatePointFit& p) {
           {"chi_change", boot(n.chi_change)},
           {"chi_change_parameter_error", num(n.chi_change_parameter_error)},
           {"departure", boot(n.departure)},
-          {"departure_error", num(n.departure_error)}};
+          {"departure_error", num(n.departure_error)},
+          {"first_departure", boot(n.first_departure)}};
     }
   }
   return j;
@@ -299,6 +300,7 @@ StatePointFit state_point(const In& j) {
       v.chi_change_parameter_error = n["chi_change_parameter_error"].number();
       v.departure = boot(n["departure"]);
       v.departure_error = n["departure_error"].number();
+      v.first_departure = boot(n["first_departure"]);
       s.nonlocal = v;
     }
     p.second_phase = s;

@@ -307,16 +307,17 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
           "to the window beside chi's prediction for it, chi(kappa_window) - chi(kappa_plateau); "
           "departure = change - prediction, its error the bootstrap's and chi's parameters' in "
           "quadrature; errors: bootstrap over half periods)",
-      {"state point", "phi_G", "kappa, first phase", "kappa, second phase", "kappa, plateau",
-       "second / first", "Delta mu change", "chi's prediction", "departure", "second phase"},
+      {"state point", "phi_G", "kappa, first phase", "first phase: Delta mu - chi",
+       "kappa, second phase", "kappa, plateau", "second / first", "Delta mu change",
+       "chi's prediction", "departure", "second phase"},
       {}};
   for (const StatePointFit& sp : fits.state_points) {
     if (!sp.second_phase || !sp.second_phase->nonlocal) continue;
     const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
     const std::optional<Nonlocality> v = nonlocality_verdict(sp);
     nonlocal.rows.push_back(
-        {sp.label, pm(sp.phi_g, 4), boot_cell(n.kappa_first, 2), boot_cell(n.kappa_second, 2),
-         boot_cell(n.kappa_plateau, 2), boot_cell(n.kappa_ratio, 1),
+        {sp.label, pm(sp.phi_g, 4), boot_cell(n.kappa_first, 2), boot_cell(n.first_departure, 2),
+         boot_cell(n.kappa_second, 2), boot_cell(n.kappa_plateau, 2), boot_cell(n.kappa_ratio, 1),
          boot_cell(n.delta_mu_change, 2), boot_cell(n.chi_change, 2),
          n.departure.quality.usable() ? pm({n.departure.value, n.departure_error}, 2) : "—",
          v ? nonlocality_text(*v) : "not judged: " + n.departure.quality.reason});
@@ -893,15 +894,38 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
   }
   t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes", second,
                     second_verdict});
+  // The collapse: each state point's first phase on the one chi fitted to all of them, its
+  // mean departure <Delta mu - chi(kappa)> consistent with 0 across the state points in the
+  // tau laws (chi^2 probability >= 0.05, two parameters fitted to the same points).
   const an::NonlocalCollapse& c = fits.collapse.fit;
-  t.rows.push_back({"Delta mu collapses on chi(kappa) in the first phase", "yes (both heights)",
-                    c.quality.usable()
-                        ? "chi = a kappa / (1 + b |kappa|) over " +
-                              std::to_string(fits.collapse.points) + " points, rms residual " +
-                              number(c.quality.rms_residual, "%.2g")
-                        : "not fitted: " + c.quality.reason,
-                    "measured for this height (no criterion in the paper); across heights not "
-                    "measured"});
+  std::vector<an::Estimate> first_departures;
+  for (const StatePointFit& sp : fits.state_points)
+    if (sp.in_laws && sp.second_phase && sp.second_phase->nonlocal &&
+        sp.second_phase->nonlocal->first_departure.quality.usable())
+      first_departures.push_back(estimate(sp.second_phase->nonlocal->first_departure));
+  const an::FitQuality on_curve = an::consistent_with_zero(first_departures, 2);
+  std::string collapse_text =
+      c.quality.usable()
+          ? "chi = a kappa / (1 + b |kappa|) over " + std::to_string(fits.collapse.points) +
+                " points, rms residual " + number(c.quality.rms_residual, "%.2g")
+          : "not fitted: " + c.quality.reason;
+  std::string collapse_verdict =
+      "not judged (the state points' departures from chi need a second-phase entry: "
+      "fits.json second_phase.nonlocal)";
+  if (c.quality.usable() && on_curve.usable()) {
+    collapse_text += "; each state point's first-phase departure from chi: chi^2 " +
+                     number(on_curve.chi_squared, "%.3g") + " for " + std::to_string(on_curve.dof) +
+                     " dof (p = " + number(on_curve.p_value, "%.2g") + ")";
+    collapse_verdict = on_curve.p_value >= kZeroP
+                           ? "agrees for this height: one curve within the errors"
+                           : "differs for this height: the state points lie off one curve "
+                             "beyond their errors";
+  } else if (c.quality.usable() && !first_departures.empty()) {
+    collapse_verdict = "not judged: " + on_curve.reason;
+  }
+  t.rows.push_back(
+      {"Delta mu collapses on chi(kappa) in the first phase", "yes (both heights)", collapse_text,
+       collapse_verdict + "; across heights: the cells' joint table (a study of both cells)"});
   // The first phase only: over the same state points, kappa in the second-phase window and
   // Delta mu against chi's prediction there (nonlocality_verdict).
   std::size_t tested = 0, kappa_nonzero = 0, off_chi = 0, local = 0, nonlocal = 0;

@@ -37,6 +37,8 @@ const std::vector<TaskKind>& task_kinds() {
   // report 10: the second phase against chi(kappa) (table and fidelity row), its tidy columns.
   // fit 7: kappa's bootstrap error per sample (series.csv and collapse.csv kappa_sem).
   // report 11: kappa's error bars (figs. 4b, 4c), series.csv kappa_sem.
+  // fit 8: the first phase's departure from chi (fits.json second_phase/nonlocal).
+  // report 12: the collapse judged per height by the state points' first-phase departures.
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -77,7 +79,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_fit_task,
        false,
        "default",
-       7,
+       8,
        "",
        "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
       {"crosscheck",
@@ -93,7 +95,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       11,
+       12,
        "report",
        "the study's report"},
   };

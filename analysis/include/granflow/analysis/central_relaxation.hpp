@@ -128,8 +128,9 @@ LawDepartures law_departures(const std::vector<double>& t, const CentralCycles& 
 
 /// The hypothesis that independent estimates are all zero (departures from a law at several
 /// state points): chi^2 = sum (value / error)^2 over those with a finite positive error,
-/// dof = their number, p_value = Q(chi^2 | dof) (gsl_cdf_chisq_Q). kTooFewPoints without any.
-FitQuality consistent_with_zero(const std::vector<Estimate>& estimates);
+/// dof = their number less \a fitted (the parameters of a law fitted to the same data),
+/// p_value = Q(chi^2 | dof) (gsl_cdf_chisq_Q). kTooFewPoints when dof would be 0.
+FitQuality consistent_with_zero(const std::vector<Estimate>& estimates, std::size_t fitted = 0);
 
 /// The relaxed end of every half period: the samples with t >= \a from, averaged within each
 /// half period, then over half periods with block errors (blocks of consecutive half periods,

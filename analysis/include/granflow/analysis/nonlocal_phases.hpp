@@ -55,7 +55,8 @@ std::vector<BootstrapEstimate> kappa_bootstrap(const ProfileCycles& profiles, do
 ///  - delta_mu_change = Delta mu_W - Delta mu_plateau: the local law holds when it is 0 (the
 ///    plateau's Delta mu is the law's own misfit at this state point, as in law_departures);
 ///  - chi_change = chi(kappa_W) - chi(kappa_plateau): what the non-local law predicts for it;
-///  - departure = delta_mu_change - chi_change: the non-local law holds when it is 0.
+///  - departure = delta_mu_change - chi_change: the non-local law holds when it is 0;
+///  - first_departure = <Delta mu - chi(kappa)> over the first phase: 0 on the collapse.
 /// So "local, not non-local" needs kappa_change resolved, delta_mu_change within its errors
 /// and the departure outside them; with chi_change within its errors the window cannot tell.
 /// Errors: the bootstrap over half periods (profiles and central series resampled together),
@@ -66,6 +67,9 @@ struct SecondPhaseNonlocality {
   BootstrapEstimate kappa_first, kappa_second, kappa_plateau, kappa_change;
   BootstrapEstimate kappa_ratio;  ///< kappa_second / kappa_first, bootstrapped as a ratio
   BootstrapEstimate delta_mu_second, delta_mu_change, chi_change, departure;
+  /// The first phase's own departure, <Delta mu - chi(kappa)> over its samples: near 0 where
+  /// this state point lies on the curve chi was fitted to (the collapse of fig. 4c).
+  BootstrapEstimate first_departure;
   double chi_change_parameter_error = kNaN;  ///< of chi_change from a, b and their covariance
   double departure_error = kNaN;             ///< sqrt(bootstrap^2 + parameter error^2)
 };
