@@ -271,6 +271,8 @@ TEST_CASE("departures consistent with zero: the chi^2 probability of all of them
   CHECK(f.dof == 2);
   CHECK(f.p_value == Approx(std::exp(-8.5)));
   CHECK_FALSE(consistent_with_zero({{4.0, 1.0}, {0.0, 1.0}}, 2).usable());
+  CHECK(consistent_with_zero({{4.0, 1.0}}, 2).reason ==
+        "1 estimate with an error for 2 fitted parameters");
 }
 
 TEST_CASE("the bootstrap error of a departure is the closed form's for correlated noise",

@@ -206,9 +206,10 @@ FitQuality consistent_with_zero(const std::vector<Estimate>& estimates, std::siz
     }
   if (q.points <= fitted) {
     q.status = FitStatus::kTooFewPoints;
-    q.reason = q.points == 0 ? "no estimate with an error"
-                             : std::to_string(q.points) + " estimates with an error for " +
-                                   std::to_string(fitted) + " fitted parameters";
+    q.reason = q.points == 0
+                   ? "no estimate with an error"
+                   : std::to_string(q.points) + (q.points == 1 ? " estimate" : " estimates") +
+                         " with an error for " + std::to_string(fitted) + " fitted parameters";
     return q;
   }
   q.status = FitStatus::kOk;
