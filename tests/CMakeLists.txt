@@ -34,6 +34,9 @@ add_executable(granflow_tests
 )
 target_link_libraries(granflow_tests PRIVATE granflow::analysis granflow::engine granflow::eddm granflow::crosscheck granflow::workflow Catch2::Catch2)
 target_compile_definitions(granflow_tests PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The per-kind source lists of the code identities (workflow/CMakeLists.txt).
+target_compile_definitions(granflow_tests PRIVATE
+  GRANFLOW_CODE_INPUTS="${PROJECT_BINARY_DIR}/generated-src/code_identity_inputs.cmake")
 include(Catch)
 catch_discover_tests(granflow_tests)
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <set>
@@ -1430,6 +1431,36 @@ TEST_CASE("one table of task kinds: every kind a study makes, its outputs, Slurm
                     Catch::Contains("allowed in /time: prepare, steady, reversal, default"));
   // A target that matches nothing lists the kinds from the table.
   CHECK_THROWS_WITH(select_tasks(g, {"nothing"}), Catch::Contains("aggregate, fit, crosscheck"));
+}
+
+TEST_CASE("the simulation kinds' code identity leaves out the analysis tasks' code",
+          "[workflow][graph]") {
+  // A change to how the aggregate, fit or report task works must not rerun simulations: no
+  // source in the simulation kinds' lists may define those tasks (the aggregate task once
+  // lived in execute.cpp, so adding one output file to it made every simulation out of date).
+  std::ifstream in(GRANFLOW_CODE_INPUTS);
+  REQUIRE(in);
+  std::string line, sim;
+  while (std::getline(in, line))
+    if (line.rfind("set(GRANFLOW_CODE_reversal \"", 0) == 0) sim = line;
+  REQUIRE_FALSE(sim.empty());
+  const std::string list = sim.substr(sim.find('"') + 1, sim.rfind('"') - sim.find('"') - 1);
+  std::size_t files = 0;
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t end = std::min(list.find(';', at), list.size());
+    const std::string file = list.substr(at, end - at);
+    at = end + 1;
+    if (file.empty()) continue;
+    ++files;
+    std::ifstream src(std::string(GRANFLOW_SOURCE_DIR) + "/" + file);
+    const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+    INFO(file);
+    for (const char* task :
+         {"void run_aggregate_task(", "void run_fit_task(", "void run_report_task("})
+      CHECK(text.find(task) == std::string::npos);
+  }
+  CHECK(files > 10);
+  CHECK(list.find("workflow/src/execute.cpp") != std::string::npos);
 }
 
 TEST_CASE("code identities: a code change reruns its kinds, --accept-code keeps older results",

@@ -17,13 +17,9 @@
 #include "granflow/geometry/config_io.hpp"
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/exact_text.hpp"
-#include "granflow/geometry/json_reader.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/geometry/steady_sampler.hpp"
-#include "granflow/geometry/units.hpp"
-#include "granflow/workflow/aggregate.hpp"
-#include "granflow/workflow/steady_document.hpp"
 #include "granflow/workflow/task_kinds.hpp"
 #include "granflow/workflow/workspace.hpp"
 #include "simulation_tasks.hpp"
@@ -366,43 +362,6 @@ void run_reversal_task(const json& task, const std::string& dir, FileSystem& fs)
                         {"steps", sim.steps()},
                         {"time", sim.time()}};
   fs.write_atomic(dir + "/summary.json", summary.dump(2) + "\n");
-}
-
-void run_aggregate_task(const json& task, const std::string& dir, FileSystem& fs) {
-  const std::string work = task["work"].get<std::string>();
-  const json& inputs = task["inputs"];
-  const std::string steady_dir = work + "/tasks/" + inputs[0]["dir"].get<std::string>();
-  const std::string shear_path = steady_dir + "/shear.json";
-  const json steady = json::parse(fs.read(shear_path));
-  const Configuration state =
-      parse_configuration(fs.read(steady_dir + "/state.gfc"), steady_dir + "/state.gfc");
-  std::vector<std::vector<SampleRow>> chunks;
-  for (std::size_t k = 1; k < inputs.size(); ++k) {
-    const std::string path =
-        work + "/tasks/" + inputs[k]["dir"].get<std::string>() + "/samples.csv";
-    chunks.push_back(parse_samples(fs.read(path), path));
-  }
-  AggregateSteady out;
-  out.label = task["label"].get<std::string>();
-  out.height = steady["cell"]["H"].get<double>();
-  out.density = state.density;
-  // The steady run's statistics as the typed result, written back in its one JSON form.
-  out.steady = steady_shear_result_from_json(JsonReader(steady, shear_path));
-  const double height = out.height;
-  const Aggregate a = aggregate_samples(chunks, height, state.density);
-  // The other convention of phi_G: the flowing disks' area N <a> over L H (the steady
-  // task's phi_G counts all disk area between the wall faces, wall caps included).
-  double flowing_area = 0.0;
-  for (std::size_t i = 0; i < state.particles.size(); ++i)
-    if (state.particles.body[i] == Body::kFlowing)
-      flowing_area += kPi * state.particles.radius[i] * state.particles.radius[i];
-  fs.write_atomic(dir + "/profiles.csv", a.profiles);
-  fs.write_atomic(dir + "/central.csv", a.central);
-  fs.write_atomic(dir + "/halves.csv", a.halves);
-  fs.write_atomic(dir + "/half_profiles.csv", a.half_profiles);
-  out.half_periods = a.half_periods;
-  out.phi_g_flowing = flowing_area / (state.cell.length * height);
-  fs.write_atomic(dir + "/steady.json", to_json(out).dump(2) + "\n");
 }
 
 void run_task(const std::string& partial_dir, FileSystem& fs) {

@@ -2,6 +2,7 @@
 #include "granflow/workflow/task_kinds.hpp"
 
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/aggregate.hpp"
 #include "granflow/workflow/crosscheck_task.hpp"
 #include "granflow/workflow/fit_task.hpp"
 #include "granflow/workflow/report.hpp"

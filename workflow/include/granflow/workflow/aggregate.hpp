@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/workflow/system.hpp"
+
 namespace granflow::workflow {
 
 /// One row of a reversal chunk's samples.csv.
@@ -50,5 +52,11 @@ struct Aggregate {
 /// replicas have their own half counters). \a height is H and \a density rho (for I).
 Aggregate aggregate_samples(const std::vector<std::vector<SampleRow>>& chunks, double height,
                             double density);
+
+/// The aggregate task: its steady run's shear.json and state.gfc (input 0) and the chunks'
+/// samples.csv (inputs 1...) into profiles.csv, central.csv, halves.csv, half_profiles.csv
+/// and steady.json under \a dir. Its own source file, outside the simulation kinds' code
+/// identity: a change here reruns aggregates, not simulations.
+void run_aggregate_task(const nlohmann::json& task, const std::string& dir, FileSystem& fs);
 
 }  // namespace granflow::workflow
