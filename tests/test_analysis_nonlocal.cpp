@@ -69,8 +69,10 @@ Profiles build(const std::vector<double>& kappa, const std::vector<double>& delt
       p.central.shear_stress.values[at] = pressure * mu * (1.0 - delta_mu[j]);
       for (std::size_t b = 0; b < kBins; ++b) {
         const double noise = rng ? u_noise * gaussian(*rng) : (h % 2 ? -u_noise : u_noise);
-        // The profile's own shear rate, so that I(0) is the central band's.
-        p.profiles.u[b].values[at] = velocity(p.profiles.y[b], gamma, kappa[j]) + noise;
+        // The profile's own shear rate, so that I(0) is the central band's; a NaN kappa
+        // makes a sample without shear (u = 0: I(0) = 0, kappa undefined).
+        p.profiles.u[b].values[at] =
+            std::isnan(kappa[j]) ? 0.0 : velocity(p.profiles.y[b], gamma, kappa[j]) + noise;
         p.profiles.pressure[b].values[at] = pressure;
       }
     }
@@ -174,6 +176,57 @@ TEST_CASE("the second phase against chi(kappa): local and non-local closed forms
   const SecondPhaseNonlocality no_chi = second_phase_nonlocality(
       p.t, p.central, p.profiles, kPaperMuOfI, unfitted, kDensity, 12.0, first, second, plateau, b);
   CHECK(no_chi.chi_change.quality.reason == "no chi(kappa) fit of the first phase");
+}
+
+TEST_CASE(
+    "the second phase against chi(kappa): per-sample chi, a plateau with kappa, a "
+    "sample without kappa",
+    "[analysis][kappa]") {
+  // The window's kappa alternates 0.01 and 0.05 (mean 0.03) over a plateau at 0.01, and the
+  // first phase has one sample at the turn without shear: chi's prediction is the mean of
+  // chi over the window's samples, not chi of their mean (chi is concave); the sample
+  // without kappa is left out of every resample and counted; chi's parameter error is the
+  // finite-difference gradient of that prediction in (a, b) with their covariance.
+  const NonlocalCollapse chi = chi_of(8.0, 2.0);
+  std::vector<double> kappa, dmu;
+  for (int j = 0; j < 15; ++j) {
+    kappa.push_back(j == 0 ? std::nan("") : j < 5 ? 0.2 : j < 10 ? (j % 2 ? 0.01 : 0.05) : 0.01);
+    dmu.push_back(0.0);
+  }
+  const Profiles p = build(kappa, dmu, 4, 1e-3, nullptr);
+  BootstrapOptions b;
+  b.resamples = 20;
+  const SecondPhaseNonlocality r = second_phase_nonlocality(
+      p.t, p.central, p.profiles, kPaperMuOfI, chi, kDensity, 12.0, {0, 5}, {5, 10}, {10, 15}, b);
+  REQUIRE(r.departure.quality.usable());
+  CHECK(r.skipped_samples == 1);
+  CHECK(r.kappa_first.value == Approx(measured(0.2)).epsilon(1e-9));  // the median
+  auto prediction = [&](const NonlocalCollapse& c) {
+    double window = 0.0;
+    for (int j = 5; j < 10; ++j) window += c.at(measured(kappa[j])) / 5.0;
+    return window - c.at(measured(0.01));
+  };
+  CHECK(r.chi_change.value == Approx(prediction(chi)).epsilon(1e-9));
+  CHECK(r.chi_change.value < chi.at(r.kappa_second.value) - chi.at(r.kappa_plateau.value));
+  CHECK(r.departure.value == Approx(-prediction(chi)).epsilon(1e-9));
+  const double h = 1e-6;
+  auto shifted = [&](double da, double db) {
+    NonlocalCollapse c = chi;
+    c.a.value += da;
+    c.b.value += db;
+    return c;
+  };
+  const double ga = (prediction(shifted(h, 0)) - prediction(shifted(-h, 0))) / (2.0 * h);
+  const double gb = (prediction(shifted(0, h)) - prediction(shifted(0, -h))) / (2.0 * h);
+  const double var = ga * ga * 0.16 + gb * gb * 0.09 + 2.0 * ga * gb * 0.05;
+  CHECK(r.chi_change_parameter_error == Approx(std::sqrt(var)).epsilon(1e-5));
+  // A window whose every sample lacks kappa leaves no test.
+  std::vector<double> none = kappa;
+  for (int j = 10; j < 15; ++j) none[j] = std::nan("");
+  const Profiles q = build(none, dmu, 4, 1e-3, nullptr);
+  CHECK(second_phase_nonlocality(q.t, q.central, q.profiles, kPaperMuOfI, chi, kDensity, 12.0,
+                                 {0, 5}, {5, 10}, {10, 15}, b)
+            .departure.quality.status == FitStatus::kInvalidInput);
 }
 
 TEST_CASE("the bootstrap error of kappa is the spread of independent datasets",

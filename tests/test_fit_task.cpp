@@ -266,7 +266,7 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
     CHECK(n["kappa_ratio"]["value"].get<double>() < 0.2);
     const double departure = n["departure"]["value"].get<double>();
     CHECK(std::abs(departure) <= 3.0 * n["departure_error"].get<double>());  // six points
-    CHECK(n["departure_error"].get<double>() >= n["departure"]["standard_error"].get<double>());
+    CHECK(n["skipped_samples"].get<std::size_t>() == 0);  // I(0) resolved in every window
     // The first phase lies on the chi fitted to all of them.
     CHECK(std::abs(n["first_departure"]["value"].get<double>()) <=
           3.0 * n["first_departure"]["standard_error"].get<double>());
@@ -481,6 +481,13 @@ TEST_CASE("the fabric's relaxation time: recovered from synthetic half periods, 
                  tau_f * std::log(2.0), 4.0));
     CHECK(o["half_turn_normal"].get<double>() < -0.5 * kFabricSteady);  // vertical
   }
+  // An aggregate without every half period's profiles (before aggregate revision 5): the
+  // error says so.
+  FakeFileSystem older = synthetic_work();
+  older.remove_all("/w/tasks/aggregate-2/half_profiles.csv");
+  CHECK_THROWS_WITH(run_fits({{"bootstrap", 0}}, older),
+                    Catch::Contains("aggregate-2/half_profiles.csv is missing: the aggregate "
+                                    "was made by a granflow before aggregate revision 5"));
   // Without the column (an aggregate of an older granflow): no fabric, an empty table.
   FakeFileSystem old = synthetic_work();
   const json g = run_fits({{"bootstrap", 0}}, old);

@@ -644,14 +644,15 @@ TEST_CASE("the fidelity table judges the non-local law's first phase only per st
   // Delta mu rises by 0.2 (departure 0), not resolved when chi predicts 0.03 +- 0.03.
   const fs::path tmp =
       fs::temp_directory_path() / ("granflow-nonlocal-test-" + std::to_string(::getpid()));
-  enum Kind { kLocal, kNonlocal, kUnresolved };
+  enum Kind { kLocal, kNonlocal, kUnresolved, kNeither };
   // The first phase's departures from chi: 0.01 +- 0.01 at each (on the curve), or 0.1 at
-  // one (off it: chi^2 = 83 for 1 dof).
+  // one (off it: chi^2 = 100 + 1 + 1 for 1 dof).
   auto tables = [&](const std::vector<Kind>& kinds, double off_curve = 0.01) {
     nlohmann::json doc = with_second_phase([](std::size_t) { return std::pair{0.005, 0.03}; });
     for (std::size_t k = 0; k < kinds.size(); ++k) {
+      // Neither: Delta mu falls by 0.05 while chi predicts a rise of 0.2.
       const double predicted = kinds[k] == kUnresolved ? 0.03 : 0.2;
-      const double change = kinds[k] == kNonlocal ? 0.2 : 0.003;
+      const double change = kinds[k] == kNonlocal ? 0.2 : kinds[k] == kNeither ? -0.05 : 0.003;
       doc["state_points"][k]["second_phase"]["nonlocal"] = {
           {"kappa_first", boot(0.1, 0.02)},
           {"kappa", boot(0.02, 0.003)},
@@ -664,7 +665,8 @@ TEST_CASE("the fidelity table judges the non-local law's first phase only per st
           {"chi_change_parameter_error", 0.01},
           {"departure", boot(change - predicted, 0.028)},
           {"departure_error", 0.03},
-          {"first_departure", boot(k == 1 ? off_curve : 0.01, 0.01)}};
+          {"first_departure", boot(k == 1 ? off_curve : 0.01, 0.01)},
+          {"skipped_samples", 0}};
     }
     const fs::path t = report_of_fixture(doc, "nonlocal", tmp);
     return std::pair{read_file((t / "fidelity_S.csv").string()),
@@ -685,7 +687,20 @@ TEST_CASE("the fidelity table judges the non-local law's first phase only per st
         std::string::npos);
   INFO(per_point);
   CHECK(per_point.find(",non-local: on chi(kappa)\n") != std::string::npos);
-  CHECK(per_point.find(",not resolved (chi's prediction within the errors)\n") !=
+  CHECK(per_point.find(",not resolved (chi's prediction within its errors; or Delta mu's change "
+                       "and the departure both within theirs)\n") != std::string::npos);
+  // Off chi while Delta mu moves the other way: counted off chi, not at its plateau value.
+  const std::string neither = tables({kLocal, kNeither, kLocal}).first;
+  INFO(neither);
+  CHECK(neither.find("Delta mu off chi(kappa) by more than 2 errors at 3 of 3 (at its plateau "
+                     "value there at 2); on chi(kappa) at 0; not resolved at 0,agrees\n") !=
+        std::string::npos);
+  CHECK(tables({kLocal, kNeither, kLocal})
+            .second.find(",neither (off chi(kappa); but Delta mu off its plateau value too)\n") !=
+        std::string::npos);
+  // None resolved: chi predicts 0.03 +- 0.03 everywhere.
+  CHECK(tables({kUnresolved, kUnresolved, kUnresolved})
+            .first.find(",not resolved (chi's prediction within the errors)\n") !=
         std::string::npos);
   const std::string partly = tables({kLocal, kUnresolved, kLocal}).first;
   INFO(partly);

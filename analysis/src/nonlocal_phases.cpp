@@ -40,21 +40,6 @@ double kappa_at(const std::vector<std::vector<MeanSem>>& m, std::size_t offset,
   return kappa_of_profile(y, u, e, p, density, band);
 }
 
-/// The mean of f over the samples of \a r where it is finite (NaN without any).
-template <class F>
-double finite_mean(SampleRange r, F&& f) {
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (std::size_t j = r.begin; j < r.end; ++j) {
-    const double v = f(j);
-    if (std::isfinite(v)) {
-      sum += v;
-      ++n;
-    }
-  }
-  return n > 0 ? sum / static_cast<double>(n) : kNaN;
-}
-
 /// d chi / d a and d chi / d b of chi = a kappa / (1 + b |kappa|).
 std::pair<double, double> chi_gradient(const NonlocalCollapse& chi, double kappa) {
   const double den = 1.0 + chi.b.value * std::abs(kappa);
@@ -152,29 +137,61 @@ SecondPhaseNonlocality second_phase_nonlocality(
   const std::size_t offset = channels.size();
   for (const auto* c : {&profiles.u, &profiles.pressure})
     channels.insert(channels.end(), c->begin(), c->end());
+  // Each window's samples: those whose kappa the full data define (I(0) resolved), the same
+  // for every resample; a resample that leaves one of them undefined fails as a whole.
+  const std::vector<double> full = kappa_series(profiles, density, band_height);
+  auto defined = [&](SampleRange r) {
+    std::vector<std::size_t> j;
+    for (std::size_t i = r.begin; i < r.end; ++i)
+      if (std::isfinite(full[i])) j.push_back(i);
+    out.skipped_samples += r.size() - j.size();
+    return j;
+  };
+  const std::vector<std::size_t> w1 = defined(first), w2 = defined(second), wp = defined(plateau);
+  if (w1.empty() || w2.empty() || wp.empty())
+    return invalid("kappa is undefined at every sample of a window (I(0) not resolved)");
   const CycleEstimator estimator = [&](const std::vector<std::vector<MeanSem>>& m) {
     const CentralSeries s = central_series(m, law, density);
-    auto kappa = [&](std::size_t j) {
-      return kappa_at(m, offset, profiles.y, j, density, band_height);
+    std::vector<double> kappa(t.size(), kNaN);
+    for (const auto* w : {&w1, &w2, &wp})
+      for (std::size_t j : *w) {
+        kappa[j] = kappa_at(m, offset, profiles.y, j, density, band_height);
+        if (!std::isfinite(kappa[j])) return std::vector<double>(kQuantities, kNaN);
+      }
+    auto mean = [](const std::vector<std::size_t>& w, auto&& f) {
+      double sum = 0.0;
+      for (std::size_t j : w) sum += f(j);
+      return sum / static_cast<double>(w.size());
     };
+    auto k = [&](std::size_t j) { return kappa[j]; };
     auto dmu = [&](std::size_t j) { return s.delta_mu[j]; };
-    const double k1 = finite_mean(first, kappa), k2 = finite_mean(second, kappa),
-                 kp = finite_mean(plateau, kappa);
-    const double d2 = finite_mean(second, dmu), dp = finite_mean(plateau, dmu);
-    const double chi_change = chi.at(k2) - chi.at(kp);
-    const double off_first = finite_mean(first, [&](std::size_t j) {
-      const double k = kappa(j);
-      return std::isfinite(k) ? s.delta_mu[j] - chi.at(k) : kNaN;
-    });
-    return std::vector<double>{
-        k1, k2, kp, k2 - kp, k2 / k1, d2, d2 - dp, chi_change, d2 - dp - chi_change, off_first};
+    // The non-local law holds sample by sample: its prediction is <chi(kappa)>, not
+    // chi(<kappa>) (chi is concave).
+    auto chi_of = [&](std::size_t j) { return chi.at(kappa[j]); };
+    // The first phase's kappa diverges where I(0) passes through 0 at the turn: its median.
+    std::vector<double> k1(w1.size());
+    for (std::size_t i = 0; i < w1.size(); ++i) k1[i] = kappa[w1[i]];
+    std::sort(k1.begin(), k1.end());
+    const std::size_t n = k1.size();
+    const double first_median = n % 2 ? k1[n / 2] : 0.5 * (k1[n / 2 - 1] + k1[n / 2]);
+    const double k2 = mean(w2, k), kp = mean(wp, k);
+    const double d2 = mean(w2, dmu), dp = mean(wp, dmu);
+    const double chi_change = mean(w2, chi_of) - mean(wp, chi_of);
+    const double off_first = mean(w1, [&](std::size_t j) { return s.delta_mu[j] - chi_of(j); });
+    return std::vector<double>{first_median,         k2,       kp,      k2 - kp,
+                               k2 / first_median,    d2,       d2 - dp, chi_change,
+                               d2 - dp - chi_change, off_first};
   };
   e = bootstrap_cycles(channels, kQuantities, estimator, options);
-  // chi's parameter errors at the full sample's kappa, first order with the a-b covariance.
-  const double k2 = e[kKappaSecond].value, kp = e[kKappaPlateau].value;
-  const auto [a2, b2] = chi_gradient(chi, k2);
-  const auto [ap, bp] = chi_gradient(chi, kp);
-  const double ga = a2 - ap, gb = b2 - bp;
+  // chi's parameter errors at the full data's kappa, first order with the a-b covariance:
+  // the gradient of <chi>_window - <chi>_plateau.
+  double ga = 0.0, gb = 0.0;
+  for (const auto& [w, sign] : {std::pair{&w2, 1.0}, std::pair{&wp, -1.0}})
+    for (std::size_t j : *w) {
+      const auto [da, db] = chi_gradient(chi, full[j]);
+      ga += sign * da / static_cast<double>(w->size());
+      gb += sign * db / static_cast<double>(w->size());
+    }
   const double var = ga * ga * chi.a.error * chi.a.error + gb * gb * chi.b.error * chi.b.error +
                      2.0 * ga * gb * chi.covariance_ab;
   out.chi_change_parameter_error = std::sqrt(std::max(var, 0.0));

@@ -187,7 +187,12 @@ Point read_point(const std::string& d, FileSystem& fs) {
   p.run_i_c = estimate_of(needed(s.steady.central.I, path, "/steady/central/I"));
   p.profiles = parse_csv(fs.read(d + "/profiles.csv"), d + "/profiles.csv");
   read_halves(parse_csv(fs.read(d + "/halves.csv"), d + "/halves.csv"), p);
-  read_half_profiles(parse_csv(fs.read(d + "/half_profiles.csv"), d + "/half_profiles.csv"), p);
+  const std::string half_profiles = d + "/half_profiles.csv";
+  if (!fs.exists(half_profiles))
+    throw InputError(half_profiles +
+                     " is missing: the aggregate was made by a granflow before aggregate "
+                     "revision 5 (kept by --accept-code aggregate?); rerun the aggregate task");
+  read_half_profiles(parse_csv(fs.read(half_profiles), half_profiles), p);
   return p;
 }
 

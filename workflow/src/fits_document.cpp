@@ -146,7 +146,8 @@ json state_point(const StatePointFit& p) {
           {"chi_change_parameter_error", num(n.chi_change_parameter_error)},
           {"departure", boot(n.departure)},
           {"departure_error", num(n.departure_error)},
-          {"first_departure", boot(n.first_departure)}};
+          {"first_departure", boot(n.first_departure)},
+          {"skipped_samples", n.skipped_samples}};
     }
   }
   return j;
@@ -301,6 +302,7 @@ StatePointFit state_point(const In& j) {
       v.departure = boot(n["departure"]);
       v.departure_error = n["departure_error"].number();
       v.first_departure = boot(n["first_departure"]);
+      v.skipped_samples = n["skipped_samples"].count();
       s.nonlocal = v;
     }
     p.second_phase = s;

@@ -126,20 +126,29 @@ std::optional<SecondPhaseVerdict> second_phase_verdict(const StatePointFit& sp) 
                             on_law(d.phi_second, d.phi_relaxation)};
 }
 
-/// A state point's second phase against the first phase's chi(kappa) (SecondPhaseNonlocality):
-/// local when Delta mu stays within two errors of its plateau value while the departure from
-/// chi's prediction lies beyond two of its (total) errors; non-local the other way round; not
-/// resolved when both lie within (chi predicts less than the errors); neither when both lie
-/// beyond.
+/// A state point's second phase against the first phase's chi(kappa) (SecondPhaseNonlocality),
+/// where chi's prediction for Delta mu's change is resolved (beyond two of its errors,
+/// bootstrap and chi's parameters in quadrature): local when Delta mu stays within two errors
+/// of its plateau value while the departure from the prediction lies beyond two of its
+/// errors; non-local the other way round; neither when both lie beyond. Not resolved when
+/// the prediction is not, or (rarely) when both lie within.
 enum class Nonlocality { kLocal, kNonlocal, kNotResolved, kNeither };
 
-/// Empty without a usable test.
-std::optional<Nonlocality> nonlocality_verdict(const StatePointFit& sp) {
-  if (!sp.second_phase || !sp.second_phase->nonlocal) return std::nullopt;
-  const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
-  if (!n.departure.quality.usable() || !n.delta_mu_change.quality.usable() ||
-      !std::isfinite(n.departure_error))
+/// Empty without a usable test; \a why then says why.
+std::optional<Nonlocality> nonlocality_verdict(const StatePointFit& sp,
+                                               std::string* why = nullptr) {
+  auto none = [&](const std::string& reason) {
+    if (why) *why = reason;
     return std::nullopt;
+  };
+  if (!sp.second_phase || !sp.second_phase->nonlocal) return none("no second-phase entry");
+  const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
+  for (const an::BootstrapEstimate* b : {&n.departure, &n.delta_mu_change, &n.chi_change})
+    if (!b->quality.usable()) return none(b->quality.reason);
+  if (!std::isfinite(n.departure_error) || !std::isfinite(n.chi_change_parameter_error))
+    return none("chi's parameter errors unknown");
+  const double chi_error = std::hypot(n.chi_change.standard_error, n.chi_change_parameter_error);
+  if (!(std::abs(n.chi_change.value) > 2.0 * chi_error)) return Nonlocality::kNotResolved;
   const bool off_chi = std::abs(n.departure.value) > 2.0 * n.departure_error;
   const bool moved = std::abs(n.delta_mu_change.value) > 2.0 * n.delta_mu_change.standard_error;
   return off_chi && !moved   ? Nonlocality::kLocal
@@ -155,9 +164,10 @@ std::string nonlocality_text(Nonlocality v) {
     case Nonlocality::kNonlocal:
       return "non-local: on chi(kappa)";
     case Nonlocality::kNotResolved:
-      return "not resolved (chi's prediction within the errors)";
+      return "not resolved (chi's prediction within its errors, or Delta mu's change and the "
+             "departure both within theirs)";
     case Nonlocality::kNeither:
-      return "neither (off chi(kappa), Delta mu off its plateau value)";
+      return "neither (off chi(kappa), but Delta mu off its plateau value too)";
   }
   return "";
 }
@@ -314,13 +324,14 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
   for (const StatePointFit& sp : fits.state_points) {
     if (!sp.second_phase || !sp.second_phase->nonlocal) continue;
     const an::SecondPhaseNonlocality& n = *sp.second_phase->nonlocal;
-    const std::optional<Nonlocality> v = nonlocality_verdict(sp);
+    std::string why;
+    const std::optional<Nonlocality> v = nonlocality_verdict(sp, &why);
     nonlocal.rows.push_back(
         {sp.label, pm(sp.phi_g, 4), boot_cell(n.kappa_first, 2), boot_cell(n.first_departure, 2),
          boot_cell(n.kappa_second, 2), boot_cell(n.kappa_plateau, 2), boot_cell(n.kappa_ratio, 1),
          boot_cell(n.delta_mu_change, 2), boot_cell(n.chi_change, 2),
          n.departure.quality.usable() ? pm({n.departure.value, n.departure_error}, 2) : "—",
-         v ? nonlocality_text(*v) : "not judged: " + n.departure.quality.reason});
+         v ? nonlocality_text(*v) : "not judged: " + why});
   }
   if (!nonlocal.rows.empty()) out.push_back(nonlocal);
   if (fits.has_fabric()) {
@@ -895,12 +906,13 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
   t.rows.push_back({"second phase: mu_c follows mu(I), phi_c does not follow phi(I)", "yes", second,
                     second_verdict});
   // The collapse: each state point's first phase on the one chi fitted to all of them, its
-  // mean departure <Delta mu - chi(kappa)> consistent with 0 across the state points in the
-  // tau laws (chi^2 probability >= 0.05, two parameters fitted to the same points).
+  // mean departure <Delta mu - chi(kappa)> consistent with 0 across the state points that
+  // have one (chi^2 probability >= 0.05, less two dof for chi's a and b: approximate, as
+  // chi is fitted to every sample of every first phase, weighted).
   const an::NonlocalCollapse& c = fits.collapse.fit;
   std::vector<an::Estimate> first_departures;
   for (const StatePointFit& sp : fits.state_points)
-    if (sp.in_laws && sp.second_phase && sp.second_phase->nonlocal &&
+    if (sp.second_phase && sp.second_phase->nonlocal &&
         sp.second_phase->nonlocal->first_departure.quality.usable())
       first_departures.push_back(estimate(sp.second_phase->nonlocal->first_departure));
   const an::FitQuality on_curve = an::consistent_with_zero(first_departures, 2);
@@ -910,8 +922,10 @@ ReportTable fidelity_table(const FitsDocument& fits, const std::string& cell,
                 " points, rms residual " + number(c.quality.rms_residual, "%.2g")
           : "not fitted: " + c.quality.reason;
   std::string collapse_verdict =
-      "not judged (the state points' departures from chi need a second-phase entry: "
-      "fits.json second_phase.nonlocal)";
+      !c.quality.usable()
+          ? "not measured"
+          : "not judged (the state points' departures from chi need a second-phase entry: "
+            "fits.json second_phase.nonlocal)";
   if (c.quality.usable() && on_curve.usable()) {
     collapse_text += "; each state point's first-phase departure from chi: chi^2 " +
                      number(on_curve.chi_squared, "%.3g") + " for " + std::to_string(on_curve.dof) +

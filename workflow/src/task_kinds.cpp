@@ -40,6 +40,9 @@ const std::vector<TaskKind>& task_kinds() {
   // report 11: kappa's error bars (figs. 4b, 4c), series.csv kappa_sem.
   // fit 8: the first phase's departure from chi (fits.json second_phase/nonlocal).
   // report 12: the collapse judged per height by the state points' first-phase departures.
+  // fit 9: chi's prediction <chi(kappa)> sample by sample, the first phase's median kappa,
+  // fixed sample sets (skipped_samples).
+  // report 13: a verdict only where chi's prediction is resolved; "neither" documented.
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -80,7 +83,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_fit_task,
        false,
        "default",
-       8,
+       9,
        "",
        "the fits of one cell (mu(I), phi(I), tau_1, tau_2, the tau laws)"},
       {"crosscheck",
@@ -96,7 +99,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       12,
+       13,
        "report",
        "the study's report"},
   };

@@ -49,20 +49,31 @@ std::vector<BootstrapEstimate> kappa_bootstrap(const ProfileCycles& profiles, do
                                                const BootstrapOptions& options = {});
 
 /// The second phase against the non-local law chi(kappa) fitted to the first phase. Over the
-/// second-phase window W and the relaxed plateau, with x_W the plain mean over W's samples:
-///  - kappa_second = kappa_W, kappa_first = kappa over the first phase, kappa_change =
-///    kappa_W - kappa_plateau (the paper: kappa "does not vanish" in the second phase);
-///  - delta_mu_change = Delta mu_W - Delta mu_plateau: the local law holds when it is 0 (the
-///    plateau's Delta mu is the law's own misfit at this state point, as in law_departures);
-///  - chi_change = chi(kappa_W) - chi(kappa_plateau): what the non-local law predicts for it;
+/// second-phase window W and the relaxed plateau, with <x>_W the plain mean over W's samples:
+///  - kappa_second = <kappa>_W, kappa_plateau likewise, kappa_change their difference (the
+///    paper: kappa "does not vanish" in the second phase); kappa_first = the median over the
+///    first phase, where kappa diverges as I(0) passes through 0 at the turn; kappa_ratio =
+///    kappa_second / kappa_first;
+///  - delta_mu_change = <Delta mu>_W - <Delta mu>_plateau: the local law holds when it is 0
+///    (the plateau's Delta mu is the law's own misfit at this state point, as in
+///    law_departures);
+///  - chi_change = <chi(kappa)>_W - <chi(kappa)>_plateau: what the non-local law, which holds
+///    sample by sample, predicts for it;
 ///  - departure = delta_mu_change - chi_change: the non-local law holds when it is 0;
 ///  - first_departure = <Delta mu - chi(kappa)> over the first phase: 0 on the collapse.
-/// So "local, not non-local" needs kappa_change resolved, delta_mu_change within its errors
-/// and the departure outside them; with chi_change within its errors the window cannot tell.
-/// Errors: the bootstrap over half periods (profiles and central series resampled together),
-/// with the windows, mu(I) and chi held fixed; chi's own parameter errors are propagated
-/// separately (chi_change_parameter_error, first order with the a-b covariance) and enter the
-/// departure's error in quadrature with its bootstrap error (departure_error).
+/// The report (report_tables.cpp) calls a state point local where chi_change is resolved,
+/// Delta mu stays and the departure is resolved; non-local where chi_change is resolved,
+/// Delta mu moves and the departure is not; neither where both move off; not resolved
+/// otherwise.
+/// Samples: those of each window whose kappa the full data define (skipped_samples counts
+/// the others), the same in every resample; a resample that leaves one of them undefined
+/// counts as failed.
+/// Errors: the bootstrap over half periods (profiles and central series resampled together,
+/// the same rows), with the windows, mu(I) and chi held fixed; chi's own parameter errors
+/// are propagated separately (chi_change_parameter_error, first order with the a-b
+/// covariance, from a fit that takes the first-phase samples as independent: a lower bound)
+/// and enter the departure's error in quadrature with its bootstrap error
+/// (departure_error).
 struct SecondPhaseNonlocality {
   BootstrapEstimate kappa_first, kappa_second, kappa_plateau, kappa_change;
   BootstrapEstimate kappa_ratio;  ///< kappa_second / kappa_first, bootstrapped as a ratio
@@ -72,6 +83,7 @@ struct SecondPhaseNonlocality {
   BootstrapEstimate first_departure;
   double chi_change_parameter_error = kNaN;  ///< of chi_change from a, b and their covariance
   double departure_error = kNaN;             ///< sqrt(bootstrap^2 + parameter error^2)
+  std::size_t skipped_samples = 0;           ///< window samples left out: kappa undefined there
 };
 
 /// The test of one state point. \a first, \a second, \a plateau: the first phase, the
