@@ -183,23 +183,28 @@ TEST_CASE(
     "sample without kappa",
     "[analysis][kappa]") {
   // The window's kappa alternates 0.01 and 0.05 (mean 0.03) over a plateau at 0.01, and the
-  // first phase has one sample at the turn without shear: chi's prediction is the mean of
-  // chi over the window's samples, not chi of their mean (chi is concave); the sample
-  // without kappa is left out of every resample and counted; chi's parameter error is the
-  // finite-difference gradient of that prediction in (a, b) with their covariance.
+  // first phase has two samples at the turn without a resolved shear: chi's prediction is
+  // the mean of chi over the window's samples, not chi of their mean (chi is concave); the
+  // samples without kappa are left out of every resample and counted; chi's parameter error
+  // is the finite-difference gradient of that prediction in (a, b) with their covariance.
   const NonlocalCollapse chi = chi_of(8.0, 2.0);
   std::vector<double> kappa, dmu;
   for (int j = 0; j < 15; ++j) {
     kappa.push_back(j == 0 ? std::nan("") : j < 5 ? 0.2 : j < 10 ? (j % 2 ? 0.01 : 0.05) : 0.01);
     dmu.push_back(0.0);
   }
-  const Profiles p = build(kappa, dmu, 4, 1e-3, nullptr);
+  Profiles p = build(kappa, dmu, 4, 1e-3, nullptr);
+  // And at the second sample only one half period shears: the mean profile has a kappa,
+  // but every resample without that half period has none, so it is left out too.
+  for (CycleMatrix& u : p.profiles.u)
+    for (std::size_t h = 1; h < 4; ++h) u.values[h * 15 + 1] = 0.0;
   BootstrapOptions b;
   b.resamples = 20;
   const SecondPhaseNonlocality r = second_phase_nonlocality(
       p.t, p.central, p.profiles, kPaperMuOfI, chi, kDensity, 12.0, {0, 5}, {5, 10}, {10, 15}, b);
   REQUIRE(r.departure.quality.usable());
-  CHECK(r.skipped_samples == 1);
+  CHECK(r.skipped_samples == 2);
+  CHECK(r.departure.failed == 0);
   CHECK(r.kappa_first.value == Approx(measured(0.2)).epsilon(1e-9));  // the median
   auto prediction = [&](const NonlocalCollapse& c) {
     double window = 0.0;

@@ -137,13 +137,33 @@ SecondPhaseNonlocality second_phase_nonlocality(
   const std::size_t offset = channels.size();
   for (const auto* c : {&profiles.u, &profiles.pressure})
     channels.insert(channels.end(), c->begin(), c->end());
-  // Each window's samples: those whose kappa the full data define (I(0) resolved), the same
-  // for every resample; a resample that leaves one of them undefined fails as a whole.
+  // Each window's samples: those whose kappa the full data and every resample define (I(0)
+  // resolved). A first pass of the same bootstrap (same seed: the same rows) over kappa alone
+  // finds them, so the second never fails on an undefined kappa.
   const std::vector<double> full = kappa_series(profiles, density, band_height);
+  std::vector<std::size_t> candidates;
+  for (const SampleRange& r : {first, second, plateau})
+    for (std::size_t i = r.begin; i < r.end; ++i)
+      if (std::isfinite(full[i])) candidates.push_back(i);
+  std::vector<bool> robust(t.size(), false);
+  {
+    const std::vector<CycleMatrix> kappa_channels(channels.begin() + static_cast<long>(offset),
+                                                  channels.end());
+    const std::vector<BootstrapEstimate> pass = bootstrap_cycles(
+        kappa_channels, candidates.size(),
+        [&](const std::vector<std::vector<MeanSem>>& m) {
+          std::vector<double> k;
+          for (std::size_t j : candidates)
+            k.push_back(kappa_at(m, 0, profiles.y, j, density, band_height));
+          return k;
+        },
+        options);
+    for (std::size_t c = 0; c < candidates.size(); ++c) robust[candidates[c]] = pass[c].failed == 0;
+  }
   auto defined = [&](SampleRange r) {
     std::vector<std::size_t> j;
     for (std::size_t i = r.begin; i < r.end; ++i)
-      if (std::isfinite(full[i])) j.push_back(i);
+      if (robust[i]) j.push_back(i);
     out.skipped_samples += r.size() - j.size();
     return j;
   };

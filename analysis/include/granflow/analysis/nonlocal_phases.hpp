@@ -65,9 +65,9 @@ std::vector<BootstrapEstimate> kappa_bootstrap(const ProfileCycles& profiles, do
 /// Delta mu stays and the departure is resolved; non-local where chi_change is resolved,
 /// Delta mu moves and the departure is not; neither where both move off; not resolved
 /// otherwise.
-/// Samples: those of each window whose kappa the full data define (skipped_samples counts
-/// the others), the same in every resample; a resample that leaves one of them undefined
-/// counts as failed.
+/// Samples: those of each window whose kappa the full data and every resample define (I(0)
+/// resolved; skipped_samples counts the others, typically the turn of the centre at the
+/// first phase's start), the same in every resample.
 /// Errors: the bootstrap over half periods (profiles and central series resampled together,
 /// the same rows), with the windows, mu(I) and chi held fixed; chi's own parameter errors
 /// are propagated separately (chi_change_parameter_error, first order with the a-b
