@@ -467,6 +467,30 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
     }
     CHECK(read_file((out / "report.md").string()).find("gnuplot failed") == std::string::npos);
   }
+  // With the covariances of a and b: the heights' a and b 1.5 apart each (1.1 of the
+  // combined errors sqrt(2)), but in opposite directions, which their correlation (0.95)
+  // forbids: chi^2 = d^T (C1 + C2)^-1 d = (2 2.25 + 2 2.25 1.9 + 2 2.25) / (4 - 1.9^2) = 45
+  // for 2 dof, p = exp(-22.5).
+  for (nlohmann::json* doc : {&h1, &h2}) {
+    nlohmann::json& c = (*doc)["collapse"];
+    c["a"]["error"] = 1.0;
+    c["b"]["error"] = 1.0;
+    c["a_b_covariance"] = 0.95;
+  }
+  h2["collapse"]["a"]["value"] = h1["collapse"]["a"]["value"].get<double>() + 1.5;
+  h2["collapse"]["b"]["value"] = h1["collapse"]["b"]["value"].get<double>() - 1.5;
+  for (auto [name, doc] : {std::pair<std::string, nlohmann::json*>{"H1", &h1}, {"H2", &h2}})
+    write_file_atomic((tmp / "work" / "tasks" / ("fit-" + name) / "fits.json").string(),
+                      doc->dump());
+  task["params"]["report"]["figures"] = false;
+  fs::remove_all(tmp / "task");
+  fs::create_directories(tmp / "task");
+  run_report_task(task, (tmp / "task").string(), files);
+  const std::string joint = read_file((out / "tables" / "fidelity_cells.csv").string());
+  INFO(joint);
+  CHECK(joint.find("a; b of the heights together: chi^2 45 for 2 dof (p = 1.7e-10) with their "
+                   "covariances (apart: 1.1 sigma at most)") != std::string::npos);
+  CHECK(joint.find(",differs (the heights' chi apart; p < 0.05)\n") != std::string::npos);
   fs::remove_all(tmp);
 }
 

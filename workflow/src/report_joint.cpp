@@ -30,6 +30,29 @@ std::string apart(const an::Estimate& a, const an::Estimate& b) {
   return buf;
 }
 
+/// The two heights' chi = a kappa / (1 + b |kappa|) against each other: chi^2 = d^T (C1 +
+/// C2)^-1 d for d = (a2 - a1, b2 - b1), C the fits' covariances of (a, b), 2 dof (Q =
+/// exp(-chi^2 / 2)). a and b are strongly correlated (0.96 in the quick study), so apart
+/// they say little. NaN without both covariances.
+an::FitQuality chi_difference(const an::NonlocalCollapse& x, const an::NonlocalCollapse& y) {
+  an::FitQuality q;
+  const double da = y.a.value - x.a.value, db = y.b.value - x.b.value;
+  const double saa = x.a.error * x.a.error + y.a.error * y.a.error;
+  const double sbb = x.b.error * x.b.error + y.b.error * y.b.error;
+  const double sab = x.covariance_ab + y.covariance_ab;
+  const double det = saa * sbb - sab * sab;
+  if (!std::isfinite(det) || !(det > 0.0)) {
+    q.status = an::FitStatus::kInvalidInput;
+    q.reason = "the covariance of a and b is not known for both heights";
+    return q;
+  }
+  q.status = an::FitStatus::kOk;
+  q.points = q.dof = 2;
+  q.chi_squared = (da * da * sbb - 2.0 * da * db * sab + db * db * saa) / det;
+  q.p_value = std::exp(-0.5 * q.chi_squared);
+  return q;
+}
+
 /// The paper's claims across heights (data/paper-reference.json), for cells named H1 and
 /// H2: one mu(I) and one m for both, phi* and phi*_G higher in the taller cell by the paper's
 /// differences, the collapse across heights, tau laws that depend on H.
@@ -95,13 +118,25 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
       double worst = 0.0;
       for (const auto& [x, y] : {std::pair{a.a, b.a}, {a.b, b.b}})
         worst = std::max(worst, std::abs(shift_in_errors(x, y)));
-      char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "a, b of the heights %.1f sigma apart at most; rms scatter %.3g (H1), %.3g "
-                    "(H2), %.3g pooled",
-                    worst, a.scatter, b.scatter, collapse.scatter);
+      const an::FitQuality joint = chi_difference(a, b);
+      char buf[300];
+      if (joint.usable()) {
+        std::snprintf(buf, sizeof buf,
+                      "a, b of the heights together: chi^2 %.3g for 2 dof (p = %.2g) with their "
+                      "covariances (apart: %.1f sigma at most); rms scatter %.3g (H1), %.3g "
+                      "(H2), %.3g pooled",
+                      joint.chi_squared, joint.p_value, worst, a.scatter, b.scatter,
+                      collapse.scatter);
+        v = joint.p_value >= 0.05 ? "agrees (the heights' chi consistent, p >= 0.05)"
+                                  : "differs (the heights' chi apart, p < 0.05)";
+      } else {
+        std::snprintf(buf, sizeof buf,
+                      "a, b of the heights %.1f sigma apart at most (their covariance not "
+                      "known); rms scatter %.3g (H1), %.3g (H2), %.3g pooled",
+                      worst, a.scatter, b.scatter, collapse.scatter);
+        v = worst <= 2.0 ? "agrees (the heights' chi within 2 sigma)" : "differs";
+      }
       text = buf;
-      v = worst <= 2.0 ? "agrees (the heights' chi within 2 sigma)" : "differs";
     }
     t.rows.push_back({"Delta mu collapses on one chi(kappa) across heights", "yes", text, v});
   }

@@ -43,6 +43,7 @@ const std::vector<TaskKind>& task_kinds() {
   // fit 9: chi's prediction <chi(kappa)> sample by sample, the first phase's median kappa,
   // fixed sample sets (skipped_samples).
   // report 13: a verdict only where chi's prediction is resolved; "neither" documented.
+  // report 14: the heights' chi compared with the covariance of a and b (fidelity_cells).
   static const std::vector<TaskKind> kinds = {
       {"prepare",
        {"state.gfc", "summary.json"},
@@ -99,7 +100,7 @@ const std::vector<TaskKind>& task_kinds() {
        run_report_task,
        false,
        "default",
-       13,
+       14,
        "report",
        "the study's report"},
   };
