@@ -18,6 +18,40 @@ using namespace granflow;
 using namespace granflow::workflow;
 namespace fs = std::filesystem;
 
+namespace {
+
+/// A report task over the fit tasks \a fits under tmp/work/tasks, publishing to tmp/reports
+/// (inputs numbered 0123456789abcdef0123, ...0124, ...).
+nlohmann::json report_task(const fs::path& tmp, const std::vector<std::string>& fits,
+                           const std::string& study, const nlohmann::json& report) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (std::size_t k = 0; k < fits.size(); ++k)
+    inputs.push_back(
+        {{"id", "0123456789abcdef012" + std::to_string(3 + k)}, {"kind", "fit"}, {"dir", fits[k]}});
+  return {{"id", "fixture"},
+          {"kind", "report"},
+          {"work", (tmp / "work").string()},
+          {"reports", (tmp / "reports").string()},
+          {"inputs", inputs},
+          {"identity", {{"engine", "granflow 0.1.0"}}},
+          {"params",
+           {{"study", study},
+            {"title", ""},
+            {"report", report},
+            {"manifest", nlohmann::json::object()},
+            {"manifest_sha256", "fixture"}}}};
+}
+
+/// Runs \a task in a fresh task directory tmp/task.
+void run_in(const nlohmann::json& task, const fs::path& tmp) {
+  fs::remove_all(tmp / "task");
+  fs::create_directories(tmp / "task");
+  RealFileSystem files;
+  run_report_task(task, (tmp / "task").string(), files);
+}
+
+}  // namespace
+
 TEST_CASE("the report of a fixed dataset equals its versioned reference", "[report]") {
   const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
   const fs::path tmp =
@@ -258,24 +292,9 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
     write_file_atomic((fdir / "series.csv").string(), dense ? dense_series : series);
     fs::copy_file(data + "/study/tasks/fit-S-fixture/collapse.csv", fdir / "collapse.csv");
   }
-  nlohmann::json task = {
-      {"id", "fixture"},
-      {"kind", "report"},
-      {"work", (tmp / "work").string()},
-      {"reports", (tmp / "reports").string()},
-      {"inputs",
-       {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-default"}},
-        {{"id", "0123456789abcdef0124"}, {"kind", "fit"}, {"dir", "fit-dense"}}}},
-      {"identity", {{"engine", "granflow 0.1.0"}}},
-      {"params",
-       {{"study", "v"},
-        {"title", ""},
-        {"report", {{"figures", false}, {"paper_reference", "H1"}}},
-        {"manifest", nlohmann::json::object()},
-        {"manifest_sha256", "fixture"}}}};
-  fs::create_directories(tmp / "task");
-  RealFileSystem files;
-  run_report_task(task, (tmp / "task").string(), files);
+  nlohmann::json task = report_task(tmp, {"fit-default", "fit-dense"}, "v",
+                                    {{"figures", false}, {"paper_reference", "H1"}});
+  run_in(task, tmp);
   const std::string csv = read_file((tmp / "reports" / "tables" / "sensitivity_S.csv").string());
   INFO(csv);
   CHECK(csv.rfind("observable,state point,default,dense\n", 0) == 0);
@@ -319,9 +338,7 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
     write_file_atomic((tmp / "work" / "tasks" / "fit-default" / "fits.json").string(), base.dump());
     write_file_atomic((tmp / "work" / "tasks" / "fit-dense" / "fits.json").string(), other.dump());
     task["params"]["report"]["ladder"] = {"default", "dense"};
-    fs::remove_all(tmp / "task");
-    fs::create_directories(tmp / "task");
-    run_report_task(task, (tmp / "task").string(), files);
+    run_in(task, tmp);
     return read_file((tmp / "reports" / "report.md").string());
   };
   const std::string converged = ladder_report(0.21);
@@ -345,10 +362,8 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
       INFO(which);
       task["params"]["report"]["figures"] = true;
       task["params"]["report"]["variant_figures"] = which;
-      fs::remove_all(tmp / "task");
       fs::remove_all(tmp / "reports");
-      fs::create_directories(tmp / "task");
-      run_report_task(task, (tmp / "task").string(), files);
+      run_in(task, tmp);
       const bool all = std::string(which) == "all";
       CHECK(fs::exists(tmp / "reports" / "figures" / "tau_default.S.svg"));
       CHECK(fs::exists(tmp / "reports" / "figures" / "tau_dense.S.svg") == all);
@@ -391,23 +406,10 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
       fs::copy_file(fixture + "/" + f, fdir / f);
   }
   const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
-  nlohmann::json task = {{"id", "fixture"},
-                         {"kind", "report"},
-                         {"work", (tmp / "work").string()},
-                         {"reports", (tmp / "reports").string()},
-                         {"inputs",
-                          {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-H1"}},
-                           {{"id", "0123456789abcdef0124"}, {"kind", "fit"}, {"dir", "fit-H2"}}}},
-                         {"identity", {{"engine", "granflow 0.1.0"}}},
-                         {"params",
-                          {{"study", "two"},
-                           {"title", ""},
-                           {"report", {{"figures", gnuplot}, {"paper_reference", "by_cell"}}},
-                           {"manifest", nlohmann::json::object()},
-                           {"manifest_sha256", "fixture"}}}};
-  fs::create_directories(tmp / "task");
+  nlohmann::json task = report_task(tmp, {"fit-H1", "fit-H2"}, "two",
+                                    {{"figures", gnuplot}, {"paper_reference", "by_cell"}});
+  run_in(task, tmp);
   RealFileSystem files;
-  run_report_task(task, (tmp / "task").string(), files);
   const fs::path out = tmp / "reports";
   const std::string csv = read_file((out / "tables" / "joint_cells.csv").string());
   INFO(csv);
@@ -483,9 +485,7 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
     write_file_atomic((tmp / "work" / "tasks" / ("fit-" + name) / "fits.json").string(),
                       doc->dump());
   task["params"]["report"]["figures"] = false;
-  fs::remove_all(tmp / "task");
-  fs::create_directories(tmp / "task");
-  run_report_task(task, (tmp / "task").string(), files);
+  run_in(task, tmp);
   const std::string joint = read_file((out / "tables" / "fidelity_cells.csv").string());
   INFO(joint);
   CHECK(joint.find("a; b of the heights together: chi^2 45 for 2 dof (p = 1.7e-10) with their "
@@ -505,22 +505,9 @@ fs::path report_of_fixture(const nlohmann::json& fits, const std::string& study,
   fs::create_directories(tmp / "work");
   fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
   write_file_atomic((tmp / "work" / "tasks" / "fit-S-fixture" / "fits.json").string(), fits.dump());
-  const nlohmann::json task = {
-      {"id", "fixture"},
-      {"kind", "report"},
-      {"work", (tmp / "work").string()},
-      {"reports", (tmp / "reports").string()},
-      {"inputs", {{{"id", "0123456789abcdef0123"}, {"kind", "fit"}, {"dir", "fit-S-fixture"}}}},
-      {"identity", {{"engine", "granflow 0.1.0"}}},
-      {"params",
-       {{"study", study},
-        {"title", ""},
-        {"report", {{"figures", false}, {"paper_reference", "H1"}}},
-        {"manifest", nlohmann::json::object()},
-        {"manifest_sha256", "fixture"}}}};
-  fs::create_directories(tmp / "task");
-  RealFileSystem files;
-  run_report_task(task, (tmp / "task").string(), files);
+  run_in(
+      report_task(tmp, {"fit-S-fixture"}, study, {{"figures", false}, {"paper_reference", "H1"}}),
+      tmp);
   return tmp / "reports" / "tables";
 }
 

@@ -101,11 +101,14 @@ an::Estimate estimate(const an::BootstrapEstimate& b) { return {b.value, b.stand
 /// resolved).
 enum class OnLaw { kOff, kOn, kNear };
 
+/// A usable estimate more than two of its bootstrap errors from zero.
+bool resolved(const an::BootstrapEstimate& b) {
+  return b.quality.usable() && std::abs(b.value) > 2.0 * b.standard_error;
+}
+
 OnLaw on_law(const an::BootstrapEstimate& departure, const an::BootstrapEstimate& change) {
   if (std::abs(departure.value) > 2.0 * departure.standard_error) return OnLaw::kOff;
-  return change.quality.usable() && std::abs(change.value) > 2.0 * change.standard_error
-             ? OnLaw::kOn
-             : OnLaw::kNear;
+  return resolved(change) ? OnLaw::kOn : OnLaw::kNear;
 }
 
 std::string law_text(OnLaw v, const std::string& law) {
@@ -150,7 +153,7 @@ std::optional<Nonlocality> nonlocality_verdict(const StatePointFit& sp,
   const double chi_error = std::hypot(n.chi_change.standard_error, n.chi_change_parameter_error);
   if (!(std::abs(n.chi_change.value) > 2.0 * chi_error)) return Nonlocality::kNotResolved;
   const bool off_chi = std::abs(n.departure.value) > 2.0 * n.departure_error;
-  const bool moved = std::abs(n.delta_mu_change.value) > 2.0 * n.delta_mu_change.standard_error;
+  const bool moved = resolved(n.delta_mu_change);
   return off_chi && !moved   ? Nonlocality::kLocal
          : !off_chi && moved ? Nonlocality::kNonlocal
          : off_chi           ? Nonlocality::kNeither
@@ -170,11 +173,6 @@ std::string nonlocality_text(Nonlocality v) {
       return "neither (off chi(kappa), but Delta mu off its plateau value too)";
   }
   return "";
-}
-
-/// kappa differs from zero by more than two of its errors.
-bool resolved(const an::BootstrapEstimate& b) {
-  return b.quality.usable() && std::abs(b.value) > 2.0 * b.standard_error;
 }
 
 /// A bootstrapped estimate for the tables: its value and standard error, "—" when unusable.
