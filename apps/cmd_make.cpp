@@ -98,6 +98,7 @@ int cmd_make(const std::vector<std::string>& args) {
     ("dry-run,n", po::bool_switch(), "list the tasks that would run, with the reason and the estimated cost")
     ("explain", po::bool_switch(), "say for every task why it is or is not up to date")
     ("keep-going", po::bool_switch(), "after a failure, run every task that does not depend on it")
+    ("order", po::value<std::string>()->default_value("critical-path"), "which ready task starts first: critical-path (longest remaining path first) | depth-first (a started chain goes on first: state points finish one by one)")
     ("executor", po::value<std::string>()->default_value("local"), "local | slurm (submit every task as an sbatch job and exit; docs/slurm.md)")
     ("profile", po::value<std::string>(), "Slurm cluster profile (JSON: partition, account, time, mem, sbatch_args, granflow; docs/slurm.md)")
     ("speed", po::value<double>(), "engine speed for the cost estimate, particle-steps/s per core (default: the recorded speed of finished tasks, else a 2-s micro-benchmark of the H1 cell)")
@@ -108,8 +109,8 @@ int cmd_make(const std::vector<std::string>& args) {
   if (!parse_study_command(
           args, o, vm,
           "Usage: granflow make [MANIFEST] [-j N] [-n|--dry-run] [--explain] [--keep-going]\n"
-          "       [--speed S] [--speed-from DIR] [--executor local|slurm] [--profile FILE]\n"
-          "       [--work DIR] [TARGET...]\n\n"
+          "       [--order critical-path|depth-first] [--speed S] [--speed-from DIR]\n"
+          "       [--executor local|slurm] [--profile FILE] [--work DIR] [TARGET...]\n\n"
           "Runs the study's tasks that are not up to date (prepare -> steady -> reversal\n"
           "chunks), independent ones in parallel, each as its own `granflow task` process.\n"
           "A second make while one runs is refused; a killed run's lock is taken over and\n"
@@ -129,6 +130,7 @@ int cmd_make(const std::vector<std::string>& args) {
   opt.dry_run = vm["dry-run"].as<bool>();
   opt.explain = vm["explain"].as<bool>();
   opt.keep_going = vm["keep-going"].as<bool>();
+  opt.order = wf::parse_order(vm["order"].as<std::string>());
   if (vm.count("target")) opt.targets = vm["target"].as<std::vector<std::string>>();
   opt.executor = vm["executor"].as<std::string>();
   if (opt.executor != "local" && opt.executor != "slurm")
@@ -136,6 +138,9 @@ int cmd_make(const std::vector<std::string>& args) {
                      "' is not an executor; allowed: local, slurm");
   if (vm.count("profile") && opt.executor != "slurm")
     throw InputError("--profile: a cluster profile needs --executor slurm");
+  if (!vm["order"].defaulted() && opt.executor != "local")
+    throw InputError("--order: the local executor's; with --executor " + opt.executor +
+                     " the cluster's scheduler starts the jobs whose dependencies are done");
   opt.terminal = ::isatty(STDOUT_FILENO) != 0;
   wf::RealFileSystem fs;
   double speed = 0.0;

@@ -602,6 +602,62 @@ TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when i
   }
 }
 
+TEST_CASE("a work directory carried without its intermediates goes on where it stopped",
+          "[workflow][reliability]") {
+  // A study carried to another machine (docs/cli.md, "Carrying a study"): its records and
+  // results come along, the intermediates of chunks not yet folded (their samples and
+  // configurations: too large) do not, and no prune listed them. Such a task is handled
+  // as a pruned one: up to date while its readers are, run again (to the same outputs) when
+  // one of them runs; a missing output that is not an intermediate is still damage.
+  granflow::test::FakeFileSystem fs;
+  FakeRunner runner(fs);
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  REQUIRE(make(g, w, fs, runner, o, out) == 0);
+  auto index_of = [&](const std::string& kind, const std::string& label) {
+    for (std::size_t i = 0; i < g.tasks.size(); ++i)
+      if (g.tasks[i].kind == kind && g.tasks[i].label == label) return i;
+    FAIL("no task " << kind << " " << label);
+    return g.tasks.size();
+  };
+  const std::size_t prep = index_of("prepare", "S/P_e=60"),
+                    c0 = index_of("reversal", "S/P_e=60/r0/c0"),
+                    c1 = index_of("reversal", "S/P_e=60/r0/c1"),
+                    agg = index_of("aggregate", "S/P_e=60");
+  std::map<std::string, std::string> before;
+  for (const Task& t : g.tasks) before[t.dir()] = fs.read(w.done_dir(t) + "/out.txt");
+  // The state point stopped after its first chunk: c1 and the aggregate had not run, and
+  // c0's intermediates stayed behind, as did the preparation's (its reader, the steady
+  // run, is done).
+  fs.remove_all(w.done_dir(g.tasks[c1]));
+  fs.remove_all(w.done_dir(g.tasks[agg]));
+  for (const std::size_t i : {prep, c0})
+    for (const std::string& name : task_kind(g.tasks[i].kind).intermediates)
+      fs.remove_all(w.done_dir(g.tasks[i]) + "/" + name);
+  const auto status = scan(g, w, fs);
+  CHECK(status[prep].up_to_date());
+  CHECK_THAT(status[prep].reason, Catch::Contains("left behind"));
+  CHECK(status[c0].state == TaskState::kPruned);
+  CHECK_THAT(status[c0].reason, Catch::Contains("needs them"));
+  CHECK(status[c1].state == TaskState::kNew);
+  CHECK(!fs.exists(w.done_dir(g.tasks[prep]) + "/" + kPrunedFile));  // scan writes nothing
+  // make redoes the chunk whose configuration c1 needs, then goes on; the preparation's
+  // reader is done, so it stays as it is.
+  runner.order.clear();
+  CHECK(make(g, w, fs, runner, o, out) == 0);
+  CHECK(runner.order == std::vector<std::string>{"reversal S/P_e=60/r0/c0",
+                                                 "reversal S/P_e=60/r0/c1", "aggregate S/P_e=60"});
+  for (const Task& t : g.tasks) CHECK(fs.read(w.done_dir(t) + "/out.txt") == before[t.dir()]);
+  for (const TaskStatus& s : scan(g, w, fs)) CHECK(s.up_to_date());
+  // A result that is not an intermediate, gone, is damage: the task is redone at once.
+  fs.remove_all(w.done_dir(g.tasks[c0]) + "/out.txt");
+  CHECK(scan(g, w, fs)[c0].state == TaskState::kCorrupt);
+  CHECK_THAT(scan(g, w, fs)[c0].reason, Catch::Contains("output out.txt is missing"));
+}
+
 TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
           "[workflow][runner]") {
   const TaskGraph g = build_graph(study_of(smoke()));
@@ -1392,7 +1448,64 @@ TEST_CASE("make starts the ready task with the longest remaining path first",
   CHECK(make(g, w, empty, runner, o, dry) == 0);
   CHECK_THAT(dry.str(), Catch::Contains("; critical path "));
   CHECK_THAT(dry.str(), Catch::Contains("expected wall time "));
-  CHECK_THAT(dry.str(), Catch::Contains(" at -j 2\ncosts from "));
+  CHECK_THAT(dry.str(), Catch::Contains(" at -j 2 (--order critical-path; depth-first: "));
+  CHECK_THAT(dry.str(), Catch::Contains(")\ncosts from "));
+}
+
+TEST_CASE("make --order depth-first: a started chain goes on first, state points finish in turn",
+          "[workflow][runner][cost]") {
+  // Three chains of three 100-s tasks on two cores, worked by hand. Critical path: a0 b0 |
+  // c0 a1 | b1 c1 | a2 b2 | c2, 500 s. Depth-first: a0 b0 | a1 b1 | a2 b2 | c0 | c1 | c2,
+  // 600 s: the price of chains finishing in turn when more of equal length wait than cores.
+  TaskGraph g;
+  for (const char* chain : {"a", "b", "c"})
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t n = g.tasks.size();
+      g.tasks.push_back({k == 0 ? "prepare" : "reversal",
+                         std::string(chain) + std::to_string(k),
+                         {},
+                         k == 0 ? std::vector<std::size_t>{} : std::vector<std::size_t>{n - 1},
+                         "",
+                         3e9});
+    }
+  CostModel c;  // 3e7 particle-steps/s: 100 s each
+  std::vector<std::size_t> all(g.tasks.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  CHECK(plan(g, all, c, 2, Order::kCriticalPath).wall == Approx(500.0));
+  CHECK(plan(g, all, c, 2, Order::kDepthFirst).wall == Approx(600.0));
+  CHECK(plan(g, all, c, 2).wall == Approx(500.0));  // the default is the critical path
+  CHECK(plan(g, all, c, 3, Order::kDepthFirst).wall == Approx(300.0));  // a core per chain
+  CHECK(parse_order("depth-first") == Order::kDepthFirst);
+  CHECK(parse_order("critical-path") == Order::kCriticalPath);
+  CHECK_THROWS_WITH(parse_order("breadth-first"),
+                    Catch::Contains("'breadth-first' is not an order; allowed: critical-path"));
+  // make on one core: depth-first, every state point's tasks run in one block (preparation,
+  // steady run, chunks, aggregate), in the order of their chains' length; by the critical
+  // path, the equal chains of the smoke study interleave.
+  const TaskGraph s = build_graph(study_of(smoke()));
+  auto blocks = [&](Order order) {
+    granflow::test::FakeFileSystem fs;
+    FakeRunner runner(fs);
+    MakeOptions o;
+    o.granflow = "granflow";
+    o.order = order;
+    std::ostringstream out;
+    REQUIRE(make(s, Workspace{"work/t"}, fs, runner, o, out) == 0);
+    // The state point of each task that belongs to one ("S/P_e=60/r0/c1" -> "S/P_e=60").
+    std::vector<std::string> points;
+    for (const std::string& name : runner.order) {
+      const std::string label = name.substr(name.find(' ') + 1);
+      if (label.find("/P_e=") == std::string::npos) continue;  // the fit and the report
+      const std::string point = label.substr(0, label.find('/', label.find("/P_e=") + 1));
+      if (points.empty() || points.back() != point) points.push_back(point);
+    }
+    return points;
+  };
+  const std::vector<std::string> depth = blocks(Order::kDepthFirst);
+  INFO(Catch::Detail::stringify(depth));
+  CHECK(depth.size() == 3);  // the three state points, one block each
+  CHECK(std::set<std::string>(depth.begin(), depth.end()).size() == depth.size());
+  CHECK(blocks(Order::kCriticalPath).size() > depth.size());
 }
 
 TEST_CASE("a study named like one of its cells still has its report found", "[workflow][graph]") {

@@ -46,6 +46,14 @@ fast=$("$gf" make study.json -n --speed 1e8 2>&1 | sed -n 's/.*estimated \([0-9.
   bad "--speed 0 is not refused with exit 2"
 "$gf" make study.json -n --speed-from nowhere >/dev/null 2>err.txt
 [ $? = 2 ] && grep -q -- "--speed-from: nowhere" err.txt && ok || bad "--speed-from of no work directory"
+"$gf" make study.json -n --order sideways >/dev/null 2>err.txt
+[ $? = 2 ] && grep -q -- "--order: 'sideways' is not an order; allowed: critical-path, depth-first" err.txt &&
+  ok || bad "--order of no order is not refused with exit 2"
+"$gf" make study.json -n --order depth-first --executor slurm >/dev/null 2>err.txt
+[ $? = 2 ] && grep -q -- "--order: the local executor's" err.txt && ok ||
+  bad "--order with --executor slurm is not refused with exit 2"
+"$gf" make study.json -n -j 2 --order depth-first 2>&1 | grep -q "at -j 2 (--order depth-first; critical-path: " &&
+  ok || bad "the dry run does not give both orders' wall times"
 
 "$gf" make study.json -j 2 --work ref >ref.log 2>&1 && ok || { bad "reference make"; cat ref.log; }
 "$gf" make study.json -j 2 --work ref >again.log 2>&1
@@ -162,6 +170,37 @@ done
 "$gf" clean study.json --work "$work/pruned" --intermediates --partial-only >/dev/null 2>err.txt
 [ $? = 2 ] && grep -q -- "--partial-only and --intermediates" err.txt && ok ||
   bad "--partial-only with --intermediates is not refused"
+
+# Carrying a study to another machine (docs/cli.md): runs/<study> committed under the
+# project's .gitignore, cloned, and make goes on in the clone. The state point S/P_e=60
+# stopped after its first chunk; every chunk's samples and configuration stayed behind (too
+# large to carry). Only that state point's chain runs, to the same bytes as the
+# uninterrupted run; the rest is up to date.
+if command -v git >/dev/null && [ -f "$manifests/../.gitignore" ]; then
+  rm -rf carry carry-clone
+  mkdir -p carry/runs && cp -a ref carry/runs/smoke && cp "$manifests/../.gitignore" carry/
+  rm -rf carry/runs/smoke/tasks/reversal-S_P_e_60_r0_c1-* carry/runs/smoke/tasks/aggregate-S_P_e_60-*
+  (cd carry && git init -q && git add -A && git -c user.name=t -c user.email=t@t commit -qm carry)
+  git clone -q carry carry-clone
+  left=$(find carry-clone/runs/smoke/tasks/reversal-* \( -name samples.csv -o -name state.gfc \) | wc -l)
+  [ "$left" = 0 ] && [ "$(find carry-clone/runs/smoke/tasks/steady-* -name state.gfc | wc -l)" = 4 ] &&
+    [ "$(find carry-clone/runs/smoke/tasks -name record.json | wc -l)" = "$(($(ls ref/tasks | wc -l) - 2))" ] &&
+    [ -z "$(ls -A carry-clone/runs/smoke/partial 2>/dev/null)" ] && [ ! -e carry-clone/runs/smoke/lock ] &&
+    ok || bad "the .gitignore does not carry exactly the records, results and steady configurations"
+  "$gf" status study.json --work carry-clone/runs/smoke | grep -q "left behind" && ok ||
+    bad "status does not say which intermediates were left behind"
+  "$gf" make study.json --work carry-clone/runs/smoke --reports carry-reports >carry.log 2>&1 &&
+    grep -q "3 run" carry.log && ok || bad "the carried study did not go on: $(tail -2 carry.log)"
+  carried=0
+  for d in ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-*; do
+    for f in "$d"/*; do
+      case "$f" in */record.json|*/timing.json|*/log.txt|*/task.json|*/progress) continue ;; esac
+      cmp -s "$f" "carry-clone/runs/smoke/tasks/$(basename "$d")/$(basename "$f")" ||
+        { carried=1; echo "  differs: $f"; }
+    done
+  done
+  [ $carried = 0 ] && ok || bad "the chain rerun in the carried study differs from the uninterrupted run"
+fi
 
 # A second make on a busy work directory is refused; a dead run's lock is taken over.
 "$gf" make study.json --work "$work/busy" >/dev/null 2>&1 &

@@ -242,10 +242,34 @@ std::vector<std::size_t> by_priority(const TaskGraph& g, const std::vector<std::
   return order;
 }
 
+/// True if \a i continues a chain already started (make --order depth-first): it steps no
+/// simulation (aggregates, fits, a report: they go first anyway), or it reads the output of
+/// one that does (a steady run, a reversal chunk).
+bool continues_chain(const TaskGraph& g, std::size_t i) {
+  const Task& t = g.tasks[i];
+  if (!task_kind(t.kind).steps) return true;
+  return std::any_of(t.inputs.begin(), t.inputs.end(),
+                     [&](std::size_t in) { return task_kind(g.tasks[in].kind).steps; });
+}
+
+/// The passes over the priority list in which make starts ready tasks: depth-first first
+/// offers the free cores to the tasks that continue a chain, then to all.
+std::vector<bool> passes(Order order) {
+  return order == Order::kDepthFirst ? std::vector<bool>{true, false} : std::vector<bool>{false};
+}
+
 }  // namespace
 
-Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostModel& cost,
-          int jobs) {
+const char* to_string(Order o) { return o == Order::kDepthFirst ? "depth-first" : "critical-path"; }
+
+Order parse_order(const std::string& text) {
+  if (text == "depth-first") return Order::kDepthFirst;
+  if (text == "critical-path") return Order::kCriticalPath;
+  throw InputError("--order: '" + text + "' is not an order; allowed: critical-path, depth-first");
+}
+
+Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostModel& cost, int jobs,
+          Order order) {
   Plan p;
   const std::vector<double> path = remaining_path(g, todo, cost);
   std::vector<bool> in(g.tasks.size(), false);
@@ -254,25 +278,26 @@ Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostMo
     p.total += cost.task_seconds(g.tasks[i]);
     p.critical_path = std::max(p.critical_path, path[i]);
   }
-  // The local executor's list schedule, simulated: at each moment the ready tasks with the
-  // longest remaining path take the free cores.
+  // The local executor's list schedule, simulated: at each moment the ready tasks take the
+  // free cores in make's order.
   std::vector<double> end(g.tasks.size(), -1.0);  // finish time; -1: not yet
   std::vector<std::pair<double, std::size_t>> running;
   std::vector<std::size_t> waiting = by_priority(g, todo, path);
   double now = 0.0;
   while (!waiting.empty() || !running.empty()) {
-    for (auto it = waiting.begin();
-         it != waiting.end() && static_cast<int>(running.size()) < jobs;) {
-      bool ready = true;
-      for (std::size_t input : g.tasks[*it].inputs)
-        ready = ready && (!in[input] || end[input] >= 0.0);
-      if (ready) {
-        running.push_back({now + cost.task_seconds(g.tasks[*it]), *it});
-        it = waiting.erase(it);
-      } else {
-        ++it;
+    for (const bool chains_only : passes(order))
+      for (auto it = waiting.begin();
+           it != waiting.end() && static_cast<int>(running.size()) < jobs;) {
+        bool ready = !chains_only || continues_chain(g, *it);
+        for (std::size_t input : g.tasks[*it].inputs)
+          ready = ready && (!in[input] || end[input] >= 0.0);
+        if (ready) {
+          running.push_back({now + cost.task_seconds(g.tasks[*it]), *it});
+          it = waiting.erase(it);
+        } else {
+          ++it;
+        }
       }
-    }
     if (running.empty()) break;  // cannot happen in a graph without cycles
     const auto first = std::min_element(running.begin(), running.end());
     now = first->first;
@@ -327,11 +352,14 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
     for (std::size_t i : todo)
       out << "would run " << g.tasks[i].kind << " " << g.tasks[i].label << ": " << status[i].reason
           << " (~" << format_core_hours(o.cost.task_seconds(g.tasks[i]) / 3600.0) << ")\n";
-    const Plan p = plan(g, todo, o.cost, o.jobs);
+    const Plan p = plan(g, todo, o.cost, o.jobs, o.order);
+    const Order other = o.order == Order::kDepthFirst ? Order::kCriticalPath : Order::kDepthFirst;
     out << todo.size() << " of " << selected.size() << " tasks would run, estimated "
         << format_core_hours(p.total / 3600.0) << "; critical path "
         << format_duration(p.critical_path) << ", expected wall time " << format_duration(p.wall)
-        << " at -j " << o.jobs << "\ncosts from " << o.cost.source << "\n";
+        << " at -j " << o.jobs << " (--order " << to_string(o.order) << "; " << to_string(other)
+        << ": " << format_duration(plan(g, todo, o.cost, o.jobs, other).wall) << ")\ncosts from "
+        << o.cost.source << "\n";
     return 0;
   }
   // A published report that is missing or was changed is put back from its finished task
@@ -376,31 +404,33 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
   const std::string exe = o.granflow.empty() ? self_executable() : o.granflow;
   std::size_t finished = 0;
   // Ready tasks start longest remaining path first, so that a long chain (the densest state
-  // point's reversal chunks) does not start last and run alone at the end.
+  // point's reversal chunks) does not start last and run alone at the end; depth-first, a
+  // started chain goes on before a new one starts.
   const std::vector<std::size_t> order = by_priority(g, todo, remaining_path(g, todo, o.cost));
   for (;;) {
-    for (std::size_t i : order) {
-      Run& s = state[i];
-      if (s == Run::kWaiting && input_failed(i)) s = Run::kSkipped;
-      if (stop || s != Run::kWaiting || static_cast<int>(running.size()) >= o.jobs ||
-          !input_ready(i))
-        continue;
-      const Task& t = g.tasks[i];
-      if (status[i].replaces_done_dir()) fs.remove_all(w.done_dir(t));
-      const std::string dir = w.partial_dir(t);
-      fs.make_dirs(dir);
-      fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump(2) + "\n");
-      if (fs.exists(dir + "/failed.json")) fs.remove_all(dir + "/failed.json");
-      const std::optional<FileStat> log = fs.stat(dir + "/log.txt");
-      log_start[i] = log ? log->size : 0;
-      const int h = runner.start({exe, "task", dir}, dir + "/log.txt");
-      running[h] = i;
-      started[i] = Clock::now();
-      s = Run::kRunning;
-      if (!o.terminal)
-        out << "started  " << t.kind << " " << t.label << " (" << status[i].reason << ")\n"
-            << std::flush;
-    }
+    for (const bool chains_only : passes(o.order))
+      for (std::size_t i : order) {
+        Run& s = state[i];
+        if (s == Run::kWaiting && input_failed(i)) s = Run::kSkipped;
+        if (stop || s != Run::kWaiting || static_cast<int>(running.size()) >= o.jobs ||
+            !input_ready(i) || (chains_only && !continues_chain(g, i)))
+          continue;
+        const Task& t = g.tasks[i];
+        if (status[i].replaces_done_dir()) fs.remove_all(w.done_dir(t));
+        const std::string dir = w.partial_dir(t);
+        fs.make_dirs(dir);
+        fs.write_atomic(dir + "/task.json", task_json(g, i, w).dump(2) + "\n");
+        if (fs.exists(dir + "/failed.json")) fs.remove_all(dir + "/failed.json");
+        const std::optional<FileStat> log = fs.stat(dir + "/log.txt");
+        log_start[i] = log ? log->size : 0;
+        const int h = runner.start({exe, "task", dir}, dir + "/log.txt");
+        running[h] = i;
+        started[i] = Clock::now();
+        s = Run::kRunning;
+        if (!o.terminal)
+          out << "started  " << t.kind << " " << t.label << " (" << status[i].reason << ")\n"
+              << std::flush;
+      }
     if (running.empty()) break;
     const auto ended = runner.poll(500);
     if (o.terminal) {  // one line per running task with progress and ETA

@@ -62,10 +62,15 @@ std::set<std::string> pruned_outputs(const std::string& dir, const FileSystem& f
 }
 
 /// True if every output the record names is as it was written, or was pruned (then it may
-/// be gone; one a prune listed but did not get to remove yet is still checked).
+/// be gone; one a prune listed but did not get to remove yet is still checked), or is one of
+/// its kind's \a intermediates and gone without a prune's list: left behind when the work
+/// directory was carried to another machine without them (\a left_behind is then set; such a
+/// task is handled as a pruned one, since its intermediates are reproduced to the same bytes).
 bool outputs_intact(const json& record, const std::string& dir, const FileSystem& fs,
+                    const std::vector<std::string>& intermediates, bool& left_behind,
                     std::string& why) {
   const std::set<std::string> pruned = pruned_outputs(dir, fs);
+  left_behind = false;
   if (!record.contains("outputs") || !record["outputs"].is_object()) {
     why = "record has no outputs";
     return false;
@@ -79,6 +84,10 @@ bool outputs_intact(const json& record, const std::string& dir, const FileSystem
     }
     const auto st = fs.stat(dir + "/" + name);
     if (!st && pruned.count(name)) continue;
+    if (!st && std::find(intermediates.begin(), intermediates.end(), name) != intermediates.end()) {
+      left_behind = true;
+      continue;
+    }
     if (!st) {
       why = "output " + name + " is missing";
       return false;
@@ -137,15 +146,20 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
         continue;
       }
       std::string why;
+      bool left_behind = false;
       try {  // a record of the wrong shape is damage like any other: the task is redone
         if (!record.is_object() || record.value("id", "") != t.id)
           s = {TaskState::kCorrupt, "corrupt: record is of another task"};
-        else if (!outputs_intact(record, dir, fs, why))
+        else if (!outputs_intact(record, dir, fs, task_kind(t.kind).intermediates, left_behind,
+                                 why))
           s = {TaskState::kCorrupt, "corrupt: " + why};
         else {
-          pruned[i] = fs.exists(dir + "/" + kPrunedFile);
+          pruned[i] = left_behind || fs.exists(dir + "/" + kPrunedFile);
           s = {TaskState::kDone,
-               std::string("up to date") + (pruned[i] ? " (intermediate outputs pruned)" : "") +
+               std::string("up to date") +
+                   (left_behind ? " (intermediate outputs not here: left behind)"
+                    : pruned[i] ? " (intermediate outputs pruned)"
+                                : "") +
                    (!g.accepted_code.count(i) ? ""
                                               : " (result of older " + t.kind + " code accepted: " +
                                                     g.accepted_code.at(i).substr(0, 12) + ")")};
@@ -219,7 +233,7 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
     if (out[i].up_to_date()) continue;
     for (std::size_t in : g.tasks[i].inputs)
       if (pruned[in] && out[in].up_to_date())
-        out[in] = {TaskState::kPruned, "pruned: its intermediate outputs were removed and " +
+        out[in] = {TaskState::kPruned, "pruned: its intermediate outputs are gone and " +
                                            g.tasks[i].kind + " " + g.tasks[i].label +
                                            " needs them; runs again (to the same bytes)"};
   }
@@ -307,13 +321,15 @@ std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem
       const json code = before.value("code", json("none"));
       before.erase("code");
       std::string why;
+      bool left_behind = false;  // such a result is taken too; scan() redoes them if needed
       if (before != key) continue;
       const std::string old_id = t.id;
       t.id = record["id"].get<std::string>();
       // Only an intact result in the directory its id names is taken.
       try {
         if (w.done_dir(t) != w.tasks() + "/" + name ||
-            !outputs_intact(record, w.done_dir(t), fs, why)) {
+            !outputs_intact(record, w.done_dir(t), fs, task_kind(t.kind).intermediates, left_behind,
+                            why)) {
           t.id = old_id;
           continue;
         }

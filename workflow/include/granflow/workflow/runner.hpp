@@ -40,25 +40,44 @@ CostModel cost_model(const std::vector<std::string>& dirs, const FileSystem& fs,
 std::vector<double> remaining_path(const TaskGraph& g, const std::vector<std::size_t>& todo,
                                    const CostModel& cost);
 
+/// Which ready task make starts when several could (`make --order`).
+enum class Order {
+  /// Longest remaining path first (ninja, Snakemake): the wall time approaches
+  /// max(critical path, total / jobs), but chains of similar length advance side by side
+  /// and finish together, at the end.
+  kCriticalPath,
+  /// A chain already started goes on first (a task that reads a simulation's output: the
+  /// steady run after its preparation, the next chunk after the last), longest remaining
+  /// path first among those, then among the new ones: state points finish one after
+  /// another, in the order their chains started (longest first), so a study stopped or
+  /// moved early has whole state points, and their chunks can be pruned. Costs wall time
+  /// only when more chains of similar length than cores wait: the plan says how much.
+  kDepthFirst,
+};
+const char* to_string(Order o);
+/// "critical-path" | "depth-first"; InputError naming the value and the allowed ones.
+Order parse_order(const std::string& text);
+
 /// What a run of \a todo costs: the total in core-seconds, the critical path, and the wall
-/// time of a list schedule on \a jobs cores that starts the ready task with the longest
-/// remaining path first (what `make` does).
+/// time of a list schedule on \a jobs cores that starts the ready tasks in \a order (what
+/// `make` does).
 struct Plan {
   double total = 0.0, critical_path = 0.0, wall = 0.0;
 };
-Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostModel& cost,
-          int jobs);
+Plan plan(const TaskGraph& g, const std::vector<std::size_t>& todo, const CostModel& cost, int jobs,
+          Order order = Order::kCriticalPath);
 
 struct MakeOptions {
-  int jobs = 1;                      ///< tasks at once (local executor)
-  bool dry_run = false;              ///< list what would run, with reasons and cost
-  bool explain = false;              ///< say for every task why it is or is not up to date
-  bool keep_going = false;           ///< on a failure, run what does not depend on it
-  std::vector<std::string> targets;  ///< labels, label prefixes or kinds; empty: all
-  CostModel cost;                    ///< task costs: the dry run's estimate, the run's order
-  bool terminal = false;             ///< redraw progress lines (stderr is a terminal)
-  std::string granflow;              ///< executable that runs `task` (default: this one)
-  std::string executor = "local";    ///< local (make) | slurm (make_slurm in slurm.hpp)
+  int jobs = 1;                        ///< tasks at once (local executor)
+  bool dry_run = false;                ///< list what would run, with reasons and cost
+  bool explain = false;                ///< say for every task why it is or is not up to date
+  bool keep_going = false;             ///< on a failure, run what does not depend on it
+  std::vector<std::string> targets;    ///< labels, label prefixes or kinds; empty: all
+  CostModel cost;                      ///< task costs: the dry run's estimate, the run's order
+  bool terminal = false;               ///< redraw progress lines (stderr is a terminal)
+  std::string granflow;                ///< executable that runs `task` (default: this one)
+  std::string executor = "local";      ///< local (make) | slurm (make_slurm in slurm.hpp)
+  Order order = Order::kCriticalPath;  ///< which ready task starts first (local executor)
 };
 
 /// The tasks selected by the targets, with their inputs, in graph order. InputError names
