@@ -245,6 +245,33 @@ int cmd_status(const std::vector<std::string>& args) {
   }
   doc["up_to_date"] = done;
   doc["total"] = l.graph.tasks.size();
+  // What the study has cost so far: the CPU time its finished tasks' records keep (over
+  // every attempt, up to each one's last checkpoint; the last attempt's wall time for a
+  // record of an older granflow), and what the checkpoints of the unfinished ones carry.
+  double finished_cpu = 0.0, checkpointed_cpu = 0.0;
+  std::size_t checkpointed = 0;
+  auto number = [](const nlohmann::json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0;
+  };
+  for (std::size_t i = 0; i < l.graph.tasks.size(); ++i) try {
+      const wf::Task& t = l.graph.tasks[i];
+      if (status[i].up_to_date()) {
+        const nlohmann::json r =
+            nlohmann::json::parse(fs.read(l.work.done_dir(t) + "/record.json"));
+        const double cpu = number(r, "cpu_seconds");
+        finished_cpu += cpu > 0.0 ? cpu : number(r, "seconds");
+      } else if (fs.exists(l.work.partial_dir(t) + "/checkpoint.json")) {
+        checkpointed_cpu +=
+            number(nlohmann::json::parse(fs.read(l.work.partial_dir(t) + "/checkpoint.json")),
+                   "cpu_seconds");
+        ++checkpointed;
+      }
+    } catch (const std::exception&) {  // an unreadable record or checkpoint counts nothing
+    }
+  doc["cpu"] = {{"finished_core_hours", finished_cpu / 3600.0},
+                {"finished_tasks", done},
+                {"checkpointed_core_hours", checkpointed_cpu / 3600.0},
+                {"checkpointed_tasks", checkpointed}};
   if (!counts.empty() || !slurm_error.empty()) {
     doc["slurm"] = {
         {"queued", counts["queued"]}, {"running", counts["running"]}, {"failed", counts["failed"]}};
@@ -286,7 +313,11 @@ int cmd_status(const std::vector<std::string>& args) {
     line += (line.empty() ? "" : ", ") + k + " " + std::to_string(c[0]) + "/" +
             std::to_string(c[1]) + (c[2] ? " (" + std::to_string(c[2]) + " running)" : "");
   }
-  std::cout << l.study.name << ": " << line << "\n";
+  std::cout << l.study.name << ": " << line << "\n"
+            << "  CPU so far: " << wf::format_core_hours(finished_cpu / 3600.0) << " in " << done
+            << " finished tasks (their records), "
+            << wf::format_core_hours(checkpointed_cpu / 3600.0) << " in the checkpoints of "
+            << checkpointed << " unfinished ones\n";
   for (const auto& t : doc["tasks"]) {
     const std::string name = t["kind"].get<std::string>() + " " + t["label"].get<std::string>();
     if (!t.contains("slurm")) {

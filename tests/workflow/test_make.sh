@@ -61,6 +61,19 @@ grep -q "nothing to do" again.log && ok || bad "a second make ran something: $(c
 "$gf" status study.json --work ref | head -1 |
   grep -q "^smoke: prepare 4/4, steady 4/4, reversal 6/6, aggregate 4/4, fit 1/1, report 1/1$" &&
   ok || bad "status has no per-kind summary: $("$gf" status study.json --work ref | head -1)"
+# status says what the study cost: the CPU time of its finished tasks' records, summed.
+"$gf" status study.json --work ref | sed -n 2p | grep -q "^  CPU so far: .* in 20 finished tasks" && ok ||
+  bad "status does not give the CPU so far: $("$gf" status study.json --work ref | sed -n 2p)"
+"$gf" status study.json --work ref --json >cpu.json 2>&1
+python3 - ref cpu.json <<'EOF2' && ok || bad "status --json cpu is not the records' sum"
+import glob, json, sys
+records = [json.load(open(f)) for f in glob.glob(sys.argv[1] + "/tasks/*/record.json")]
+want = sum(r["cpu_seconds"] for r in records) / 3600.0
+cpu = json.load(open(sys.argv[2]))["cpu"]
+assert cpu["finished_tasks"] == len(records) == 20, cpu
+assert abs(cpu["finished_core_hours"] - want) <= 1e-9 * max(want, 1e-9), (cpu, want)
+assert cpu["checkpointed_tasks"] == 0 and cpu["checkpointed_core_hours"] == 0.0, cpu
+EOF2
 # A deleted or edited published report is put back by the next make, without rerunning.
 cp reports/smoke/report.md published.md
 rm -rf reports/smoke
