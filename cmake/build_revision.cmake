@@ -1,6 +1,8 @@
 # Run at every build (cmake -P): writes the git revision of the source tree and whether it
 # had uncommitted changes to tracked files into OUT, rewriting it only when that changed (so
 # an unchanged tree recompiles nothing). Outside a git checkout both are "unknown".
+# What the pipeline writes into the tree is not source: a published report (reports/) or
+# a carried study's work directory (runs/, pruned as it goes) changed leaves a build clean.
 # Inputs: -DSOURCE_DIR=... -DOUT=...
 set(revision "unknown")
 set(dirty "unknown")
@@ -11,7 +13,7 @@ if(GIT_FOUND)
   if(rc EQUAL 0 AND rev MATCHES "^[0-9a-f]+$")
     set(revision ${rev})
     execute_process(COMMAND ${GIT_EXECUTABLE} -C ${SOURCE_DIR} status --porcelain
-                            --untracked-files=no
+                            --untracked-files=no -- . ":(exclude)reports" ":(exclude)runs"
                     OUTPUT_VARIABLE changes RESULT_VARIABLE rc ERROR_QUIET)
     if(rc EQUAL 0)
       if(changes STREQUAL "")
