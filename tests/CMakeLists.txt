@@ -49,6 +49,10 @@ set_tests_properties(cli workflow_make PROPERTIES LABELS script)
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_install.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install PROPERTIES LABELS script)
+# The build's dirty flag: source changes count, the pipeline's reports/ and runs/ do not.
+add_test(NAME build_revision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_build_revision.sh
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(build_revision PROPERTIES LABELS script SKIP_RETURN_CODE 77)
 # The layering check of ARCHITECTURE.md can fail (an engine linking or including the other).
 add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_layering.sh
          ${PROJECT_SOURCE_DIR})
