@@ -248,6 +248,7 @@ int cmd_status(const std::vector<std::string>& args) {
   // What the study has cost so far: the CPU time its finished tasks' records keep (over
   // every attempt, up to each one's last checkpoint; the last attempt's wall time for a
   // record of an older granflow), and what the checkpoints of the unfinished ones carry.
+  // The cost of what is there: a task redone counts once, its record replaced.
   double finished_cpu = 0.0, checkpointed_cpu = 0.0;
   std::size_t checkpointed = 0;
   auto number = [](const nlohmann::json& j, const char* key) {
@@ -258,8 +259,7 @@ int cmd_status(const std::vector<std::string>& args) {
       if (status[i].up_to_date()) {
         const nlohmann::json r =
             nlohmann::json::parse(fs.read(l.work.done_dir(t) + "/record.json"));
-        const double cpu = number(r, "cpu_seconds");
-        finished_cpu += cpu > 0.0 ? cpu : number(r, "seconds");
+        finished_cpu += number(r, r.contains("cpu_seconds") ? "cpu_seconds" : "seconds");
       } else if (fs.exists(l.work.partial_dir(t) + "/checkpoint.json")) {
         checkpointed_cpu +=
             number(nlohmann::json::parse(fs.read(l.work.partial_dir(t) + "/checkpoint.json")),

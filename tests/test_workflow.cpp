@@ -684,6 +684,23 @@ TEST_CASE("a failing task stops make, or with --keep-going only its dependents",
     for (const std::string& label : runner.order)
       CHECK((label == "prepare S/P_e=180" || label.find("S/P_e=180") == std::string::npos));
   }
+  {  // The failure is the last task to run: everything downstream of it, the analyses that
+     // come first in make's list included, is skipped, nothing is left "not started".
+    for (const Order order : {Order::kCriticalPath, Order::kDepthFirst}) {
+      granflow::test::FakeFileSystem fs;
+      FakeRunner runner(fs);
+      runner.failing = {"prepare S/P_e=180"};
+      MakeOptions k = o;
+      k.order = order;
+      k.targets = {"S/P_e=180"};
+      std::ostringstream summary;
+      CHECK(make(g, w, fs, runner, k, summary) == 1);
+      INFO(to_string(order) << ": " << summary.str());
+      CHECK(runner.order == std::vector<std::string>{"prepare S/P_e=180"});
+      CHECK_THAT(summary.str(), Catch::Contains(", 4 skipped (their inputs failed)"));
+      CHECK_THAT(summary.str(), !Catch::Contains("not started"));
+    }
+  }
   {  // A failed task is reported as failed (not "interrupted"), and a retry's failure shows
      // the lines of its own attempt, not the earlier attempt's again.
     granflow::test::FakeFileSystem fs;
@@ -1483,29 +1500,49 @@ TEST_CASE("make --order depth-first: a started chain goes on first, state points
   // steady run, chunks, aggregate), in the order of their chains' length; by the critical
   // path, the equal chains of the smoke study interleave.
   const TaskGraph s = build_graph(study_of(smoke()));
-  auto blocks = [&](Order order) {
+  struct Run {
+    std::vector<std::string> blocks;  // the state points in the order their tasks started
+    std::size_t most_open = 0;        // most state points started and not yet aggregated
+    int most_at_once = 0;
+  };
+  auto run = [&](Order order, int jobs) {
     granflow::test::FakeFileSystem fs;
     FakeRunner runner(fs);
     MakeOptions o;
     o.granflow = "granflow";
     o.order = order;
+    o.jobs = jobs;
     std::ostringstream out;
     REQUIRE(make(s, Workspace{"work/t"}, fs, runner, o, out) == 0);
     // The state point of each task that belongs to one ("S/P_e=60/r0/c1" -> "S/P_e=60").
-    std::vector<std::string> points;
+    Run r;
+    r.most_at_once = runner.most_at_once;
+    std::set<std::string> open;
     for (const std::string& name : runner.order) {
+      const std::string kind = name.substr(0, name.find(' '));
       const std::string label = name.substr(name.find(' ') + 1);
       if (label.find("/P_e=") == std::string::npos) continue;  // the fit and the report
       const std::string point = label.substr(0, label.find('/', label.find("/P_e=") + 1));
-      if (points.empty() || points.back() != point) points.push_back(point);
+      if (r.blocks.empty() || r.blocks.back() != point) r.blocks.push_back(point);
+      if (kind == "aggregate")
+        open.erase(point);
+      else
+        open.insert(point);
+      r.most_open = std::max(r.most_open, open.size());
     }
-    return points;
+    return r;
   };
-  const std::vector<std::string> depth = blocks(Order::kDepthFirst);
-  INFO(Catch::Detail::stringify(depth));
-  CHECK(depth.size() == 3);  // the three state points, one block each
-  CHECK(std::set<std::string>(depth.begin(), depth.end()).size() == depth.size());
-  CHECK(blocks(Order::kCriticalPath).size() > depth.size());
+  const Run depth = run(Order::kDepthFirst, 1);
+  INFO(Catch::Detail::stringify(depth.blocks));
+  CHECK(depth.blocks.size() == 3);  // the three state points, one block each
+  CHECK(std::set<std::string>(depth.blocks.begin(), depth.blocks.end()).size() == 3);
+  CHECK(depth.most_open == 1);
+  CHECK(run(Order::kCriticalPath, 1).blocks.size() > 3);
+  CHECK(run(Order::kCriticalPath, 1).most_open == 3);
+  // On two cores: two state points half way at most, never more tasks than cores.
+  const Run two = run(Order::kDepthFirst, 2);
+  CHECK(two.most_open == 2);
+  CHECK(two.most_at_once == 2);
 }
 
 TEST_CASE("a study named like one of its cells still has its report found", "[workflow][graph]") {

@@ -191,7 +191,8 @@ done
 # uninterrupted run; the rest is up to date.
 if command -v git >/dev/null && [ -f "$manifests/../.gitignore" ]; then
   rm -rf carry carry-clone
-  mkdir -p carry/runs && cp -a ref carry/runs/smoke && cp "$manifests/../.gitignore" carry/
+  mkdir -p carry/runs && cp -a ref carry/runs/smoke
+  cp "$manifests/../.gitignore" "$manifests/../.gitattributes" carry/
   rm -rf carry/runs/smoke/tasks/reversal-S_P_e_60_r0_c1-* carry/runs/smoke/tasks/aggregate-S_P_e_60-*
   (cd carry && git init -q && git add -A && git -c user.name=t -c user.email=t@t commit -qm carry)
   git clone -q carry carry-clone
@@ -203,7 +204,7 @@ if command -v git >/dev/null && [ -f "$manifests/../.gitignore" ]; then
   "$gf" status study.json --work carry-clone/runs/smoke | grep -q "left behind" && ok ||
     bad "status does not say which intermediates were left behind"
   "$gf" make study.json --work carry-clone/runs/smoke --reports carry-reports >carry.log 2>&1 &&
-    grep -q "3 run" carry.log && ok || bad "the carried study did not go on: $(tail -2 carry.log)"
+    grep -q "^granflow make: 3 run, " carry.log && ok || bad "the carried study did not go on: $(tail -2 carry.log)"
   carried=0
   for d in ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-*; do
     for f in "$d"/*; do
@@ -213,6 +214,8 @@ if command -v git >/dev/null && [ -f "$manifests/../.gitignore" ]; then
     done
   done
   [ $carried = 0 ] && ok || bad "the chain rerun in the carried study differs from the uninterrupted run"
+else
+  echo "skipped: carrying a study (no git, or no .gitignore beside the manifests)"
 fi
 
 # A second make on a busy work directory is refused; a dead run's lock is taken over.

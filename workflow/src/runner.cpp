@@ -408,10 +408,19 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
   // started chain goes on before a new one starts.
   const std::vector<std::size_t> order = by_priority(g, todo, remaining_path(g, todo, o.cost));
   for (;;) {
+    // Every task downstream of a failure is skipped, to the end of its chain (the list puts
+    // the analyses before the simulations they wait on, so one sweep is not enough).
+    for (bool more = true; more;) {
+      more = false;
+      for (std::size_t i : order)
+        if (state[i] == Run::kWaiting && input_failed(i)) {
+          state[i] = Run::kSkipped;
+          more = true;
+        }
+    }
     for (const bool chains_only : passes(o.order))
       for (std::size_t i : order) {
         Run& s = state[i];
-        if (s == Run::kWaiting && input_failed(i)) s = Run::kSkipped;
         if (stop || s != Run::kWaiting || static_cast<int>(running.size()) >= o.jobs ||
             !input_ready(i) || (chains_only && !continues_chain(g, i)))
           continue;

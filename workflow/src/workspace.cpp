@@ -264,7 +264,8 @@ PruneResult prune_intermediates(const TaskGraph& g, const Workspace& w, FileSyst
       }
     if (remove.empty()) continue;
     // The list first: a prune stopped half way leaves outputs listed and still there (they
-    // are checked as before), never one gone and not listed (damage).
+    // are checked as before), never one gone and not listed (which scan() would take for
+    // left behind, as it does any missing intermediate).
     fs.write_atomic(
         dir + "/" + kPrunedFile,
         json({{"format", 1}, {"outputs", names}, {"at", now_iso8601()}}).dump(2) + "\n");
