@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A report task over the fit tasks \a fits under tmp/work/tasks, publishing to tmp/reports
-/// (inputs numbered 0123456789abcdef0123, ...0124, ...).
+/// A report task over the fit tasks \a fits in work/tasks under \a tmp, publishing to
+/// reports/ there (inputs numbered 0123456789abcdef0123, ...0124, ...).
 nlohmann::json report_task(const fs::path& tmp, const std::vector<std::string>& fits,
                            const std::string& study, const nlohmann::json& report) {
   nlohmann::json inputs = nlohmann::json::array();

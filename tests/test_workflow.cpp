@@ -457,6 +457,28 @@ class FakeRunner : public ProcessRunner {
   int handle_ = 0;
 };
 
+/// The index in \a g of the task of \a kind labelled \a label; g.tasks.size() if none.
+std::size_t task_index(const TaskGraph& g, const std::string& kind, const std::string& label) {
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    if (g.tasks[i].kind == kind && g.tasks[i].label == label) return i;
+  return g.tasks.size();
+}
+
+/// The smoke study made to its end by the fake runner in work/t: where the tests of pruning
+/// and of carrying a work directory start.
+struct MadeSmoke {
+  granflow::test::FakeFileSystem fs;
+  FakeRunner runner{fs};
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  MakeOptions o;
+  std::ostringstream out;
+  MadeSmoke() {
+    o.granflow = "granflow";
+    REQUIRE(make(g, w, fs, runner, o, out) == 0);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("make runs what is out of date, in dependency order, and says why",
@@ -500,16 +522,9 @@ TEST_CASE("make runs what is out of date, in dependency order, and says why",
   CHECK(runner.order == std::vector<std::string>{"prepare S/P_e=60"});
 }
 
-TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when it is needed",
-          "[workflow][reliability]") {
-  granflow::test::FakeFileSystem fs;
-  FakeRunner runner(fs);
-  const TaskGraph g = build_graph(study_of(smoke()));
-  const Workspace w{"work/t"};
-  MakeOptions o;
-  o.granflow = "granflow";
-  std::ostringstream out;
-  REQUIRE(make(g, w, fs, runner, o, out) == 0);
+TEST_CASE_METHOD(MadeSmoke,
+                 "clean --intermediates: results stay, a pruned task reruns only when it is needed",
+                 "[workflow][reliability]") {
   std::map<std::string, std::string> before;  // every output as it was written
   for (const Task& t : g.tasks) before[t.dir()] = fs.read(w.done_dir(t) + "/out.txt");
   // Only the outputs the kinds declare intermediate go (the preparations' configurations,
@@ -544,11 +559,7 @@ TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when i
   CHECK(prune_intermediates(g, w, fs).tasks == 0);  // nothing left to prune
   // A damaged aggregate needs its state point's samples: its chain reruns from the
   // preparation (each link needs the one before), to the same outputs; nothing else runs.
-  const std::size_t agg = [&] {
-    for (std::size_t i = 0; i < g.tasks.size(); ++i)
-      if (g.tasks[i].kind == "aggregate" && g.tasks[i].label == "S/P_e=60") return i;
-    return g.tasks.size();
-  }();
+  const std::size_t agg = task_index(g, "aggregate", "S/P_e=60");
   REQUIRE(agg < g.tasks.size());
   fs.write_atomic(w.done_dir(g.tasks[agg]) + "/out.txt", "damaged");
   const auto damaged = scan(g, w, fs);
@@ -569,11 +580,7 @@ TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when i
   // A damaged steady run needs its preparation's configuration, pruned: it runs first.
   const Task& st = g.tasks[g.find("S/P_e=180")];
   REQUIRE(st.kind == "prepare");
-  const std::size_t steady180 = [&] {
-    for (std::size_t i = 0; i < g.tasks.size(); ++i)
-      if (g.tasks[i].kind == "steady" && g.tasks[i].label == "S/P_e=180") return i;
-    return g.tasks.size();
-  }();
+  const std::size_t steady180 = task_index(g, "steady", "S/P_e=180");
   REQUIRE(steady180 < g.tasks.size());
   fs.write_atomic(w.done_dir(g.tasks[steady180]) + "/out.txt", "damaged");
   CHECK(scan(g, w, fs)[g.find("S/P_e=180")].state == TaskState::kPruned);
@@ -602,31 +609,19 @@ TEST_CASE("clean --intermediates: results stay, a pruned task reruns only when i
   }
 }
 
-TEST_CASE("a work directory carried without its intermediates goes on where it stopped",
-          "[workflow][reliability]") {
+TEST_CASE_METHOD(MadeSmoke,
+                 "a work directory carried without its intermediates goes on where it stopped",
+                 "[workflow][reliability]") {
   // A study carried to another machine (docs/cli.md, "Carrying a study"): its records and
   // results come along, the intermediates of chunks not yet folded (their samples and
   // configurations: too large) do not, and no prune listed them. Such a task is handled
   // as a pruned one: up to date while its readers are, run again (to the same outputs) when
   // one of them runs; a missing output that is not an intermediate is still damage.
-  granflow::test::FakeFileSystem fs;
-  FakeRunner runner(fs);
-  const TaskGraph g = build_graph(study_of(smoke()));
-  const Workspace w{"work/t"};
-  MakeOptions o;
-  o.granflow = "granflow";
-  std::ostringstream out;
-  REQUIRE(make(g, w, fs, runner, o, out) == 0);
-  auto index_of = [&](const std::string& kind, const std::string& label) {
-    for (std::size_t i = 0; i < g.tasks.size(); ++i)
-      if (g.tasks[i].kind == kind && g.tasks[i].label == label) return i;
-    FAIL("no task " << kind << " " << label);
-    return g.tasks.size();
-  };
-  const std::size_t prep = index_of("prepare", "S/P_e=60"),
-                    c0 = index_of("reversal", "S/P_e=60/r0/c0"),
-                    c1 = index_of("reversal", "S/P_e=60/r0/c1"),
-                    agg = index_of("aggregate", "S/P_e=60");
+  const std::size_t prep = task_index(g, "prepare", "S/P_e=60"),
+                    c0 = task_index(g, "reversal", "S/P_e=60/r0/c0"),
+                    c1 = task_index(g, "reversal", "S/P_e=60/r0/c1"),
+                    agg = task_index(g, "aggregate", "S/P_e=60");
+  for (const std::size_t i : {prep, c0, c1, agg}) REQUIRE(i < g.tasks.size());
   std::map<std::string, std::string> before;
   for (const Task& t : g.tasks) before[t.dir()] = fs.read(w.done_dir(t) + "/out.txt");
   // The state point stopped after its first chunk: c1 and the aggregate had not run, and

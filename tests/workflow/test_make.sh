@@ -111,13 +111,17 @@ done
 
 # kill -9 of make alone: its tasks die with it (or the next make stops them), so the make
 # right after neither fails nor runs a task twice at once, and the results are the same.
-same_as_ref() {  # same_as_ref DIR: every output of ref/tasks has the same bytes in DIR/tasks
-  local d f
-  for d in ref/tasks/*; do
+# same_as_ref DIR [TASKDIR...]: every output of ref/tasks (or of the given task directories
+# of ref/tasks) has the same bytes in DIR/tasks.
+same_as_ref() {
+  local into=$1 d f
+  shift
+  [ $# -gt 0 ] || set -- ref/tasks/*
+  for d in "$@"; do
     for f in "$d"/*; do
       case "$f" in */record.json|*/timing.json|*/log.txt|*/task.json|*/progress) continue ;; esac
       [ -f "$f" ] || continue
-      cmp -s "$f" "$1/tasks/$(basename "$d")/${f#"$d"/}" || { echo "  differs: $f"; return 1; }
+      cmp -s "$f" "$into/tasks/$(basename "$d")/${f#"$d"/}" || { echo "  differs: $f"; return 1; }
     done
   done
 }
@@ -172,14 +176,8 @@ echo "garbage" >> "$agg/central.csv"
   bad "a damaged aggregate does not mark its pruned chain as needed"
 "$gf" make study.json --work "$work/pruned" >redo.log 2>&1 && grep -q "3 run" redo.log && ok ||
   bad "the pruned chain was not rerun: $(tail -2 redo.log)"
-redone=0
-for d in ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-*; do
-  for f in "$d"/*; do
-    case "$f" in */record.json|*/timing.json|*/log.txt|*/task.json|*/progress) continue ;; esac
-    cmp -s "$f" "pruned/tasks/$(basename "$d")/$(basename "$f")" || { redone=1; echo "  differs: $f"; }
-  done
-done
-[ $redone = 0 ] && ok || bad "a pruned chain rerun differs from the uninterrupted run"
+same_as_ref pruned ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-* && ok ||
+  bad "a pruned chain rerun differs from the uninterrupted run"
 "$gf" clean study.json --work "$work/pruned" --intermediates --partial-only >/dev/null 2>err.txt
 [ $? = 2 ] && grep -q -- "--partial-only and --intermediates" err.txt && ok ||
   bad "--partial-only with --intermediates is not refused"
@@ -205,15 +203,8 @@ if command -v git >/dev/null && [ -f "$manifests/../.gitignore" ]; then
     bad "status does not say which intermediates were left behind"
   "$gf" make study.json --work carry-clone/runs/smoke --reports carry-reports >carry.log 2>&1 &&
     grep -q "^granflow make: 3 run, " carry.log && ok || bad "the carried study did not go on: $(tail -2 carry.log)"
-  carried=0
-  for d in ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-*; do
-    for f in "$d"/*; do
-      case "$f" in */record.json|*/timing.json|*/log.txt|*/task.json|*/progress) continue ;; esac
-      cmp -s "$f" "carry-clone/runs/smoke/tasks/$(basename "$d")/$(basename "$f")" ||
-        { carried=1; echo "  differs: $f"; }
-    done
-  done
-  [ $carried = 0 ] && ok || bad "the chain rerun in the carried study differs from the uninterrupted run"
+  same_as_ref carry-clone/runs/smoke ref/tasks/reversal-S_P_e_60_* ref/tasks/aggregate-S_P_e_60-* &&
+    ok || bad "the chain rerun in the carried study differs from the uninterrupted run"
 else
   echo "skipped: carrying a study (no git, or no .gitignore beside the manifests)"
 fi
