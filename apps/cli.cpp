@@ -10,6 +10,7 @@
 
 #include "granflow/geometry/atomic_file.hpp"
 #include "granflow/geometry/error.hpp"
+#include "granflow/workflow/progress.hpp"
 
 namespace granflow::cli {
 
@@ -124,30 +125,28 @@ void emit_json(const nlohmann::json& doc, const std::string& path) {
 }
 
 ProgressFn terminal_progress(const std::string& label) {
-  if (!::isatty(STDERR_FILENO)) {  // into a log: a line every 30 s, with the ETA
-    auto start =
-        std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-    auto last = std::make_shared<std::chrono::steady_clock::time_point>(*start);
-    return [start, last, label](double fraction) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - *last < std::chrono::seconds(30) || !(fraction > 0.0 && fraction < 1.0)) return;
-      *last = now;
-      const double el = std::chrono::duration<double>(now - *start).count();
-      std::fprintf(stderr, "%s: %.1f %% after %.0f s, ETA %.0f s\n", label.c_str(),
-                   100.0 * fraction, el, el * (1.0 - fraction) / fraction);
-    };
-  }
   struct State {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point last{};
+    workflow::Eta eta;
+    bool log = !::isatty(STDERR_FILENO);  // into a log: a line every 30 s, with the ETA
   };
   auto state = std::make_shared<State>();
+  if (state->log) state->last = state->start;  // the first line after 30 s
   return [state, label](double fraction) {
     const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - state->start).count();
+    const double eta = state->eta.update(elapsed, fraction).value_or(0.0);
+    if (state->log) {
+      if (now - state->last < std::chrono::seconds(30) || !(fraction > 0.0 && fraction < 1.0))
+        return;
+      state->last = now;
+      std::fprintf(stderr, "%s: %.1f %% after %.0f s, ETA %.0f s\n", label.c_str(),
+                   100.0 * fraction, elapsed, eta);
+      return;
+    }
     if (fraction < 1.0 && now - state->last < std::chrono::milliseconds(500)) return;
     state->last = now;
-    const double elapsed = std::chrono::duration<double>(now - state->start).count();
-    const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     std::fprintf(stderr, "\r%s %5.1f%%  elapsed %6.0f s  ETA %6.0f s", label.c_str(),
                  100.0 * fraction, elapsed, eta);
     if (fraction >= 1.0) std::fputc('\n', stderr);

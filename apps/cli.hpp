@@ -29,8 +29,8 @@ Material material_from(const po::variables_map& vm, const Material& base, double
 /// Prints \a doc to stdout (indented) and writes it to \a path atomically if not empty.
 void emit_json(const nlohmann::json& doc, const std::string& path);
 
-/// A progress reporter: a line with percentage and ETA on stderr when it is a terminal,
-/// nothing otherwise.
+/// A progress reporter: a line with percentage and ETA on stderr, rewritten in place when
+/// it is a terminal, else one line every 30 s (a log).
 ProgressFn terminal_progress(const std::string& label);
 
 /// Loads a configuration in the named format (granflow | lammps); InputError names the path.

@@ -16,6 +16,7 @@
 #include "granflow/workflow/execute.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
+#include "granflow/workflow/progress.hpp"
 #include "granflow/workflow/runner.hpp"
 #include "granflow/workflow/slurm.hpp"
 #include "granflow/workflow/workspace.hpp"
@@ -278,15 +279,9 @@ int cmd_status(const std::vector<std::string>& args) {
     if (!slurm_error.empty()) doc["slurm"]["error"] = slurm_error;
   }
   auto progress_of = [&](const nlohmann::json& t) {
-    try {
-      return ", " +
-             std::to_string(static_cast<int>(
-                 100.0 * std::stod(fs.read(l.work.root + "/partial/" + t["dir"].get<std::string>() +
-                                           "/progress")))) +
-             "% done";
-    } catch (const std::exception&) {
-      return std::string();
-    }
+    const std::optional<double> f =
+        wf::read_progress(l.work.root + "/partial/" + t["dir"].get<std::string>(), fs);
+    return f ? ", " + std::to_string(static_cast<int>(100.0 * *f)) + "% done" : std::string();
   };
   // Per kind, in the order the tasks run: done / all, and how many run now.
   std::vector<std::string> kinds;

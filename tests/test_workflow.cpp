@@ -21,6 +21,7 @@
 #include "granflow/workflow/execute.hpp"
 #include "granflow/workflow/graph.hpp"
 #include "granflow/workflow/manifest.hpp"
+#include "granflow/workflow/progress.hpp"
 #include "granflow/workflow/runner.hpp"
 #include "granflow/workflow/sha256.hpp"
 #include "granflow/workflow/slurm.hpp"
@@ -1683,4 +1684,70 @@ TEST_CASE("code identities: a code change reruns its kinds, --accept-code keeps 
   accept_older_code(damaged, w, fs, {"prepare"});
   CHECK(damaged.tasks[0].id == g.tasks[0].id);
   CHECK_FALSE(damaged.accepted_code.count(0));
+}
+
+TEST_CASE("the ETA counts from the first fraction a run reports, so a resumed run's is right",
+          "[workflow][runner]") {
+  // A run from 0: el * (1 - f) / f, the closed form of a constant rate.
+  Eta fresh;
+  CHECK_FALSE(fresh.update(0.0, 0.0));
+  CHECK(*fresh.update(100.0, 0.25) == Approx(300.0));
+  CHECK(*fresh.update(200.0, 0.50) == Approx(200.0));
+  // A run resumed at 70 %: 5 % in 312 s leaves 25 % for 1560 s. Dividing by the whole
+  // fraction gave 104 s (the figures of a two-cell reversal chunk's log, resumed at 7 of 10
+  // cycles).
+  Eta resumed;
+  CHECK_FALSE(resumed.update(0.0, 0.70));
+  CHECK_FALSE(resumed.update(5.0, 0.70));  // no progress yet: no estimate, no division by 0
+  CHECK(*resumed.update(312.0, 0.75) == Approx(1560.0));
+  // A stale fraction first (the interrupted run's progress file, 0.78): the resumed run's
+  // rewrite to its checkpoint's 0.70 starts over from there.
+  Eta stale;
+  CHECK_FALSE(stale.update(0.0, 0.78));
+  CHECK_FALSE(stale.update(1.0, 0.70));
+  CHECK(*stale.update(313.0, 0.75) == Approx(1560.0));
+}
+
+TEST_CASE("a task's progress file reads back as the fraction written", "[workflow][runner]") {
+  granflow::test::FakeFileSystem fs;
+  CHECK_FALSE(read_progress("p", fs));  // none yet
+  const ProgressFn progress = progress_file("p", fs);
+  progress(0.1);
+  CHECK(read_progress("p", fs) == 0.1);
+  progress(0.2);  // within the second: not rewritten
+  CHECK(read_progress("p", fs) == 0.1);
+  progress(1.0);  // the end always is
+  CHECK(read_progress("p", fs) == 1.0);
+  fs.write_atomic("p/progress", "garbled\n");
+  CHECK_FALSE(read_progress("p", fs));
+}
+
+TEST_CASE("make's progress lines give no ETA for a resumed task before it has progressed",
+          "[workflow][runner]") {
+  // The partial directory of an interrupted task still holds its last fraction; the line
+  // drawn right after the resume has no rate to go on (dividing the time since the start
+  // by that fraction said "ETA 0 s").
+  class SlowRunner : public FakeRunner {  // every other poll: still running
+   public:
+    using FakeRunner::FakeRunner;
+    std::optional<std::pair<int, int>> poll(int ms) override {
+      return polls_++ % 2 == 0 ? std::nullopt : FakeRunner::poll(ms);
+    }
+    std::pair<int, int> wait_any() override { return *FakeRunner::poll(0); }
+
+   private:
+    int polls_ = 0;
+  };
+  granflow::test::FakeFileSystem fs;
+  SlowRunner runner(fs);
+  const TaskGraph g = build_graph(study_of(smoke()));
+  const Workspace w{"work/t"};
+  fs.write_atomic(w.partial_dir(g.tasks.front()) + "/progress", "0.78\n");
+  MakeOptions o;
+  o.granflow = "granflow";
+  o.terminal = true;
+  o.targets = {g.tasks.front().label};
+  std::ostringstream out;
+  REQUIRE(make(g, w, fs, runner, o, out) == 0);
+  CHECK_THAT(out.str(), Catch::Contains("78.0%  ETA      ? s"));
 }

@@ -71,6 +71,7 @@ add_library(granflow_workflow
   src/graph.cpp
   src/manifest.cpp
   src/manifest_schema.cpp
+  src/progress.cpp
   src/report.cpp
   src/report_data.cpp
   src/report_figures.cpp

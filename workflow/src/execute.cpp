@@ -20,6 +20,7 @@
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
 #include "granflow/geometry/steady_sampler.hpp"
+#include "granflow/workflow/progress.hpp"
 #include "granflow/workflow/task_kinds.hpp"
 #include "granflow/workflow/workspace.hpp"
 #include "simulation_tasks.hpp"
@@ -28,29 +29,6 @@ namespace granflow::workflow {
 namespace {
 
 using json = nlohmann::json;
-
-/// Writes the fraction done to <dir>/progress at most once a second (read by `make` and
-/// `status`), and a line with the ETA to the task's log (stderr) once a minute.
-ProgressFn progress_file(const std::string& dir, FileSystem& fs) {
-  struct Clock {
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), file{},
-                                          log = start;
-  };
-  auto c = std::make_shared<Clock>();
-  return [dir, &fs, c](double f) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - c->log >= std::chrono::seconds(60) && f > 0.0 && f < 1.0) {
-      c->log = now;
-      const double el = std::chrono::duration<double>(now - c->start).count();
-      std::fprintf(stderr, "progress: %.1f %% after %.0f s, ETA %.0f s\n", 100.0 * f, el,
-                   el * (1.0 - f) / f);
-      std::fflush(stderr);
-    }
-    if (f < 1.0 && now - c->file < std::chrono::seconds(1)) return;
-    c->file = now;
-    fs.write_atomic(dir + "/progress", exact_text(f) + "\n");
-  };
-}
 
 /// The CSV rows of one reversal sample: one per bin, then one for the central band; the
 /// contact fabric of each in the lab frame (fabric_xx, fabric_xy, fabric_yy, contacts).

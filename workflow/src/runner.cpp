@@ -14,6 +14,7 @@
 #include "granflow/geometry/error.hpp"
 #include "granflow/geometry/packing.hpp"
 #include "granflow/geometry/rng.hpp"
+#include "granflow/workflow/progress.hpp"
 #include "granflow/workflow/report.hpp"
 #include "granflow/workflow/task_kinds.hpp"
 
@@ -382,6 +383,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
   for (std::size_t i : todo) state[i] = Run::kWaiting;
   std::map<int, std::size_t> running;  // process handle -> task
   std::map<std::size_t, Clock::time_point> started;
+  std::map<std::size_t, Eta> eta;  // the time left of each running task, from its progress
   std::map<std::size_t, std::uint64_t> log_start;  // the log's size when the attempt started
   bool stop = false;
   int failures = 0;
@@ -435,6 +437,7 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
         const int h = runner.start({exe, "task", dir}, dir + "/log.txt");
         running[h] = i;
         started[i] = Clock::now();
+        eta[i] = Eta{};
         s = Run::kRunning;
         if (!o.terminal)
           out << "started  " << t.kind << " " << t.label << " (" << status[i].reason << ")\n"
@@ -445,16 +448,16 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
     if (o.terminal) {  // one line per running task with progress and ETA
       std::string lines;
       for (const auto& [h, i] : running) {
-        double f = 0.0;
-        try {
-          f = std::stod(fs.read(w.partial_dir(g.tasks[i]) + "/progress"));
-        } catch (const std::exception&) {
-        }
+        const double f = read_progress(w.partial_dir(g.tasks[i]), fs).value_or(0.0);
         const double el = std::chrono::duration<double>(Clock::now() - started[i]).count();
+        const std::optional<double> left = eta[i].update(el, f);
         char buf[200];
-        std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA %6.0f s\n",
-                      g.tasks[i].kind.c_str(), g.tasks[i].label.c_str(), 100.0 * f,
-                      f > 0.01 ? el * (1.0 - f) / f : 0.0);
+        if (left)
+          std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA %6.0f s\n",
+                        g.tasks[i].kind.c_str(), g.tasks[i].label.c_str(), 100.0 * f, *left);
+        else
+          std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA      ? s\n",
+                        g.tasks[i].kind.c_str(), g.tasks[i].label.c_str(), 100.0 * f);
         lines += buf;
       }
       out << lines << "\033[" << running.size() << "A" << std::flush;
