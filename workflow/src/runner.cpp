@@ -448,9 +448,11 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
     if (o.terminal) {  // one line per running task with progress and ETA
       std::string lines;
       for (const auto& [h, i] : running) {
-        const double f = read_progress(w.partial_dir(g.tasks[i]), fs).value_or(0.0);
+        const std::optional<double> read = read_progress(w.partial_dir(g.tasks[i]), fs);
+        const double f = read.value_or(0.0);
         const double el = std::chrono::duration<double>(Clock::now() - started[i]).count();
-        const std::optional<double> left = eta[i].update(el, f);
+        // No file yet or none readable: no observation (a 0 would start the estimate over).
+        const std::optional<double> left = read ? eta[i].update(el, f) : std::nullopt;
         char buf[200];
         if (left)
           std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA %6.0f s\n",
