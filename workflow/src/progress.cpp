@@ -10,12 +10,10 @@
 namespace granflow::workflow {
 
 std::optional<double> Eta::update(double seconds, double fraction) {
-  if (!t0_ || fraction < *f0_) {
-    t0_ = seconds;
-    f0_ = fraction;
-  }
-  if (!(fraction > *f0_)) return std::nullopt;
-  return (seconds - *t0_) * (1.0 - fraction) / (fraction - *f0_);
+  if (!first_ || fraction < first_->second) first_ = {seconds, fraction};
+  const auto [t0, f0] = *first_;
+  if (!(fraction > f0)) return std::nullopt;
+  return (seconds - t0) * (1.0 - fraction) / (fraction - f0);
 }
 
 ProgressFn progress_file(const std::string& dir, FileSystem& fs) {

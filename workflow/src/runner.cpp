@@ -453,13 +453,11 @@ int make(const TaskGraph& g, const Workspace& w, FileSystem& fs, ProcessRunner& 
         const double el = std::chrono::duration<double>(Clock::now() - started[i]).count();
         // No file yet or none readable: no observation (a 0 would start the estimate over).
         const std::optional<double> left = read ? eta[i].update(el, f) : std::nullopt;
+        char eta_text[32] = "     ?";
+        if (left) std::snprintf(eta_text, sizeof eta_text, "%6.0f", *left);
         char buf[200];
-        if (left)
-          std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA %6.0f s\n",
-                        g.tasks[i].kind.c_str(), g.tasks[i].label.c_str(), 100.0 * f, *left);
-        else
-          std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA      ? s\n",
-                        g.tasks[i].kind.c_str(), g.tasks[i].label.c_str(), 100.0 * f);
+        std::snprintf(buf, sizeof buf, "\033[K  %-9s %-32s %5.1f%%  ETA %s s\n",
+                      g.tasks[i].kind.c_str(), g.tasks[i].label.c_str(), 100.0 * f, eta_text);
         lines += buf;
       }
       out << lines << "\033[" << running.size() << "A" << std::flush;

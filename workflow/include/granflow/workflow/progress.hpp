@@ -1,6 +1,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "granflow/geometry/progress.hpp"
 #include "granflow/workflow/system.hpp"
@@ -21,7 +22,7 @@ class Eta {
   std::optional<double> update(double seconds, double fraction);
 
  private:
-  std::optional<double> t0_, f0_;
+  std::optional<std::pair<double, double>> first_;  ///< seconds, fraction
 };
 
 /// A task's progress reporter (execute.cpp): writes the fraction done to <dir>/progress at
