@@ -41,7 +41,7 @@ bool parse_study_command(const std::vector<std::string>& args, po::options_descr
     ("manifest", po::value<std::string>(), "the study manifest (JSON, comments allowed) [the built-in quick study, manifests/quick.json]")
     ("work", po::value<std::string>(), "work directory of the study [work/<study>]")
     ("reports", po::value<std::string>(), "report directory of the study [reports/<study>]")
-    ("accept-code", po::value<std::string>(), "KINDS: keep finished results of these kinds (comma-separated, or all) made by older code, instead of rerunning them (docs/manifest.md, Code changes)");
+    ("accept-code", po::value<std::string>(), "KINDS: keep finished results of these kinds (comma-separated, or all) made by older code, instead of rerunning them, and resume unfinished ones from older code's checkpoints (docs/manifest.md, Code changes)");
   // clang-format on
   po::positional_options_description pos;
   pos.add("manifest", 1).add("target", -1);
@@ -81,6 +81,13 @@ Loaded load(const po::variables_map& vm) {
 }  // namespace
 
 namespace {
+
+/// `--accept-code`'s checkpoints of older code become their tasks' own (work lock held).
+void take_over_checkpoints(Loaded& l, wf::FileSystem& fs) {
+  if (const std::size_t n = wf::adopt_accepted_checkpoints(l.graph, l.work, fs))
+    std::cout << "granflow make: took over " << n
+              << " checkpoint(s) of older code (--accept-code); they resume from there\n";
+}
 
 /// Marks \a w as a granflow work directory (idempotent).
 void mark_work(const wf::Workspace& w, wf::FileSystem& fs) {
@@ -176,6 +183,7 @@ int cmd_make(const std::vector<std::string>& args) {
     fs.make_dirs(l.work.root);
     wf::WorkLock lock(l.work.lock());
     mark_work(l.work, fs);
+    take_over_checkpoints(l, fs);
     return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
   }
   wf::PosixProcessRunner runner;
@@ -191,6 +199,7 @@ int cmd_make(const std::vector<std::string>& args) {
     std::cout << "granflow make: stopped " << stopped
               << " task process(es) left running by an earlier make (they resume from their "
                  "checkpoints)\n";
+  take_over_checkpoints(l, fs);
   return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
 }
 
@@ -261,10 +270,9 @@ int cmd_status(const std::vector<std::string>& args) {
         const nlohmann::json r =
             nlohmann::json::parse(fs.read(l.work.done_dir(t) + "/record.json"));
         finished_cpu += number(r, r.contains("cpu_seconds") ? "cpu_seconds" : "seconds");
-      } else if (fs.exists(l.work.partial_dir(t) + "/checkpoint.json")) {
-        checkpointed_cpu +=
-            number(nlohmann::json::parse(fs.read(l.work.partial_dir(t) + "/checkpoint.json")),
-                   "cpu_seconds");
+      } else if (const std::string cp = wf::checkpoint_dir(l.graph, l.work, i) + "/checkpoint.json";
+                 fs.exists(cp)) {
+        checkpointed_cpu += number(nlohmann::json::parse(fs.read(cp)), "cpu_seconds");
         ++checkpointed;
       }
     } catch (const std::exception&) {  // an unreadable record or checkpoint counts nothing

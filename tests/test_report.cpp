@@ -405,11 +405,26 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
     for (const char* f : {"task.json", "series.csv", "collapse.csv"})
       fs::copy_file(fixture + "/" + f, fdir / f);
   }
+  // Provenance: H1's fit resumed by build b from a checkpoint of build a (its record's
+  // "builds"), H2's a record of before "builds" (only "build": a). The builds table counts
+  // a task under every build it rests on: a under both fits, b under one.
+  const nlohmann::json a = {{"version", "granflow 0.1.0"}, {"git_revision", "aaaa"}},
+                       b = {{"version", "granflow 0.1.0"}, {"git_revision", "bbbb"}};
+  write_file_atomic((tmp / "work" / "tasks" / "fit-H1" / "record.json").string(),
+                    nlohmann::json({{"build", b}, {"builds", {a, b}}}).dump());
+  write_file_atomic((tmp / "work" / "tasks" / "fit-H2" / "record.json").string(),
+                    nlohmann::json({{"build", a}}).dump());
   const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   nlohmann::json task = report_task(tmp, {"fit-H1", "fit-H2"}, "two",
                                     {{"figures", gnuplot}, {"paper_reference", "by_cell"}});
   run_in(task, tmp);
   RealFileSystem files;
+  {
+    const std::string md = read_file((tmp / "reports" / "report.md").string());
+    INFO(md.substr(md.find("Builds that ran")));
+    CHECK(md.find("| " + build_summary(a) + " | 2 fit |") != std::string::npos);
+    CHECK(md.find("| " + build_summary(b) + " | 1 fit |") != std::string::npos);
+  }
   const fs::path out = tmp / "reports";
   const std::string csv = read_file((out / "tables" / "joint_cells.csv").string());
   INFO(csv);

@@ -1083,7 +1083,8 @@ TEST_CASE("a steady task killed after a checkpoint resumes to the same result",
   const std::string state = whole.read(out + "/state.gfc");
 
   const ScopedEnv every_chance(kCheckpointSecondsVariable, "0");
-  for (const char* damage : {"none", "series", "state", "pointer", "missing"}) {
+  const json other_build = {{"git_revision", "older"}};
+  for (const char* damage : {"none", "series", "state", "pointer", "missing", "other build"}) {
     INFO("damage: " << damage);
     DyingFileSystem fs = base;
     fs.name = "checkpoint.json";
@@ -1108,6 +1109,11 @@ TEST_CASE("a steady task killed after a checkpoint resumes to the same result",
       fs.files[partial + "/checkpoint.json"] = "{\"steps_done\": ";
     else if (d == "missing")
       fs.remove_all(series);
+    else if (d == "other build") {  // not damage: a checkpoint another build wrote
+      json other = cp;
+      other["builds"] = {other_build};
+      fs.files[partial + "/checkpoint.json"] = other.dump();
+    }
     const std::string reuse = fs.read(partial + "/task.json");
     fs.remove_all(partial + "/task.json");  // run_in writes it again
     fs.write_atomic(partial + "/task.json", reuse);
@@ -1119,6 +1125,11 @@ TEST_CASE("a steady task killed after a checkpoint resumes to the same result",
     const json record = json::parse(fs.read(out + "/record.json"));
     REQUIRE(record.contains("cpu_seconds"));
     if (d == "none") CHECK(record["cpu_seconds"].get<double>() >= cp["cpu_seconds"].get<double>());
+    // Every checkpoint names the builds that made it; the record those its work rests on.
+    CHECK(cp["builds"] == json::array({build_info()}));
+    // (the resumed run's own checkpoints carry the other build forward)
+    CHECK(record["builds"] == (d == "other build" ? json::array({other_build, build_info()})
+                                                  : json::array({build_info()})));
     CHECK(record["cpu_seconds"].get<double>() > 0.0);
     for (const std::string& name : fs.list(out)) CHECK(name.rfind("checkpoint", 0) != 0);
   }
@@ -1320,6 +1331,21 @@ TEST_CASE("every task record says which build ran it", "[workflow][provenance]")
                      {"identity", {{"engine", engine_version()}}},
                      {"inputs", json::array()}};
   const json record = make_record(task, {"out.txt"}, "d", fs, "2026-01-01T00:00:00Z", 1.0);
+  CHECK(record["builds"] == json::array({build_info()}));
+  CHECK_FALSE(record.contains("accepted_checkpoint"));
+  // Resumed from a checkpoint of other builds (one too old to name its builds): all of them,
+  // this one last; from a checkpoint of older code taken over: the task it came from.
+  const json other = {{"git_revision", "older"}};
+  fs.write_atomic("d/checkpoint.json", json({{"builds", {nullptr, other}}}).dump());
+  fs.write_atomic("d/" + std::string(kAcceptedCheckpointFile),
+                  json({{"from", {{{"code", "older"}}}}}).dump());
+  const json resumed = make_record(task, {"out.txt"}, "d", fs, "2026-01-01T00:00:00Z", 1.0);
+  CHECK(resumed["builds"] == json::array({nullptr, other, build_info()}));
+  CHECK(resumed["accepted_checkpoint"][0]["code"] == "older");
+  fs.write_atomic("d/checkpoint.json", json({{"cycles_done", 1}}).dump());
+  CHECK(builds_so_far("d", fs) == json::array({nullptr, build_info()}));
+  fs.write_atomic("d/checkpoint.json", json({{"builds", {build_info()}}}).dump());
+  CHECK(builds_so_far("d", fs) == json::array({build_info()}));
   REQUIRE(record.contains("build"));
   const json& b = record["build"];
   CHECK(b == build_info());
@@ -1684,6 +1710,102 @@ TEST_CASE("code identities: a code change reruns its kinds, --accept-code keeps 
   accept_older_code(damaged, w, fs, {"prepare"});
   CHECK(damaged.tasks[0].id == g.tasks[0].id);
   CHECK_FALSE(damaged.accepted_code.count(0));
+}
+
+TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint",
+          "[workflow][graph]") {
+  granflow::test::FakeFileSystem fs;
+  FakeRunner runner(fs);
+  TaskGraph g = build_graph(study_of(smoke()));
+  // A real directory for the work directory's root: the take-over probes the older task's
+  // lock file with flock(2), which the fake file system does not have.
+  const std::string root = std::filesystem::temp_directory_path() /
+                           ("granflow-accept-checkpoint-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(root + "/partial");
+  const Workspace w{root};
+  MakeOptions o;
+  o.granflow = "granflow";
+  std::ostringstream out;
+  REQUIRE(make(g, w, fs, runner, o, out) == 0);
+  std::size_t c = g.tasks.size();
+  for (std::size_t i = 0; i < g.tasks.size(); ++i)
+    if (g.tasks[i].kind == "reversal") c = i;
+  REQUIRE(c < g.tasks.size());
+  const Task& t = g.tasks[c];
+  // The chunk as an older build left it: not finished, a partial directory under another
+  // code identity (and so another id) holding a checkpoint.
+  fs.remove_all(w.done_dir(t));
+  fs.make_dirs(w.partial());
+  auto older = [&](const std::string& code, double cpu, int cycles) {
+    json task = task_json(g, c, w);
+    task["identity"]["code"] = code;
+    task["identity"]["params"]["cycles"] = cycles;
+    Task o2 = t;
+    o2.id = sha256_hex(task["identity"].dump());
+    task["id"] = o2.id;
+    fs.make_dirs(w.partial_dir(o2));
+    fs.write_atomic(w.partial_dir(o2) + "/task.json", task.dump());
+    fs.write_atomic(w.partial_dir(o2) + "/checkpoint.json",
+                    json({{"cycles_done", 1}, {"cpu_seconds", cpu}}).dump());
+    return o2.dir();
+  };
+  const int cycles = task_json(g, c, w)["identity"]["params"]["cycles"];
+  const std::string a = older("older", 10.0, cycles), b = older("oldest", 20.0, cycles);
+  older("other-params", 30.0, cycles + 1);  // differs in more than code: never taken
+  // Not for a kind that is not accepted: the chunk is new and starts from its input.
+  TaskGraph not_reversal = g;
+  accept_older_code(not_reversal, w, fs, {"prepare"});
+  CHECK(not_reversal.accepted_checkpoint.empty());
+  CHECK(scan(not_reversal, w, fs)[c].state == TaskState::kNew);
+  // Accepted: the checkpoint holding the most CPU time of those differing only in code.
+  TaskGraph accepted = g;
+  CHECK(accept_older_code(accepted, w, fs, {"reversal"}) == 0);  // (no finished result taken)
+  REQUIRE(accepted.accepted_checkpoint.size() == 1);
+  CHECK(accepted.accepted_checkpoint.at(c).dir == b);
+  CHECK(accepted.accepted_checkpoint.at(c).code == "oldest");
+  const TaskStatus before = scan(accepted, w, fs)[c];
+  CHECK(before.state == TaskState::kIncomplete);
+  CHECK(before.reason ==
+        "incomplete: resumes from the checkpoint of older reversal code "
+        "(accepted: oldest, in " +
+            w.partial() + "/" + b + ")");
+  CHECK(checkpoint_dir(accepted, w, c) == w.partial() + "/" + b);
+  CHECK(checkpoint_dir(g, w, c) == w.partial_dir(t));
+  // A task with a checkpoint of its own keeps it.
+  fs.write_atomic(w.partial_dir(t) + "/task.json", task_json(g, c, w).dump());
+  fs.write_atomic(w.partial_dir(t) + "/checkpoint.json", "{}");
+  TaskGraph own = g;
+  accept_older_code(own, w, fs, {"reversal"});
+  CHECK(own.accepted_checkpoint.empty());
+  fs.remove_all(w.partial_dir(t) + "/checkpoint.json");  // (its task.json stays: replaced)
+  // The older task's lock held (a process of it still runs): refused, nothing moved.
+  {
+    TaskGraph busy = accepted;
+    const WorkLock held(w.partial() + "/" + b + ".lock", "task");
+    CHECK_THROWS_WITH(adopt_accepted_checkpoints(busy, w, fs),
+                      Catch::Contains("is in use by another process"));
+    CHECK(fs.exists(w.partial() + "/" + b + "/checkpoint.json"));
+  }
+  // The take-over: the older directory becomes the task's own, naming what it came from.
+  CHECK(adopt_accepted_checkpoints(accepted, w, fs) == 1);
+  CHECK(accepted.accepted_checkpoint.empty());
+  CHECK_FALSE(fs.exists(w.partial() + "/" + b));
+  CHECK(fs.exists(w.partial() + "/" + a));  // the other older one is left alone
+  REQUIRE(fs.exists(w.partial_dir(t) + "/checkpoint.json"));
+  const json from =
+      json::parse(fs.read(w.partial_dir(t) + "/" + kAcceptedCheckpointFile)).at("from");
+  REQUIRE(from.size() == 1);
+  CHECK(from[0]["dir"] == b);
+  CHECK(from[0]["code"] == "oldest");
+  CHECK(from[0]["id"].get<std::string>().substr(0, 12) == b.substr(b.size() - 12));
+  CHECK(scan(accepted, w, fs)[c].reason ==
+        "incomplete: interrupted, resumes from its checkpoint "
+        "(one of older code, taken over by --accept-code)");
+  // A make then runs it in its own directory, and the study is up to date.
+  REQUIRE(make(accepted, w, fs, runner, o, out) == 0);
+  for (const TaskStatus& st : scan(g, w, fs)) CHECK(st.up_to_date());
+  CHECK(fs.exists(w.done_dir(t) + "/" + kAcceptedCheckpointFile));
+  std::filesystem::remove_all(root);
 }
 
 TEST_CASE("the ETA counts from the first fraction a run reports, so a resumed run's is right",

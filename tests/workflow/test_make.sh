@@ -2,7 +2,8 @@
 # granflow make end to end on real processes: validation creates nothing, a second make
 # runs nothing, kill -9 of the runner and its tasks followed by make gives outputs
 # byte-identical to an uninterrupted run, damaged task directories are redone, a second
-# make on a busy work directory is refused, a killed run's lock is taken over; a study of two
+# make on a busy work directory is refused, a killed run's lock is taken over, an older
+# code's checkpoint is resumed from with --accept-code; a study of two
 # cells with half periods of their own runs to the joint report.
 # Usage: test_make.sh path/to/granflow path/to/manifests
 set -uo pipefail
@@ -138,6 +139,63 @@ for delay in 1.0 2.5; do
   stray=$(find orphan/tasks -name '*.lock' -o -name '*.tmp*' -o -name 'checkpoint*' | head -3)
   [ -z "$stray" ] && ok || bad "stray files in finished task directories: $stray"
 done
+
+# A checkpoint of older code (docs/manifest.md, Code changes): a reversal chunk stopped
+# after a checkpoint, its partial directory then made to look as older code left it (another
+# code identity, so another id and directory). Without --accept-code it is not taken (the
+# chunk would start over); with it, status says where the chunk resumes from, make takes
+# the directory over, and the chunk resumes to the same bytes as the uninterrupted run, its
+# record naming the task it came from.
+caught=""
+for attempt in 1 2 3 4 5 6 7 8; do
+  "$gf" make study.json -j 1 --work "$work/older" >/dev/null 2>&1 &
+  runner=$!
+  for k in $(seq 1 3000); do
+    caught=$(ls older/partial/reversal-*/checkpoint.json 2>/dev/null | head -1)
+    [ -n "$caught" ] && break
+    sleep 0.01
+  done
+  pkill -9 -f "granflow task $work/older/" 2>/dev/null
+  kill -9 $runner 2>/dev/null
+  wait $runner 2>/dev/null
+  pkill -9 -f "granflow task $work/older/" 2>/dev/null  # (one it started in between)
+  caught=$(ls older/partial/reversal-*/checkpoint.json 2>/dev/null | head -1)
+  [ -n "$caught" ] && break
+done
+if [ -n "$caught" ]; then
+  from=$(python3 - "$(dirname "$caught")" <<'EOF2'
+import json, os, sys
+d = sys.argv[1]
+t = json.load(open(d + "/task.json"))
+t["identity"]["code"] = t["id"] = "0" * 64
+json.dump(t, open(d + "/task.json", "w"))
+os.rename(d, d[:-12] + "0" * 12)
+print(os.path.basename(d[:-12] + "0" * 12))
+EOF2
+)
+  "$gf" status study.json --work "$work/older" >plain.txt 2>&1
+  "$gf" status study.json --work "$work/older" --accept-code reversal >accepted.txt 2>&1
+  ! grep -q "checkpoint of older" plain.txt && grep -q "in the checkpoints of 0 unfinished" plain.txt &&
+    ok || bad "a checkpoint of older code is taken without --accept-code: $(sed -n 2p plain.txt)"
+  grep -q "incomplete: resumes from the checkpoint of older reversal code (accepted: 000000000000, in .*/$from)" accepted.txt &&
+    grep -q "in the checkpoints of 1 unfinished" accepted.txt && ok ||
+    bad "status --accept-code does not say (and count) the chunk resuming from older code's checkpoint"
+  "$gf" make study.json -j 2 --work "$work/older" --accept-code reversal >older.log 2>&1 &&
+    grep -q "took over 1 checkpoint(s) of older code" older.log && [ ! -e "older/partial/$from" ] && ok ||
+    { bad "make --accept-code did not take the older checkpoint over"; tail -3 older.log; }
+  same_as_ref older && ok || bad "a chunk resumed from older code's checkpoint differs from the uninterrupted run"
+  python3 - older/tasks "$from" <<'EOF2' && ok || bad "the resumed chunk's record does not name the older task"
+import glob, json, sys
+records = [json.load(open(f)) for f in glob.glob(sys.argv[1] + "/*/record.json")]
+taken = [r for r in records if "accepted_checkpoint" in r]
+assert len(taken) == 1, len(taken)
+e = taken[0]["accepted_checkpoint"]
+assert [x["dir"] for x in e] == [sys.argv[2]] and e[0]["code"] == "0" * 64, e
+assert all(r["builds"] == [r["build"]] for r in records)  # one build made all of it
+EOF2
+else
+  bad "no reversal chunk was stopped after a checkpoint (the machine is very fast?)"
+fi
 
 # Damaged task directories are detected and redone, giving the same bytes.
 chunk=$(ls -d cut/tasks/reversal-S_P_e_60_r0_c1-* | head -1)

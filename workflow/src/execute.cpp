@@ -117,6 +117,7 @@ void write_checkpoint(const std::string& dir, FileSystem& fs, json info,
     info[f.key + "_sha256"] = fs.hash(dir + "/" + f.name);
   }
   info["cpu_seconds"] = task_cpu.now();
+  info["builds"] = builds_so_far(dir, fs);  // the previous checkpoint's, carried forward
   fs.write_atomic(dir + "/checkpoint.json", info.dump() + "\n");
   for (const std::string& name : before)
     if (std::none_of(files.begin(), files.end(),

@@ -24,7 +24,7 @@ using json = nlohmann::json;
 namespace {
 
 /// The builds that ran the tasks this report rests on (every record reachable from its
-/// inputs, "build" key), each with how many tasks of which kind, then this report's own.
+/// inputs, "builds" key), each with how many tasks of which kind, then this report's own.
 std::string builds_markdown(const json& task, const std::string& work, const FileSystem& fs) {
   std::map<std::string, std::map<std::string, int>> builds;  // summary -> kind -> tasks
   std::set<std::string> seen;
@@ -38,7 +38,12 @@ std::string builds_markdown(const json& task, const std::string& work, const Fil
     if (!fs.exists(path)) continue;
     const json record = json::parse(fs.read(path), nullptr, false);
     if (!record.is_object()) continue;
-    ++builds[build_summary(record.value("build", json()))][in.value("kind", std::string("?"))];
+    // Every build whose work it rests on (a task resumed by another build than the one that
+    // checkpointed it rests on both); a record of before "builds": the build that ended it.
+    const json made_by = record.contains("builds") && record["builds"].is_array()
+                             ? record["builds"]
+                             : json::array({record.value("build", json())});
+    for (const json& b : made_by) ++builds[build_summary(b)][in.value("kind", std::string("?"))];
     if (record.contains("inputs") && record["inputs"].is_array())
       for (const json& next : record["inputs"]) todo.push_back(next);
   }

@@ -169,6 +169,12 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
       }
       continue;
     }
+    if (const auto older = g.accepted_checkpoint.find(i); older != g.accepted_checkpoint.end()) {
+      s = {TaskState::kIncomplete, "incomplete: resumes from the checkpoint of older " + t.kind +
+                                       " code (accepted: " + older->second.code.substr(0, 12) +
+                                       ", in " + w.partial() + "/" + older->second.dir + ")"};
+      continue;
+    }
     if (fs.exists(w.partial_dir(t) + "/task.json")) {
       const bool checkpoint = fs.exists(w.partial_dir(t) + "/checkpoint.json");
       std::istringstream holder(lock_holder(w.partial_dir(t) + ".lock"));
@@ -190,6 +196,8 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
                                                     : ", runs again from its start")
            : checkpoint      ? "incomplete: interrupted, resumes from its checkpoint"
                              : "incomplete: interrupted before its first checkpoint"};
+      if (checkpoint && fs.exists(w.partial_dir(t) + "/" + kAcceptedCheckpointFile))
+        s.reason += " (one of older code, taken over by --accept-code)";
       continue;
     }
     // Not run in this form: find an earlier run of the same label to say what changed.
@@ -309,7 +317,35 @@ std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem
         continue;
       by_label[r["label"].get<std::string>()].emplace_back(name, r);
     }
+  // The unfinished tasks that left a checkpoint, by label: their partial directories, task
+  // descriptions and the CPU time their checkpoints hold.
+  struct Unfinished {
+    std::string name;
+    json task;
+    double cpu;
+  };
+  std::map<std::string, std::vector<Unfinished>> unfinished;
+  if (fs.exists(w.partial()))
+    for (const std::string& name : fs.list(w.partial())) {
+      const std::string d = w.partial() + "/" + name;
+      if (!fs.exists(d + "/task.json") || !fs.exists(d + "/checkpoint.json")) continue;
+      json t, c;
+      try {
+        t = json::parse(fs.read(d + "/task.json"));
+        c = json::parse(fs.read(d + "/checkpoint.json"));
+      } catch (const std::exception&) {
+        continue;
+      }
+      if (!t.is_object() || !t.contains("label") || !t["label"].is_string() ||
+          !t.contains("identity") || !t["identity"].is_object())
+        continue;
+      const double cpu = c.is_object() && c.contains("cpu_seconds") && c["cpu_seconds"].is_number()
+                             ? c["cpu_seconds"].get<double>()
+                             : 0.0;
+      unfinished[t["label"].get<std::string>()].push_back({name, t, cpu});
+    }
   g.accepted_code.clear();
+  g.accepted_checkpoint.clear();
   for (std::size_t i = 0; i < g.tasks.size(); ++i) {  // inputs come before their users
     Task& t = g.tasks[i];
     const json now = t.identity(g.tasks);
@@ -340,6 +376,17 @@ std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem
       }
       g.accepted_code[i] = code.is_string() ? code.get<std::string>() : "none";
       break;
+    }
+    if (g.accepted_code.count(i) || fs.exists(w.partial_dir(t) + "/checkpoint.json")) continue;
+    const Unfinished* most = nullptr;
+    for (const Unfinished& u : unfinished[t.label]) {
+      json before = u.task["identity"];
+      before.erase("code");
+      if (u.name != t.dir() && before == key && (most == nullptr || u.cpu > most->cpu)) most = &u;
+    }
+    if (most != nullptr) {
+      const json code = most->task["identity"].value("code", json("none"));
+      g.accepted_checkpoint[i] = {most->name, code.is_string() ? code.get<std::string>() : "none"};
     }
   }
   return g.accepted_code.size();
@@ -388,8 +435,74 @@ json make_record(const json& task, const std::vector<std::string>& outputs, cons
                  {"end", now_iso8601()},
                  {"seconds", seconds},
                  {"exit_status", 0}};
+  record["builds"] = builds_so_far(dir, fs);
+  if (fs.exists(dir + "/" + kAcceptedCheckpointFile)) try {
+      const json a = json::parse(fs.read(dir + "/" + kAcceptedCheckpointFile));
+      record["accepted_checkpoint"] = a.at("from");
+    } catch (const json::exception&) {
+      record["accepted_checkpoint"] = "unreadable " + std::string(kAcceptedCheckpointFile);
+    }
   if (cpu_seconds >= 0.0) record["cpu_seconds"] = cpu_seconds;
   return record;
+}
+
+json builds_so_far(const std::string& dir, const FileSystem& fs) {
+  json builds = json::array();
+  if (fs.exists(dir + "/checkpoint.json")) {
+    json c;
+    try {
+      c = json::parse(fs.read(dir + "/checkpoint.json"));
+    } catch (const json::exception&) {  // (a damaged checkpoint is not resumed from)
+    }
+    if (c.is_object() && c.contains("builds") && c["builds"].is_array())
+      builds = c["builds"];
+    else if (c.is_object())
+      builds.push_back(nullptr);  // of a granflow whose checkpoints did not name their build
+  }
+  const json self = build_info();
+  if (std::find(builds.begin(), builds.end(), self) == builds.end()) builds.push_back(self);
+  return builds;
+}
+
+std::string checkpoint_dir(const TaskGraph& g, const Workspace& w, std::size_t i) {
+  const auto older = g.accepted_checkpoint.find(i);
+  return older != g.accepted_checkpoint.end() ? w.partial() + "/" + older->second.dir
+                                              : w.partial_dir(g.tasks[i]);
+}
+
+std::size_t adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs) {
+  std::size_t taken = 0;
+  for (const auto& [i, older] : g.accepted_checkpoint) {
+    const std::string from = w.partial() + "/" + older.dir, to = w.partial_dir(g.tasks[i]);
+    const std::string holder = lock_holder(from + ".lock");
+    if (!holder.empty())
+      throw InputError("--accept-code: the checkpoint in " + from +
+                       " is in use by another process (" + holder + ")");
+    // The older tasks it holds work of, this one last (one named already was a take-over
+    // stopped before its rename: named once).
+    json entries = json::array();
+    try {
+      if (fs.exists(from + "/" + kAcceptedCheckpointFile))
+        for (const json& e : json::parse(fs.read(from + "/" + kAcceptedCheckpointFile)).at("from"))
+          if (e.value("dir", std::string()) != older.dir) entries.push_back(e);
+    } catch (const json::exception&) {
+    }
+    const json task = json::parse(fs.read(from + "/task.json"), nullptr, false);
+    entries.push_back({{"id", task.is_object() ? task.value("id", json()) : json()},
+                       {"dir", older.dir},
+                       {"code", older.code},
+                       {"at", now_iso8601()}});
+    fs.write_atomic(from + "/" + kAcceptedCheckpointFile,
+                    json({{"format", 1}, {"from", entries}}).dump(2) + "\n");
+    // The older task's Slurm job (if any) ran or runs the older directory, not this task.
+    if (fs.exists(from + "/slurm.json")) fs.remove_all(from + "/slurm.json");
+    if (fs.exists(to)) fs.remove_all(to);  // (no checkpoint there, or none was accepted)
+    fs.rename(from, to);
+    fs.remove_all(from + ".lock");
+    ++taken;
+  }
+  g.accepted_checkpoint.clear();
+  return taken;
 }
 
 namespace {

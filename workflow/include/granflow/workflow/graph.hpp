@@ -34,6 +34,15 @@ struct TaskGraph {
   /// The tasks for which `--accept-code` took a finished result of older code, by index:
   /// the code identity of that result ("none" for one from before code identities).
   std::map<std::size_t, std::string> accepted_code;
+  /// An unfinished task's checkpoint of older code that `--accept-code` lets a task resume
+  /// from: that task's partial directory (its name under partial/) and code identity.
+  struct OlderCheckpoint {
+    std::string dir, code;
+  };
+  /// The tasks that resume from one, by index (none of them has a finished result, of its
+  /// own or of older code, nor a checkpoint of its own). `make` moves the directory to the
+  /// task's own before anything runs (adopt_accepted_checkpoints).
+  std::map<std::size_t, OlderCheckpoint> accepted_checkpoint;
   /// Index of the task with this id or directory name or label; tasks.size() if none.
   std::size_t find(const std::string& name) const;
   /// Index of the study's report task; tasks.size() if none. (Not find(study name): a study

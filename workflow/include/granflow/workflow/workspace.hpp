@@ -89,8 +89,38 @@ PruneResult prune_intermediates(const TaskGraph& g, const Workspace& w, FileSyst
 /// parameters, inputs, engine version or revision is ever taken. scan() says "up to date
 /// (result of older <kind> code accepted)" for them. Throws InputError naming an unknown
 /// kind. Returns how many tasks took an older result.
+/// A task of those kinds with no finished result either way and no checkpoint of its own
+/// may still resume from older code's work: if an unfinished task of the same label whose
+/// identity differs from its own only in the code identity left a checkpoint in partial/
+/// (the one holding the most CPU time if several did), it goes into
+/// TaskGraph::accepted_checkpoint; scan() says "incomplete: resumes from the checkpoint of
+/// older <kind> code", and make takes it over (adopt_accepted_checkpoints).
 std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem& fs,
                               const std::vector<std::string>& kinds);
+
+/// `accepted_checkpoint.json` in a partial directory taken over by adopt_accepted_checkpoints
+/// (and in the finished directory it becomes): the older tasks whose checkpoint it holds,
+/// oldest first; the record repeats them under "accepted_checkpoint".
+constexpr const char* kAcceptedCheckpointFile = "accepted_checkpoint.json";
+
+/// What `make --accept-code` does with TaskGraph::accepted_checkpoint (under the work
+/// directory's lock, after stop_leftover_tasks, before anything runs): each older task's
+/// partial directory is renamed to its accepting task's (whose own, if there, holds no
+/// checkpoint and goes), with kAcceptedCheckpointFile naming the older task, written first
+/// (and the older task's Slurm job record removed: the task is submitted as itself).
+/// The task then resumes from that checkpoint as from its own. Throws InputError if a
+/// process still holds the older task's lock (a task of another host). Returns how many
+/// were taken over and clears the map.
+std::size_t adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs);
+
+/// The partial directory whose checkpoint task \a i resumes from: an accepted one of older
+/// code, else its own.
+std::string checkpoint_dir(const TaskGraph& g, const Workspace& w, std::size_t i);
+
+/// The builds whose work a task in partial directory \a dir rests on, this one last: those
+/// its checkpoint carries (each checkpoint carries its predecessor's forward; null for one
+/// written before checkpoints named their builds), and build_info() if not among them.
+nlohmann::json builds_so_far(const std::string& dir, const FileSystem& fs);
 
 /// The task description a task process reads from its partial directory.
 nlohmann::json task_json(const TaskGraph& g, std::size_t index, const Workspace& w);
