@@ -1782,6 +1782,11 @@ TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint
   {
     TaskGraph busy = accepted;
     const WorkLock held(w.partial() + "/" + b + ".lock", "task");
+    CHECK(scan(busy, w, fs)[c].reason.rfind("running (pid " + std::to_string(::getpid()) + " on " +
+                                                host_name() +
+                                                ") as a task of older reversal code, " +
+                                                "whose checkpoint is accepted (oldest, in ",
+                                            0) == 0);
     CHECK_THROWS_WITH(adopt_accepted_checkpoints(busy, w, fs),
                       Catch::Contains("is in use by another process"));
     CHECK(fs.exists(w.partial() + "/" + b + "/checkpoint.json"));

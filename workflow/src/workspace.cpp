@@ -170,9 +170,16 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
       continue;
     }
     if (const auto older = g.accepted_checkpoint.find(i); older != g.accepted_checkpoint.end()) {
-      s = {TaskState::kIncomplete, "incomplete: resumes from the checkpoint of older " + t.kind +
-                                       " code (accepted: " + older->second.code.substr(0, 12) +
-                                       ", in " + w.partial() + "/" + older->second.dir + ")"};
+      const std::string from = w.partial() + "/" + older->second.dir;
+      std::istringstream holder(lock_holder(from + ".lock"));
+      std::string pid, host;
+      holder >> pid >> host;
+      const std::string where = older->second.code.substr(0, 12) + ", in " + from + ")";
+      s = {TaskState::kIncomplete,
+           pid.empty() ? "incomplete: resumes from the checkpoint of older " + t.kind +
+                             " code (accepted: " + where
+                       : "running (pid " + pid + " on " + host + ") as a task of older " + t.kind +
+                             " code, whose checkpoint is accepted (" + where};
       continue;
     }
     if (fs.exists(w.partial_dir(t) + "/task.json")) {
