@@ -5,10 +5,13 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "cli.hpp"
 #include "granflow/default_manifest.hpp"
@@ -30,6 +33,7 @@ struct Loaded {
   wf::Study study;
   wf::TaskGraph graph;
   wf::Workspace work;
+  std::vector<std::string> accepted_kinds;  ///< --accept-code's
 };
 
 /// Parses the common options (MANIFEST, --work, --reports) plus \a extra; false on --help.
@@ -74,6 +78,7 @@ Loaded load(const po::variables_map& vm) {
     if (kinds.empty()) throw InputError("--accept-code: name the kinds (comma-separated) or all");
     wf::RealFileSystem fs;
     wf::accept_older_code(l.graph, l.work, fs, kinds);
+    l.accepted_kinds = kinds;
   }
   return l;
 }
@@ -82,11 +87,23 @@ Loaded load(const po::variables_map& vm) {
 
 namespace {
 
-/// `--accept-code`'s checkpoints of older code become their tasks' own (work lock held).
-void take_over_checkpoints(Loaded& l, wf::FileSystem& fs) {
-  if (const std::size_t n = wf::adopt_accepted_checkpoints(l.graph, l.work, fs))
-    std::cout << "granflow make: took over " << n
+/// `--accept-code`'s checkpoints of older code become their tasks' own, for the tasks this
+/// make is to run (work lock held, leftover task processes stopped): accepted again, as
+/// what was read before the lock may have changed since.
+void take_over_checkpoints(Loaded& l, wf::FileSystem& fs, const std::vector<std::string>& targets,
+                           const std::function<std::string(const std::string&)>& in_use) {
+  if (l.accepted_kinds.empty()) return;
+  wf::accept_older_code(l.graph, l.work, fs, l.accepted_kinds);
+  const std::vector<std::size_t> run = wf::select_tasks(l.graph, targets);
+  const std::set<std::size_t> selected(run.begin(), run.end());
+  for (auto it = l.graph.accepted_checkpoint.begin(); it != l.graph.accepted_checkpoint.end();)
+    it = selected.count(it->first) ? std::next(it) : l.graph.accepted_checkpoint.erase(it);
+  const wf::TakeOver r = wf::adopt_accepted_checkpoints(l.graph, l.work, fs, in_use);
+  if (r.taken)
+    std::cout << "granflow make: took over " << r.taken
               << " checkpoint(s) of older code (--accept-code); they resume from there\n";
+  for (const std::string& line : r.left)
+    std::cout << "granflow make: --accept-code: " << line << "\n";
 }
 
 /// Marks \a w as a granflow work directory (idempotent).
@@ -183,7 +200,19 @@ int cmd_make(const std::vector<std::string>& args) {
     fs.make_dirs(l.work.root);
     wf::WorkLock lock(l.work.lock());
     mark_work(l.work, fs);
-    take_over_checkpoints(l, fs);
+    // In use: its task process, or a Slurm job of the older build that is still queued or
+    // running (it would run the older directory).
+    take_over_checkpoints(l, fs, opt.targets, [&](const std::string& dir) {
+      std::string busy = wf::lock_in_use(dir);
+      if (!busy.empty() || !fs.exists(dir + "/slurm.json")) return busy;
+      const nlohmann::json r = nlohmann::json::parse(fs.read(dir + "/slurm.json"), nullptr, false);
+      if (!r.is_object() || !r.contains("job") || !r["job"].is_string()) return busy;
+      const std::string job = r["job"].get<std::string>();
+      const auto known = slurm.query({job});
+      if (known.count(job) && known.at(job).live())
+        busy = "its Slurm job " + job + ", " + known.at(job).slurm_state;
+      return busy;
+    });
     return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
   }
   wf::PosixProcessRunner runner;
@@ -199,7 +228,7 @@ int cmd_make(const std::vector<std::string>& args) {
     std::cout << "granflow make: stopped " << stopped
               << " task process(es) left running by an earlier make (they resume from their "
                  "checkpoints)\n";
-  take_over_checkpoints(l, fs);
+  take_over_checkpoints(l, fs, opt.targets, wf::lock_in_use);
   return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
 }
 

@@ -1346,6 +1346,9 @@ TEST_CASE("every task record says which build ran it", "[workflow][provenance]")
   CHECK(builds_so_far("d", fs) == json::array({nullptr, build_info()}));
   fs.write_atomic("d/checkpoint.json", json({{"builds", {build_info()}}}).dump());
   CHECK(builds_so_far("d", fs) == json::array({build_info()}));
+  // This build went on after the other: it is last (the build that ends it is).
+  fs.write_atomic("d/checkpoint.json", json({{"builds", {build_info(), other}}}).dump());
+  CHECK(builds_so_far("d", fs) == json::array({other, build_info()}));
   REQUIRE(record.contains("build"));
   const json& b = record["build"];
   CHECK(b == build_info());
@@ -1778,7 +1781,7 @@ TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint
   accept_older_code(own, w, fs, {"reversal"});
   CHECK(own.accepted_checkpoint.empty());
   fs.remove_all(w.partial_dir(t) + "/checkpoint.json");  // (its task.json stays: replaced)
-  // The older task's lock held (a process of it still runs): refused, nothing moved.
+  // The older task's lock held (a process of it still runs): left to it, nothing moved.
   {
     TaskGraph busy = accepted;
     const WorkLock held(w.partial() + "/" + b + ".lock", "task");
@@ -1787,12 +1790,41 @@ TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint
                                                 ") as a task of older reversal code, " +
                                                 "whose checkpoint is accepted (oldest, in ",
                                             0) == 0);
-    CHECK_THROWS_WITH(adopt_accepted_checkpoints(busy, w, fs),
-                      Catch::Contains("is in use by another process"));
+    const TakeOver r = adopt_accepted_checkpoints(busy, w, fs, lock_in_use);
+    CHECK(r.taken == 0);
+    REQUIRE(r.left.size() == 1);
+    CHECK_THAT(r.left[0],
+               Catch::Contains("is in use (its task process: " + std::to_string(::getpid())) &&
+                   Catch::EndsWith("left to it"));
     CHECK(fs.exists(w.partial() + "/" + b + "/checkpoint.json"));
   }
+  // What changed since the graph was read is seen: the task has a checkpoint of its own
+  // now, or runs (in_use, a Slurm job of its own), or the older directory is gone.
+  {
+    TaskGraph late = accepted;
+    fs.write_atomic(w.partial_dir(t) + "/checkpoint.json", "{}");
+    const TakeOver own = adopt_accepted_checkpoints(late, w, fs, lock_in_use);
+    CHECK(own.taken == 0);
+    REQUIRE(own.left.size() == 1);
+    CHECK_THAT(own.left[0], Catch::EndsWith("is not needed: the task has a checkpoint of its own"));
+    fs.remove_all(w.partial_dir(t) + "/checkpoint.json");
+    late = accepted;
+    const TakeOver runs = adopt_accepted_checkpoints(late, w, fs, [&](const std::string& d) {
+      return d == w.partial_dir(t) ? std::string("its Slurm job 7, RUNNING") : std::string();
+    });
+    CHECK(runs.taken == 0);
+    REQUIRE(runs.left.size() == 1);
+    CHECK_THAT(runs.left[0], Catch::EndsWith("the task runs (its Slurm job 7, RUNNING)"));
+    late = accepted;
+    late.accepted_checkpoint.at(c).dir = "vanished";
+    const TakeOver gone = adopt_accepted_checkpoints(late, w, fs, lock_in_use);
+    REQUIRE(gone.left.size() == 1);
+    CHECK_THAT(gone.left[0], Catch::EndsWith("/vanished is gone"));
+  }
   // The take-over: the older directory becomes the task's own, naming what it came from.
-  CHECK(adopt_accepted_checkpoints(accepted, w, fs) == 1);
+  const TakeOver took = adopt_accepted_checkpoints(accepted, w, fs, lock_in_use);
+  CHECK(took.taken == 1);
+  CHECK(took.left.empty());
   CHECK(accepted.accepted_checkpoint.empty());
   CHECK_FALSE(fs.exists(w.partial() + "/" + b));
   CHECK(fs.exists(w.partial() + "/" + a));  // the other older one is left alone

@@ -169,6 +169,9 @@ d = sys.argv[1]
 t = json.load(open(d + "/task.json"))
 t["identity"]["code"] = t["id"] = "0" * 64
 json.dump(t, open(d + "/task.json", "w"))
+c = json.load(open(d + "/checkpoint.json"))  # as an older build wrote it
+c["builds"] = [{"version": "granflow 0.1.0", "git_revision": "older"}]
+json.dump(c, open(d + "/checkpoint.json", "w"))
 os.rename(d, d[:-12] + "0" * 12)
 print(os.path.basename(d[:-12] + "0" * 12))
 EOF2
@@ -180,18 +183,29 @@ EOF2
   grep -q "incomplete: resumes from the checkpoint of older reversal code (accepted: 000000000000, in .*/$from)" accepted.txt &&
     grep -q "in the checkpoints of 1 unfinished" accepted.txt && ok ||
     bad "status --accept-code does not say (and count) the chunk resuming from older code's checkpoint"
+  "$gf" make study.json -n --work "$work/older" --accept-code reversal >/dev/null 2>&1
+  [ -d "older/partial/$from" ] && ok || bad "a dry run with --accept-code moved the older checkpoint"
+  # A make of other targets (the steady-only state point) leaves it too.
+  "$gf" make study.json --work "$work/older" --accept-code reversal S/P_e=400 >target.log 2>&1 &&
+    [ -d "older/partial/$from" ] && ! grep -q "checkpoint(s) of older code" target.log && ok ||
+    bad "a make of other targets took the older checkpoint over: $(tail -2 target.log)"
   "$gf" make study.json -j 2 --work "$work/older" --accept-code reversal >older.log 2>&1 &&
     grep -q "took over 1 checkpoint(s) of older code" older.log && [ ! -e "older/partial/$from" ] && ok ||
     { bad "make --accept-code did not take the older checkpoint over"; tail -3 older.log; }
   same_as_ref older && ok || bad "a chunk resumed from older code's checkpoint differs from the uninterrupted run"
-  python3 - older/tasks "$from" <<'EOF2' && ok || bad "the resumed chunk's record does not name the older task"
-import glob, json, sys
-records = [json.load(open(f)) for f in glob.glob(sys.argv[1] + "/*/record.json")]
-taken = [r for r in records if "accepted_checkpoint" in r]
+  # It resumed (its record rests on the older build's work too; its log says no "starting
+  # over"), and its record names the older task.
+  python3 - older/tasks "$from" <<'EOF2' && ok || bad "the chunk did not resume from the older checkpoint, or its record does not say so"
+import glob, json, os, sys
+records = {f: json.load(open(f)) for f in glob.glob(sys.argv[1] + "/*/record.json")}
+taken = [(f, r) for f, r in records.items() if "accepted_checkpoint" in r]
 assert len(taken) == 1, len(taken)
-e = taken[0]["accepted_checkpoint"]
+f, r = taken[0]
+e = r["accepted_checkpoint"]
 assert [x["dir"] for x in e] == [sys.argv[2]] and e[0]["code"] == "0" * 64, e
-assert all(r["builds"] == [r["build"]] for r in records)  # one build made all of it
+assert r["builds"] == [{"version": "granflow 0.1.0", "git_revision": "older"}, r["build"]], r["builds"]
+assert "starting over" not in open(os.path.dirname(f) + "/log.txt").read()
+assert all(o["builds"] == [o["build"]] for o in records.values() if o is not r)  # one build
 EOF2
 else
   bad "no reversal chunk was stopped after a checkpoint (the machine is very fast?)"

@@ -2,7 +2,8 @@
 # granflow make --executor slurm end to end on a real one-node Slurm: the smoke study's
 # tasks all end up done, with outputs byte-identical to the local executor's; a second make
 # while the jobs are queued submits nothing; a failing array element is shown by status with
-# its log, its dependants are cancelled by Slurm, and a later make resubmits exactly those.
+# its log, its dependants are cancelled by Slurm, and a later make resubmits exactly those;
+# --accept-code leaves an older build's checkpoint whose job is queued to that job.
 # Runs only with GRANFLOW_TEST_SLURM=1 (else exit 77: skipped). Uses the cluster of
 # SLURM_CONF if it answers; otherwise starts one of its own (scripts/slurm-local/start.sh in
 # a temporary directory) and stops it at exit.
@@ -106,6 +107,32 @@ slurm_s=$(since "$t0")
 same_outputs local slurm && ok || bad "outputs through Slurm differ from the local executor's"
 [ -z "$(ls slurm/partial 2>/dev/null)" ] && ok || bad "partial directories left: $(ls slurm/partial)"
 "$gf" make "$smoke" --executor slurm --work slurm | grep -q "nothing to do" && ok || bad "make after all done"
+
+# --accept-code and a job of an older build: an unfinished chunk of older code (its task
+# under another code identity, a checkpoint) whose Slurm job is still queued is left to it,
+# with a line saying so; the chunk is submitted as itself, and its dependants run.
+cp -a local acc
+chunk=$(ls -d acc/tasks/reversal-S_P_e_20_r0_c1-* | head -1)
+older=acc/partial/$(basename "${chunk%-*}")-000000000000
+mkdir -p "$older"
+python3 - "$chunk/task.json" "$older/task.json" <<'EOF2'
+import json, sys
+t = json.load(open(sys.argv[1]))
+t["identity"]["code"] = t["id"] = "0" * 64
+json.dump(t, open(sys.argv[2], "w"))
+EOF2
+echo '{"cycles_done": 1, "cpu_seconds": 1}' >"$older/checkpoint.json"
+rm -rf "$chunk" acc/tasks/aggregate-S_P_e_20-* acc/tasks/fit-* acc/tasks/report-*
+held=$(sbatch --parsable --hold -p debug --wrap true)
+echo "{\"job\": \"$held\"}" >"$older/slurm.json"
+"$gf" make "$smoke" --executor slurm --work acc --accept-code reversal >acc.log 2>&1 && ok ||
+  { bad "slurm make --accept-code"; cat acc.log; }
+grep -q "^granflow make: --accept-code: reversal S/P_e=20/r0/c1: the checkpoint of older code in .*-000000000000 is in use (its Slurm job $held, PENDING); left to it" acc.log &&
+  [ -f "$older/checkpoint.json" ] && grep -q '^submitted reversal S/P_e=20/r0/c1 ' acc.log && ok ||
+  { bad "a checkpoint whose older job is queued was not left to it"; cat acc.log; }
+scancel "$held"
+settle "$smoke" acc || bad "the --accept-code jobs still queued or running after 300 s"
+same_outputs local acc && ok || bad "outputs of the study made on with --accept-code differ"
 
 # Replicas and a failure: two replicas of one state point, the first chunks one array; the
 # array element of replica 1 fails (a wrapper around granflow), Slurm cancels its dependants.

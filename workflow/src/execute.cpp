@@ -158,6 +158,8 @@ std::optional<Checkpoint> read_checkpoint(const std::string& dir, FileSystem& fs
     std::fprintf(stderr, "granflow task: the checkpoint in %s is damaged (%s); starting over\n",
                  dir.c_str(), e.what());
     remove_checkpoints(dir, fs);
+    // (a checkpoint of older code taken over and refused: the work is not resumed from it)
+    fs.remove_all(dir + "/" + kAcceptedCheckpointFile);
     return std::nullopt;
   }
 }

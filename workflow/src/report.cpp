@@ -43,7 +43,9 @@ std::string builds_markdown(const json& task, const std::string& work, const Fil
     const json made_by = record.contains("builds") && record["builds"].is_array()
                              ? record["builds"]
                              : json::array({record.value("build", json())});
-    for (const json& b : made_by) ++builds[build_summary(b)][in.value("kind", std::string("?"))];
+    std::set<std::string> summaries;  // (once per task: two unrecorded builds are one row)
+    for (const json& b : made_by) summaries.insert(build_summary(b));
+    for (const std::string& b : summaries) ++builds[b][in.value("kind", std::string("?"))];
     if (record.contains("inputs") && record["inputs"].is_array())
       for (const json& next : record["inputs"]) todo.push_back(next);
   }

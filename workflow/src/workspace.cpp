@@ -466,9 +466,12 @@ json builds_so_far(const std::string& dir, const FileSystem& fs) {
     else if (c.is_object())
       builds.push_back(nullptr);  // of a granflow whose checkpoints did not name their build
   }
-  const json self = build_info();
-  if (std::find(builds.begin(), builds.end(), self) == builds.end()) builds.push_back(self);
-  return builds;
+  const json self = build_info();  // last: the build that goes on (or ends it)
+  json out = json::array();
+  for (const json& b : builds)
+    if (b != self) out.push_back(b);
+  out.push_back(self);
+  return out;
 }
 
 std::string checkpoint_dir(const TaskGraph& g, const Workspace& w, std::size_t i) {
@@ -477,14 +480,28 @@ std::string checkpoint_dir(const TaskGraph& g, const Workspace& w, std::size_t i
                                               : w.partial_dir(g.tasks[i]);
 }
 
-std::size_t adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs) {
-  std::size_t taken = 0;
+TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs,
+                                    const std::function<std::string(const std::string&)>& in_use) {
+  TakeOver r;
   for (const auto& [i, older] : g.accepted_checkpoint) {
-    const std::string from = w.partial() + "/" + older.dir, to = w.partial_dir(g.tasks[i]);
-    const std::string holder = lock_holder(from + ".lock");
-    if (!holder.empty())
-      throw InputError("--accept-code: the checkpoint in " + from +
-                       " is in use by another process (" + holder + ")");
+    const Task& t = g.tasks[i];
+    const std::string from = w.partial() + "/" + older.dir, to = w.partial_dir(t);
+    const std::string what = t.kind + " " + t.label + ": the checkpoint of older code in " + from;
+    // What held when the graph was read may not hold now: the older task may have ended or
+    // still run, the task itself may have run since (a Slurm job of its own).
+    if (!fs.exists(from + "/checkpoint.json") || !fs.exists(from + "/task.json")) {
+      r.left.push_back(what + " is gone");
+      continue;
+    }
+    if (const std::string busy = in_use(from); !busy.empty()) {
+      r.left.push_back(what + " is in use (" + busy + "); left to it");
+      continue;
+    }
+    if (const std::string busy = in_use(to); !busy.empty() || fs.exists(to + "/checkpoint.json")) {
+      r.left.push_back(what + " is not needed: the task " +
+                       (busy.empty() ? "has a checkpoint of its own" : "runs (" + busy + ")"));
+      continue;
+    }
     // The older tasks it holds work of, this one last (one named already was a take-over
     // stopped before its rename: named once).
     json entries = json::array();
@@ -501,15 +518,21 @@ std::size_t adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSys
                        {"at", now_iso8601()}});
     fs.write_atomic(from + "/" + kAcceptedCheckpointFile,
                     json({{"format", 1}, {"from", entries}}).dump(2) + "\n");
-    // The older task's Slurm job (if any) ran or runs the older directory, not this task.
+    // The older task's Slurm job (not live: in_use says so) ran the older directory, not
+    // this task; the task is submitted as itself.
     if (fs.exists(from + "/slurm.json")) fs.remove_all(from + "/slurm.json");
-    if (fs.exists(to)) fs.remove_all(to);  // (no checkpoint there, or none was accepted)
+    if (fs.exists(to)) fs.remove_all(to);  // (no checkpoint there, nothing running)
     fs.rename(from, to);
     fs.remove_all(from + ".lock");
-    ++taken;
+    ++r.taken;
   }
   g.accepted_checkpoint.clear();
-  return taken;
+  return r;
+}
+
+std::string lock_in_use(const std::string& dir) {
+  const std::string holder = lock_holder(dir + ".lock");
+  return holder.empty() ? "" : "its task process: " + holder;
 }
 
 namespace {

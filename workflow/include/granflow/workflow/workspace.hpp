@@ -6,6 +6,7 @@
 ///   work/<study>/partial/<dir>/   a task being run or interrupted: task.json, log.txt,
 ///                                 progress, checkpoints; a rerun resumes from them;
 ///   work/<study>/lock             the running `granflow make` (pid, host, start).
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -103,15 +104,27 @@ std::size_t accept_older_code(TaskGraph& g, const Workspace& w, const FileSystem
 /// oldest first; the record repeats them under "accepted_checkpoint".
 constexpr const char* kAcceptedCheckpointFile = "accepted_checkpoint.json";
 
+/// What adopt_accepted_checkpoints did: how many it took over, and a line for each it left.
+struct TakeOver {
+  std::size_t taken = 0;
+  std::vector<std::string> left;
+};
+
 /// What `make --accept-code` does with TaskGraph::accepted_checkpoint (under the work
-/// directory's lock, after stop_leftover_tasks, before anything runs): each older task's
-/// partial directory is renamed to its accepting task's (whose own, if there, holds no
-/// checkpoint and goes), with kAcceptedCheckpointFile naming the older task, written first
-/// (and the older task's Slurm job record removed: the task is submitted as itself).
-/// The task then resumes from that checkpoint as from its own. Throws InputError if a
-/// process still holds the older task's lock (a task of another host). Returns how many
-/// were taken over and clears the map.
-std::size_t adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs);
+/// directory's lock, after stop_leftover_tasks and a fresh accept_older_code, before
+/// anything runs; limited to the tasks it is to run): each older task's partial directory
+/// is renamed to its accepting task's (whose own, if there, holds no checkpoint and goes),
+/// with kAcceptedCheckpointFile naming the older task, written first (and the older task's
+/// Slurm job record removed: the task is submitted as itself). One whose older directory
+/// is gone or in use (\a in_use says by what: its task process, a live Slurm job), or whose
+/// task now has a checkpoint of its own or runs, is left, with a line saying why. The
+/// take-over is for good: the task resumes from there with or without --accept-code
+/// afterwards. Clears the map.
+TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs,
+                                    const std::function<std::string(const std::string&)>& in_use);
+
+/// in_use for the local executor: the holder of a partial directory's lock ("" if free).
+std::string lock_in_use(const std::string& dir);
 
 /// The partial directory whose checkpoint task \a i resumes from: an accepted one of older
 /// code, else its own.
