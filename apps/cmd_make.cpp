@@ -203,8 +203,9 @@ int cmd_make(const std::vector<std::string>& args) {
     // In use: its task process, or a Slurm job of the older build that is still queued or
     // running (it would run the older directory).
     take_over_checkpoints(l, fs, opt.targets, [&](const std::string& dir) {
-      std::string busy = wf::lock_in_use(dir);
-      if (!busy.empty() || !fs.exists(dir + "/slurm.json")) return busy;
+      std::string busy = wf::lock_holder(dir + ".lock");
+      if (!busy.empty()) return "its task process: " + busy;
+      if (!fs.exists(dir + "/slurm.json")) return busy;
       const nlohmann::json r = nlohmann::json::parse(fs.read(dir + "/slurm.json"), nullptr, false);
       if (!r.is_object() || !r.contains("job") || !r["job"].is_string()) return busy;
       const std::string job = r["job"].get<std::string>();
@@ -228,7 +229,8 @@ int cmd_make(const std::vector<std::string>& args) {
     std::cout << "granflow make: stopped " << stopped
               << " task process(es) left running by an earlier make (they resume from their "
                  "checkpoints)\n";
-  take_over_checkpoints(l, fs, opt.targets, wf::lock_in_use);
+  take_over_checkpoints(l, fs, opt.targets,
+                        [&](const std::string& dir) { return wf::local_in_use(fs, dir); });
   return wf::make(l.graph, l.work, fs, runner, opt, std::cout);
 }
 

@@ -1775,13 +1775,16 @@ TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint
   CHECK(checkpoint_dir(accepted, w, c) == w.partial() + "/" + b);
   CHECK(checkpoint_dir(g, w, c) == w.partial_dir(t));
   // A task with a checkpoint of its own keeps it.
+  fs.make_dirs(w.partial_dir(t));
   fs.write_atomic(w.partial_dir(t) + "/task.json", task_json(g, c, w).dump());
   fs.write_atomic(w.partial_dir(t) + "/checkpoint.json", "{}");
   TaskGraph own = g;
   accept_older_code(own, w, fs, {"reversal"});
   CHECK(own.accepted_checkpoint.empty());
   fs.remove_all(w.partial_dir(t) + "/checkpoint.json");  // (its task.json stays: replaced)
-  // The older task's lock held (a process of it still runs): left to it, nothing moved.
+  auto local = [&](const std::string& d) { return local_in_use(fs, d); };
+  // The older task's lock held (a process of it still runs), or a Slurm job record this
+  // executor cannot ask about: refused, naming it, and nothing moved (it would run twice).
   {
     TaskGraph busy = accepted;
     const WorkLock held(w.partial() + "/" + b + ".lock", "task");
@@ -1790,39 +1793,56 @@ TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint
                                                 ") as a task of older reversal code, " +
                                                 "whose checkpoint is accepted (oldest, in ",
                                             0) == 0);
-    const TakeOver r = adopt_accepted_checkpoints(busy, w, fs, lock_in_use);
-    CHECK(r.taken == 0);
-    REQUIRE(r.left.size() == 1);
-    CHECK_THAT(r.left[0],
-               Catch::Contains("is in use (its task process: " + std::to_string(::getpid())) &&
-                   Catch::EndsWith("left to it"));
+    CHECK_THROWS_WITH(adopt_accepted_checkpoints(busy, w, fs, local),
+                      Catch::Contains("checkpoints of older code are in use") &&
+                          Catch::Contains("reversal " + t.label + ": " + w.partial() + "/" + b +
+                                          " (its task process: " + std::to_string(::getpid())));
     CHECK(fs.exists(w.partial() + "/" + b + "/checkpoint.json"));
+    CHECK_FALSE(fs.exists(w.partial() + "/" + b + "/" + kAcceptedCheckpointFile));
+  }
+  {
+    TaskGraph queued = accepted;
+    fs.write_atomic(w.partial() + "/" + b + "/slurm.json", R"({"job": "41"})");
+    CHECK_THROWS_WITH(adopt_accepted_checkpoints(queued, w, fs, local),
+                      Catch::Contains("(it has Slurm job 41, which this executor cannot ask "
+                                      "about: use --executor slurm)"));
+    // The Slurm executor asks Slurm: a job that has ended is no use.
+    const TakeOver ended =
+        adopt_accepted_checkpoints(queued, w, fs, [](const std::string&) { return std::string(); });
+    CHECK(ended.taken == 1);
+    CHECK_FALSE(fs.exists(w.partial_dir(t) + "/slurm.json"));  // the task runs as itself
+    // (put back as it was, for what follows)
+    fs.rename(w.partial_dir(t), w.partial() + "/" + b);
+    fs.remove_all(w.partial() + "/" + b + "/" + kAcceptedCheckpointFile);
+    fs.make_dirs(w.partial_dir(t));
+    fs.write_atomic(w.partial_dir(t) + "/task.json", task_json(g, c, w).dump());
   }
   // What changed since the graph was read is seen: the task has a checkpoint of its own
-  // now, or runs (in_use, a Slurm job of its own), or the older directory is gone.
+  // now, or a process or job of its own, or the older directory is gone.
   {
     TaskGraph late = accepted;
     fs.write_atomic(w.partial_dir(t) + "/checkpoint.json", "{}");
-    const TakeOver own = adopt_accepted_checkpoints(late, w, fs, lock_in_use);
+    const TakeOver own = adopt_accepted_checkpoints(late, w, fs, local);
     CHECK(own.taken == 0);
     REQUIRE(own.left.size() == 1);
     CHECK_THAT(own.left[0], Catch::EndsWith("is not needed: the task has a checkpoint of its own"));
     fs.remove_all(w.partial_dir(t) + "/checkpoint.json");
     late = accepted;
     const TakeOver runs = adopt_accepted_checkpoints(late, w, fs, [&](const std::string& d) {
-      return d == w.partial_dir(t) ? std::string("its Slurm job 7, RUNNING") : std::string();
+      return d == w.partial_dir(t) ? std::string("its Slurm job 7, PENDING") : std::string();
     });
     CHECK(runs.taken == 0);
     REQUIRE(runs.left.size() == 1);
-    CHECK_THAT(runs.left[0], Catch::EndsWith("the task runs (its Slurm job 7, RUNNING)"));
+    CHECK_THAT(runs.left[0],
+               Catch::EndsWith("the task has one of its own (its Slurm job 7, PENDING)"));
     late = accepted;
     late.accepted_checkpoint.at(c).dir = "vanished";
-    const TakeOver gone = adopt_accepted_checkpoints(late, w, fs, lock_in_use);
+    const TakeOver gone = adopt_accepted_checkpoints(late, w, fs, local);
     REQUIRE(gone.left.size() == 1);
     CHECK_THAT(gone.left[0], Catch::EndsWith("/vanished is gone"));
   }
   // The take-over: the older directory becomes the task's own, naming what it came from.
-  const TakeOver took = adopt_accepted_checkpoints(accepted, w, fs, lock_in_use);
+  const TakeOver took = adopt_accepted_checkpoints(accepted, w, fs, local);
   CHECK(took.taken == 1);
   CHECK(took.left.empty());
   CHECK(accepted.accepted_checkpoint.empty());

@@ -3,7 +3,7 @@
 # tasks all end up done, with outputs byte-identical to the local executor's; a second make
 # while the jobs are queued submits nothing; a failing array element is shown by status with
 # its log, its dependants are cancelled by Slurm, and a later make resubmits exactly those;
-# --accept-code leaves an older build's checkpoint whose job is queued to that job.
+# --accept-code takes an older build's checkpoint over only once its job is no longer queued.
 # Runs only with GRANFLOW_TEST_SLURM=1 (else exit 77: skipped). Uses the cluster of
 # SLURM_CONF if it answers; otherwise starts one of its own (scripts/slurm-local/start.sh in
 # a temporary directory) and stops it at exit.
@@ -109,8 +109,10 @@ same_outputs local slurm && ok || bad "outputs through Slurm differ from the loc
 "$gf" make "$smoke" --executor slurm --work slurm | grep -q "nothing to do" && ok || bad "make after all done"
 
 # --accept-code and a job of an older build: an unfinished chunk of older code (its task
-# under another code identity, a checkpoint) whose Slurm job is still queued is left to it,
-# with a line saying so; the chunk is submitted as itself, and its dependants run.
+# under another code identity, a checkpoint) whose Slurm job is still queued is not taken
+# over (the chunk would run twice at once): make is refused, naming the job, and submits
+# nothing. Once that job is cancelled, make takes the checkpoint over and the study ends as
+# the local executor's.
 cp -a local acc
 chunk=$(ls -d acc/tasks/reversal-S_P_e_20_r0_c1-* | head -1)
 older=acc/partial/$(basename "${chunk%-*}")-000000000000
@@ -125,12 +127,20 @@ echo '{"cycles_done": 1, "cpu_seconds": 1}' >"$older/checkpoint.json"
 rm -rf "$chunk" acc/tasks/aggregate-S_P_e_20-* acc/tasks/fit-* acc/tasks/report-*
 held=$(sbatch --parsable --hold -p debug --wrap true)
 echo "{\"job\": \"$held\"}" >"$older/slurm.json"
-"$gf" make "$smoke" --executor slurm --work acc --accept-code reversal >acc.log 2>&1 && ok ||
-  { bad "slurm make --accept-code"; cat acc.log; }
-grep -q "^granflow make: --accept-code: reversal S/P_e=20/r0/c1: the checkpoint of older code in .*-000000000000 is in use (its Slurm job $held, PENDING); left to it" acc.log &&
-  [ -f "$older/checkpoint.json" ] && grep -q '^submitted reversal S/P_e=20/r0/c1 ' acc.log && ok ||
-  { bad "a checkpoint whose older job is queued was not left to it"; cat acc.log; }
+"$gf" make "$smoke" --executor slurm --work acc --accept-code reversal >acc.log 2>&1
+code=$?
+[ $code = 2 ] && grep -q "reversal S/P_e=20/r0/c1: .*-000000000000 (its Slurm job $held, PENDING)" acc.log &&
+  ! grep -q '^submitted ' acc.log && [ ! -e "$older/accepted_checkpoint.json" ] && ok ||
+  { bad "a checkpoint whose older job is queued was not refused (exit $code)"; cat acc.log; }
 scancel "$held"
+for _ in $(seq 50); do
+  squeue -h -j "$held" -t PENDING,RUNNING 2>/dev/null | grep -q . || break
+  sleep 0.2
+done
+"$gf" make "$smoke" --executor slurm --work acc --accept-code reversal >acc.log 2>&1 &&
+  grep -q "took over 1 checkpoint(s) of older code" acc.log && [ ! -e "$older" ] &&
+  grep -q '^submitted reversal S/P_e=20/r0/c1 ' acc.log && ok ||
+  { bad "the checkpoint was not taken over once the older job was cancelled"; cat acc.log; }
 settle "$smoke" acc || bad "the --accept-code jobs still queued or running after 300 s"
 same_outputs local acc && ok || bad "outputs of the study made on with --accept-code differ"
 

@@ -157,9 +157,10 @@ std::optional<Checkpoint> read_checkpoint(const std::string& dir, FileSystem& fs
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granflow task: the checkpoint in %s is damaged (%s); starting over\n",
                  dir.c_str(), e.what());
-    remove_checkpoints(dir, fs);
-    // (a checkpoint of older code taken over and refused: the work is not resumed from it)
+    // (a checkpoint of older code taken over and refused: the work is not resumed from it;
+    // removed first, as a kill between the two must not leave it naming no checkpoint)
     fs.remove_all(dir + "/" + kAcceptedCheckpointFile);
+    remove_checkpoints(dir, fs);
     return std::nullopt;
   }
 }

@@ -483,25 +483,40 @@ std::string checkpoint_dir(const TaskGraph& g, const Workspace& w, std::size_t i
 TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs,
                                     const std::function<std::string(const std::string&)>& in_use) {
   TakeOver r;
+  // First every check, then every move: a refusal leaves everything as it was.
+  std::vector<std::size_t> go;
+  std::string busy;
   for (const auto& [i, older] : g.accepted_checkpoint) {
     const Task& t = g.tasks[i];
     const std::string from = w.partial() + "/" + older.dir, to = w.partial_dir(t);
     const std::string what = t.kind + " " + t.label + ": the checkpoint of older code in " + from;
-    // What held when the graph was read may not hold now: the older task may have ended or
-    // still run, the task itself may have run since (a Slurm job of its own).
+    // What held when the graph was read may not hold now: the older task may have ended,
+    // the task itself may have a checkpoint or a process or job of its own by now.
     if (!fs.exists(from + "/checkpoint.json") || !fs.exists(from + "/task.json")) {
       r.left.push_back(what + " is gone");
       continue;
     }
-    if (const std::string busy = in_use(from); !busy.empty()) {
-      r.left.push_back(what + " is in use (" + busy + "); left to it");
+    if (const std::string own = in_use(to); !own.empty() || fs.exists(to + "/checkpoint.json")) {
+      r.left.push_back(what + " is not needed: the task has " +
+                       (own.empty() ? "a checkpoint of its own" : "one of its own (" + own + ")"));
       continue;
     }
-    if (const std::string busy = in_use(to); !busy.empty() || fs.exists(to + "/checkpoint.json")) {
-      r.left.push_back(what + " is not needed: the task " +
-                       (busy.empty() ? "has a checkpoint of its own" : "runs (" + busy + ")"));
-      continue;
-    }
+    if (const std::string by = in_use(from); !by.empty())
+      busy += "\n  " + t.kind + " " + t.label + ": " + from + " (" + by + ")";
+    else
+      go.push_back(i);
+  }
+  if (!busy.empty())
+    throw InputError(
+        "--accept-code: these checkpoints of older code are in use, and their tasks would run "
+        "twice at once; make again once they have ended (or cancel them), or leave these "
+        "tasks out of the targets:" +
+        busy);
+  for (const std::size_t i : go) {
+    const TaskGraph::OlderCheckpoint& older = g.accepted_checkpoint.at(i);
+    const std::string from = w.partial() + "/" + older.dir, to = w.partial_dir(g.tasks[i]);
+    // Both task locks held across the move: no process can start on either meanwhile.
+    const WorkLock hold_from(from + ".lock", "task " + from), hold_to(to + ".lock", "task " + to);
     // The older tasks it holds work of, this one last (one named already was a take-over
     // stopped before its rename: named once).
     json entries = json::array();
@@ -518,7 +533,7 @@ TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem
                        {"at", now_iso8601()}});
     fs.write_atomic(from + "/" + kAcceptedCheckpointFile,
                     json({{"format", 1}, {"from", entries}}).dump(2) + "\n");
-    // The older task's Slurm job (not live: in_use says so) ran the older directory, not
+    // The older task's Slurm job (not live: in_use said so) ran the older directory, not
     // this task; the task is submitted as itself.
     if (fs.exists(from + "/slurm.json")) fs.remove_all(from + "/slurm.json");
     if (fs.exists(to)) fs.remove_all(to);  // (no checkpoint there, nothing running)
@@ -530,9 +545,15 @@ TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem
   return r;
 }
 
-std::string lock_in_use(const std::string& dir) {
+std::string local_in_use(const FileSystem& fs, const std::string& dir) {
   const std::string holder = lock_holder(dir + ".lock");
-  return holder.empty() ? "" : "its task process: " + holder;
+  if (!holder.empty()) return "its task process: " + holder;
+  if (!fs.exists(dir + "/slurm.json")) return "";
+  const json r = json::parse(fs.read(dir + "/slurm.json"), nullptr, false);
+  return "it has Slurm job " +
+         (r.is_object() && r.contains("job") && r["job"].is_string() ? r["job"].get<std::string>()
+                                                                     : std::string("?")) +
+         ", which this executor cannot ask about: use --executor slurm";
 }
 
 namespace {

@@ -111,20 +111,22 @@ struct TakeOver {
 };
 
 /// What `make --accept-code` does with TaskGraph::accepted_checkpoint (under the work
-/// directory's lock, after stop_leftover_tasks and a fresh accept_older_code, before
-/// anything runs; limited to the tasks it is to run): each older task's partial directory
-/// is renamed to its accepting task's (whose own, if there, holds no checkpoint and goes),
-/// with kAcceptedCheckpointFile naming the older task, written first (and the older task's
-/// Slurm job record removed: the task is submitted as itself). One whose older directory
-/// is gone or in use (\a in_use says by what: its task process, a live Slurm job), or whose
-/// task now has a checkpoint of its own or runs, is left, with a line saying why. The
-/// take-over is for good: the task resumes from there with or without --accept-code
-/// afterwards. Clears the map.
+/// directory's lock, after a fresh accept_older_code, before anything runs; limited to the
+/// tasks it is to run): each older task's partial directory is renamed to its accepting
+/// task's (whose own, if there, holds no checkpoint and goes), with both task locks held and
+/// kAcceptedCheckpointFile naming the older task written first (and the older task's Slurm
+/// job record removed: the task is submitted as itself). One whose older directory is gone,
+/// or whose task has a checkpoint, process or job of its own by now, is left, with a line
+/// saying why. If any older directory is still in use (\a in_use says by what: its task
+/// process, a live Slurm job), nothing is moved and InputError lists them: the task would
+/// run twice at once. The take-over is for good: the task resumes from there with or
+/// without --accept-code afterwards. Clears the map.
 TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs,
                                     const std::function<std::string(const std::string&)>& in_use);
 
-/// in_use for the local executor: the holder of a partial directory's lock ("" if free).
-std::string lock_in_use(const std::string& dir);
+/// in_use for the local executor: the holder of a partial directory's lock, or its Slurm
+/// job record (which only --executor slurm can ask Slurm about); "" if neither.
+std::string local_in_use(const FileSystem& fs, const std::string& dir);
 
 /// The partial directory whose checkpoint task \a i resumes from: an accepted one of older
 /// code, else its own.
