@@ -1715,7 +1715,7 @@ TEST_CASE("code identities: a code change reruns its kinds, --accept-code keeps 
   CHECK_FALSE(damaged.accepted_code.count(0));
 }
 
-TEST_CASE("--accept-code resumes an unfinished task from older code's checkpoint",
+TEST_CASE("make --accept-code resumes an unfinished task from older code's checkpoint",
           "[workflow][graph]") {
   granflow::test::FakeFileSystem fs;
   FakeRunner runner(fs);
