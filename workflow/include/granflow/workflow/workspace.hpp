@@ -132,9 +132,10 @@ std::string local_in_use(const FileSystem& fs, const std::string& dir);
 /// code, else its own.
 std::string checkpoint_dir(const TaskGraph& g, const Workspace& w, std::size_t i);
 
-/// The builds whose work a task in partial directory \a dir rests on, this one last: those
-/// its checkpoint carries (each checkpoint carries its predecessor's forward; null for one
-/// written before checkpoints named their builds), and build_info() if not among them.
+/// The builds whose work a task in partial directory \a dir rests on: those its checkpoint
+/// carries (each checkpoint carries its predecessor's forward; null for one written before
+/// checkpoints named their builds), then build_info(), the build that goes on (moved last
+/// if it was among them).
 nlohmann::json builds_so_far(const std::string& dir, const FileSystem& fs);
 
 /// The task description a task process reads from its partial directory.
