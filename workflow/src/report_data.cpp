@@ -41,7 +41,7 @@ json task_of(const std::string& dir, const FileSystem& fs) {
 
 /// The axes of one state point, from its preparation's parameters.
 struct Axes {  // NOLINT(bugprone-exception-escape): json's noexcept move
-  json prep;  ///< the prepare task's params
+  json prep;   ///< the prepare task's params
   double height = std::nan("");
   json half_period;  ///< the fit's (the study's protocol)
 };
@@ -126,12 +126,11 @@ void write_tidy_data(const std::vector<std::string>& fit_dirs, const std::string
                 pair(sp.mu_c) + "," + pair(sp.i_c) + "," + cell(sp.maximum.time) + "," +
                 (usable1 ? pair(sp.tau1.fit.tau) : "nan,nan") + "," +
                 (usable2 ? pair(sp.tau2.fit.tau) : "nan,nan") + "," +
-                (usable2 ? pair(sp.tau2.fit.offset) : "nan,nan") + "," +
-                pair(sp.i_c_at_maximum);
-      for (auto member : {&analysis::LawDepartures::mu_first, &analysis::LawDepartures::mu_second,
-                          &analysis::LawDepartures::phi_second,
-                          &analysis::LawDepartures::phi_relaxation,
-                          &analysis::LawDepartures::mu_relaxation}) {
+                (usable2 ? pair(sp.tau2.fit.offset) : "nan,nan") + "," + pair(sp.i_c_at_maximum);
+      for (auto member :
+           {&analysis::LawDepartures::mu_first, &analysis::LawDepartures::mu_second,
+            &analysis::LawDepartures::phi_second, &analysis::LawDepartures::phi_relaxation,
+            &analysis::LawDepartures::mu_relaxation}) {
         const analysis::BootstrapEstimate* b =
             sp.second_phase ? &(sp.second_phase->departures.*member) : nullptr;
         points += "," + (b ? pair({b->value, b->standard_error}) : std::string("nan,nan"));

@@ -70,9 +70,9 @@ struct SteadyLawFits {
 };
 
 /// mu(I) over the points in range and those marked mu_only, phi_c(I_c), phi_c(I_c with the
-/// mean normal stress) and phi_G(I_G) over the points in range. The errors of I enter as effective variances,
-/// sigma^2 = sigma_y^2 + (dy/dI sigma_I)^2 at the slope of a first fit (Orear, Am. J. Phys.
-/// 50, 912 (1982)): I_c and I_G come from the same noisy half periods as y.
+/// mean normal stress) and phi_G(I_G) over the points in range. The errors of I enter as effective
+/// variances, sigma^2 = sigma_y^2 + (dy/dI sigma_I)^2 at the slope of a first fit (Orear, Am. J.
+/// Phys. 50, 912 (1982)): I_c and I_G come from the same noisy half periods as y.
 SteadyLawFits fit_steady_laws(const std::vector<SteadyLawPoint>& points);
 
 }  // namespace granflow::analysis

@@ -23,8 +23,8 @@ void run_task(const std::string& partial_dir, FileSystem& fs);
 ShearSpec steady_shear_spec(double strain, std::size_t bins);
 
 /// The environment variable that sets the wall time between two checkpoints of a steady
-/// or prepare task, in seconds (default 600; 0 checkpoints at every chance, every 1000 steps). What a
-/// kill can lose; results do not depend on it.
+/// or prepare task, in seconds (default 600; 0 checkpoints at every chance, every 1000 steps). What
+/// a kill can lose; results do not depend on it.
 inline constexpr const char* kCheckpointSecondsVariable = "GRANFLOW_CHECKPOINT_SECONDS";
 /// Its value, 600 if it is unset; InputError naming it and what is allowed if it is not a
 /// number of seconds in [0, 1e9].
