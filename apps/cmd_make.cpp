@@ -203,16 +203,15 @@ int cmd_make(const std::vector<std::string>& args) {
     // In use: its task process, or a Slurm job of the older build that is still queued or
     // running (it would run the older directory).
     take_over_checkpoints(l, fs, opt.targets, [&](const std::string& dir) {
-      std::string busy = wf::lock_holder(dir + ".lock");
-      if (!busy.empty()) return "its task process: " + busy;
-      if (!fs.exists(dir + "/slurm.json")) return busy;
-      const nlohmann::json r = nlohmann::json::parse(fs.read(dir + "/slurm.json"), nullptr, false);
-      if (!r.is_object() || !r.contains("job") || !r["job"].is_string()) return busy;
-      const std::string job = r["job"].get<std::string>();
-      const auto known = slurm.query({job});
-      if (known.count(job) && known.at(job).live())
-        busy = "its Slurm job " + job + ", " + known.at(job).slurm_state;
-      return busy;
+      const std::string holder = wf::lock_holder(dir + ".lock");
+      if (!holder.empty()) return "its task process: " + holder;
+      const std::optional<std::string> job = wf::recorded_slurm_job(fs, dir);
+      if (!job) return std::string();
+      const auto known = slurm.query({*job});
+      const auto it = known.find(*job);
+      return it != known.end() && it->second.live()
+                 ? "its Slurm job " + *job + ", " + it->second.slurm_state
+                 : std::string();
     });
     return wf::make_slurm(l.graph, l.work, fs, slurm, profile, opt, std::cout);
   }

@@ -65,15 +65,6 @@ long replica_of(const Task& t) {
   return std::stol(m[1].str());
 }
 
-std::optional<json> read_json(const FileSystem& fs, const std::string& path) {
-  if (!fs.exists(path)) return std::nullopt;
-  try {
-    return json::parse(fs.read(path));
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 std::string describe(const JobInfo& j) {
   std::string s = "job " + j.id + " " + (j.slurm_state.empty() ? "?" : j.slurm_state);
   if (!j.reason.empty() && j.reason != "None") s += " (" + j.reason + ")";
@@ -93,10 +84,10 @@ std::vector<std::optional<TaskJob>> task_jobs(const TaskGraph& g, const Workspac
   for (std::size_t i = 0; i < g.tasks.size(); ++i) {
     if (i < status.size() && status[i].up_to_date()) continue;
     const std::string dir = w.partial_dir(g.tasks[i]);
-    const auto record = read_json(fs, dir + "/slurm.json");
-    if (!record || !record->contains("job") || !(*record)["job"].is_string()) continue;
+    const std::optional<std::string> job = recorded_slurm_job(fs, dir);
+    if (!job) continue;
     TaskJob j;
-    j.id = (*record)["job"].get<std::string>();
+    j.id = *job;
     j.info.id = j.id;
     j.log = dir + "/log.txt";
     ids.push_back(j.id);

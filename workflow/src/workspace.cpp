@@ -23,6 +23,14 @@ namespace {
 
 using json = nlohmann::json;
 
+/// The pid and host a task's lock file names while a process holds it; empty if free.
+std::pair<std::string, std::string> lock_pid_host(const std::string& lock) {
+  std::istringstream holder(lock_holder(lock));
+  std::string pid, host;
+  holder >> pid >> host;
+  return {pid, host};
+}
+
 /// Differences between two parameter objects, as "a.b: x -> y" (first few).
 std::string differences(const json& before, const json& now, const std::string& prefix = "") {
   std::string out;
@@ -171,9 +179,7 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
     }
     if (const auto older = g.accepted_checkpoint.find(i); older != g.accepted_checkpoint.end()) {
       const std::string from = w.partial() + "/" + older->second.dir;
-      std::istringstream holder(lock_holder(from + ".lock"));
-      std::string pid, host;
-      holder >> pid >> host;
+      const auto [pid, host] = lock_pid_host(from + ".lock");
       const std::string where = older->second.code.substr(0, 12) + ", in " + from + ")";
       s = {TaskState::kIncomplete,
            pid.empty() ? "incomplete: resumes from the checkpoint of older " + t.kind +
@@ -184,9 +190,7 @@ std::vector<TaskStatus> scan(const TaskGraph& g, const Workspace& w, const FileS
     }
     if (fs.exists(w.partial_dir(t) + "/task.json")) {
       const bool checkpoint = fs.exists(w.partial_dir(t) + "/checkpoint.json");
-      std::istringstream holder(lock_holder(w.partial_dir(t) + ".lock"));
-      std::string pid, host;
-      holder >> pid >> host;
+      const auto [pid, host] = lock_pid_host(w.partial_dir(t) + ".lock");
       // A task that failed says so (make writes failed.json when its process exits non-zero);
       // only a task that was stopped from outside was "interrupted".
       std::string failed;
@@ -545,14 +549,23 @@ TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem
   return r;
 }
 
+std::optional<std::string> recorded_slurm_job(const FileSystem& fs, const std::string& dir) {
+  if (!fs.exists(dir + "/slurm.json")) return std::nullopt;
+  json r;
+  try {
+    r = json::parse(fs.read(dir + "/slurm.json"));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (!r.is_object() || !r.contains("job") || !r["job"].is_string()) return std::nullopt;
+  return r["job"].get<std::string>();
+}
+
 std::string local_in_use(const FileSystem& fs, const std::string& dir) {
   const std::string holder = lock_holder(dir + ".lock");
   if (!holder.empty()) return "its task process: " + holder;
   if (!fs.exists(dir + "/slurm.json")) return "";
-  const json r = json::parse(fs.read(dir + "/slurm.json"), nullptr, false);
-  return "it has Slurm job " +
-         (r.is_object() && r.contains("job") && r["job"].is_string() ? r["job"].get<std::string>()
-                                                                     : std::string("?")) +
+  return "it has Slurm job " + recorded_slurm_job(fs, dir).value_or("?") +
          ", which this executor cannot ask about: use --executor slurm";
 }
 

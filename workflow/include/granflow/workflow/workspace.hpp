@@ -8,6 +8,7 @@
 ///   work/<study>/lock             the running `granflow make` (pid, host, start).
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -123,6 +124,10 @@ struct TakeOver {
 /// without --accept-code afterwards. Clears the map.
 TakeOver adopt_accepted_checkpoints(TaskGraph& g, const Workspace& w, FileSystem& fs,
                                     const std::function<std::string(const std::string&)>& in_use);
+
+/// The Slurm job a partial directory's slurm.json records (the executor's last submission of
+/// its task); nullopt if none or unreadable.
+std::optional<std::string> recorded_slurm_job(const FileSystem& fs, const std::string& dir);
 
 /// in_use for the local executor: the holder of a partial directory's lock, or its Slurm
 /// job record (which only --executor slurm can ask Slurm about); "" if neither.
