@@ -386,6 +386,36 @@ TEST_CASE("a bad phi_G range is refused naming the key", "[fit][manifest]") {
                     Catch::Contains("/analysis/tail_asymptote") && Catch::Contains("fit|plateau"));
 }
 
+TEST_CASE("a state point at or beyond the fitted phi*_G enters neither tau law", "[fit]") {
+  // The densest synthetic point's phi_G moved past phi*_G (a dense-end target can land there,
+  // phi*_G being extrapolated to I_G -> 0): it has no distance to phi*_G. Both laws leave it
+  // out with the reason, and the tau_2 law, whose (phi*_G - phi_G)^(3/2) is undefined there,
+  // is still fitted over the other points (before: the whole law failed, and the tau_1 law
+  // took a negative distance).
+  FakeFileSystem fs = synthetic_work();
+  const json analysis = {{"bootstrap", 0}, {"phi_G_range", {0.767, 0.82}}};
+  const json before = run_fits(analysis, fs);
+  const std::string path = "/w/tasks/aggregate-5/steady.json";
+  AggregateSteady d = aggregate_steady_from_json(json::parse(fs.read(path)), path);
+  d.steady.global.phi_G = {0.815, 1e-5};  // in the phi_G range: only phi*_G leaves it out
+  fs.write_atomic(path, to_json(d).dump());
+  const json f = run_fits(analysis, fs);
+  const double phi_star_g = value(f["steady"]["phi_G_of_I_G"]["phi_star_G"]);
+  REQUIRE(phi_star_g < 0.815);  // the line takes it up in part
+  const json& sp = f["state_points"][5];
+  CHECK(sp["in_laws"] == false);
+  INFO(sp["not_in_laws"]);
+  CHECK(sp["not_in_laws"].get<std::string>().find("beyond phi*_G") != std::string::npos);
+  CHECK(sp["tau2"]["quality"]["usable"] == true);  // its own fits stay
+  for (const char* law : {"tau1_vs_distance", "tau2_vs_distance_3_2"}) {
+    INFO(law);
+    const json& l = f["laws"][law];
+    CHECK(l["quality"]["usable"] == true);
+    CHECK(l["quality"]["points"].get<int>() ==
+          before["laws"][law]["quality"]["points"].get<int>() - 1);
+  }
+}
+
 TEST_CASE("steady-only state points enter the steady laws, not the tau laws", "[fit]") {
   // Two more points, exactly on the synthetic truth (SyntheticPoint's phi* and m, the
   // paper's mu(I), phi_G = kPhiStarG - kMG I_G), with no half periods: an aggregate of a

@@ -477,9 +477,14 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     // before the next reversal. A state point that breaks it keeps its own fits but enters
     // neither law (its next reversal starts from an unrelaxed state); so does one outside
     // the phi_G range.
+    // Nor does one at or beyond the fitted phi*_G (a dense-end target can land there, as
+    // phi*_G is extrapolated to I_G -> 0): it has no distance to phi*_G, and
+    // (phi*_G - phi_G)^(3/2) is undefined. Left in, it would fail the whole tau_2 law and give
+    // the tau_1 law a negative distance.
     const an::ExponentialFit& tail = rel.fits.tau2;
     const bool complete = !tail.quality.usable() || 10.0 * tail.tau.value <= half;
-    sp.in_laws = complete && in_range;
+    const bool below = !phig_fit.quality.usable() || p.phi_g.value < phig_fit.phi_max.value;
+    sp.in_laws = complete && in_range && below;
     if (!complete) {
       char why[128];
       std::snprintf(why, sizeof why, "half period %g < 10 tau_2 = %.3g: relaxation incomplete",
@@ -489,13 +494,18 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
       char why[128];
       std::snprintf(why, sizeof why, "phi_G outside the fit range [%g, %g]", range_lo, range_hi);
       sp.not_in_laws = why;
+    } else if (!below) {
+      char why[128];
+      std::snprintf(why, sizeof why, "phi_G = %.5g at or beyond phi*_G = %.5g: no distance to it",
+                    p.phi_g.value, phig_fit.phi_max.value);
+      sp.not_in_laws = why;
     }
-    if (complete && in_range && rel.fits.tau1.quality.usable()) {
+    if (sp.in_laws && rel.fits.tau1.quality.usable()) {
       t1_phig.push_back(p.phi_g.value);
       t1.push_back(tau1.value);
       t1e.push_back(tau1.error);
     }
-    if (complete && in_range && tail.quality.usable()) {
+    if (sp.in_laws && tail.quality.usable()) {
       t2_phig.push_back(p.phi_g.value);
       t2.push_back(tau2.value);
       t2e.push_back(tau2.error);
