@@ -248,6 +248,49 @@ TEST_CASE("the report of a fixed dataset equals its versioned reference", "[repo
   fs::remove_all(tmp);
 }
 
+TEST_CASE("paper_reference chooses the paper's values beside the fits, and none prints none",
+          "[report]") {
+  // The fixture's fit (cell S) against the paper's H2 (phi* = 0.818, data/paper-reference.json)
+  // and against none: no paper value in the steady fits' table, no fidelity table, and no
+  // paper curve in figs. 3a and 3b (before: "none" still printed H1's values and curves).
+  const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("granflow-paper-reference-test-" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "work");
+  fs::copy(data + "/study/tasks", tmp / "work" / "tasks", fs::copy_options::recursive);
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  const fs::path out = tmp / "reports";
+  run_in(
+      report_task(tmp, {"fit-S-fixture"}, "ref", {{"figures", false}, {"paper_reference", "H2"}}),
+      tmp);
+  const std::string h2 = read_file((out / "tables" / "fits_S.csv").string());
+  INFO(h2);
+  CHECK(h2.find("\nphi*,") != std::string::npos);
+  CHECK(h2.substr(h2.find("\nphi*,")).find(",0.818\n") != std::string::npos);
+  CHECK(fs::exists(out / "tables" / "fidelity_S.csv"));
+  run_in(report_task(tmp, {"fit-S-fixture"}, "ref",
+                     {{"figures", gnuplot}, {"paper_reference", "none"}}),
+         tmp);
+  const std::string none = read_file((out / "tables" / "fits_S.csv").string());
+  INFO(none);
+  for (const char* p : {"mu1", "mu2", "I0", "phi*", "m", "phi*_G"}) {
+    const auto at = none.find("\n" + std::string(p) + ",");
+    REQUIRE(at != std::string::npos);
+    const std::string line = none.substr(at + 1, none.find('\n', at + 1) - at - 1);
+    CHECK(line.substr(line.rfind(',')) == ",—");
+  }
+  CHECK_FALSE(fs::exists(out / "tables" / "fidelity_S.csv"));
+  if (gnuplot)
+    for (const char* f : {"mu_I_S", "phi_I_S"}) {
+      const std::string gp = read_file((out / "figures" / (std::string(f) + ".svg.gp")).string());
+      INFO(gp);
+      CHECK(gp.find("paper") == std::string::npos);
+      CHECK(gp.find("title 'steady'") != std::string::npos);  // the figure is still drawn
+    }
+  fs::remove_all(tmp);
+}
+
 TEST_CASE("with variants the report opens with a sensitivity table, state points by label",
           "[report]") {
   // The fixture's fits as the default variant and as a variant that ran only its densest

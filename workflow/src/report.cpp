@@ -111,7 +111,8 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
       const std::string name = fits.manifest_cell();
       reference = name == "H1" || name == "H2" ? name : "none";
     }
-    const json paper = paper_values(reference == "H2" ? "H2" : "H1");
+    // "none": no paper values beside the fits or in the figures (null).
+    const json paper = reference == "none" ? json() : paper_values(reference);
     for (ReportTable& t : cell_tables(fits, paper)) tables.push_back(std::move(t));
     if (reference != "none" && fits.has_reversals())
       tables.push_back(fidelity_table(fits, cell, reference));

@@ -208,17 +208,21 @@ void profiles_figure(Figures& f, const std::string& agg) {
 void trajectory_figures(Figures& f) {
   const an::MuOfIFit& mi = f.fits.steady.mu_of_i;
   const json& paper = f.paper;
+  // The paper's curves unless the study compares with no paper cell (null).
+  const bool with_paper = !paper.is_null();
   f.draw("mu_I",
-         f.common + f.labels + "set xlabel 'I_c'\nset ylabel '{/Symbol m}_c'\nmu1=" +
-             num(paper["mu1"].get<double>()) + "; mu2=" + num(paper["mu2"].get<double>()) +
-             "; I0=" + num(paper["I0"].get<double>()) + "\ng1=" + num(mi.mu1.value) +
-             "; g2=" + num(mi.mu2.value) + "; gI0=" + num(mi.i0.value) +
+         f.common + f.labels + "set xlabel 'I_c'\nset ylabel '{/Symbol m}_c'\n" +
+             (with_paper ? "mu1=" + num(paper["mu1"].get<double>()) +
+                               "; mu2=" + num(paper["mu2"].get<double>()) +
+                               "; I0=" + num(paper["I0"].get<double>()) + "\n"
+                         : std::string()) +
+             "g1=" + num(mi.mu1.value) + "; g2=" + num(mi.mu2.value) + "; gI0=" + num(mi.i0.value) +
              "\nset xrange [0:*]\nset yrange [0:*]\n" + f.each +
              "(column(1)==k && $8>0 ? $8 : NaN):6 with linespoints pt 7 ps 0.5" + f.title + ", " +
-             f.sp_file +
-             " using 1:2 with points pt 6 ps 2 lc 'black' title 'steady', mu1 + "
-             "(mu2-mu1)/(1+I0/x) "
-             "with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'" +
+             f.sp_file + " using 1:2 with points pt 6 ps 2 lc 'black' title 'steady'" +
+             (with_paper ? ", mu1 + (mu2-mu1)/(1+I0/x) with lines lw 2 lc 'black' title 'paper "
+                           "{/Symbol m}(I)'"
+                         : "") +
              (mi.quality.usable()
                   ? ", g1 + (g2-g1)/(1+gI0/x) with lines lw 2 dt 2 lc 'red' title 'granflow "
                     "fit'"
@@ -227,14 +231,16 @@ void trajectory_figures(Figures& f) {
   f.add("mu_I", "Fig. 3a: mu_c(t) against I_c(t) after the reversal over the steady mu(I)");
   const an::PackingLawFit& pi = f.fits.steady.phi_of_i;
   f.draw("phi_I",
-         f.common + f.labels + "set xlabel 'I_c'\nset ylabel '{/Symbol f}_c'\nps=" +
-             num(paper["phi_star"].get<double>()) + "; pm=" + num(paper["m"].get<double>()) +
-             "\ngs=" + num(pi.phi_max.value) + "; gm=" + num(pi.slope_m.value) +
+         f.common + f.labels + "set xlabel 'I_c'\nset ylabel '{/Symbol f}_c'\n" +
+             (with_paper ? "ps=" + num(paper["phi_star"].get<double>()) +
+                               "; pm=" + num(paper["m"].get<double>()) + "\n"
+                         : std::string()) +
+             "gs=" + num(pi.phi_max.value) + "; gm=" + num(pi.slope_m.value) +
              "\nset xrange [0:*]\n" + f.each +
              "(column(1)==k && $8>0 ? $8 : NaN):4 with linespoints pt 7 ps 0.5" + f.title + ", " +
-             f.sp_file +
-             " using 1:3 with points pt 6 ps 2 lc 'black' title 'steady', ps - pm*x with lines "
-             "lw 2 lc 'black' title 'paper {/Symbol f}(I)'" +
+             f.sp_file + " using 1:3 with points pt 6 ps 2 lc 'black' title 'steady'" +
+             (with_paper ? ", ps - pm*x with lines lw 2 lc 'black' title 'paper {/Symbol f}(I)'"
+                         : "") +
              (pi.quality.usable() ? ", gs - gm*x with lines lw 2 dt 2 lc 'red' title 'granflow fit'"
                                   : "") +
              "\n");

@@ -235,29 +235,31 @@ std::vector<ReportTable> cell_tables(const FitsDocument& fits, const json& paper
                           fit_cell(sp.tau2.fit.quality, sp.tau2.fit.offset), in_laws});
   }
   ReportTable params{"fits_" + cell,
-                     "Steady-state fits beside the paper's values, cell " + cell +
-                         " (phi(I), phi_G(I_G): the state points in the phi_G range " + range_text +
-                         "; mu(I): those" +
+                     std::string(paper.is_null() ? "Steady-state fits (no paper reference), cell "
+                                                 : "Steady-state fits beside the paper's values, "
+                                                   "cell ") +
+                         cell + " (phi(I), phi_G(I_G): the state points in the phi_G range " +
+                         range_text + "; mu(I): those" +
                          (st.loose_points_in_mu_fit ? " and the looser ones" : "") +
                          "; P = sigma_yy unless said)",
                      {"parameter", "granflow", "paper"},
                      {}};
   auto row = [&](const char* name, const an::FitQuality& fit, const an::Estimate& e,
-                 double paper_value) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", paper_value);
+                 const char* key) {
+    char buf[32] = "—";
+    if (!paper.is_null()) std::snprintf(buf, sizeof buf, "%g", paper[key].get<double>());
     params.rows.push_back({name, fit_cell(fit, e), buf});
   };
   const an::MuOfIFit& mu = st.mu_of_i;
-  row("mu1", mu.quality, mu.mu1, paper["mu1"]);
-  row("mu2", mu.quality, mu.mu2, paper["mu2"]);
-  row("I0", mu.quality, mu.i0, paper["I0"]);
-  row("phi*", st.phi_of_i.quality, st.phi_of_i.phi_max, paper["phi_star"]);
-  row("m", st.phi_of_i.quality, st.phi_of_i.slope_m, paper["m"]);
-  row("phi*_G", st.phi_g_of_i_g.quality, st.phi_g_of_i_g.phi_max, paper["phi_star_G"]);
+  row("mu1", mu.quality, mu.mu1, "mu1");
+  row("mu2", mu.quality, mu.mu2, "mu2");
+  row("I0", mu.quality, mu.i0, "I0");
+  row("phi*", st.phi_of_i.quality, st.phi_of_i.phi_max, "phi_star");
+  row("m", st.phi_of_i.quality, st.phi_of_i.slope_m, "m");
+  row("phi*_G", st.phi_g_of_i_g.quality, st.phi_g_of_i_g.phi_max, "phi_star_G");
   const an::PackingLawFit& mean_p = st.phi_of_i_mean_normal;
-  row("phi* (P = mean normal stress)", mean_p.quality, mean_p.phi_max, paper["phi_star"]);
-  row("m (P = mean normal stress)", mean_p.quality, mean_p.slope_m, paper["m"]);
+  row("phi* (P = mean normal stress)", mean_p.quality, mean_p.phi_max, "phi_star");
+  row("m (P = mean normal stress)", mean_p.quality, mean_p.slope_m, "m");
   ReportTable laws{"laws_" + cell,
                    "Relaxation-time laws and the non-local collapse, cell " + cell,
                    {"law", "slope", "intercept", "status"},
