@@ -183,6 +183,13 @@ TEST_CASE("the steady laws over state points: which point enters which law", "[a
   CHECK(f.mu_of_i.mu1.value == Approx(kPaperMuOfI.mu1).epsilon(1e-6));
   CHECK(f.mu_of_i.mu2.value == Approx(kPaperMuOfI.mu2).epsilon(1e-6));
   CHECK(f.mu_of_i.i0.value == Approx(kPaperMuOfI.i0).epsilon(1e-6));
+  // Its covariance, scaled like the errors: their squares on the diagonal, symmetric.
+  const std::array<double, 9>& c = f.mu_of_i.covariance;
+  CHECK(c[0] == Approx(f.mu_of_i.mu1.error * f.mu_of_i.mu1.error));
+  CHECK(c[4] == Approx(f.mu_of_i.mu2.error * f.mu_of_i.mu2.error));
+  CHECK(c[8] == Approx(f.mu_of_i.i0.error * f.mu_of_i.i0.error));
+  CHECK(c[5] == c[7]);
+  CHECK(c[1] == c[3]);
   CHECK(f.phi_of_i.phi_max.value == Approx(0.813).epsilon(1e-9));
   CHECK(f.phi_of_i.slope_m.value == Approx(0.28).epsilon(1e-9));
   CHECK(f.phi_of_i_mean_normal.slope_m.value == Approx(0.28).epsilon(1e-9));
@@ -191,6 +198,58 @@ TEST_CASE("the steady laws over state points: which point enters which law", "[a
   // Taken as a point in range, the loose point would pull phi(I) off its law.
   pts[pts.size() - 2].in_range = true;
   CHECK(fit_steady_laws(pts).phi_of_i.phi_max.value != Approx(0.813).epsilon(1e-6));
+}
+
+TEST_CASE("phi(I) over two cells: a phi* of each cell's own and one m", "[analysis]") {
+  // The paper's two heights (phi* = 0.813 and 0.818, m = 0.28 for both), the taller cell
+  // at higher I_c. Exact points: the common-slope fit recovers both intercepts and m; one
+  // line through both cells does not: its slope takes up part of the jump of phi* between
+  // them (m = 0.2145 here, numpy.polyfit on the same points), which is why the joint report
+  // does not pool phi(I) so.
+  const std::vector<double> i1 = linspace(0.005, 0.04, 6), i2 = linspace(0.03, 0.1, 5);
+  std::vector<double> y1, y2, e1(i1.size(), 1e-4), e2(i2.size(), 2e-4);
+  for (double i : i1) y1.push_back(0.813 - 0.28 * i);
+  for (double i : i2) y2.push_back(0.818 - 0.28 * i);
+  const CommonSlopePackingFit f = fit_packing_laws_common_slope({i1, i2}, {y1, y2}, {e1, e2});
+  REQUIRE(f.quality.usable());
+  CHECK(f.quality.points == 11);
+  CHECK(f.quality.dof == 8);
+  REQUIRE(f.phi_max.size() == 2);
+  CHECK(f.phi_max[0].value == Approx(0.813).epsilon(1e-12));
+  CHECK(f.phi_max[1].value == Approx(0.818).epsilon(1e-12));
+  CHECK(f.slope_m.value == Approx(0.28).epsilon(1e-10));
+  std::vector<double> all_i = i1, all_y = y1;
+  all_i.insert(all_i.end(), i2.begin(), i2.end());
+  all_y.insert(all_y.end(), y2.begin(), y2.end());
+  CHECK(fit_packing_law(all_i, all_y).slope_m.value == Approx(0.21448604).epsilon(1e-6));
+  // Noisy points (errors given): the errors are the weighted fit's, the intercepts' errors
+  // follow each cell's own points (the cell with more, more precise points: smaller).
+  std::vector<double> n1 = y1, n2 = y2;
+  for (std::size_t k = 0; k < n1.size(); ++k) n1[k] += (k % 2 ? 1.0 : -1.0) * 1e-4;
+  for (std::size_t k = 0; k < n2.size(); ++k) n2[k] += (k % 2 ? -1.0 : 1.0) * 2e-4;
+  const CommonSlopePackingFit g = fit_packing_laws_common_slope({i1, i2}, {n1, n2}, {e1, e2});
+  REQUIRE(g.quality.usable());
+  CHECK(g.phi_max[0].error > 0.0);
+  CHECK(g.phi_max[0].error < g.phi_max[1].error);
+  CHECK(std::abs(g.slope_m.value - 0.28) < 3.0 * g.slope_m.error);
+  // Refused: a cell without points; no spread of I within any cell (each cell's one point
+  // sets its own phi*, nothing is left for m).
+  CHECK(fit_packing_laws_common_slope({i1, {}}, {y1, {}}).quality.status ==
+        FitStatus::kTooFewPoints);
+  CHECK(fit_packing_laws_common_slope({{0.01, 0.01}, {0.05}}, {{0.81, 0.81}, {0.80}})
+            .quality.status == FitStatus::kDegenerate);
+  // From state points: only those in range enter, each in its own cell.
+  std::vector<std::vector<SteadyLawPoint>> cells(2);
+  for (std::size_t k = 0; k < i1.size(); ++k)
+    cells[0].push_back({{i1[k], 1e-4}, {}, {y1[k], 1e-5}, {}, {}, {}, true, false});
+  for (std::size_t k = 0; k < i2.size(); ++k)
+    cells[1].push_back({{i2[k], 1e-4}, {}, {y2[k], 1e-5}, {}, {}, {}, true, false});
+  cells[1].push_back({{0.3, 1e-4}, {}, {0.5, 1e-5}, {}, {}, {}, false, true});  // loose
+  const CommonSlopePackingFit c = fit_cells_packing_law(cells);
+  REQUIRE(c.quality.usable());
+  CHECK(c.quality.points == 11);
+  CHECK(c.phi_max[1].value == Approx(0.818).epsilon(1e-10));
+  CHECK(c.slope_m.value == Approx(0.28).epsilon(1e-8));
 }
 
 TEST_CASE("mu(I) with 3 points is exactly determined, fewer are refused", "[analysis]") {

@@ -422,9 +422,9 @@ TEST_CASE("with variants the report opens with a sensitivity table, state points
 TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its name",
           "[report]") {
   // The fixture's fits as cell H1, and as cell H2 with every phi_c 0.01 higher and the same
-  // collapse points. Closed forms: H2's phi* is H1's + 0.01 and m the same; the line fitted
-  // to both (equal weights) is the mean line, phi* + 0.005; the collapse fitted to the same
-  // points twice has the same a and b, and its errors (scaled by chi^2 / dof) shrink by
+  // collapse points. Closed forms: H2's phi* is H1's + 0.01 and m the same; the pooled
+  // phi(I) (a phi* per cell, one m) gives back both phi* and that m; the collapse fitted to the
+  // same points twice has the same a and b, and its errors (scaled by chi^2 / dof) shrink by
   // sqrt((n - 2) / (2 n - 2)) for its n = 9 points and 2 parameters.
   const std::string data = GRANFLOW_SOURCE_DIR "/tests/data/report";
   const fs::path tmp =
@@ -483,13 +483,16 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   std::snprintf(apart, sizeof apart, ",%.1f", 0.01 / std::hypot(phi_e, phi_e));
   const std::string phi_row = line("phi*");
   CHECK(phi_row.substr(phi_row.rfind(',')) == apart);
+  CHECK(phi_row.find(",per cell with the common m: ") != std::string::npos);
   // The pooled values, from the typed fits of the section (the table rounds them).
   std::vector<FitsDocument> docs{
       read_fits_document(files, (tmp / "work/tasks/fit-H1/fits.json").string()),
       read_fits_document(files, (tmp / "work/tasks/fit-H2/fits.json").string())};
   CHECK(docs[1].steady.phi_of_i.phi_max.value == Approx(phi + 0.01).epsilon(1e-12));
-  const analysis::SteadyLawFits pooled = pooled_steady_laws({&docs[0], &docs[1]});
-  CHECK(pooled.phi_of_i.phi_max.value == Approx(phi + 0.005).epsilon(1e-9));
+  const PooledSteadyLaws pooled = pooled_steady_laws({&docs[0], &docs[1]});
+  REQUIRE(pooled.phi_of_i.phi_max.size() == 2);
+  CHECK(pooled.phi_of_i.phi_max[0].value == Approx(phi).epsilon(1e-9));
+  CHECK(pooled.phi_of_i.phi_max[1].value == Approx(phi + 0.01).epsilon(1e-9));
   CHECK(pooled.phi_of_i.slope_m.value ==
         Approx(h1["steady"]["phi_of_I"]["m"]["value"].get<double>()).epsilon(1e-9));
   const analysis::NonlocalCollapse c = pooled_collapse_fit(
@@ -506,6 +509,7 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   std::snprintf(rise, sizeof rise, "phi*(H2) - phi*(H1),+0.005,0.01 ± %.2g,",
                 std::hypot(phi_e, phi_e));
   CHECK(across.find(rise) != std::string::npos);
+  CHECK(across.find("\nm; one slope for both heights (a phi* each),0.28,") != std::string::npos);
   CHECK(across.find("Delta mu collapses on one chi(kappa) across heights,yes,a; b of the heights "
                     "0.0 sigma apart at most") != std::string::npos);
   CHECK(across.find("one mu(I) for both heights,yes,—,not measured") != std::string::npos);
@@ -531,12 +535,24 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   // combined errors sqrt(2)), but in opposite directions, which their correlation (0.95)
   // forbids: chi^2 = d^T (C1 + C2)^-1 d = (2 2.25 + 2 2.25 1.9 + 2 2.25) / (4 - 1.9^2) = 45
   // for 2 dof, p = exp(-22.5).
+  // The same for mu(I): mu1 = 0.28 +- 0.01 in both (uncorrelated), mu2 and I0 0.15 apart
+  // each in opposite directions at errors 0.1 and correlation 0.95: chi^2 = 45 again
+  // (the same matrix scaled by 0.01), now for 3 dof, p = 9.3e-10 (scipy.stats.chi2.sf),
+  // while one by one they are 0.15 / (0.1 sqrt(2)) = 1.1 sigma apart at most.
   for (nlohmann::json* doc : {&h1, &h2}) {
     nlohmann::json& c = (*doc)["collapse"];
     c["a"]["error"] = 1.0;
     c["b"]["error"] = 1.0;
     c["a_b_covariance"] = 0.95;
+    nlohmann::json& mu = (*doc)["steady"]["mu_of_I"];
+    mu["quality"] = (*doc)["steady"]["phi_of_I"]["quality"];
+    mu["mu1"] = {{"value", 0.28}, {"error", 0.01}};
+    mu["mu2"] = {{"value", 0.85}, {"error", 0.1}};
+    mu["I0"] = {{"value", 0.36}, {"error", 0.1}};
+    mu["covariance"] = {1e-4, 0.0, 0.0, 0.0, 0.01, 0.0095, 0.0, 0.0095, 0.01};
   }
+  h2["steady"]["mu_of_I"]["mu2"]["value"] = 1.0;
+  h2["steady"]["mu_of_I"]["I0"]["value"] = 0.21;
   h2["collapse"]["a"]["value"] = h1["collapse"]["a"]["value"].get<double>() + 1.5;
   h2["collapse"]["b"]["value"] = h1["collapse"]["b"]["value"].get<double>() - 1.5;
   for (auto [name, doc] : {std::pair<std::string, nlohmann::json*>{"H1", &h1}, {"H2", &h2}})
@@ -549,6 +565,16 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   CHECK(joint.find("a; b of the heights together: chi^2 45 for 2 dof (p = 1.7e-10) with their "
                    "covariances (apart: 1.1 sigma at most)") != std::string::npos);
   CHECK(joint.find(",differs (the heights' chi apart; p < 0.05)\n") != std::string::npos);
+  CHECK(joint.find("one mu(I) for both heights,yes,mu1; mu2; I0 of the heights together: chi^2 "
+                   "45 for 3 dof (p = 9.3e-10) with their covariances (apart: 1.1 sigma at "
+                   "most),differs (the heights' mu(I) apart; p < 0.05)\n") != std::string::npos);
+  // Without a cell's covariance (a fits.json from before it): one by one, 1.1 sigma.
+  h2["steady"]["mu_of_I"].erase("covariance");
+  write_file_atomic((tmp / "work" / "tasks" / "fit-H2" / "fits.json").string(), h2.dump());
+  run_in(task, tmp);
+  CHECK(read_file((out / "tables" / "fidelity_cells.csv").string())
+            .find("one mu(I) for both heights,yes,largest difference of mu1; mu2; I0: 1.1 sigma "
+                  "(their covariance not known),agrees (within 2 sigma)\n") != std::string::npos);
   fs::remove_all(tmp);
 }
 

@@ -98,6 +98,8 @@ MuOfIFit fit_mu_of_i(const std::vector<double>& inertial_number, const std::vect
   out.mu1 = {sol.params[0], err[0]};
   out.mu2 = {sol.params[1], err[1]};
   out.i0 = {sol.params[2], err[2]};
+  if (std::isfinite(err[0]))  // standard_errors scaled it like the errors
+    for (std::size_t k = 0; k < 9; ++k) out.covariance[k] = sol.covariance[k];
   return out;
 }
 
@@ -165,6 +167,103 @@ SteadyLawFits fit_steady_laws(const std::vector<SteadyLawPoint>& points) {
   out.phi_of_i_mean_normal = packing_with_x_errors(phi_i_mean, phi_v);
   out.phi_g_of_i_g = packing_with_x_errors(g_i, g_v);
   return out;
+}
+
+CommonSlopePackingFit fit_packing_laws_common_slope(
+    const std::vector<std::vector<double>>& inertial_number,
+    const std::vector<std::vector<double>>& phi,
+    const std::vector<std::vector<double>>& phi_error) {
+  CommonSlopePackingFit out;
+  const std::size_t cells = inertial_number.size();
+  out.phi_max.assign(cells, Estimate{});
+  std::vector<double> x, y, e;
+  bool spread = false;
+  for (std::size_t k = 0; k < cells; ++k) {
+    const std::vector<double>& xk = inertial_number[k];
+    if (k >= phi.size() || phi[k].size() != xk.size() ||
+        (!phi_error.empty() && (k >= phi_error.size() || phi_error[k].size() != xk.size()))) {
+      detail::fail(out.quality, FitStatus::kInvalidInput,
+                   "cell " + std::to_string(k) + ": I, phi and their errors differ in length");
+      return out;
+    }
+    if (xk.empty()) {
+      detail::fail(out.quality, FitStatus::kTooFewPoints,
+                   "cell " + std::to_string(k) + " has no point for its phi*");
+      return out;
+    }
+    for (double v : xk) spread = spread || v != xk.front();
+    x.insert(x.end(), xk.begin(), xk.end());
+    y.insert(y.end(), phi[k].begin(), phi[k].end());
+    if (!phi_error.empty()) e.insert(e.end(), phi_error[k].begin(), phi_error[k].end());
+  }
+  if (!phi_error.empty() && e.size() != x.size()) {
+    detail::fail(out.quality, FitStatus::kInvalidInput, "phi errors for some cells only");
+    return out;
+  }
+  const std::size_t p = cells + 1;
+  out.quality = detail::check_points(x, y, e, p);
+  if (!out.quality.usable()) return out;
+  if (!spread) {
+    detail::fail(out.quality, FitStatus::kDegenerate,
+                 "I_c does not vary within any cell: the common slope is undefined");
+    return out;
+  }
+  // Columns: one indicator per cell (its phi*), then -I (m).
+  const std::size_t n = x.size();
+  std::vector<double> design(n * p, 0.0);
+  for (std::size_t k = 0, i = 0; k < cells; ++k)
+    for (std::size_t j = 0; j < inertial_number[k].size(); ++j, ++i) {
+      design[i * p + k] = 1.0;
+      design[i * p + cells] = -x[i];
+    }
+  const std::vector<double> w = detail::weights_of(e, n);
+  detail::LinearSolution sol = detail::solve_linear(design, p, y, w);
+  if (sol.rank < p) {
+    detail::fail(out.quality, FitStatus::kDegenerate,
+                 "the design of the common-slope fit is singular");
+    return out;
+  }
+  out.quality.chi_squared = sol.chi_squared;
+  const auto err = detail::standard_errors(out.quality, sol.covariance, p, !e.empty());
+  std::vector<double> model(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    model[i] = 0.0;
+    for (std::size_t c = 0; c < p; ++c) model[i] += design[i * p + c] * sol.coefficients[c];
+  }
+  detail::goodness(out.quality, y, model, w);
+  for (std::size_t k = 0; k < cells; ++k) out.phi_max[k] = {sol.coefficients[k], err[k]};
+  out.slope_m = {sol.coefficients[cells], err[cells]};
+  return out;
+}
+
+CommonSlopePackingFit fit_cells_packing_law(const std::vector<std::vector<SteadyLawPoint>>& cells) {
+  std::vector<std::vector<Estimate>> xs, ys;
+  for (const std::vector<SteadyLawPoint>& c : cells) {
+    xs.emplace_back();
+    ys.emplace_back();
+    for (const SteadyLawPoint& p : c)
+      if (p.in_range) {
+        xs.back().push_back(p.i_c);
+        ys.back().push_back(p.phi_c);
+      }
+  }
+  auto fit = [&](auto&& error_of) {
+    std::vector<std::vector<double>> x, y, e;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      x.push_back(values_of(xs[k]));
+      y.push_back(values_of(ys[k]));
+      e.emplace_back();
+      for (std::size_t i = 0; i < xs[k].size(); ++i)
+        e.back().push_back(error_of(xs[k][i], ys[k][i]));
+    }
+    return fit_packing_laws_common_slope(x, y, e);
+  };
+  const CommonSlopePackingFit first =
+      fit([](const Estimate&, const Estimate& y) { return y.error; });
+  if (!first.quality.usable()) return first;
+  const double m = first.slope_m.value;
+  return fit(
+      [m](const Estimate& x, const Estimate& y) { return std::hypot(y.error, m * x.error); });
 }
 
 }  // namespace granflow::analysis

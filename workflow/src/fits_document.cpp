@@ -342,6 +342,12 @@ nlohmann::json to_json(const FitsDocument& doc) {
       {"phi_G_range", {num(s.phi_g_range[0]), num(s.phi_g_range[1])}},
       {"loose_points_in_mu_fit", s.loose_points_in_mu_fit},
       {"delta_mu_law", s.delta_mu_law}};
+  // The covariance of (mu1, mu2, I0) when known (a document from before it has none).
+  if (std::isfinite(s.mu_of_i.covariance[0])) {
+    json c = json::array();
+    for (double v : s.mu_of_i.covariance) c.push_back(num(v));
+    out["steady"]["mu_of_I"]["covariance"] = c;
+  }
   out["state_points"] = json::array();
   for (const StatePointFit& p : doc.state_points) out["state_points"].push_back(state_point(p));
   if (doc.laws.fitted)
@@ -375,6 +381,11 @@ FitsDocument fits_document_from_json(const nlohmann::json& j, const std::string&
   doc.steady.mu_of_i.mu2 = estimate(mu["mu2"]);
   doc.steady.mu_of_i.i0 = estimate(mu["I0"]);
   doc.steady.mu_of_i.quality = quality(mu["quality"]);
+  if (mu.has("covariance")) {
+    const In c = mu["covariance"];
+    if (c.size() != 9) c.fail("is not the 9 entries of a 3 x 3 matrix");
+    for (std::size_t k = 0; k < 9; ++k) doc.steady.mu_of_i.covariance[k] = c[k].number();
+  }
   doc.steady.mu_of_i.law = {doc.steady.mu_of_i.mu1.value, doc.steady.mu_of_i.mu2.value,
                             doc.steady.mu_of_i.i0.value};
   doc.steady.phi_of_i = packing_law(s["phi_of_I"], "phi_star", "m");

@@ -2,6 +2,9 @@
 // laws per cell and over all cells, the non-local collapse per cell and pooled, the tau laws
 // per cell, and the figures that put the cells on the same axes (the paper's fig. 5 with
 // both heights; fig. 3's laws and fig. 4c's collapse across heights).
+#include <gsl/gsl_cdf.h>
+
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -30,34 +33,52 @@ std::string apart(const an::Estimate& a, const an::Estimate& b) {
   return buf;
 }
 
-/// The two heights' chi = a kappa / (1 + b |kappa|) against each other: chi^2 = d^T (C1 +
-/// C2)^-1 d for d = (a2 - a1, b2 - b1), C the fits' covariances of (a, b), 2 dof (Q =
-/// exp(-chi^2 / 2)). a and b are strongly correlated (0.96 in the quick study), so apart
-/// they say little. NaN without both covariances.
-an::FitQuality chi_difference(const an::NonlocalCollapse& x, const an::NonlocalCollapse& y) {
+/// Two fits' parameters against each other: chi^2 = d^T (C1 + C2)^-1 d for their
+/// differences d, C the fits' covariances (row-major n x n), n dof, its probability Q. Their
+/// parameters one by one say little when they are strongly correlated (a and b of the
+/// collapse: 0.96 in the quick study; mu2 and I0 of mu(I)). Not usable without both
+/// covariances (or when their sum is not positive definite).
+an::FitQuality chi_difference(const std::vector<double>& x, const std::vector<double>& y,
+                              const std::vector<double>& cx, const std::vector<double>& cy) {
   an::FitQuality q;
-  const double da = y.a.value - x.a.value, db = y.b.value - x.b.value;
-  const double saa = x.a.error * x.a.error + y.a.error * y.a.error;
-  const double sbb = x.b.error * x.b.error + y.b.error * y.b.error;
-  const double sab = x.covariance_ab + y.covariance_ab;
-  const double det = saa * sbb - sab * sab;
-  if (!std::isfinite(det) || !(det > 0.0)) {
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size());
+  Eigen::VectorXd d(n);
+  Eigen::MatrixXd c(n, n);
+  bool finite = true;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    d(i) = y[i] - x[i];
+    for (Eigen::Index j = 0; j < n; ++j) {
+      c(i, j) = cx[i * n + j] + cy[i * n + j];
+      finite = finite && std::isfinite(c(i, j));
+    }
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(c);
+  if (!finite || !d.allFinite() || llt.info() != Eigen::Success) {
     q.status = an::FitStatus::kInvalidInput;
-    q.reason = "the covariance of a and b is not known for both heights";
+    q.reason = "the covariance of the parameters is not known for both fits";
     return q;
   }
   q.status = an::FitStatus::kOk;
-  q.points = q.dof = 2;
-  q.chi_squared = (da * da * sbb - 2.0 * da * db * sab + db * db * saa) / det;
-  q.p_value = std::exp(-0.5 * q.chi_squared);
+  q.points = q.dof = static_cast<std::size_t>(n);
+  q.chi_squared = d.dot(llt.solve(d));
+  q.p_value = gsl_cdf_chisq_Q(q.chi_squared, static_cast<double>(n));
   return q;
+}
+
+/// The two heights' chi = a kappa / (1 + b |kappa|) against each other (2 dof).
+an::FitQuality chi_difference(const an::NonlocalCollapse& x, const an::NonlocalCollapse& y) {
+  auto cov = [](const an::NonlocalCollapse& c) {
+    return std::vector<double>{c.a.error * c.a.error, c.covariance_ab, c.covariance_ab,
+                               c.b.error * c.b.error};
+  };
+  return chi_difference({x.a.value, x.b.value}, {y.a.value, y.b.value}, cov(x), cov(y));
 }
 
 /// The paper's claims across heights (data/paper-reference.json), for cells named H1 and
 /// H2: one mu(I) and one m for both, phi* and phi*_G higher in the taller cell by the paper's
 /// differences, the collapse across heights, tau laws that depend on H.
 ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
-                           const an::SteadyLawFits& pooled, const an::NonlocalCollapse& collapse) {
+                           const PooledSteadyLaws& pooled, const an::NonlocalCollapse& collapse) {
   const json p1 = paper_values("H1"), p2 = paper_values("H2");
   ReportTable t{"fidelity_cells",
                 "Fidelity across heights: the paper's claims about H1 and H2 together (its "
@@ -77,7 +98,9 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
     t.rows.push_back(
         {name, fmt(p1[key].get<double>()), fit_cell(mu.quality, e),
          mu.quality.usable() ? verdict(e.value, e.error, p1[key].get<double>()) : "not measured"});
-  // The same law in both cells: their fits' parameters apart in sigma (the largest).
+  // The same law in both cells: their fits' (mu1, mu2, I0) together with their covariances
+  // (3 dof; mu2 and I0 are strongly correlated), apart in sigma one by one beside it, and
+  // alone when a cell's fits.json lacks the covariance.
   {
     const an::MuOfIFit &a = h1.steady.mu_of_i, &b = h2.steady.mu_of_i;
     double worst = an::kNaN;
@@ -86,18 +109,37 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
         const double z = std::abs(shift_in_errors(x, y));
         worst = std::isnan(worst) ? z : std::max(worst, z);
       }
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "largest difference of mu1, mu2, I0: %.1f sigma", worst);
-    t.rows.push_back({"one mu(I) for both heights", "yes", std::isfinite(worst) ? buf : "—",
-                      !std::isfinite(worst) ? "not measured"
-                      : worst <= 2.0        ? "agrees (within 2 sigma)"
-                                            : "differs"});
+    const an::FitQuality joint = std::isfinite(worst)
+                                     ? chi_difference({a.mu1.value, a.mu2.value, a.i0.value},
+                                                      {b.mu1.value, b.mu2.value, b.i0.value},
+                                                      {a.covariance.begin(), a.covariance.end()},
+                                                      {b.covariance.begin(), b.covariance.end()})
+                                     : an::FitQuality{};
+    char buf[200];
+    std::string v;
+    if (!std::isfinite(worst)) {
+      v = "not measured";
+    } else if (joint.usable()) {
+      std::snprintf(buf, sizeof buf,
+                    "mu1, mu2, I0 of the heights together: chi^2 %.3g for 3 dof (p = %.2g) with "
+                    "their covariances (apart: %.1f sigma at most)",
+                    joint.chi_squared, joint.p_value, worst);
+      v = joint.p_value >= 0.05 ? "agrees (the heights' mu(I) consistent, p >= 0.05)"
+                                : "differs (the heights' mu(I) apart, p < 0.05)";
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "largest difference of mu1, mu2, I0: %.1f sigma (their covariance not known)",
+                    worst);
+      v = worst <= 2.0 ? "agrees (within 2 sigma)" : "differs";
+    }
+    t.rows.push_back({"one mu(I) for both heights", "yes", std::isfinite(worst) ? buf : "—", v});
   }
-  const an::PackingLawFit& phi = pooled.phi_of_i;
-  t.rows.push_back(
-      {"m, both heights pooled", fmt(p1["m"].get<double>()), fit_cell(phi.quality, phi.slope_m),
-       phi.quality.usable() ? verdict(phi.slope_m.value, phi.slope_m.error, p1["m"].get<double>())
-                            : "not measured"});
+  const an::CommonSlopePackingFit& phi = pooled.phi_of_i;
+  t.rows.push_back({"m, one slope for both heights (a phi* each)", fmt(p1["m"].get<double>()),
+                    fit_cell(phi.quality, phi.slope_m),
+                    phi.quality.usable()
+                        ? verdict(phi.slope_m.value, phi.slope_m.error, p1["m"].get<double>())
+                        : "not measured"});
   auto rise = [&](const char* name, const an::PackingLawFit& a, const an::PackingLawFit& b,
                   const char* key) {
     const double paper = p2[key].get<double>() - p1[key].get<double>();
@@ -160,15 +202,19 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
 
 }  // namespace
 
-an::SteadyLawFits pooled_steady_laws(const std::vector<const FitsDocument*>& cells) {
+PooledSteadyLaws pooled_steady_laws(const std::vector<const FitsDocument*>& cells) {
   std::vector<an::SteadyLawPoint> points;
-  for (const FitsDocument* f : cells)
+  std::vector<std::vector<an::SteadyLawPoint>> per_cell;
+  for (const FitsDocument* f : cells) {
+    per_cell.emplace_back();
     for (const StatePointFit& sp : f->state_points)
-      points.push_back({sp.i_c, sp.mu_c, sp.phi_c, sp.i_c_mean_normal_stress, sp.i_g, sp.phi_g,
-                        sp.in_phi_g_range,
-                        !sp.in_phi_g_range && f->steady.loose_points_in_mu_fit &&
-                            sp.phi_g.value < f->steady.phi_g_range[0]});
-  return an::fit_steady_laws(points);
+      per_cell.back().push_back({sp.i_c, sp.mu_c, sp.phi_c, sp.i_c_mean_normal_stress, sp.i_g,
+                                 sp.phi_g, sp.in_phi_g_range,
+                                 !sp.in_phi_g_range && f->steady.loose_points_in_mu_fit &&
+                                     sp.phi_g.value < f->steady.phi_g_range[0]});
+    points.insert(points.end(), per_cell.back().begin(), per_cell.back().end());
+  }
+  return {an::fit_steady_laws(points).mu_of_i, an::fit_cells_packing_law(per_cell)};
 }
 
 an::NonlocalCollapse pooled_collapse_fit(const std::vector<std::string>& fit_dirs,
@@ -211,7 +257,7 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
       dirs.push_back(all_dirs[k]);
     }
   if (cells.size() < 2) return "";
-  const an::SteadyLawFits pooled = pooled_steady_laws(cells);
+  const PooledSteadyLaws pooled = pooled_steady_laws(cells);
   const an::NonlocalCollapse collapse = pooled_collapse_fit(dirs, fs);
   const bool pair = cells.size() == 2;
   ReportTable t{"joint_cells",
@@ -252,13 +298,17 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
       "I0",
       [&](const FitsDocument& f) { return usable(f.steady.mu_of_i.quality, f.steady.mu_of_i.i0); },
       fit_cell(mu.quality, mu.i0));
-  const an::PackingLawFit& phi = pooled.phi_of_i;
+  // phi(I) pooled: a phi* of each cell's own (the paper's heights differ by 0.005) and one m.
+  const an::CommonSlopePackingFit& phi = pooled.phi_of_i;
+  std::string phi_stars = "per cell with the common m:";
+  for (std::size_t k = 0; k < cells.size(); ++k)
+    phi_stars += (k ? "; " : " ") + pm(phi.phi_max[k], 4);
   row(
       "phi*",
       [&](const FitsDocument& f) {
         return usable(f.steady.phi_of_i.quality, f.steady.phi_of_i.phi_max);
       },
-      fit_cell(phi.quality, phi.phi_max));
+      phi.quality.usable() ? phi_stars : fit_cell(phi.quality, {}));
   row(
       "m",
       [&](const FitsDocument& f) {
@@ -418,9 +468,12 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
                                  " with lines lw 2 dt 2 lc 'red' title 'pooled fit'"
                            : std::string()) +
       mu_lines;
+  // The pooled phi(I): each cell's phi* with the common m, dashed in the cell's colour.
   if (phi.quality.usable())
-    phi_lines += ", " + line_curve(phi.phi_max.value, -phi.slope_m.value) +
-                 " with lines lw 2 dt 2 lc 'red' title 'pooled fit'";
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      phi_lines += ", " + line_curve(phi.phi_max[k].value, -phi.slope_m.value) +
+                   " with lines lw 2 dt 2 lc " + std::to_string(k + 1) +
+                   (k ? " notitle" : " title 'pooled fit (one m)'");
   draw("steady_cells",
        common +
            "set multiplot layout 1,2\nset key bottom right\nset xrange [0:*]\nset xlabel "
@@ -431,8 +484,9 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
        960, 420);
   md += figure_markdown("steady_cells",
                         "The steady mu(I) and phi(I) of every cell (one colour per cell, each "
-                        "cell's fits in its colour) with the fits over the pooled points "
-                        "(red, dashed) and the paper's mu(I) (black)");
+                        "cell's fits in its colour) with the fits over the pooled points, "
+                        "dashed: mu(I) in red, phi(I) with each cell's phi* and one m in the "
+                        "cell's colour; the paper's mu(I) in black");
   if (!ok) md += "*gnuplot failed on some of these figures; the table is complete.*\n\n";
   return md;
 }

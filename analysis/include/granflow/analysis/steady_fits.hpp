@@ -4,6 +4,7 @@
 /// packing-fraction laws phi_c = phi* - m I_c and phi_G = phi*_G - m_G I_G, and the plain
 /// straight line they and the time-scale laws rest on. Points may carry errors on the
 /// ordinate (e.g. block-average standard errors); errors on the abscissa are not used.
+#include <array>
 #include <vector>
 
 #include "granflow/analysis/derived.hpp"
@@ -30,6 +31,9 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
 struct MuOfIFit {
   MuOfI law;              ///< the fitted values (NaN when not usable)
   Estimate mu1, mu2, i0;  ///< the same with their standard errors
+  /// The covariance of (mu1, mu2, I0), row-major 3 x 3, scaled like the errors (NaN when
+  /// not known). mu2 and I0 are strongly correlated: a comparison of two fits needs it.
+  std::array<double, 9> covariance{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   FitQuality quality;
 };
 
@@ -68,6 +72,28 @@ struct SteadyLawFits {
   MuOfIFit mu_of_i;
   PackingLawFit phi_of_i, phi_of_i_mean_normal, phi_g_of_i_g;
 };
+
+/// phi_c = phi*_k - m I_c over the cells k of a study: an intercept of its own per cell and
+/// one slope for all (the paper: phi* = 0.813 (H1) and 0.818 (H2), m = 0.28 for both). One
+/// straight line through cells with different phi* would bias m whenever their I_c ranges
+/// differ.
+struct CommonSlopePackingFit {
+  std::vector<Estimate> phi_max;  ///< phi*_k, one per cell (NaN when the fit is not usable)
+  Estimate slope_m;               ///< m, common to the cells
+  FitQuality quality;
+};
+
+/// Weighted least squares (detail::solve_linear) of phi = sum_k phi*_k [point in cell k] - m I,
+/// with phi_error either empty for every cell or given for every point. Refused: a cell with
+/// no point (kTooFewPoints), no spread of I within any cell (kDegenerate: m undefined).
+CommonSlopePackingFit fit_packing_laws_common_slope(
+    const std::vector<std::vector<double>>& inertial_number,
+    const std::vector<std::vector<double>>& phi,
+    const std::vector<std::vector<double>>& phi_error = {});
+
+/// fit_packing_laws_common_slope over each cell's points in range (i_c, phi_c), with the
+/// errors of I_c as effective variances at a first fit's m, as fit_steady_laws does.
+CommonSlopePackingFit fit_cells_packing_law(const std::vector<std::vector<SteadyLawPoint>>& cells);
 
 /// mu(I) over the points in range and those marked mu_only, phi_c(I_c), phi_c(I_c with the
 /// mean normal stress) and phi_G(I_G) over the points in range. The errors of I enter as effective

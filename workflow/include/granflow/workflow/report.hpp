@@ -28,9 +28,14 @@ bool report_published(const std::string& built, const std::string& target, const
 nlohmann::json paper_values(const std::string& cell);
 
 /// The steady laws over the pooled state points of several cells (the report's joint
-/// section), each point selected for each law as its own cell's fit selected it (its phi_G
-/// range, loose points in mu(I)).
-analysis::SteadyLawFits pooled_steady_laws(const std::vector<const FitsDocument*>& cells);
+/// section): one mu(I) for all, and phi_c(I_c) with a phi* of each cell's own and one m for
+/// all (the paper's two heights: phi* 0.813 and 0.818, m = 0.28). Each point is selected for
+/// each law as its own cell's fit selected it (its phi_G range, loose points in mu(I)).
+struct PooledSteadyLaws {
+  analysis::MuOfIFit mu_of_i;
+  analysis::CommonSlopePackingFit phi_of_i;  ///< phi_max in the order of the cells
+};
+PooledSteadyLaws pooled_steady_laws(const std::vector<const FitsDocument*>& cells);
 /// chi(kappa) fitted to the first-phase points of several cells' fits (each fit task
 /// directory's collapse.csv), pooled.
 analysis::NonlocalCollapse pooled_collapse_fit(const std::vector<std::string>& fit_dirs,
