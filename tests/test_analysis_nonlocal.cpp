@@ -277,3 +277,80 @@ TEST_CASE("the bootstrap error of kappa is the spread of independent datasets",
   CHECK(one_error == Approx(one_sd).epsilon(0.25));
   CHECK(one_sd > sd);  // a single sample scatters more than the window's mean
 }
+
+TEST_CASE("the collapse's bootstrap: the fit task's estimator, with errors from the half periods",
+          "[analysis][kappa][coverage]") {
+  // Three state points, 20 samples each (t = 0.1 .. 2), kappa(t) = K exp(-t / 0.5) with
+  // K = 0.2, 0.3, 0.4, Delta mu = chi(kappa as measured) with a = 8, b = 2, and phi_c with
+  // its maximum at t = 1 (the first phase: samples 0 .. 9). Each half period's Delta mu
+  // carries an offset of its own, constant along t (sd 0.02): a state point's first-phase
+  // samples share it, so the fit's own errors, which take them as independent, are too
+  // small, while the bootstrap over half periods sees it. The reference is the spread of a
+  // over independent datasets (as for kappa above).
+  const NonlocalCollapse chi = chi_of(8.0, 2.0);
+  const double pressure = 100.0, mu = mu_of_i(kPaperMuOfI, 0.05);  // build()'s
+  BootstrapOptions b;
+  b.resamples = 60;
+  Rng rng(11);
+  const int datasets = 30;
+  const std::size_t halves = 8, samples = 20;
+  double sum = 0.0, sum2 = 0.0, boot_error = 0.0, fit_error = 0.0;
+  for (int d = 0; d < datasets; ++d) {
+    std::vector<Profiles> ps;
+    for (double amplitude : {0.2, 0.3, 0.4}) {
+      std::vector<double> kappa, dmu;
+      for (std::size_t j = 0; j < samples; ++j) {
+        kappa.push_back(amplitude * std::exp(-0.1 * static_cast<double>(j + 1) / 0.5));
+        dmu.push_back(chi.at(measured(kappa.back())));
+      }
+      Profiles p = build(kappa, dmu, halves, 1e-3, nullptr);
+      for (std::size_t h = 0; h < halves; ++h) {
+        const double offset = 0.02 * gaussian(rng);
+        for (std::size_t j = 0; j < samples; ++j) {
+          const std::size_t at = h * samples + j;
+          p.central.shear_stress.values[at] = pressure * mu * (1.0 - dmu[j] - offset);
+          const double x = (p.t[j] - 1.0) / 0.4;
+          p.central.phi_c.values[at] = 0.8 + 0.01 * std::exp(-x * x);
+        }
+      }
+      ps.push_back(std::move(p));
+    }
+    // The fit task's collapse, by hand (fit_task.cpp): estimate_relaxation, kappa_series,
+    // add_first_phase, fit_nonlocal_collapse.
+    CollapsePoints pts;
+    std::vector<CollapseSource> sources;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      const CentralRelaxation rel =
+          estimate_relaxation(ps[k].t, ps[k].central, kPaperMuOfI, kDensity);
+      REQUIRE(rel.fits.peak.quality.usable());
+      REQUIRE(rel.fits.peak.index == 9);
+      add_first_phase(pts, k, ps[k].t, kappa_series(ps[k].profiles, kDensity, 12.0),
+                      rel.series.delta_mu, rel.series.delta_mu_sem, rel.fits.peak,
+                      rel.first_phase_start);
+      sources.push_back({&ps[k].t, &ps[k].central, &ps[k].profiles, kDensity, {}});
+    }
+    const NonlocalCollapse fit = fit_nonlocal_collapse(pts);
+    REQUIRE(fit.quality.usable());
+    const CollapseBootstrap boot = bootstrap_collapse(sources, kPaperMuOfI, 12.0, {}, b);
+    REQUIRE(boot.quality.usable());
+    CHECK(boot.a == fit.a.value);  // the same estimator, bit for bit
+    CHECK(boot.b == fit.b.value);
+    CHECK(boot.resamples + boot.failed == b.resamples);
+    CHECK(std::abs(boot.covariance_ab) <= boot.a_error * boot.b_error);
+    sum += fit.a.value;
+    sum2 += fit.a.value * fit.a.value;
+    boot_error += boot.a_error / datasets;
+    fit_error += fit.a.error / datasets;
+  }
+  const double mean = sum / datasets;
+  const double sd = std::sqrt((sum2 - datasets * mean * mean) / (datasets - 1));
+  INFO("a: bootstrap error " << boot_error << ", fit error " << fit_error << ", spread " << sd
+                             << ", mean " << mean);
+  CHECK(mean == Approx(8.0).margin(3.0 * sd / std::sqrt(datasets)));
+  // The sd of 30 datasets is known to about 13 %; a bootstrap over 8 half periods is low by
+  // sqrt(7 / 8).
+  CHECK(boot_error == Approx(sd).epsilon(0.35));
+  // What the bootstrap mends: the fit's own error is half the spread here (0.068 against
+  // 0.140; the bootstrap's 0.136).
+  CHECK(fit_error < 0.7 * sd);
+}

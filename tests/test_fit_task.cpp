@@ -295,6 +295,14 @@ TEST_CASE("the fit task recovers the known answers of synthetic relaxations", "[
   const std::string collapse = fs.read("/w/partial/fit/collapse.csv");
   CHECK(static_cast<std::size_t>(std::count(collapse.begin(), collapse.end(), '\n')) ==
         1 + f["collapse"]["points"].get<std::size_t>());
+  // a and b bootstrapped over half periods: the same estimator on all of them gives the fit.
+  const json& cb = f["collapse"]["bootstrap"];
+  INFO(cb);
+  CHECK(cb["quality"]["usable"] == true);
+  CHECK(cb["a"].get<double>() == value(f["collapse"]["a"]));
+  CHECK(cb["b"].get<double>() == value(f["collapse"]["b"]));
+  CHECK(cb["resamples"].get<std::size_t>() + cb["failed"].get<std::size_t>() == 100);
+  CHECK(cb["a_error"].get<double>() > 0.0);
 }
 
 TEST_CASE("every analysis option of the manifest changes the fit task's output", "[fit]") {
@@ -312,6 +320,9 @@ TEST_CASE("every analysis option of the manifest changes the fit task's output",
   // bootstrap: the number of resamples.
   CHECK(with("bootstrap", 20)["state_points"][3]["bootstrap"]["tau2"]["resamples"] == 20);
   CHECK(with("bootstrap", 0)["state_points"][3].count("bootstrap") == 0);
+  const json b20 = with("bootstrap", 20)["collapse"]["bootstrap"];  // the collapse's too
+  CHECK(b20["resamples"].get<std::size_t>() + b20["failed"].get<std::size_t>() == 20);
+  CHECK(with("bootstrap", 0)["collapse"].count("bootstrap") == 0);
   // ... and kappa's error per sample (series.csv kappa_sem: NaN without a bootstrap).
   auto last_column = [&](const std::string& csv) {  // of the first row
     const std::size_t begin = csv.find('\n') + 1, end = csv.find('\n', begin);

@@ -563,7 +563,7 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   const std::string joint = read_file((out / "tables" / "fidelity_cells.csv").string());
   INFO(joint);
   CHECK(joint.find("a; b of the heights together: chi^2 45 for 2 dof (p = 1.7e-10) with their "
-                   "covariances (apart: 1.1 sigma at most)") != std::string::npos);
+                   "fits' covariances (apart: 1.1 sigma at most)") != std::string::npos);
   CHECK(joint.find(",differs (the heights' chi apart; p < 0.05)\n") != std::string::npos);
   CHECK(joint.find("one mu(I) for both heights,yes,mu1; mu2; I0 of the heights together: chi^2 "
                    "45 for 3 dof (p = 9.3e-10) with their covariances (apart: 1.1 sigma at "
@@ -575,6 +575,31 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   CHECK(read_file((out / "tables" / "fidelity_cells.csv").string())
             .find("one mu(I) for both heights,yes,largest difference of mu1; mu2; I0: 1.1 sigma "
                   "(their covariance not known),agrees (within 2 sigma)\n") != std::string::npos);
+  // With both cells' bootstraps of a and b over half periods (twice the fits' errors, the
+  // same correlation 0.95), the verdict takes theirs: C1 + C2 = [[8, 7.6], [7.6, 8]],
+  // chi^2 = 11.25 for 2 dof, p = 0.0036 (numpy, scipy.stats.chi2.sf); one by one 1.5 / sqrt(8)
+  // = 0.53 sigma. With one cell's only, the fits' again.
+  for (nlohmann::json* doc : {&h1, &h2}) {
+    nlohmann::json& c = (*doc)["collapse"];
+    c["bootstrap"] = {{"a", c["a"]["value"]}, {"b", c["b"]["value"]},   {"a_error", 2.0},
+                      {"b_error", 2.0},       {"a_b_covariance", 3.8},  {"resamples", 200},
+                      {"failed", 0},          {"quality", c["quality"]}};
+    write_file_atomic(
+        (tmp / "work" / "tasks" / ("fit-" + (doc == &h1 ? std::string("H1") : "H2")) / "fits.json")
+            .string(),
+        doc->dump());
+  }
+  run_in(task, tmp);
+  CHECK(read_file((out / "tables" / "fidelity_cells.csv").string())
+            .find("a; b of the heights together: chi^2 11.2 for 2 dof (p = 0.0036) with their "
+                  "bootstrap (half periods) covariances (apart: 0.5 sigma at most)") !=
+        std::string::npos);
+  h2["collapse"].erase("bootstrap");
+  write_file_atomic((tmp / "work" / "tasks" / "fit-H2" / "fits.json").string(), h2.dump());
+  run_in(task, tmp);
+  CHECK(read_file((out / "tables" / "fidelity_cells.csv").string())
+            .find("chi^2 45 for 2 dof (p = 1.7e-10) with their fits' covariances") !=
+        std::string::npos);
   fs::remove_all(tmp);
 }
 

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <utility>
 
+#include "fit_support.hpp"
 #include "granflow/analysis/derived.hpp"
 #include "granflow/analysis/local_fits.hpp"
+#include "granflow/geometry/rng.hpp"
 
 namespace granflow::analysis {
 
@@ -219,6 +221,116 @@ SecondPhaseNonlocality second_phase_nonlocality(
   out.departure_error =
       std::sqrt(boot * boot + out.chi_change_parameter_error * out.chi_change_parameter_error);
   return result();
+}
+
+CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, const MuOfI& law,
+                                     double band_height, const CollapseOptions& collapse_options,
+                                     const BootstrapOptions& options) {
+  CollapseBootstrap out;
+  // Per state point its channels, resampled together: central_channels, then u and P of
+  // every bin (kappa_at's layout), as second_phase_nonlocality does.
+  struct Point {
+    const CollapseSource* source;
+    std::vector<CycleMatrix> channels;
+    bool resampled;
+  };
+  std::vector<Point> pts;
+  std::size_t resampled = 0;
+  for (const CollapseSource& p : points) {
+    if (p.profiles->times() != p.t->size()) continue;  // not in the fit task's collapse
+    Point q{&p, central_channels(*p.cycles, p.density), false};
+    for (const auto* channels : {&p.profiles->u, &p.profiles->pressure})
+      q.channels.insert(q.channels.end(), channels->begin(), channels->end());
+    const std::size_t cycles = p.cycles->phi_c.cycles;
+    q.resampled =
+        cycles >= 2 && p.cycles->phi_c.times == p.t->size() && p.profiles->cycles() == cycles;
+    resampled += q.resampled;
+    pts.push_back(std::move(q));
+  }
+  const std::size_t central = central_channels(CentralCycles{}, 1.0).size();
+  // The estimator of the fit task on the given rows of each state point (empty: all once).
+  auto estimate = [&](const std::vector<std::vector<std::size_t>>& rows) {
+    CollapsePoints pooled;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Point& p = pts[k];
+      const std::vector<std::size_t>& r = p.resampled ? rows[k] : std::vector<std::size_t>{};
+      std::vector<std::vector<MeanSem>> m;
+      for (const CycleMatrix& c : p.channels) m.push_back(cycle_means(c, r));
+      const std::vector<std::vector<MeanSem>> central_means(
+          m.begin(), m.begin() + static_cast<std::ptrdiff_t>(central));
+      const CentralRelaxation rel = estimate_relaxation(*p.source->t, central_means, law,
+                                                        p.source->density, p.source->options);
+      if (!rel.fits.peak.quality.usable()) continue;
+      // kappa where add_first_phase takes it: up to the maximum.
+      const std::vector<double>& t = *p.source->t;
+      std::vector<double> kappa(t.size(), kNaN);
+      for (std::size_t j = rel.first_phase_start; j < t.size() && j <= rel.fits.peak.index; ++j)
+        kappa[j] = kappa_at(m, central, p.source->profiles->y, j, p.source->density, band_height);
+      add_first_phase(pooled, k, t, kappa, rel.series.delta_mu, rel.series.delta_mu_sem,
+                      rel.fits.peak, rel.first_phase_start);
+    }
+    return fit_nonlocal_collapse(pooled, collapse_options);
+  };
+  const NonlocalCollapse full = estimate(std::vector<std::vector<std::size_t>>(pts.size()));
+  out.a = full.quality.usable() ? full.a.value : kNaN;
+  out.b = full.quality.usable() ? full.b.value : kNaN;
+  if (!full.quality.usable()) {
+    detail::fail(out.quality, FitStatus::kTooFewPoints,
+                 "the collapse of all half periods is not usable: " + full.quality.reason);
+    return out;
+  }
+  if (resampled == 0) {
+    detail::fail(out.quality, FitStatus::kTooFewPoints,
+                 "no state point has 2 or more half periods to resample");
+    return out;
+  }
+  Rng rng(options.seed);
+  std::vector<std::vector<std::size_t>> rows(pts.size());
+  std::vector<double> as, bs;
+  for (std::size_t r = 0; r < options.resamples; ++r) {
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      if (!pts[k].resampled) continue;
+      const std::size_t cycles = pts[k].source->cycles->phi_c.cycles;
+      rows[k].resize(cycles);
+      // uniform01 < 1, so the index stays below the number of cycles.
+      for (std::size_t& row : rows[k])
+        row = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(cycles));
+    }
+    const NonlocalCollapse c = estimate(rows);
+    if (c.quality.usable() && std::isfinite(c.a.value) && std::isfinite(c.b.value)) {
+      as.push_back(c.a.value);
+      bs.push_back(c.b.value);
+    } else {
+      ++out.failed;
+    }
+  }
+  out.resamples = as.size();
+  if (as.size() < 2 || static_cast<double>(out.failed) >
+                           options.max_failed_fraction * static_cast<double>(options.resamples)) {
+    detail::fail(out.quality, FitStatus::kIllPosed,
+                 std::to_string(out.failed) + " of " + std::to_string(options.resamples) +
+                     " refits failed: the collapse is unstable under resampling of the half "
+                     "periods");
+    return out;
+  }
+  const double n = static_cast<double>(as.size());
+  double ma = 0.0, mb = 0.0;
+  for (std::size_t i = 0; i < as.size(); ++i) {
+    ma += as[i] / n;
+    mb += bs[i] / n;
+  }
+  double saa = 0.0, sbb = 0.0, sab = 0.0;
+  for (std::size_t i = 0; i < as.size(); ++i) {
+    saa += (as[i] - ma) * (as[i] - ma);
+    sbb += (bs[i] - mb) * (bs[i] - mb);
+    sab += (as[i] - ma) * (bs[i] - mb);
+  }
+  out.a_error = std::sqrt(saa / (n - 1.0));
+  out.b_error = std::sqrt(sbb / (n - 1.0));
+  out.covariance_ab = sab / (n - 1.0);
+  out.quality.status = FitStatus::kOk;
+  out.quality.points = as.size();
+  return out;
 }
 
 }  // namespace granflow::analysis

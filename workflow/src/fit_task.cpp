@@ -413,6 +413,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     an::SampleRange first, second, plateau;
   };
   std::vector<Windows> windows;
+  std::vector<an::CollapseSource> collapse_sources;  // for the collapse's bootstrap
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
     const Steady& s = steady[k];
@@ -435,6 +436,7 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
     }
     const an::CentralRelaxation rel =
         an::estimate_relaxation(p.times, p.cycles, law, p.density, ropt);
+    collapse_sources.push_back({&p.times, &p.cycles, &p.profile_cycles, p.density, ropt});
     const an::CentralSeries& cs = rel.series;
     const std::vector<double>& t = p.times;
     // kappa(t), with the bootstrap's error at every sample where there is one.
@@ -573,7 +575,12 @@ void run_fit_task(const json& task, const std::string& dir, FileSystem& fs) {
   } else {
     out.laws.reason = "phi*_G could not be fitted: " + phig_fit.quality.reason;
   }
-  out.collapse = {collapse.kappa.size(), an::fit_nonlocal_collapse(collapse)};
+  out.collapse = {collapse.kappa.size(), an::fit_nonlocal_collapse(collapse), std::nullopt};
+  // The errors of a and b over half periods, for comparisons of cells (the fit's own treat
+  // the first-phase samples along t as independent).
+  if (bopt.resamples > 0 && out.collapse.fit.quality.usable())
+    out.collapse.bootstrap =
+        an::bootstrap_collapse(collapse_sources, law, params["kappa_band"].get<double>(), {}, bopt);
   // The second phase against the first phase's chi(kappa): the paper's "first phase only".
   if (out.collapse.fit.quality.usable())
     for (const Windows& w : windows) {

@@ -365,6 +365,15 @@ nlohmann::json to_json(const FitsDocument& doc) {
                      {"a_b_covariance", num(c.covariance_ab)},
                      {"quality", quality(c.quality)},
                      {"scatter", num(c.scatter)}};
+  if (const auto& b = doc.collapse.bootstrap)
+    out["collapse"]["bootstrap"] = {{"a", num(b->a)},
+                                    {"b", num(b->b)},
+                                    {"a_error", num(b->a_error)},
+                                    {"b_error", num(b->b_error)},
+                                    {"a_b_covariance", num(b->covariance_ab)},
+                                    {"resamples", b->resamples},
+                                    {"failed", b->failed},
+                                    {"quality", quality(b->quality)}};
   return out;
 }
 
@@ -417,6 +426,18 @@ FitsDocument fits_document_from_json(const nlohmann::json& j, const std::string&
   f.covariance_ab = c["a_b_covariance"].number();
   f.quality = quality(c["quality"]);
   f.scatter = c["scatter"].number();
+  if (c.has("bootstrap")) {
+    const In b = c["bootstrap"];
+    an::CollapseBootstrap& e = doc.collapse.bootstrap.emplace();
+    e.a = b["a"].number();
+    e.b = b["b"].number();
+    e.a_error = b["a_error"].number();
+    e.b_error = b["b_error"].number();
+    e.covariance_ab = b["a_b_covariance"].number();
+    e.resamples = b["resamples"].count();
+    e.failed = b["failed"].count();
+    e.quality = quality(b["quality"]);
+  }
   return doc;
 }
 

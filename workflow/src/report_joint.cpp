@@ -65,13 +65,29 @@ an::FitQuality chi_difference(const std::vector<double>& x, const std::vector<do
   return q;
 }
 
-/// The two heights' chi = a kappa / (1 + b |kappa|) against each other (2 dof).
-an::FitQuality chi_difference(const an::NonlocalCollapse& x, const an::NonlocalCollapse& y) {
-  auto cov = [](const an::NonlocalCollapse& c) {
-    return std::vector<double>{c.a.error * c.a.error, c.covariance_ab, c.covariance_ab,
-                               c.b.error * c.b.error};
-  };
-  return chi_difference({x.a.value, x.b.value}, {y.a.value, y.b.value}, cov(x), cov(y));
+/// The covariance of a collapse's (a, b): the bootstrap's over half periods when \a bootstrap
+/// (its use then needs both cells' bootstraps usable), else the fit's.
+std::vector<double> collapse_covariance(const CollapseFit& c, bool bootstrap) {
+  if (bootstrap) {
+    const an::CollapseBootstrap& b = *c.bootstrap;
+    return {b.a_error * b.a_error, b.covariance_ab, b.covariance_ab, b.b_error * b.b_error};
+  }
+  const an::NonlocalCollapse& f = c.fit;
+  return {f.a.error * f.a.error, f.covariance_ab, f.covariance_ab, f.b.error * f.b.error};
+}
+
+/// True when both cells' collapses have a usable bootstrap of a and b.
+bool both_bootstrapped(const CollapseFit& x, const CollapseFit& y) {
+  return x.bootstrap && x.bootstrap->quality.usable() && y.bootstrap &&
+         y.bootstrap->quality.usable();
+}
+
+/// The two heights' chi = a kappa / (1 + b |kappa|) against each other (2 dof), with the
+/// bootstrap's covariances when both cells have them, else the fits'.
+an::FitQuality chi_difference(const CollapseFit& x, const CollapseFit& y) {
+  const bool boot = both_bootstrapped(x, y);
+  return chi_difference({x.fit.a.value, x.fit.b.value}, {y.fit.a.value, y.fit.b.value},
+                        collapse_covariance(x, boot), collapse_covariance(y, boot));
 }
 
 /// The paper's claims across heights (data/paper-reference.json), for cells named H1 and
@@ -157,18 +173,28 @@ ReportTable fidelity_cells(const FitsDocument& h1, const FitsDocument& h2,
     const an::NonlocalCollapse &a = h1.collapse.fit, &b = h2.collapse.fit;
     std::string text = "—", v = "not measured";
     if (a.quality.usable() && b.quality.usable() && collapse.quality.usable()) {
+      // The errors over half periods when both cells have them (the fits' own treat the
+      // first-phase samples along t as independent), one by one as together.
+      const bool boot = both_bootstrapped(h1.collapse, h2.collapse);
+      auto with_errors = [boot](const an::Estimate& e, double bootstrap_error) {
+        return an::Estimate{e.value, boot ? bootstrap_error : e.error};
+      };
       double worst = 0.0;
-      for (const auto& [x, y] : {std::pair{a.a, b.a}, {a.b, b.b}})
+      for (const auto& [x, y] :
+           {std::pair{with_errors(a.a, boot ? h1.collapse.bootstrap->a_error : 0.0),
+                      with_errors(b.a, boot ? h2.collapse.bootstrap->a_error : 0.0)},
+            {with_errors(a.b, boot ? h1.collapse.bootstrap->b_error : 0.0),
+             with_errors(b.b, boot ? h2.collapse.bootstrap->b_error : 0.0)}})
         worst = std::max(worst, std::abs(shift_in_errors(x, y)));
-      const an::FitQuality joint = chi_difference(a, b);
+      const an::FitQuality joint = chi_difference(h1.collapse, h2.collapse);
       char buf[300];
       if (joint.usable()) {
         std::snprintf(buf, sizeof buf,
                       "a, b of the heights together: chi^2 %.3g for 2 dof (p = %.2g) with their "
-                      "covariances (apart: %.1f sigma at most); rms scatter %.3g (H1), %.3g "
+                      "%s covariances (apart: %.1f sigma at most); rms scatter %.3g (H1), %.3g "
                       "(H2), %.3g pooled",
-                      joint.chi_squared, joint.p_value, worst, a.scatter, b.scatter,
-                      collapse.scatter);
+                      joint.chi_squared, joint.p_value, boot ? "bootstrap (half periods)" : "fits'",
+                      worst, a.scatter, b.scatter, collapse.scatter);
         v = joint.p_value >= 0.05 ? "agrees (the heights' chi consistent, p >= 0.05)"
                                   : "differs (the heights' chi apart, p < 0.05)";
       } else {

@@ -99,4 +99,40 @@ SecondPhaseNonlocality second_phase_nonlocality(const std::vector<double>& t,
                                                 SampleRange second, SampleRange plateau,
                                                 const BootstrapOptions& options = {});
 
+/// One state point's half periods, for the collapse's bootstrap (pointers: not owned).
+struct CollapseSource {
+  const std::vector<double>* t = nullptr;   ///< sample times since the reversal
+  const CentralCycles* cycles = nullptr;    ///< the central band's half periods
+  const ProfileCycles* profiles = nullptr;  ///< the profiles' half periods, same rows
+  double density = kNaN;                    ///< rho, in m_p / d^2
+  RelaxationOptions options;                ///< as the point's own estimate_relaxation
+};
+
+/// The error of chi(kappa)'s a and b from a bootstrap over half periods. The fit's own
+/// errors treat the first-phase samples along t as independent, and they are not: they come
+/// from the same half periods (test_analysis_central.cpp measures 18 % and 57 % coverage for
+/// such errors on tau). The errors of a comparison of two cells' collapses need these.
+struct CollapseBootstrap {
+  double a = kNaN, b = kNaN;  ///< the estimator on the full data: exactly the reported fit's
+  double a_error = kNaN, b_error = kNaN;  ///< sd of the replicates
+  double covariance_ab = kNaN;            ///< their covariance over the replicates
+  std::size_t resamples = 0;              ///< replicates whose fit succeeded
+  std::size_t failed = 0;                 ///< replicates whose fit failed
+  FitQuality quality;                     ///< kOk, or why the bootstrap is not to be trusted
+};
+
+/// Each replicate resamples every state point's half periods with replacement, each point
+/// on its own (they are independent runs), and applies the fit task's estimator to each:
+/// estimate_relaxation (its turn of the centre and its maximum of phi_c bound the first
+/// phase), kappa of the resampled mean profiles over that phase, add_first_phase, then
+/// fit_nonlocal_collapse over the pooled points. A state point whose profiles' columns differ
+/// from its times is left out, as the fit task leaves it out of the collapse; one with fewer
+/// than 2 half periods enters every replicate as it is. kIllPosed
+/// when more than max_failed_fraction of the replicates fail; kTooFewPoints when the
+/// full-data fit fails or no state point can be resampled.
+CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, const MuOfI& law,
+                                     double band_height,
+                                     const CollapseOptions& collapse_options = {},
+                                     const BootstrapOptions& options = {});
+
 }  // namespace granflow::analysis

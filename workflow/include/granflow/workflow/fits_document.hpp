@@ -139,6 +139,9 @@ struct CollapseFit {
   /// linear_slope, linear_max_kappa, linear_quality, a, b, quality, scatter (the scatter
   /// per state point is not kept).
   analysis::NonlocalCollapse fit;
+  /// "bootstrap": a and b's errors and covariance over half periods (absent without a
+  /// bootstrap, and in a fits.json from before it).
+  std::optional<analysis::CollapseBootstrap> bootstrap;
 };
 
 /// The whole of fits.json.
