@@ -336,7 +336,19 @@ TEST_CASE("the collapse's bootstrap: the fit task's estimator, with errors from 
     CHECK(boot.a == fit.a.value);  // the same estimator, bit for bit
     CHECK(boot.b == fit.b.value);
     CHECK(boot.resamples + boot.failed == b.resamples);
-    CHECK(std::abs(boot.covariance_ab) <= boot.a_error * boot.b_error);
+    CHECK(boot.covariance_ab > 0.0);  // a higher a is offset by a higher b
+    if (d == 0) {
+      // A state point without a maximum (phi_c constant) is not in the fit, nor in the
+      // bootstrap: the same result, draw for draw.
+      std::vector<double> kappa(samples, 0.1), dmu(samples, 0.5);
+      const Profiles flat = build(kappa, dmu, halves, 1e-3, nullptr);
+      std::vector<CollapseSource> more = sources;
+      more.insert(more.begin() + 1, {&flat.t, &flat.central, &flat.profiles, kDensity, {}});
+      const CollapseBootstrap same = bootstrap_collapse(more, kPaperMuOfI, 12.0, {}, b);
+      CHECK(same.a == boot.a);
+      CHECK(same.a_error == boot.a_error);
+      CHECK(same.covariance_ab == boot.covariance_ab);
+    }
     sum += fit.a.value;
     sum2 += fit.a.value * fit.a.value;
     boot_error += boot.a_error / datasets;

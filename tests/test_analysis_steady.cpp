@@ -190,6 +190,19 @@ TEST_CASE("the steady laws over state points: which point enters which law", "[a
   CHECK(c[8] == Approx(f.mu_of_i.i0.error * f.mu_of_i.i0.error));
   CHECK(c[5] == c[7]);
   CHECK(c[1] == c[3]);
+  // Without data errors the covariance is scaled by chi^2 / dof like the errors, and mu2
+  // and I0 are positively correlated (a higher mu2 is offset by a higher I0).
+  std::vector<double> is, mus;
+  for (double i : linspace(0.005, 0.5, 9)) {
+    is.push_back(i);
+    mus.push_back(mu_of_i(kPaperMuOfI, i) + (is.size() % 2 ? 0.003 : -0.003));
+  }
+  const MuOfIFit noisy = fit_mu_of_i(is, mus);
+  REQUIRE(noisy.quality.usable());
+  CHECK(noisy.quality.errors_scaled);
+  CHECK(noisy.covariance[4] == Approx(noisy.mu2.error * noisy.mu2.error));
+  CHECK(noisy.covariance[8] == Approx(noisy.i0.error * noisy.i0.error));
+  CHECK(noisy.covariance[5] / (noisy.mu2.error * noisy.i0.error) > 0.5);
   CHECK(f.phi_of_i.phi_max.value == Approx(0.813).epsilon(1e-9));
   CHECK(f.phi_of_i.slope_m.value == Approx(0.28).epsilon(1e-9));
   CHECK(f.phi_of_i_mean_normal.slope_m.value == Approx(0.28).epsilon(1e-9));
@@ -250,6 +263,14 @@ TEST_CASE("phi(I) over two cells: a phi* of each cell's own and one m", "[analys
   CHECK(c.quality.points == 11);
   CHECK(c.phi_max[1].value == Approx(0.818).epsilon(1e-10));
   CHECK(c.slope_m.value == Approx(0.28).epsilon(1e-8));
+  // A cell with no point in range has no phi* and leaves the fit to the others.
+  cells.insert(cells.begin() + 1, std::vector<SteadyLawPoint>{cells[1].back()});  // loose only
+  const CommonSlopePackingFit three = fit_cells_packing_law(cells);
+  REQUIRE(three.quality.usable());
+  REQUIRE(three.phi_max.size() == 3);
+  CHECK(std::isnan(three.phi_max[1].value));
+  CHECK(three.phi_max[2].value == c.phi_max[1].value);
+  CHECK(three.slope_m.value == c.slope_m.value);
 }
 
 TEST_CASE("mu(I) with 3 points is exactly determined, fewer are refused", "[analysis]") {

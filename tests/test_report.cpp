@@ -266,8 +266,10 @@ TEST_CASE("paper_reference chooses the paper's values beside the fits, and none 
       tmp);
   const std::string h2 = read_file((out / "tables" / "fits_S.csv").string());
   INFO(h2);
-  CHECK(h2.find("\nphi*,") != std::string::npos);
-  CHECK(h2.substr(h2.find("\nphi*,")).find(",0.818\n") != std::string::npos);
+  const auto phi_at = h2.find("\nphi*,");
+  REQUIRE(phi_at != std::string::npos);
+  const std::string phi_line = h2.substr(phi_at + 1, h2.find('\n', phi_at + 1) - phi_at - 1);
+  CHECK(phi_line.substr(phi_line.rfind(',')) == ",0.818");
   CHECK(fs::exists(out / "tables" / "fidelity_S.csv"));
   run_in(report_task(tmp, {"fit-S-fixture"}, "ref",
                      {{"figures", gnuplot}, {"paper_reference", "none"}}),
@@ -600,6 +602,11 @@ TEST_CASE("two cells: side by side, pooled, each against the paper's cell of its
   CHECK(read_file((out / "tables" / "fidelity_cells.csv").string())
             .find("chi^2 45 for 2 dof (p = 1.7e-10) with their fits' covariances") !=
         std::string::npos);
+  // paper_reference "none": no paper value in the joint section either.
+  task["params"]["report"]["paper_reference"] = "none";
+  run_in(task, tmp);
+  CHECK_FALSE(fs::exists(out / "tables" / "fidelity_cells.csv"));
+  CHECK(fs::exists(out / "tables" / "joint_cells.csv"));
   fs::remove_all(tmp);
 }
 

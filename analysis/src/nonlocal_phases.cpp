@@ -237,7 +237,11 @@ CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, 
   std::vector<Point> pts;
   std::size_t resampled = 0;
   for (const CollapseSource& p : points) {
-    if (p.profiles->times() != p.t->size()) continue;  // not in the fit task's collapse
+    // Not in the fit task's collapse (kappa_series defines no kappa at its times), or
+    // profiles of another shape than their bins.
+    if (p.profiles->times() != p.t->size() || p.profiles->u.size() != p.profiles->bins() ||
+        p.profiles->pressure.size() != p.profiles->bins())
+      continue;
     Point q{&p, central_channels(*p.cycles, p.density), false};
     for (const auto* channels : {&p.profiles->u, &p.profiles->pressure})
       q.channels.insert(q.channels.end(), channels->begin(), channels->end());
@@ -249,18 +253,29 @@ CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, 
   }
   const std::size_t central = central_channels(CentralCycles{}, 1.0).size();
   // The estimator of the fit task on the given rows of each state point (empty: all once).
+  // \a in_fit: the state points whose maximum the full data resolve, the fit's; a replicate
+  // in which one of them loses its maximum fails (its fit would take other points).
+  std::vector<bool> in_fit(pts.size(), true);
   auto estimate = [&](const std::vector<std::vector<std::size_t>>& rows) {
     CollapsePoints pooled;
     for (std::size_t k = 0; k < pts.size(); ++k) {
+      if (!in_fit[k]) continue;
       const Point& p = pts[k];
-      const std::vector<std::size_t>& r = p.resampled ? rows[k] : std::vector<std::size_t>{};
+      const std::vector<std::size_t>& r =
+          p.resampled && !rows.empty() ? rows[k] : std::vector<std::size_t>{};
       std::vector<std::vector<MeanSem>> m;
       for (const CycleMatrix& c : p.channels) m.push_back(cycle_means(c, r));
       const std::vector<std::vector<MeanSem>> central_means(
           m.begin(), m.begin() + static_cast<std::ptrdiff_t>(central));
       const CentralRelaxation rel = estimate_relaxation(*p.source->t, central_means, law,
                                                         p.source->density, p.source->options);
-      if (!rel.fits.peak.quality.usable()) continue;
+      if (!rel.fits.peak.quality.usable()) {
+        if (rows.empty()) {  // the full data: not in the fit
+          in_fit[k] = false;
+          continue;
+        }
+        return NonlocalCollapse{};  // not usable: a failed replicate
+      }
       // kappa where add_first_phase takes it: up to the maximum.
       const std::vector<double>& t = *p.source->t;
       std::vector<double> kappa(t.size(), kNaN);
@@ -271,7 +286,7 @@ CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, 
     }
     return fit_nonlocal_collapse(pooled, collapse_options);
   };
-  const NonlocalCollapse full = estimate(std::vector<std::vector<std::size_t>>(pts.size()));
+  const NonlocalCollapse full = estimate({});
   out.a = full.quality.usable() ? full.a.value : kNaN;
   out.b = full.quality.usable() ? full.b.value : kNaN;
   if (!full.quality.usable()) {
@@ -279,6 +294,8 @@ CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, 
                  "the collapse of all half periods is not usable: " + full.quality.reason);
     return out;
   }
+  resampled = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) resampled += in_fit[k] && pts[k].resampled;
   if (resampled == 0) {
     detail::fail(out.quality, FitStatus::kTooFewPoints,
                  "no state point has 2 or more half periods to resample");
@@ -289,7 +306,7 @@ CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, 
   std::vector<double> as, bs;
   for (std::size_t r = 0; r < options.resamples; ++r) {
     for (std::size_t k = 0; k < pts.size(); ++k) {
-      if (!pts[k].resampled) continue;
+      if (!in_fit[k] || !pts[k].resampled) continue;
       const std::size_t cycles = pts[k].source->cycles->phi_c.cycles;
       rows[k].resize(cycles);
       // uniform01 < 1, so the index stays below the number of cycles.

@@ -247,16 +247,25 @@ CommonSlopePackingFit fit_cells_packing_law(const std::vector<std::vector<Steady
         ys.back().push_back(p.phi_c);
       }
   }
+  // A cell without a point in range has no phi* (NaN) and stays out of the fit of the rest.
+  std::vector<std::size_t> with_points;
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (!xs[k].empty()) with_points.push_back(k);
   auto fit = [&](auto&& error_of) {
     std::vector<std::vector<double>> x, y, e;
-    for (std::size_t k = 0; k < xs.size(); ++k) {
+    for (std::size_t k : with_points) {
       x.push_back(values_of(xs[k]));
       y.push_back(values_of(ys[k]));
       e.emplace_back();
       for (std::size_t i = 0; i < xs[k].size(); ++i)
         e.back().push_back(error_of(xs[k][i], ys[k][i]));
     }
-    return fit_packing_laws_common_slope(x, y, e);
+    CommonSlopePackingFit f = fit_packing_laws_common_slope(x, y, e);
+    std::vector<Estimate> all(cells.size());
+    for (std::size_t j = 0; j < with_points.size() && j < f.phi_max.size(); ++j)
+      all[with_points[j]] = f.phi_max[j];
+    f.phi_max = all;
+    return f;
   };
   const CommonSlopePackingFit first =
       fit([](const Estimate&, const Estimate& y) { return y.error; });

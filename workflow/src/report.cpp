@@ -133,7 +133,9 @@ void run_report_task(const json& task, const std::string& dir, FileSystem& fs) {
   tables.insert(tables.begin(), first.begin(), first.end());
   // Two or more cells: side by side and pooled (after the cells' figures, whose data the
   // joint figures read).
-  const std::string joint_md = joint_cells_section(all_fits, fit_dirs, out, figures, fs, tables);
+  const std::string joint_md =
+      joint_cells_section(all_fits, fit_dirs, out, figures,
+                          p["report"]["paper_reference"].get<std::string>() != "none", fs, tables);
   if (!fit_dirs.empty()) write_tidy_data(fit_dirs, work, out + "/data", fs);
   // With variants: what each one moves, in words, before the tables (the sensitivity table
   // first among them).

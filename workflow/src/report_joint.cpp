@@ -274,7 +274,8 @@ an::NonlocalCollapse pooled_collapse_fit(const std::vector<std::string>& fit_dir
 
 std::string joint_cells_section(const std::vector<FitsDocument>& all,
                                 const std::vector<std::string>& all_dirs, const std::string& out,
-                                bool figures, FileSystem& fs, std::vector<ReportTable>& tables) {
+                                bool figures, bool with_paper, FileSystem& fs,
+                                std::vector<ReportTable>& tables) {
   std::vector<const FitsDocument*> cells;
   std::vector<std::string> dirs;
   for (std::size_t k = 0; k < all.size(); ++k)
@@ -354,14 +355,23 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
         return usable(f.collapse.fit.linear_quality, f.collapse.fit.linear_slope);
       },
       fit_cell(collapse.linear_quality, collapse.linear_slope));
-  row(
-      "chi = a kappa / (1 + b abs(kappa)): a",
-      [&](const FitsDocument& f) { return usable(f.collapse.fit.quality, f.collapse.fit.a); },
-      fit_cell(collapse.quality, collapse.a));
-  row(
-      "chi: b",
-      [&](const FitsDocument& f) { return usable(f.collapse.fit.quality, f.collapse.fit.b); },
-      fit_cell(collapse.quality, collapse.b));
+  // a and b with their errors over half periods when every cell has them (as fidelity_cells
+  // compares them), else the fits' own.
+  bool boot = true;
+  for (const FitsDocument* f : cells)
+    boot = boot && f->collapse.bootstrap && f->collapse.bootstrap->quality.usable();
+  auto chi_parameter = [&](bool is_a) {
+    return [is_a, boot, &usable](const FitsDocument& f) {
+      const an::NonlocalCollapse& c = f.collapse.fit;
+      an::Estimate e = usable(c.quality, is_a ? c.a : c.b);
+      if (boot) e.error = is_a ? f.collapse.bootstrap->a_error : f.collapse.bootstrap->b_error;
+      return e;
+    };
+  };
+  row(std::string("chi = a kappa / (1 + b abs(kappa)): a") +
+          (boot ? " (errors: bootstrap over half periods)" : ""),
+      chi_parameter(true), fit_cell(collapse.quality, collapse.a));
+  row("chi: b", chi_parameter(false), fit_cell(collapse.quality, collapse.b));
   // The tau laws are measured from each cell's own phi*_G: per cell.
   auto law = [&](const an::LineFit TauLaws::*which, bool slope) {
     return [which, slope](const FitsDocument& f) {
@@ -393,7 +403,7 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
     if (f->manifest_cell() == "H1") h1 = f;
     if (f->manifest_cell() == "H2") h2 = f;
   }
-  if (h1 && h2) tables.push_back(fidelity_cells(*h1, *h2, pooled, collapse));
+  if (h1 && h2 && with_paper) tables.push_back(fidelity_cells(*h1, *h2, pooled, collapse));
   std::string md =
       "\n### The cells together\n\nEach cell's fits beside those over the pooled state points "
       "(table *" +
@@ -486,14 +496,15 @@ std::string joint_cells_section(const std::vector<FitsDocument>& all,
                         "Fig. 4c with every cell: Delta mu against kappa in the first phase, one "
                         "colour per cell, and chi(kappa) fitted to the pooled points");
   const json paper = paper_values("H1");
-  mu_lines =
-      ", " +
-      mu_curve(paper["mu1"].get<double>(), paper["mu2"].get<double>(), paper["I0"].get<double>()) +
-      " with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'" +
-      (mu.quality.usable() ? ", " + mu_curve(mu.mu1.value, mu.mu2.value, mu.i0.value) +
-                                 " with lines lw 2 dt 2 lc 'red' title 'pooled fit'"
-                           : std::string()) +
-      mu_lines;
+  mu_lines = (with_paper ? ", " +
+                               mu_curve(paper["mu1"].get<double>(), paper["mu2"].get<double>(),
+                                        paper["I0"].get<double>()) +
+                               " with lines lw 2 lc 'black' title 'paper {/Symbol m}(I)'"
+                         : std::string()) +
+             (mu.quality.usable() ? ", " + mu_curve(mu.mu1.value, mu.mu2.value, mu.i0.value) +
+                                        " with lines lw 2 dt 2 lc 'red' title 'pooled fit'"
+                                  : std::string()) +
+             mu_lines;
   // The pooled phi(I): each cell's phi* with the common m, dashed in the cell's colour.
   if (phi.quality.usable())
     for (std::size_t k = 0; k < cells.size(); ++k)

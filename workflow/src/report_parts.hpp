@@ -85,10 +85,12 @@ bool plot_figure(const std::string& dir, const std::string& name, const std::str
 /// points, and for two cells how far apart they lie in sigma), appended to \a tables, and
 /// with \a figures fig. 5, fig. 4c and the steady laws of all cells on common axes (read from
 /// the cells' figure data, so after cell_figures). Returns the section's Markdown, "" for
-/// fewer than two cells. \a fit_dirs: the fit task directory of each of \a all.
+/// fewer than two cells. \a fit_dirs: the fit task directory of each of \a all. Without
+/// \a with_paper (paper_reference "none") no paper value: no fidelity_cells, no paper curve.
 std::string joint_cells_section(const std::vector<FitsDocument>& all,
                                 const std::vector<std::string>& fit_dirs, const std::string& out,
-                                bool figures, FileSystem& fs, std::vector<ReportTable>& tables);
+                                bool figures, bool with_paper, FileSystem& fs,
+                                std::vector<ReportTable>& tables);
 /// The figures of one cell (fit task directory \a fdir), like the paper's figs 1a, 2, 3, 4
 /// and 5, written under \a out/figures; returns their Markdown.
 std::string cell_figures(const std::string& out, const std::string& work, const std::string& fdir,

@@ -125,9 +125,12 @@ struct CollapseBootstrap {
 /// on its own (they are independent runs), and applies the fit task's estimator to each:
 /// estimate_relaxation (its turn of the centre and its maximum of phi_c bound the first
 /// phase), kappa of the resampled mean profiles over that phase, add_first_phase, then
-/// fit_nonlocal_collapse over the pooled points. A state point whose profiles' columns differ
-/// from its times is left out, as the fit task leaves it out of the collapse; one with fewer
-/// than 2 half periods enters every replicate as it is. kIllPosed
+/// fit_nonlocal_collapse over the pooled points. A state point is left out as the fit task
+/// leaves it out of the collapse: its profiles' columns differ from its times (or the
+/// profiles have another shape than their bins), or the full data resolve no maximum. One
+/// with fewer than 2 half periods, or whose matrices differ in rows or columns, enters every
+/// replicate as it is. A replicate in which a point of the fit loses its maximum fails (its
+/// fit would pool other points). kIllPosed
 /// when more than max_failed_fraction of the replicates fail; kTooFewPoints when the
 /// full-data fit fails or no state point can be resampled.
 CollapseBootstrap bootstrap_collapse(const std::vector<CollapseSource>& points, const MuOfI& law,

@@ -92,7 +92,8 @@ CommonSlopePackingFit fit_packing_laws_common_slope(
     const std::vector<std::vector<double>>& phi_error = {});
 
 /// fit_packing_laws_common_slope over each cell's points in range (i_c, phi_c), with the
-/// errors of I_c as effective variances at a first fit's m, as fit_steady_laws does.
+/// errors of I_c as effective variances at a first fit's m, as fit_steady_laws does. A cell
+/// without a point in range gets no phi* (NaN) and leaves the fit to the others.
 CommonSlopePackingFit fit_cells_packing_law(const std::vector<std::vector<SteadyLawPoint>>& cells);
 
 /// mu(I) over the points in range and those marked mu_only, phi_c(I_c), phi_c(I_c with the
